@@ -1,0 +1,153 @@
+"""The ``qiskit-astar`` command."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Sequence
+
+from .environment import SCENARIOS, Environment, generate_scenario, load_movingai_map
+from .exceptions import NoPathError, QiskitAStarError
+from .graph import GraphConfig, GraphKind, build_graph
+
+__all__ = ["main"]
+
+EXIT_ERROR = 2
+EXIT_NO_PATH = 3
+
+
+def _pair(text: str) -> tuple[float, float]:
+    try:
+        x, y = (float(v) for v in text.split(","))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected X,Y (two numbers), got {text!r}") from None
+    return (x, y)
+
+
+def _positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
+    return value
+
+
+def _parser() -> argparse.ArgumentParser:
+    from .planner import PLANNERS
+
+    p = argparse.ArgumentParser(
+        prog="qiskit-astar", description="Quantum-heuristic A* path planning (QAOA-A*, CQRW-A*)."
+    )
+    sub = p.add_subparsers(dest="command", required=True)
+
+    pl = sub.add_parser("plan", help="plan a path and report it next to the optima")
+    src = pl.add_mutually_exclusive_group()
+    src.add_argument("--scenario", help=f"one of the paper's scenarios: {', '.join(SCENARIOS)}")
+    src.add_argument("--env", metavar="FILE.geojson", help="a GeoJSON environment")
+    src.add_argument("--map", metavar="FILE.map", help="a Moving AI map")
+    pl.add_argument("--seed", type=_positive_int, default=0, help="scenario seed (default 0)")
+    pl.add_argument("--start", type=_pair, metavar="X,Y")
+    pl.add_argument("--goal", type=_pair, metavar="X,Y")
+    pl.add_argument("--graph", default="knn", help="knn (default), grid8 or vertices")
+    pl.add_argument("--k", type=_positive_int, default=8, help="neighbours for knn (default 8)")
+    pl.add_argument("--resolution", type=float, default=1.0, help="lattice spacing (default 1)")
+    pl.add_argument(
+        "--planner", default="euclidean",
+        help=f"heuristic, or several separated by commas: {', '.join(PLANNERS)}",
+    )
+    pl.add_argument("--bound", type=float, metavar="W", help="clip h to W * d(n, g)")
+    mode = pl.add_mutually_exclusive_group()
+    mode.add_argument("--eager", dest="eager", action="store_true", default=None,
+                      help="evaluate the heuristic for every reachable node in one batch")
+    mode.add_argument("--lazy", dest="eager", action="store_false",
+                      help="evaluate the new neighbours of each expanded node in one batch")
+    pl.add_argument("--json", action="store_true", help="print JSON (a list for several planners)")
+    pl.add_argument("--plot", metavar="FILE.png", help="write a figure of the paths")
+    pl.add_argument("--show-graph", action="store_true", help="draw the graph's edges in --plot")
+    pl.add_argument("--save-env", metavar="FILE.geojson", help="write the environment as GeoJSON")
+
+    sc = sub.add_parser("scen", help="check our optimal lengths against a Moving AI .scen file")
+    sc.add_argument("map", metavar="FILE.map")
+    sc.add_argument("scen", metavar="FILE.scen")
+    sc.add_argument("--graph", default="grid8", help="grid8 (default) or knn")
+    sc.add_argument("--limit", type=_positive_int, help="check N problems spread over the file")
+    sc.add_argument("--json", action="store_true")
+    return p
+
+
+def _environment(args: argparse.Namespace) -> Environment:
+    if args.env:
+        return Environment.load_geojson(args.env, start=args.start, goal=args.goal)
+    if args.map:
+        return load_movingai_map(args.map, start=args.start, goal=args.goal)
+    env = generate_scenario(args.scenario or "30-35", seed=args.seed)
+    if args.start or args.goal:
+        env = env.replace(start=args.start or env.start, goal=args.goal or env.goal)
+    return env
+
+
+def _cmd_plan(args: argparse.Namespace) -> int:
+    from .planner import plan, references
+    from .result import format_table
+
+    env = _environment(args)
+    if args.save_env:
+        env.save_geojson(args.save_env)
+    config = GraphConfig(kind=GraphKind.parse(args.graph), k=args.k, resolution=args.resolution)
+    graph = build_graph(env, config)
+    refs = references(graph)
+    results = [
+        plan(env, planner=name.strip(), graph=graph, bound=args.bound, eager=args.eager, refs=refs)
+        for name in args.planner.split(",")
+    ]
+    if args.plot:
+        from .plotting import plot_plan, save_figure
+
+        save_figure(plot_plan(env, results, graph=graph if args.show_graph else None), args.plot)
+    if args.json:
+        dicts = [r.to_dict() for r in results]
+        print(json.dumps(dicts[0] if len(dicts) == 1 else dicts, indent=1))
+    else:
+        print(f"{env.name or 'environment'}: {len(env.obstacles)} obstacles, density "
+              f"{env.density:.1%}, {config.kind.value} graph with {graph.num_nodes} nodes, "
+              f"{len(graph.edges)} edges")
+        print(format_table(results))
+        if args.plot:
+            print(f"figure written to {args.plot}")
+    return 0
+
+
+def _cmd_scen(args: argparse.Namespace) -> int:
+    from .experiments import check_scen
+
+    report = check_scen(args.map, args.scen, graph=args.graph, limit=args.limit)
+    if args.json:
+        print(json.dumps(report.to_dict(), indent=1))
+    else:
+        print(f"{report.map}: {report.matched}/{report.problems} problems match the published "
+              f"optimal length within {report.tolerance:g} (worst difference "
+              f"{report.worst_difference:.2e}) with the {report.graph} graph, "
+              f"{report.seconds:.1f} s")
+    return 0 if report.matched == report.problems else 1
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command; return its exit status (0 ok, 2 bad input, 3 no path)."""
+    args = _parser().parse_args(argv)
+    commands = {"plan": _cmd_plan, "scen": _cmd_scen}
+    try:
+        return commands[args.command](args)
+    except NoPathError as exc:
+        print(f"qiskit-astar: no path: {exc}", file=sys.stderr)
+        return EXIT_NO_PATH
+    except (QiskitAStarError, ValueError, TypeError, OSError) as exc:
+        print(f"qiskit-astar: error: {exc}", file=sys.stderr)
+        return EXIT_ERROR
+    except KeyboardInterrupt:
+        print("qiskit-astar: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,375 @@
+"""Search graphs over an environment (SPEC 3): ``knn``, ``grid8`` and ``vertices``.
+
+A :class:`Graph` keeps numpy arrays inside (points, undirected edge list, a symmetric CSR
+adjacency) and offers a networkx view outside (:meth:`Graph.to_networkx`). All geometry is
+vectorised: shapely 2 array constructors, one bulk STR-tree query per edge set, scipy's
+cKDTree for nearest neighbours.
+"""
+
+from __future__ import annotations
+
+import enum
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from functools import cached_property
+from typing import TYPE_CHECKING
+
+import numpy as np
+import scipy.sparse as sp
+import shapely
+from scipy.sparse import csgraph
+from scipy.spatial import cKDTree
+
+from .environment import Environment
+from .exceptions import GraphError
+
+if TYPE_CHECKING:
+    import networkx as nx
+
+__all__ = ["Graph", "GraphConfig", "GraphKind", "build_graph"]
+
+_EPS = 1e-9
+
+
+class GraphKind(str, enum.Enum):
+    """The graph constructions of SPEC 3."""
+
+    KNN = "knn"
+    """Lattice points, each joined to its k nearest visible vertices (ties included)."""
+    GRID8 = "grid8"
+    """Lattice points joined by the 8 lattice moves (Moving AI's rule on cell maps)."""
+    VERTICES = "vertices"
+    """Visibility graph over obstacle corners, start and goal: the exact Euclidean optimum."""
+
+    @classmethod
+    def parse(cls, value: str | GraphKind) -> GraphKind:
+        """The kind named ``value``; the error lists the valid names."""
+        try:
+            return cls(value)
+        except ValueError:
+            valid = ", ".join(k.value for k in cls)
+            raise ValueError(f"unknown graph kind {value!r}; choose one of {valid}.") from None
+
+
+@dataclass(frozen=True, kw_only=True)
+class GraphConfig:
+    """How to build a graph over an environment."""
+
+    kind: GraphKind = GraphKind.KNN
+    """Which construction (SPEC 3)."""
+    k: int = 8
+    """Nearest neighbours per vertex for ``knn`` (the paper's "moving direction 8"); >= 1."""
+    resolution: float = 1.0
+    """Lattice spacing delta (eq 4; the paper's "step size 1"); > 0."""
+    max_points: int = 4_000_000
+    """Largest number of lattice points allowed before building (memory guard)."""
+    max_corners: int = 3000
+    """Largest number of corners for ``vertices`` (all corner pairs are tested)."""
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "kind", GraphKind.parse(self.kind))
+        if isinstance(self.k, bool) or not isinstance(self.k, int | np.integer) or self.k < 1:
+            raise ValueError(f"GraphConfig.k must be an integer >= 1, got {self.k!r}.")
+        if not (isinstance(self.resolution, int | float) and math.isfinite(self.resolution)):
+            raise ValueError(f"GraphConfig.resolution must be a number, got {self.resolution!r}.")
+        if not self.resolution > 0:
+            raise ValueError(f"GraphConfig.resolution must be > 0, got {self.resolution!r}.")
+
+    def to_dict(self) -> dict[str, object]:
+        """The settings that define the graph, for reports and cache keys."""
+        return {"kind": self.kind.value, "k": int(self.k), "resolution": float(self.resolution)}
+
+
+@dataclass(frozen=True, kw_only=True, eq=False)
+class Graph:
+    """An undirected graph with Euclidean edge weights, built by :func:`build_graph`."""
+
+    env: Environment
+    """The environment the graph was built over."""
+    config: GraphConfig
+    """The settings it was built with."""
+    points: np.ndarray
+    """Vertex coordinates, shape ``(N, 2)``."""
+    edges: np.ndarray
+    """Undirected edges ``(u, v)`` with ``u < v``, shape ``(E, 2)``."""
+    start: int
+    """Index of the start vertex."""
+    goal: int
+    """Index of the goal vertex."""
+
+    @property
+    def kind(self) -> GraphKind:
+        """The construction used."""
+        return self.config.kind
+
+    @property
+    def num_nodes(self) -> int:
+        """Number of vertices N."""
+        return len(self.points)
+
+    @cached_property
+    def weights(self) -> np.ndarray:
+        """Euclidean length of each edge (eq 8)."""
+        d = self.points[self.edges[:, 0]] - self.points[self.edges[:, 1]]
+        return np.hypot(d[:, 0], d[:, 1])
+
+    @cached_property
+    def adjacency(self) -> sp.csr_matrix:
+        """Symmetric CSR matrix of edge weights."""
+        n = self.num_nodes
+        u, v = self.edges[:, 0], self.edges[:, 1]
+        w = self.weights
+        m = sp.coo_matrix(
+            (np.concatenate((w, w)), (np.concatenate((u, v)), np.concatenate((v, u)))), shape=(n, n)
+        )
+        return m.tocsr()
+
+    def with_endpoints(self, start: Sequence[float], goal: Sequence[float]) -> Graph:
+        """The same graph searched between other vertices (e.g. the problems of a .scen file).
+
+        Raises:
+            GraphError: ``start`` or ``goal`` is not a vertex of this graph.
+        """
+        env = self.env.replace(start=tuple(start), goal=tuple(goal))
+        ends = []
+        for name in ("start", "goal"):
+            node = _locate(self.points, getattr(env, name))
+            if node < 0:
+                raise GraphError(f"{name} {getattr(env, name)} is not a vertex of this graph.")
+            ends.append(node)
+        new = Graph(env=env, config=self.config, points=self.points, edges=self.edges,
+                    start=ends[0], goal=ends[1])
+        for cached in ("weights", "adjacency"):  # the edges are the same: share the arrays
+            if cached in self.__dict__:
+                new.__dict__[cached] = self.__dict__[cached]
+        return new
+
+    def neighbors(self, node: int) -> np.ndarray:
+        """Indices of the vertices adjacent to ``node``."""
+        a = self.adjacency
+        return a.indices[a.indptr[node] : a.indptr[node + 1]]
+
+    def distances_to_goal(self, nodes: Sequence[int] | np.ndarray | None = None) -> np.ndarray:
+        """Euclidean distance d(n, g) of each node (all nodes when ``nodes`` is None)."""
+        p = self.points if nodes is None else self.points[np.asarray(nodes, dtype=np.intp)]
+        d = p - self.points[self.goal]
+        return np.hypot(d[:, 0], d[:, 1])
+
+    def shortest_lengths(self, source: int | None = None) -> np.ndarray:
+        """Dijkstra distances from ``source`` (default: start) to every vertex; inf if cut off."""
+        src = self.start if source is None else source
+        return csgraph.dijkstra(self.adjacency, directed=False, indices=src)
+
+    def optimal_length(self) -> float:
+        """Length of the shortest start-goal path (inf when there is none)."""
+        return float(self.shortest_lengths()[self.goal])
+
+    def connected(self) -> bool:
+        """Whether the goal is reachable from the start."""
+        order = csgraph.breadth_first_order(
+            self.adjacency, self.start, directed=False, return_predecessors=False
+        )
+        return bool(np.any(order == self.goal))
+
+    def path_length(self, path: Sequence[int]) -> float:
+        """Sum of edge weights along ``path``; raises if two consecutive nodes are not joined."""
+        total = 0.0
+        a = self.adjacency
+        for u, v in zip(path[:-1], path[1:], strict=True):
+            w = a[u, v]
+            if w == 0:
+                raise GraphError(f"nodes {u} and {v} are not adjacent.")
+            total += float(w)
+        return total
+
+    def to_networkx(self) -> nx.Graph:
+        """A networkx view: nodes are indices with a ``pos`` attribute, edges carry ``weight``."""
+        import networkx as nx
+
+        g = nx.Graph()
+        g.add_nodes_from((i, {"pos": (float(x), float(y))}) for i, (x, y) in enumerate(self.points))
+        g.add_weighted_edges_from(
+            (int(u), int(v), float(w)) for (u, v), w in zip(self.edges, self.weights, strict=True)
+        )
+        return g
+
+
+def build_graph(env: Environment, config: GraphConfig | None = None) -> Graph:
+    """Build the graph of ``config.kind`` over ``env`` (SPEC 3).
+
+    Example:
+        >>> from shapely.geometry import box
+        >>> env = Environment(bounds=(0, 0, 4, 4), obstacles=[box(1.5, 1.5, 2.5, 2.5)],
+        ...                   start=(0, 0), goal=(4, 4))
+        >>> g = build_graph(env, GraphConfig(kind="grid8"))
+        >>> g.num_nodes, round(g.optimal_length(), 4)
+        (24, 6.4853)
+
+    Raises:
+        GraphError: the lattice is too large, ``grid8`` start or goal is not a lattice point,
+            or ``vertices`` has too many corners.
+    """
+    config = GraphConfig() if config is None else config
+    if config.kind is GraphKind.VERTICES:
+        return _vertices_graph(env, config)
+    lattice, shape = _lattice(env, config)
+    free = ~env.blocked(shapely.points(lattice))
+    if config.kind is GraphKind.GRID8:
+        return _grid8_graph(env, config, lattice, shape, free)
+    return _knn_graph(env, config, lattice[free])
+
+
+def _lattice(env: Environment, config: GraphConfig) -> tuple[np.ndarray, tuple[int, int]]:
+    """Candidate points of eq 4, row-major over (x index, y index)."""
+    xmin, ymin, xmax, ymax = env.bounds
+    ox, oy = env.lattice_origin
+    d = config.resolution
+    i0, i1 = math.ceil((xmin - ox) / d - _EPS), math.floor((xmax - ox) / d + _EPS)
+    j0, j1 = math.ceil((ymin - oy) / d - _EPS), math.floor((ymax - oy) / d + _EPS)
+    nx_, ny_ = max(i1 - i0 + 1, 0), max(j1 - j0 + 1, 0)
+    if nx_ * ny_ > config.max_points:
+        raise GraphError(
+            f"a lattice of {nx_} x {ny_} = {nx_ * ny_:,} points at resolution {d:g} exceeds the "
+            f"limit of {config.max_points:,} points; use a coarser resolution."
+        )
+    xs = ox + d * np.arange(i0, i1 + 1)
+    ys = oy + d * np.arange(j0, j1 + 1)
+    gx, gy = np.meshgrid(xs, ys, indexing="ij")
+    return np.column_stack((gx.ravel(), gy.ravel())), (nx_, ny_)
+
+
+def _visible(env: Environment, points: np.ndarray, pairs: np.ndarray) -> np.ndarray:
+    """Mask of the pairs whose segment touches no obstacle (eq 7, closed obstacles)."""
+    if len(pairs) == 0:
+        return np.zeros(0, dtype=bool)
+    segments = shapely.linestrings(np.stack((points[pairs[:, 0]], points[pairs[:, 1]]), axis=1))
+    return ~env.blocked(segments)
+
+
+def _locate(points: np.ndarray, p: tuple[float, float]) -> int:
+    hits = np.flatnonzero(np.all(np.abs(points - np.asarray(p)) <= _EPS, axis=1))
+    return int(hits[0]) if len(hits) else -1
+
+
+def _grid8_graph(
+    env: Environment,
+    config: GraphConfig,
+    lattice: np.ndarray,
+    shape: tuple[int, int],
+    free: np.ndarray,
+) -> Graph:
+    nx_, ny_ = shape
+    ids = np.full(nx_ * ny_, -1, dtype=np.intp)
+    ids[free] = np.arange(int(free.sum()))
+    ids = ids.reshape(nx_, ny_)
+    points = lattice[free]
+    ends = []
+    for name in ("start", "goal"):
+        node = _locate(points, getattr(env, name))
+        if node < 0:
+            raise GraphError(
+                f"{name} {getattr(env, name)} is not a point of the grid8 lattice (origin "
+                f"{env.lattice_origin}, resolution {config.resolution:g}); use the knn graph."
+            )
+        ends.append(node)
+    pairs = []
+    for di, dj in ((1, 0), (0, 1), (1, 1), (1, -1)):
+        i0, i1 = max(0, -di), nx_ - max(0, di)
+        j0, j1 = max(0, -dj), ny_ - max(0, dj)
+        a = ids[i0:i1, j0:j1]
+        b = ids[i0 + di : i1 + di, j0 + dj : j1 + dj]
+        ok = (a >= 0) & (b >= 0)
+        pairs.append(np.column_stack((a[ok], b[ok])))
+    cand = np.concatenate(pairs)
+    cand.sort(axis=1)
+    edges = cand[_visible(env, points, cand)]
+    return Graph(env=env, config=config, points=points, edges=edges, start=ends[0], goal=ends[1])
+
+
+def _knn_graph(env: Environment, config: GraphConfig, points: np.ndarray) -> Graph:
+    ends = []
+    for name in ("start", "goal"):
+        p = getattr(env, name)
+        node = _locate(points, p)
+        if node < 0:  # eq 6: start and goal join the free lattice points
+            points = np.vstack((points, p))
+            node = len(points) - 1
+        ends.append(node)
+    n = len(points)
+    if n < 2:
+        raise GraphError("the lattice has fewer than two free points; use a finer resolution.")
+    k = min(int(config.k), n - 1)
+    tree = cKDTree(points)
+    dist, _ = tree.query(points, k=k + 1)
+    radius = dist[:, k] * (1 + 1e-9) + 1e-12  # every vertex no farther than the k-th nearest
+    balls = tree.query_ball_point(points, r=radius, return_sorted=False)
+    counts = np.fromiter((len(b) for b in balls), dtype=np.intp, count=n)
+    u = np.repeat(np.arange(n), counts)
+    v = np.fromiter((j for b in balls for j in b), dtype=np.intp, count=int(counts.sum()))
+    cand = np.column_stack((u, v))[u != v]
+    cand.sort(axis=1)
+    cand = np.unique(cand, axis=0)
+    edges = cand[_visible(env, points, cand)]
+    return Graph(env=env, config=config, points=points, edges=edges, start=ends[0], goal=ends[1])
+
+
+def _free_space(env: Environment) -> tuple[shapely.Geometry, np.ndarray, np.ndarray]:
+    """Closed free space F, its reflex corners, and its pinch points (where its boundary touches
+    itself, closing a zero-width passage)."""
+    free = env.domain.difference(env.union) if env.obstacles else env.domain
+    free = shapely.orient_polygons(free)  # exteriors counter-clockwise: free space on the left
+    polys = list(getattr(free, "geoms", [free]))
+    rings = [r for p in polys for r in (p.exterior, *p.interiors)]
+    tree = shapely.STRtree(rings)
+    left, right = tree.query(rings, predicate="intersects")
+    pinch = []
+    for i, j in zip(left, right, strict=True):
+        if i < j:
+            touch = rings[i].intersection(rings[j])
+            pinch.extend(shapely.get_coordinates(touch))
+    corners = np.unique(np.concatenate([_reflex_corners(r) for r in rings]), axis=0)
+    pinch_arr = np.unique(np.asarray(pinch).reshape(-1, 2), axis=0)
+    return free, corners, pinch_arr
+
+
+def _reflex_corners(ring: shapely.LinearRing) -> np.ndarray:
+    """Ring vertices where the free space (on the ring's left) turns right: the only places a
+    shortest path can bend."""
+    xy = shapely.get_coordinates(ring)[:-1]
+    if len(xy) < 3:
+        return np.zeros((0, 2))
+    a = xy - np.roll(xy, 1, axis=0)
+    b = np.roll(xy, -1, axis=0) - xy
+    cross = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
+    return xy[cross < -_EPS * np.hypot(*a.T) * np.hypot(*b.T)]
+
+
+def _vertices_graph(env: Environment, config: GraphConfig) -> Graph:
+    free, corners, pinch = _free_space(env)
+    if len(pinch):
+        far = np.min(np.linalg.norm(corners[:, None] - pinch[None], axis=2), axis=1) > _EPS
+        corners = corners[far]
+    if len(corners) > config.max_corners:
+        raise GraphError(
+            f"the vertices graph would have {len(corners):,} corners, more than its limit of "
+            f"{config.max_corners:,}; use the knn or grid8 graph."
+        )
+    points = corners
+    ends = []
+    for name in ("start", "goal"):
+        p = getattr(env, name)
+        node = _locate(points, p)
+        if node < 0:
+            points = np.vstack((points, p))
+            node = len(points) - 1
+        ends.append(node)
+    n = len(points)
+    iu, ju = np.triu_indices(n, k=1)
+    cand = np.column_stack((iu, ju))
+    segments = shapely.linestrings(np.stack((points[iu], points[ju]), axis=1))
+    shapely.prepare(free)
+    ok = shapely.covered_by(segments, free)
+    if len(pinch):
+        ok &= ~shapely.intersects(segments, shapely.multipoints(pinch))
+    return Graph(env=env, config=config, points=points, edges=cand[ok], start=ends[0], goal=ends[1])

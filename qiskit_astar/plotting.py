@@ -1,0 +1,76 @@
+"""Matplotlib figures of plans, in the style of the paper's Fig. 1 and 5-10 (imported lazily)."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from .environment import Environment
+from .result import PlanResult
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
+
+    from .graph import Graph
+
+__all__ = ["plot_plan", "save_figure"]
+
+_COLOURS = ("tab:blue", "tab:orange", "tab:green", "tab:purple", "tab:brown", "tab:pink")
+
+
+def _polygons(geom: Any) -> list[Any]:
+    return list(getattr(geom, "geoms", [geom]))
+
+
+def plot_plan(
+    env: Environment,
+    results: Sequence[PlanResult] = (),
+    *,
+    graph: Graph | None = None,
+    ax: Axes | None = None,
+    title: str | None = None,
+) -> Figure:
+    """Draw obstacles, optionally the graph's edges, each result's path, start and goal."""
+    if ax is None:
+        import matplotlib.pyplot as plt
+
+        fig, ax = plt.subplots(figsize=(6.4, 6.4))
+    else:
+        fig = ax.figure  # type: ignore[assignment]
+    xmin, ymin, xmax, ymax = env.bounds
+    if graph is not None:
+        from matplotlib.collections import LineCollection
+
+        segs = graph.points[graph.edges]
+        ax.add_collection(LineCollection(segs, colors="0.8", linewidths=0.4, zorder=1))
+        ax.plot(*graph.points.T, ".", color="0.6", markersize=2, zorder=1)
+    for ob in env.obstacles:
+        for poly in _polygons(ob):
+            ax.fill(*poly.exterior.xy, color="0.35", alpha=0.8, zorder=2, linewidth=0)
+            for hole in poly.interiors:
+                ax.fill(*hole.xy, color="white", zorder=2, linewidth=0)
+    for i, r in enumerate(results):
+        xy = np.asarray(r.path)
+        ax.plot(xy[:, 0], xy[:, 1], "-", color=_COLOURS[i % len(_COLOURS)], linewidth=2, zorder=3,
+                label=f"{r.planner}: {r.length:.2f} (opt {r.optimal_length:.2f})")
+    ax.plot(*env.start, "^", color="green", markersize=10, zorder=4, label="start")
+    ax.plot(*env.goal, "X", color="red", markersize=10, zorder=4, label="goal")
+    ax.set_xlim(xmin, xmax)
+    ax.set_ylim(ymin, ymax)
+    ax.set_aspect("equal")
+    ax.set_title(title if title is not None else (env.name or "plan"))
+    if results:
+        ax.legend(loc="upper left", fontsize=8, framealpha=0.9)
+    return fig  # type: ignore[return-value]
+
+
+def save_figure(fig: Figure, path: str | Path) -> None:
+    """Save ``fig`` (PNG, PDF or SVG by suffix) and close it."""
+    import matplotlib.pyplot as plt
+
+    fig.savefig(path, dpi=120, bbox_inches="tight")
+    plt.close(fig)

@@ -1,0 +1,123 @@
+"""Plan results (SPEC 2): the path, its length next to both optima, counts and timings."""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Sequence
+from dataclasses import asdict, dataclass, field
+from typing import Any
+
+__all__ = ["PlanResult", "Timings", "format_table"]
+
+
+@dataclass(frozen=True, kw_only=True)
+class Timings:
+    """Wall-clock seconds of the parts of one plan."""
+
+    graph: float
+    """Building the search graph."""
+    heuristic: float
+    """Inside heuristic evaluations (circuits included for quantum heuristics)."""
+    search: float
+    """The A* loop, heuristic time excluded."""
+    reference: float
+    """Computing the Dijkstra and exact continuous optima for the report."""
+    total: float
+    """The whole plan, end to end."""
+
+
+@dataclass(frozen=True, kw_only=True)
+class PlanResult:
+    """One planner's answer on one problem, with the numbers needed to judge it honestly.
+
+    ``length`` is always the recomputed length of ``path``; ``optimal_length`` is Dijkstra's
+    optimum on the same graph, and ``exact_length`` the exact Euclidean shortest path among
+    the polygons (``None`` when the environment has too many corners to compute it).
+    """
+
+    planner: str
+    """Heuristic name (``bounded(...)`` when a bound was applied)."""
+    graph: str
+    """Graph kind."""
+    graph_settings: dict[str, Any]
+    """The graph's settings (k, resolution)."""
+    environment: str
+    """Environment label."""
+    start: tuple[float, float]
+    """Start point."""
+    goal: tuple[float, float]
+    """Goal point."""
+    path: tuple[tuple[float, float], ...]
+    """The path's vertices as coordinates, start to goal."""
+    path_nodes: tuple[int, ...]
+    """The path's vertex indices in the graph."""
+    length: float
+    """Euclidean length of ``path``."""
+    optimal_length: float
+    """Shortest start-goal length on the same graph (Dijkstra)."""
+    exact_length: float | None
+    """Exact continuous optimum (visibility graph over obstacle corners)."""
+    expansions: int
+    """Nodes expanded by A*."""
+    generated: int
+    """Open-list insertions."""
+    reopenings: int
+    """Closed nodes re-opened."""
+    heuristic_evaluations: int
+    """Nodes whose heuristic was computed."""
+    heuristic_batches: int
+    """Calls of the heuristic (one job each for a quantum heuristic)."""
+    eager: bool
+    """Whether every reachable node was evaluated in one batch before the search."""
+    density: float
+    """Fraction of the domain covered by obstacles."""
+    seconds: Timings
+    """Timings."""
+    jobs: int = 0
+    """Primitive jobs submitted."""
+    circuits: int = 0
+    """Circuit executions (parameter rows run)."""
+    shots: int = 0
+    """Shots taken in all (0 for exact simulation)."""
+    backend: str | None = None
+    """Backend name for quantum heuristics."""
+    extra: dict[str, Any] = field(default_factory=dict)
+    """Planner-specific numbers (cache, optimiser evaluations, Trotter error, ...)."""
+
+    @property
+    def ratio(self) -> float:
+        """``length / optimal_length``: 1 for an optimal planner."""
+        return self.length / self.optimal_length if self.optimal_length > 0 else math.nan
+
+    def to_dict(self) -> dict[str, Any]:
+        """A JSON-ready dictionary (the ``plan --json`` object)."""
+        d = asdict(self)
+        d["path"] = [list(p) for p in self.path]
+        d["path_nodes"] = list(self.path_nodes)
+        d["start"], d["goal"] = list(self.start), list(self.goal)
+        d["ratio"] = self.ratio
+        return d
+
+    def to_json(self, **kwargs: Any) -> str:
+        """:meth:`to_dict` as JSON text."""
+        return json.dumps(self.to_dict(), **kwargs)
+
+
+def format_table(results: Sequence[PlanResult]) -> str:
+    """A plain-text table of planners side by side: length, optima, counts, time."""
+    head = ("planner", "length", "optimal", "exact", "ratio", "expanded", "h evals",
+            "batches", "jobs", "circuits", "shots", "seconds")
+    rows = [head]
+    for r in results:
+        rows.append((
+            r.planner, f"{r.length:.3f}", f"{r.optimal_length:.3f}",
+            "-" if r.exact_length is None else f"{r.exact_length:.3f}", f"{r.ratio:.3f}",
+            str(r.expansions), str(r.heuristic_evaluations), str(r.heuristic_batches),
+            str(r.jobs), str(r.circuits), str(r.shots), f"{r.seconds.total:.3f}",
+        ))
+    widths = [max(len(row[i]) for row in rows) for i in range(len(head))]
+    lines = ["  ".join(c.rjust(w) if i else c.ljust(w) for i, (c, w) in enumerate(zip(row, widths)))
+             for row in rows]
+    lines.insert(1, "  ".join("-" * w for w in widths))
+    return "\n".join(lines)

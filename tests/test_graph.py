@@ -1,0 +1,116 @@
+from __future__ import annotations
+
+import math
+
+import networkx as nx
+import numpy as np
+import pytest
+import shapely
+from shapely.geometry import box
+
+from qiskit_astar import Environment, GraphError, generate_scenario
+from qiskit_astar.graph import GraphConfig, GraphKind, build_graph
+
+
+def test_knn_unit_lattice_is_the_eight_moves():
+    env = Environment(bounds=(0, 0, 10, 10), start=(1, 1), goal=(9, 9))
+    g = build_graph(env, GraphConfig(kind="knn", k=8))
+    # away from the border (border vertices have farther k-th neighbours, and edges are a union)
+    interior = [i for i, (x, y) in enumerate(g.points) if 3 <= x <= 7 and 3 <= y <= 7]
+    for i in interior:
+        d = np.sort(np.hypot(*(g.points[g.neighbors(i)] - g.points[i]).T))
+        np.testing.assert_allclose(d, [1, 1, 1, 1, math.sqrt(2)] + [math.sqrt(2)] * 3)
+
+
+def test_knn_includes_ties():
+    # k = 5 on a unit lattice: the 5th nearest is at sqrt 2, so all four diagonals join in
+    env = Environment(bounds=(0, 0, 4, 4), start=(0, 0), goal=(4, 4))
+    g = build_graph(env, GraphConfig(kind="knn", k=5))
+    centre = int(np.flatnonzero((g.points == [2, 2]).all(axis=1))[0])
+    assert len(g.neighbors(centre)) == 8
+
+
+def test_knn_adds_off_lattice_start_and_goal():
+    env = Environment(bounds=(0, 0, 5, 5), start=(0.5, 0.5), goal=(4.5, 4.5))
+    g = build_graph(env)
+    assert tuple(g.points[g.start]) == (0.5, 0.5) and tuple(g.points[g.goal]) == (4.5, 4.5)
+    with pytest.raises(GraphError, match=r"start \(0.5, 0.5\) is not a point of the grid8 lattice"):
+        build_graph(env, GraphConfig(kind="grid8"))
+
+
+@pytest.mark.parametrize("kind", ["knn", "grid8"])
+def test_edges_never_touch_obstacles(kind):
+    env = generate_scenario("30-35", seed=2)
+    g = build_graph(env, GraphConfig(kind=kind))
+    segs = shapely.linestrings(g.points[g.edges])
+    assert not shapely.intersects(segs, env.union).any()
+    assert not shapely.intersects(shapely.points(g.points), env.union).any()
+
+
+def test_corner_touching_obstacles_close_the_diagonal():
+    # two squares touching at (2, 2): the zero-width passage between them is closed
+    env = Environment(bounds=(0, 0, 4, 4), obstacles=[box(1, 1, 2, 2), box(2, 2, 3, 3)],
+                      start=(1, 3), goal=(3, 1))
+    for kind in ("knn", "grid8", "vertices"):
+        g = build_graph(env, GraphConfig(kind=kind))
+        through = shapely.linestrings(g.points[g.edges]).tolist()
+        assert not any(s.intersects(shapely.Point(2, 2)) for s in through), kind
+    exact = build_graph(env, GraphConfig(kind="vertices")).optimal_length()
+    assert exact > math.dist((1, 3), (3, 1)) + 0.1
+
+
+def test_vertices_graph_goes_along_edges_and_is_exact():
+    env = Environment(bounds=(0, 0, 10, 10), obstacles=[box(4, 0, 6, 8)], start=(1, 1), goal=(9, 1))
+    g = build_graph(env, GraphConfig(kind="vertices"))
+    expected = 2 * math.dist((1, 1), (4, 8)) + 2  # up to a corner, along the top, down
+    assert g.optimal_length() == pytest.approx(expected)
+
+
+def test_obstacle_touching_domain_edge_closes_passage():
+    env = Environment(bounds=(0, 0, 10, 10), obstacles=[box(4, 0, 6, 10)], start=(1, 1), goal=(9, 1))
+    for kind in ("knn", "grid8", "vertices"):
+        assert not build_graph(env, GraphConfig(kind=kind)).connected(), kind
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_exact_is_a_lower_bound(seed):
+    env = generate_scenario("20-35", seed=seed)
+    exact = build_graph(env, GraphConfig(kind="vertices")).optimal_length()
+    for kind in ("knn", "grid8"):
+        assert exact <= build_graph(env, GraphConfig(kind=kind)).optimal_length() + 1e-9
+    assert exact >= math.dist(env.start, env.goal) - 1e-9
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "match"),
+    [
+        ({"k": 0}, r"GraphConfig.k must be an integer >= 1, got 0"),
+        ({"resolution": 0}, r"GraphConfig.resolution must be > 0, got 0"),
+        ({"resolution": -1.0}, r"GraphConfig.resolution must be > 0, got -1.0"),
+        ({"kind": "hex"}, r"unknown graph kind 'hex'; choose one of knn, grid8, vertices"),
+    ],
+)
+def test_bad_config(kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        GraphConfig(**kwargs)
+
+
+def test_grid_too_large():
+    env = Environment(bounds=(0, 0, 1000, 1000), start=(0, 0), goal=(1, 1))
+    with pytest.raises(GraphError, match=r"100,020,001 points at resolution 0.1 exceeds the limit"):
+        build_graph(env, GraphConfig(resolution=0.1))
+
+
+def test_networkx_view_matches():
+    g = build_graph(generate_scenario("20-17", seed=1))
+    G = g.to_networkx()
+    assert G.number_of_nodes() == g.num_nodes and G.number_of_edges() == len(g.edges)
+    assert nx.dijkstra_path_length(G, g.start, g.goal) == pytest.approx(g.optimal_length())
+
+
+def test_with_endpoints_shares_edges():
+    g = build_graph(generate_scenario("20-17", seed=1), GraphConfig(kind=GraphKind.GRID8))
+    h = g.with_endpoints((3, 3), (15, 4))
+    assert h.edges is g.edges and tuple(h.points[h.start]) == (3, 3)
+    with pytest.raises(GraphError, match="not a vertex"):
+        g.with_endpoints((3.5, 3), (15, 4))
