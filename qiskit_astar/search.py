@@ -21,7 +21,6 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.sparse import csgraph
 
 from .exceptions import NoPathError
 from .graph import Graph
@@ -67,14 +66,15 @@ class SearchResult:
 class _Memo:
     """Memoised, counted and timed heuristic values for one search."""
 
-    def __init__(self, heuristic: Heuristic, n: int) -> None:
+    def __init__(self, heuristic: Heuristic, n: int, *, eager: bool) -> None:
         self.heuristic = heuristic
-        self.values: list[float | None] = [None] * n
+        self.n = n
+        self.values: list[float | None] = [] if eager else [None] * n
         self.seconds = 0.0
         self.batches = 0
         self.evaluations = 0
 
-    def fill(self, nodes: Sequence[int]) -> None:
+    def _evaluate(self, nodes: Sequence[int] | np.ndarray) -> np.ndarray:
         t = time.perf_counter()
         out = np.asarray(self.heuristic.evaluate(nodes), dtype=float)
         self.seconds += time.perf_counter() - t
@@ -86,8 +86,18 @@ class _Memo:
             raise ValueError(f"heuristic {self.heuristic.name!r} returned NaN.")
         self.batches += 1
         self.evaluations += len(nodes)
-        for v, hv in zip(nodes, out.tolist(), strict=True):
+        return out
+
+    def fill(self, nodes: list[int]) -> None:
+        """Evaluate a (small) batch of nodes."""
+        for v, hv in zip(nodes, self._evaluate(nodes).tolist(), strict=True):
             self.values[v] = hv
+
+    def fill_all(self, nodes: np.ndarray) -> None:
+        """Evaluate a whole array of nodes in one call (eager mode)."""
+        full = np.full(self.n, np.nan)
+        full[nodes] = self._evaluate(nodes)
+        self.values = full.tolist()  # type: ignore[assignment]  # NaN only where unreachable
 
 
 def astar(graph: Graph, heuristic: Heuristic, *, eager: bool | None = None) -> SearchResult:
@@ -118,18 +128,16 @@ def astar(graph: Graph, heuristic: Heuristic, *, eager: bool | None = None) -> S
     """
     t0 = time.perf_counter()
     n = graph.num_nodes
-    adj = graph.adjacency
-    indptr, indices, data = adj.indptr.tolist(), adj.indices.tolist(), adj.data.tolist()
+    indptr, indices, data = graph.adjacency_lists
     start, goal = graph.start, graph.goal
     if eager is None:
         eager = bool(getattr(heuristic, "eager_default", False))
-    memo = _Memo(heuristic, n)
-    h = memo.values
+    memo = _Memo(heuristic, n, eager=eager)
     if eager:
-        reach = csgraph.breadth_first_order(adj, start, directed=False, return_predecessors=False)
-        memo.fill(reach.tolist())
-    elif h[start] is None:
+        memo.fill_all(graph.reachable)
+    else:
         memo.fill([start])
+    h = memo.values
     inf = math.inf
     g = [inf] * n
     parent = [-1] * n

@@ -1,0 +1,108 @@
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+from qiskit_astar.cli import main
+
+
+def run(capsys, *argv):
+    code = main(list(argv))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_plan_json(capsys, tmp_path):
+    png = tmp_path / "p.png"
+    code, out, _ = run(capsys, "plan", "--scenario", "20-30", "--seed", "2", "--json",
+                       "--plot", str(png), "--save-env", str(tmp_path / "e.geojson"))
+    assert code == 0 and png.stat().st_size > 1000
+    d = json.loads(out)
+    for key in ("planner", "graph", "path", "length", "optimal_length", "exact_length",
+                "expansions", "heuristic_evaluations", "heuristic_batches", "density", "seconds"):
+        assert key in d
+    assert d["length"] == pytest.approx(d["optimal_length"])
+    code, out2, _ = run(capsys, "plan", "--env", str(tmp_path / "e.geojson"), "--json")
+    assert json.loads(out2)["length"] == pytest.approx(d["length"])
+
+
+def test_plan_several_planners_table(capsys):
+    code, out, _ = run(capsys, "plan", "--scenario", "20-17", "--planner", "euclidean,influence",
+                       "--graph", "grid8", "--lazy")
+    assert code == 0 and "influence" in out and "euclidean" in out
+
+
+def test_plan_map(capsys, movingai):
+    code, out, _ = run(capsys, "plan", "--map", str(movingai / "arena.map"), "--graph", "grid8",
+                       "--planner", "octile", "--start", "3,3", "--goal", "40,40", "--json")
+    assert code == 0 and json.loads(out)["length"] > 0
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (["plan", "--scenario", "20-30", "--start", "5,-3"], "start (5.0, -3.0) is outside the domain"),
+        (["plan", "--scenario", "99-1"], "unknown scenario '99-1'"),
+        (["plan", "--scenario", "20-30", "--planner", "nope"], "unknown planner 'nope'"),
+        (["plan", "--scenario", "20-30", "--resolution", "0"], "resolution must be > 0, got 0.0"),
+        (["plan", "--scenario", "20-30", "--k", "0"], "GraphConfig.k must be an integer >= 1, got 0"),
+        (["plan", "--scenario", "20-30", "--resolution", "0.001"], "exceeds the limit"),
+        (["plan", "--scenario", "20-30", "--graph", "hex"], "unknown graph kind 'hex'"),
+        (["plan", "--env", "/nonexistent.geojson"], "cannot read /nonexistent.geojson"),
+    ],
+)
+def test_bad_input_one_line(capsys, argv, message):
+    code, _, err = run(capsys, *argv)
+    assert code == 2
+    assert message in err and err.count("\n") == 1 and "Traceback" not in err
+
+
+def test_start_inside_obstacle(capsys, tmp_path):
+    run(capsys, "plan", "--scenario", "20-35", "--save-env", str(tmp_path / "e.geojson"))
+    env = json.loads((tmp_path / "e.geojson").read_text())
+    ring = env["features"][0]["geometry"]["coordinates"][0]
+    cx = sum(p[0] for p in ring[:-1]) / (len(ring) - 1)
+    cy = sum(p[1] for p in ring[:-1]) / (len(ring) - 1)
+    code, _, err = run(capsys, "plan", "--env", str(tmp_path / "e.geojson"), "--start", f"{cx},{cy}")
+    assert code == 2 and "is inside or on an obstacle" in err
+
+
+def test_no_path_exit_3(tmp_path):
+    env = {"type": "FeatureCollection", "bbox": [0, 0, 10, 10], "features": [
+        {"type": "Feature", "properties": {},
+         "geometry": {"type": "Polygon", "coordinates": [[[4, 0], [6, 0], [6, 10], [4, 10], [4, 0]]]}},
+        {"type": "Feature", "properties": {"role": "start"}, "geometry": {"type": "Point", "coordinates": [1, 1]}},
+        {"type": "Feature", "properties": {"role": "goal"}, "geometry": {"type": "Point", "coordinates": [9, 1]}},
+    ]}
+    path = tmp_path / "wall.geojson"
+    path.write_text(json.dumps(env))
+    proc = subprocess.run([sys.executable, "-m", "qiskit_astar.cli", "plan", "--env", str(path)],
+                          capture_output=True, text=True)
+    assert proc.returncode == 3
+    assert proc.stderr.startswith("qiskit-astar: no path:") and "Traceback" not in proc.stderr
+
+
+def test_scen_arena_matches_every_published_length(capsys, movingai):
+    code, out, _ = run(capsys, "scen", str(movingai / "arena.map"), str(movingai / "arena.map.scen"),
+                       "--graph", "grid8", "--json")
+    d = json.loads(out)
+    assert code == 0 and d["problems"] == 160 and d["matched"] == 160
+    assert d["worst_difference"] < 1e-3
+
+
+def test_scen_maze_sample(capsys, movingai):
+    maze = movingai / "maze512-32-9.map"
+    code, out, _ = run(capsys, "scen", str(maze), f"{maze}.scen", "--limit", "6", "--json")
+    d = json.loads(out)
+    assert code == 0 and d["matched"] == d["problems"] == 6
+
+
+@pytest.mark.slow
+def test_scen_maze_500(capsys, movingai):
+    maze = movingai / "maze512-32-9.map"
+    code, out, _ = run(capsys, "scen", str(maze), f"{maze}.scen", "--limit", "500", "--json")
+    d = json.loads(out)
+    assert code == 0 and d["matched"] == d["problems"] == 500

@@ -1,0 +1,180 @@
+from __future__ import annotations
+
+import math
+
+import networkx as nx
+import numpy as np
+import pytest
+import shapely
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+from shapely.geometry import box
+
+from qiskit_astar import Environment, NoPathError, astar, build_graph, generate_scenario, plan
+from qiskit_astar.graph import GraphConfig
+from qiskit_astar.heuristics import (
+    EuclideanHeuristic,
+    InfluenceHeuristic,
+    OctileHeuristic,
+    ZeroHeuristic,
+    bounded,
+)
+
+
+@st.composite
+def scenes(draw):
+    size = draw(st.integers(6, 14))
+    n = draw(st.integers(0, 6))
+    obstacles = []
+    for _ in range(n):
+        x, y = draw(st.floats(0, size - 1)), draw(st.floats(0, size - 1))
+        w, h = draw(st.floats(0.3, size / 3)), draw(st.floats(0.3, size / 3))
+        angle = draw(st.floats(0, 90))
+        obstacles.append(shapely.affinity.rotate(box(x, y, x + w, y + h), angle))
+    free = shapely.union_all(obstacles) if obstacles else shapely.Polygon()
+    cells = [(float(i), float(j)) for i in range(size + 1) for j in range(size + 1)
+             if not free.intersects(shapely.Point(i, j))]
+    if len(cells) < 2:
+        return None
+    a, b = draw(st.sampled_from(cells)), draw(st.sampled_from(cells))
+    if a == b:
+        return None
+    return Environment(bounds=(0, 0, size, size), obstacles=obstacles, start=a, goal=b)
+
+
+def _dijkstra(g):
+    try:
+        return nx.dijkstra_path_length(g.to_networkx(), g.start, g.goal)
+    except nx.NetworkXNoPath:
+        return math.inf
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(env=scenes(), kind=st.sampled_from(["knn", "grid8"]), eager=st.booleans())
+def test_admissible_astar_equals_networkx_dijkstra(env, kind, eager):
+    if env is None:
+        return
+    g = build_graph(env, GraphConfig(kind=kind))
+    expected = _dijkstra(g)
+    heuristics = [ZeroHeuristic(g), EuclideanHeuristic(g)]
+    if kind == "grid8":
+        heuristics.append(OctileHeuristic(g))
+    for h in heuristics:
+        if math.isinf(expected):
+            with pytest.raises(NoPathError, match="no path from start"):
+                astar(g, h, eager=eager)
+            continue
+        r = astar(g, h, eager=eager)
+        assert r.cost == pytest.approx(expected, abs=1e-9), h.name
+        assert r.path[0] == g.start and r.path[-1] == g.goal
+        assert g.path_length(r.path) == pytest.approx(r.cost)
+        # the path is collision-free: no segment touches an obstacle
+        segs = shapely.linestrings(np.stack((g.points[list(r.path[:-1])],
+                                             g.points[list(r.path[1:])]), axis=1))
+        assert not (env.obstacles and shapely.intersects(segs, env.union).any())
+
+
+def test_lazy_batches_are_the_new_neighbours():
+    g = build_graph(generate_scenario("20-30", seed=0))
+    r = astar(g, EuclideanHeuristic(g), eager=False)
+    # one batch for the start, then at most one per expansion; every node evaluated once
+    assert r.stats.heuristic_batches <= r.stats.expansions + 1
+    assert r.stats.heuristic_evaluations <= g.num_nodes
+    e = astar(g, EuclideanHeuristic(g), eager=True)
+    assert e.stats.heuristic_batches == 1 and e.cost == pytest.approx(r.cost)
+
+
+class _Counting:
+    name = "counting"
+
+    def __init__(self, g):
+        self.g, self.seen = g, []
+
+    def evaluate(self, nodes):
+        self.seen.extend(nodes)
+        return self.g.distances_to_goal(nodes)
+
+    def stats(self):
+        return {}
+
+
+def test_memoised_each_node_once():
+    g = build_graph(generate_scenario("30-35", seed=0))
+    h = _Counting(g)
+    astar(g, h, eager=False)
+    assert len(h.seen) == len(set(h.seen))
+
+
+class _Inconsistent:
+    """Admissible but inconsistent: the true distance on even nodes, 0 on odd ones."""
+
+    name = "inconsistent"
+
+    def __init__(self, g):
+        d = g.shortest_lengths(g.goal)
+        self.values = np.where(np.arange(g.num_nodes) % 2 == 0, d, 0.0)
+
+    def evaluate(self, nodes):
+        return self.values[list(nodes)]
+
+    def stats(self):
+        return {}
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_reopening_keeps_admissible_inconsistent_optimal(seed):
+    g = build_graph(generate_scenario("20-35", seed=seed))
+    r = astar(g, _Inconsistent(g))
+    assert r.cost == pytest.approx(g.optimal_length())
+
+
+def test_influence_is_inadmissible_on_a_concrete_case():
+    env = generate_scenario("30-35", seed=0)
+    g = build_graph(env)
+    true = g.shortest_lengths(g.goal)
+    h = InfluenceHeuristic(g).evaluate(range(g.num_nodes))
+    over = np.flatnonzero(h > true + 1e-9)
+    assert len(over) > 0  # somewhere it claims more than the true remaining cost
+    r = plan(env, planner="influence", graph=g)
+    assert r.length > r.optimal_length + 1  # and A* pays for it: 46.63 against 40.57 here
+
+
+@pytest.mark.parametrize("w", [1.0, 1.1, 1.5, 3.0])
+@pytest.mark.parametrize("seed", range(3))
+def test_bounded_stays_within_w_times_optimal(w, seed):
+    env = generate_scenario("30-35", seed=seed)
+    r = plan(env, planner="influence", bound=w)
+    assert r.length <= w * r.optimal_length + 1e-9
+    if w == 1.0:
+        assert r.length == pytest.approx(r.optimal_length)
+
+
+@pytest.mark.parametrize("name", ["20-17", "20-30", "30-35"])
+def test_plan_reports_optima(name):
+    env = generate_scenario(name, seed=1)
+    r = plan(env, planner="euclidean")
+    assert r.length == pytest.approx(r.optimal_length)
+    assert r.exact_length <= r.optimal_length + 1e-9
+    assert r.exact_length >= math.dist(env.start, env.goal) - 1e-9
+    d = r.to_dict()
+    for key in ("planner", "graph", "path", "length", "optimal_length", "exact_length",
+                "expansions", "heuristic_evaluations", "heuristic_batches", "density", "seconds"):
+        assert key in d
+    assert set(d["seconds"]) >= {"graph", "heuristic", "search", "total"}
+
+
+def test_octile_needs_grid8():
+    g = build_graph(generate_scenario("20-17", seed=0))
+    with pytest.raises(ValueError, match="octile heuristic is admissible on grid8 graphs only"):
+        OctileHeuristic(g)
+
+
+def test_bad_bound():
+    g = build_graph(generate_scenario("20-17", seed=0))
+    with pytest.raises(ValueError, match="the bound w must be a number >= 1, got 0.5"):
+        bounded(EuclideanHeuristic(g), 0.5)
+
+
+def test_unknown_planner():
+    with pytest.raises(ValueError, match="unknown planner 'dfs'; choose one of zero, euclidean"):
+        plan(generate_scenario("20-17", seed=0), planner="dfs")
