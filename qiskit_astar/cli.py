@@ -67,6 +67,9 @@ def _parser() -> argparse.ArgumentParser:
     pl.add_argument("--show-graph", action="store_true", help="draw the graph's edges in --plot")
     pl.add_argument("--save-env", metavar="FILE.geojson", help="write the environment as GeoJSON")
 
+    bk = sub.add_parser("backends", help="list the backends usable here and why others are not")
+    bk.add_argument("--json", action="store_true")
+
     sc = sub.add_parser("scen", help="check our optimal lengths against a Moving AI .scen file")
     sc.add_argument("map", metavar="FILE.map")
     sc.add_argument("scen", metavar="FILE.scen")
@@ -132,10 +135,22 @@ def _cmd_scen(args: argparse.Namespace) -> int:
     return 0 if report.matched == report.problems else 1
 
 
+def _cmd_backends(args: argparse.Namespace) -> int:
+    from .backends import available_backends
+
+    rows = available_backends()
+    if args.json:
+        print(json.dumps(rows, indent=1))
+    else:
+        for b in rows:
+            print(f"{b['name']:<12} {'yes' if b['available'] else 'no ':<4} {b['detail']}")
+    return 0
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command; return its exit status (0 ok, 2 bad input, 3 no path)."""
     args = _parser().parse_args(argv)
-    commands = {"plan": _cmd_plan, "scen": _cmd_scen}
+    commands = {"plan": _cmd_plan, "scen": _cmd_scen, "backends": _cmd_backends}
     try:
         return commands[args.command](args)
     except NoPathError as exc:

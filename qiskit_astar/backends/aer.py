@@ -1,0 +1,148 @@
+"""Aer backends: ``aer`` (statevector, exact values) and ``aer-shots`` (seeded sampling)."""
+
+from __future__ import annotations
+
+import time
+from typing import Any
+
+import numpy as np
+import qiskit_aer
+from qiskit import QuantumCircuit, transpile
+from qiskit.quantum_info import SparsePauliOp
+from qiskit_aer import AerSimulator
+from qiskit_aer.primitives import EstimatorV2 as AerEstimator
+from qiskit_aer.primitives import SamplerV2 as AerSampler
+
+from ..exceptions import BackendError
+from .base import (
+    Backend,
+    Estimate,
+    ExactFn,
+    bind_columns,
+    diagonal_expectations,
+    probabilities_from_bits,
+)
+from .cache import TranspileCache
+
+__all__ = ["AerBackend", "AerShotsBackend"]
+
+# Small parametric circuits: bind at run time and skip gate fusion (20x faster, SPEC 9).
+_OPTIONS = {"runtime_parameter_bind_enable": True, "fusion_enable": False}
+
+
+class _AerBase(Backend):
+    def __init__(self, *, device: str = "CPU", cache: TranspileCache | None = None) -> None:
+        super().__init__(cache=cache)
+        self.device = device
+        self._sim = AerSimulator(method="statevector", device=device, **_OPTIONS)
+
+    def _target_key(self) -> dict[str, Any]:
+        return {"backend": "aer_simulator", "aer": qiskit_aer.__version__, "level": 1}
+
+    def _transpile(self, circuit: QuantumCircuit) -> QuantumCircuit:
+        # Aer runs neither PauliEvolutionGate nor other high-level gates: synthesise them.
+        return transpile(circuit, backend=self._sim, optimization_level=1, seed_transpiler=0)
+
+    def describe(self) -> dict[str, Any]:
+        return {**super().describe(), "device": self.device, "aer": qiskit_aer.__version__}
+
+
+class AerBackend(_AerBase):
+    """Aer statevector simulation: exact probabilities and expectation values."""
+
+    name = "aer"
+
+    def __init__(self, *, device: str = "CPU", cache: TranspileCache | None = None) -> None:
+        super().__init__(device=device, cache=cache)
+        self._estimator = AerEstimator(options={"backend_options": {"device": device, **_OPTIONS}})
+
+    def _probabilities(
+        self, template: QuantumCircuit, rows: np.ndarray, exact: ExactFn | None
+    ) -> Estimate:
+        circuit = self.transpiled(template).copy()
+        circuit.save_probabilities(label="p")
+        values = bind_columns(template, circuit, rows)
+        binds = [{p: values[:, j] for j, p in enumerate(circuit.parameters)}] if values.shape[1] else None
+        t = time.perf_counter()
+        try:
+            result = self._sim.run(circuit, parameter_binds=binds).result()
+        except Exception as exc:
+            raise BackendError(f"Aer statevector job failed: {exc}") from exc
+        probs = np.array([result.data(i)["p"] for i in range(len(rows))])
+        self._account(rows, time.perf_counter() - t)
+        return Estimate(probs)
+
+    def _expectation_values(
+        self,
+        template: QuantumCircuit,
+        rows: np.ndarray,
+        observables: list[SparsePauliOp],
+        exact: ExactFn | None,
+    ) -> Estimate:
+        circuit = self.transpiled(template)
+        values = bind_columns(template, circuit, rows)
+        t = time.perf_counter()
+        try:
+            # (N, 1, P) parameters against K observables broadcast to (N, K) (SPEC 9).
+            job = self._estimator.run([(circuit, observables, values[:, None, :])])
+            evs = np.asarray(job.result()[0].data.evs)
+        except Exception as exc:
+            raise BackendError(f"Aer estimator job failed: {exc}") from exc
+        self._account(rows, time.perf_counter() - t)
+        return Estimate(evs.reshape(len(rows), len(observables)))
+
+
+class AerShotsBackend(_AerBase):
+    """Aer sampling: seeded bitstrings from ``SamplerV2``, estimates with standard errors.
+
+    (Aer's ``EstimatorV2`` with a precision only adds Gaussian noise to the exact value; this
+    backend really samples.)
+    """
+
+    name = "aer-shots"
+
+    def __init__(
+        self,
+        *,
+        shots: int = 1024,
+        seed: int | None = 0,
+        device: str = "CPU",
+        cache: TranspileCache | None = None,
+    ) -> None:
+        if isinstance(shots, bool) or not isinstance(shots, int) or shots < 1:
+            raise ValueError(f"shots must be an integer >= 1, got {shots!r}.")
+        super().__init__(device=device, cache=cache)
+        self.shots = shots
+        self.seed = seed
+        self._sampler = AerSampler(
+            default_shots=shots,
+            seed=seed,
+            options={"backend_options": {"device": device, **_OPTIONS}},
+        )
+
+    def _probabilities(
+        self, template: QuantumCircuit, rows: np.ndarray, exact: ExactFn | None
+    ) -> Estimate:
+        circuit = self.transpiled(template, measured=True)
+        values = bind_columns(template, circuit, rows)
+        t = time.perf_counter()
+        try:
+            bits = self._sampler.run([(circuit, values)]).result()[0].data.meas
+        except Exception as exc:
+            raise BackendError(f"Aer sampler job failed: {exc}") from exc
+        self._account(rows, time.perf_counter() - t)
+        probs = probabilities_from_bits(bits.array.reshape(len(rows), self.shots, -1), template.num_qubits)
+        return Estimate(probs, np.sqrt(probs * (1 - probs) / self.shots))
+
+    def _expectation_values(
+        self,
+        template: QuantumCircuit,
+        rows: np.ndarray,
+        observables: list[SparsePauliOp],
+        exact: ExactFn | None,
+    ) -> Estimate:
+        probs = self._probabilities(template, rows, exact).values
+        return diagonal_expectations(probs, observables, self.shots)
+
+    def describe(self) -> dict[str, Any]:
+        return {**super().describe(), "seed": self.seed}

@@ -1,0 +1,267 @@
+"""The backend interface: parametric template + parameter rows in, numpy arrays out.
+
+A backend runs a parametric ``QuantumCircuit`` (the *template*, without measurements) for a
+``(N, P)`` array of parameter *rows*, ``P = template.num_parameters`` in the order of
+``template.parameters`` (sorted by name), as ONE primitive job holding one PUB, and returns
+
+- :meth:`Backend.probabilities`: ``(N, 2**n)`` basis-state probabilities (Qiskit bit order:
+  qubit 0 is the least significant bit), or
+- :meth:`Backend.expectation_values`: ``(N, K)`` values of ``K`` observables,
+
+with their standard errors when estimated from shots. The template is transpiled once per
+target (see :mod:`.cache`) and every row is bound to the same transpiled circuit.
+"""
+
+from __future__ import annotations
+
+import abc
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import asdict, dataclass
+from typing import Any
+
+import numpy as np
+from qiskit import QuantumCircuit
+from qiskit.quantum_info import SparsePauliOp
+
+from ..exceptions import BackendError
+from .cache import TranspileCache
+
+__all__ = [
+    "Backend",
+    "Estimate",
+    "ExactFn",
+    "Usage",
+    "bind_columns",
+    "diagonal_expectations",
+    "probabilities_from_bits",
+]
+
+ExactFn = Callable[[np.ndarray], np.ndarray]
+"""A model's own numpy formulation: rows ``(N, P)`` -> values (used by the exact backend)."""
+
+
+@dataclass(frozen=True)
+class Estimate:
+    """Values from a backend and, when they come from shots, their standard errors."""
+
+    values: np.ndarray
+    """``(N, 2**n)`` probabilities or ``(N, K)`` expectation values."""
+    stderr: np.ndarray | None = None
+    """Standard errors of ``values`` (same shape); ``None`` for exact values."""
+
+
+@dataclass
+class Usage:
+    """Running totals of what a backend did (accumulated over its lifetime)."""
+
+    jobs: int = 0
+    """Primitive jobs submitted."""
+    pubs: int = 0
+    """PUBs in those jobs."""
+    rows: int = 0
+    """Parameter rows bound."""
+    circuits: int = 0
+    """Circuit executions (one per row)."""
+    shots: int = 0
+    """Shots taken in all."""
+    transpiles: int = 0
+    """Templates transpiled (cache misses)."""
+    cache_hits: int = 0
+    """Templates found in the transpile cache."""
+    transpile_seconds: float = 0.0
+    """Time spent transpiling or loading transpiled templates."""
+    run_seconds: float = 0.0
+    """Time spent in jobs (submission to result)."""
+
+    def to_dict(self) -> dict[str, Any]:
+        """A JSON-ready copy."""
+        return asdict(self)
+
+
+def _check_rows(template: QuantumCircuit, rows: np.ndarray) -> np.ndarray:
+    rows = np.asarray(rows, dtype=float)
+    if rows.ndim == 1 and template.num_parameters == 0:
+        rows = rows.reshape(-1, 0)
+    p = template.num_parameters
+    if rows.ndim != 2 or rows.shape[1] != p:
+        raise ValueError(
+            f"rows must have shape (N, {p}) for the template's {p} parameters, got {rows.shape}."
+        )
+    if len(rows) == 0:
+        raise ValueError("rows is empty: pass at least one row of parameter values.")
+    bad = np.argwhere(~np.isfinite(rows))
+    if len(bad):
+        r, c = bad[0]
+        raise ValueError(
+            f"rows[{r}, {c}] (parameter {template.parameters[c].name!r}) is {rows[r, c]}, "
+            "not a finite number."
+        )
+    return rows
+
+
+def probabilities_from_bits(array: np.ndarray, num_bits: int) -> np.ndarray:
+    """Turn a BitArray's packed ``(N, shots, bytes)`` uint8 array into ``(N, 2**bits)`` frequencies."""
+    n_rows, shots, nbytes = array.shape
+    weights = (256 ** np.arange(nbytes - 1, -1, -1)).astype(np.int64)  # big-endian bytes
+    ints = (array.astype(np.int64) * weights).sum(axis=2) & ((1 << num_bits) - 1)
+    dim = 1 << num_bits
+    flat = (ints + dim * np.arange(n_rows)[:, None]).ravel()
+    return np.bincount(flat, minlength=n_rows * dim).reshape(n_rows, dim) / shots
+
+
+def _diagonals(observables: Sequence[SparsePauliOp], num_qubits: int) -> np.ndarray:
+    """``(K, 2**n)`` diagonals of I/Z observables; BackendError for any X or Y."""
+    states = np.arange(1 << num_qubits)
+    out = np.zeros((len(observables), len(states)))
+    for k, obs in enumerate(observables):
+        if np.any(obs.paulis.x):
+            raise BackendError(
+                f"observable {k} ({obs.paulis[np.flatnonzero(obs.paulis.x.any(axis=1))[0]]}) is "
+                "not diagonal: sampling backends estimate only I/Z observables."
+            )
+        for z, c in zip(obs.paulis.z, obs.coeffs, strict=True):
+            mask = int(np.dot(z, 1 << np.arange(num_qubits)))
+            parity = (np.bitwise_count(states & mask) & 1).astype(np.int64)
+            out[k] += np.real(c) * (1 - 2 * parity)
+    return out
+
+
+def diagonal_expectations(
+    probs: np.ndarray, observables: Sequence[SparsePauliOp], shots: int | None
+) -> Estimate:
+    """Expectation values of I/Z observables from probabilities, with shot standard errors."""
+    num_qubits = int(np.log2(probs.shape[1]))
+    diag = _diagonals(observables, num_qubits)
+    mean = probs @ diag.T
+    if shots is None:
+        return Estimate(mean)
+    var = np.clip(probs @ (diag**2).T - mean**2, 0, None)
+    return Estimate(mean, np.sqrt(var / shots))
+
+
+def _as_observables(observables: Sequence[Any], num_qubits: int) -> list[SparsePauliOp]:
+    out = []
+    for k, obs in enumerate(observables):
+        op = obs if isinstance(obs, SparsePauliOp) else SparsePauliOp(obs)
+        if op.num_qubits != num_qubits:
+            raise ValueError(
+                f"observable {k} acts on {op.num_qubits} qubits, the template has {num_qubits}."
+            )
+        out.append(op)
+    return out
+
+
+class Backend(abc.ABC):
+    """Runs parametric templates for many parameter rows; the only code that executes circuits."""
+
+    name: str = ""
+    """The name :func:`get_backend` knows it by."""
+    shots: int | None = None
+    """Shots per row; ``None`` for exact (statevector or numpy) values."""
+    max_rows: int | None = None
+    """Rows per job; larger batches are split into several jobs (None: no limit)."""
+
+    def __init__(self, *, cache: TranspileCache | None = None) -> None:
+        self.cache = cache if cache is not None else TranspileCache()
+        self.usage = Usage()
+
+    # ------------------------------------------------------------------ public API
+    def probabilities(
+        self, template: QuantumCircuit, rows: np.ndarray, *, exact: ExactFn | None = None
+    ) -> Estimate:
+        """Basis-state probabilities ``(N, 2**n)`` of ``template`` bound to each row."""
+        rows = _check_rows(template, rows)
+        if template.num_qubits > 20:
+            raise ValueError(f"probabilities of {template.num_qubits} qubits would not fit in memory.")
+        return self._chunked(lambda r: self._probabilities(template, r, exact), rows)
+
+    def expectation_values(
+        self,
+        template: QuantumCircuit,
+        rows: np.ndarray,
+        observables: Sequence[SparsePauliOp | str],
+        *,
+        exact: ExactFn | None = None,
+    ) -> Estimate:
+        """Values ``(N, K)`` of ``K`` observables on ``template`` bound to each row."""
+        rows = _check_rows(template, rows)
+        obs = _as_observables(observables, template.num_qubits)
+        return self._chunked(lambda r: self._expectation_values(template, r, obs, exact), rows)
+
+    def transpiled(self, template: QuantumCircuit, *, measured: bool = False) -> QuantumCircuit:
+        """The template as this backend runs it (ISA for devices), from the cache when possible."""
+        self._check_width(template)
+        circuit = template.copy()
+        if measured:
+            circuit.measure_all()
+        t = time.perf_counter()
+        isa, hit = self.cache.get(circuit, self._target_key(), self._transpile)
+        self.usage.transpile_seconds += time.perf_counter() - t
+        if hit:
+            self.usage.cache_hits += 1
+        else:
+            self.usage.transpiles += 1
+        return isa
+
+    def describe(self) -> dict[str, Any]:
+        """Name, kind and settings for reports."""
+        return {"name": self.name, "shots": self.shots}
+
+    # ------------------------------------------------------------------ for subclasses
+    @abc.abstractmethod
+    def _probabilities(
+        self, template: QuantumCircuit, rows: np.ndarray, exact: ExactFn | None
+    ) -> Estimate:
+        """One job for a chunk of rows."""
+
+    @abc.abstractmethod
+    def _expectation_values(
+        self,
+        template: QuantumCircuit,
+        rows: np.ndarray,
+        observables: list[SparsePauliOp],
+        exact: ExactFn | None,
+    ) -> Estimate:
+        """One job for a chunk of rows."""
+
+    def _target_key(self) -> dict[str, Any]:
+        """What the transpiled circuit depends on besides the template."""
+        raise BackendError(f"backend {self.name!r} does not transpile circuits.")
+
+    def _transpile(self, circuit: QuantumCircuit) -> QuantumCircuit:
+        raise BackendError(f"backend {self.name!r} does not transpile circuits.")
+
+    def _check_width(self, template: QuantumCircuit) -> None:
+        """Raise when the template is wider than the target."""
+
+    def _account(self, rows: np.ndarray, seconds: float) -> None:
+        self.usage.jobs += 1
+        self.usage.pubs += 1
+        self.usage.rows += len(rows)
+        self.usage.circuits += len(rows)
+        self.usage.shots += len(rows) * (self.shots or 0)
+        self.usage.run_seconds += seconds
+
+    def _chunked(self, run: Callable[[np.ndarray], Estimate], rows: np.ndarray) -> Estimate:
+        size = self.max_rows or len(rows)
+        parts = [run(rows[i : i + size]) for i in range(0, len(rows), size)]
+        if len(parts) == 1:
+            return parts[0]
+        values = np.concatenate([p.values for p in parts])
+        errs = None if parts[0].stderr is None else np.concatenate([p.stderr for p in parts])  # type: ignore[misc]
+        return Estimate(values, errs)
+
+
+def bind_columns(template: QuantumCircuit, circuit: QuantumCircuit, rows: np.ndarray) -> np.ndarray:
+    """Columns of ``rows`` (ordered like ``template.parameters``) for ``circuit.parameters``.
+
+    A transpiled or reloaded circuit has new Parameter objects with the same names, and may
+    have lost parameters that the optimiser removed; rows are matched by name.
+    """
+    names = [p.name for p in template.parameters]
+    try:
+        cols = [names.index(p.name) for p in circuit.parameters]
+    except ValueError as exc:
+        raise BackendError(f"transpiled circuit has a parameter the template lacks: {exc}") from exc
+    return rows[:, cols]
