@@ -62,6 +62,13 @@ def _parser() -> argparse.ArgumentParser:
                       help="evaluate the heuristic for every reachable node in one batch")
     mode.add_argument("--lazy", dest="eager", action="store_false",
                       help="evaluate the new neighbours of each expanded node in one batch")
+    q = pl.add_argument_group("quantum planners (qaoa)")
+    q.add_argument("--backend", default="aer", help="exact, aer (default), aer-shots, fake:NAME, ibm[:NAME]")
+    q.add_argument("--shots", type=_positive_int, help="shots per circuit on sampling backends")
+    q.add_argument("--p", type=_positive_int, default=1, help="QAOA layers (default 1)")
+    q.add_argument("--alpha", type=float, help="weight of the quantum term (qaoa default 0.1)")
+    q.add_argument("--no-cache", action="store_true", help="do not read or write cached parameters")
+    q.add_argument("--cache-dir", help="cache folder (default $QISKIT_ASTAR_CACHE_DIR or the user cache)")
     pl.add_argument("--json", action="store_true", help="print JSON (a list for several planners)")
     pl.add_argument("--plot", metavar="FILE.png", help="write a figure of the paths")
     pl.add_argument("--show-graph", action="store_true", help="draw the graph's edges in --plot")
@@ -90,6 +97,16 @@ def _environment(args: argparse.Namespace) -> Environment:
     return env
 
 
+def _quantum_options(planner: str, args: argparse.Namespace) -> dict[str, object]:
+    if planner != "qaoa":
+        return {}
+    opts: dict[str, object] = {"backend": args.backend, "shots": args.shots, "p": args.p,
+                               "cache": not args.no_cache, "cache_dir": args.cache_dir}
+    if args.alpha is not None:
+        opts["alpha"] = args.alpha
+    return opts
+
+
 def _cmd_plan(args: argparse.Namespace) -> int:
     from .planner import plan, references
     from .result import format_table
@@ -101,7 +118,8 @@ def _cmd_plan(args: argparse.Namespace) -> int:
     graph = build_graph(env, config)
     refs = references(graph)
     results = [
-        plan(env, planner=name.strip(), graph=graph, bound=args.bound, eager=args.eager, refs=refs)
+        plan(env, planner=name.strip(), graph=graph, bound=args.bound, eager=args.eager, refs=refs,
+             options=_quantum_options(name.strip(), args))
         for name in args.planner.split(",")
     ]
     if args.plot:

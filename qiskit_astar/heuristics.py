@@ -22,15 +22,19 @@ from __future__ import annotations
 import abc
 import math
 from collections.abc import Sequence
-from typing import Any, Protocol, runtime_checkable
+from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
 
 import numpy as np
 
 from .graph import Graph, GraphKind
 
+if TYPE_CHECKING:
+    from .backends import Backend
+
 __all__ = [
     "CLASSICAL_HEURISTICS",
     "BoundedHeuristic",
+    "QAOAHeuristic",
     "EuclideanHeuristic",
     "Heuristic",
     "InfluenceHeuristic",
@@ -189,3 +193,105 @@ CLASSICAL_HEURISTICS: dict[str, type[_GraphHeuristic]] = {
     "influence": InfluenceHeuristic,
 }
 """Classical heuristics by name; each is built as ``cls(graph)``."""
+
+
+def _backend_stats(backend: Backend) -> dict[str, Any]:
+    u = backend.usage
+    return {
+        "backend": backend.name,
+        "jobs": u.jobs,
+        "circuits": u.circuits,
+        "shots": u.shots,
+        "transpiles": u.transpiles,
+        "transpile_cache_hits": u.cache_hits,
+        "transpile_seconds": u.transpile_seconds,
+        "run_seconds": u.run_seconds,
+    }
+
+
+class QAOAHeuristic:
+    """The QAOA-A* heuristic of eq 25: ``(1 + alpha * sum_j |<Z_j>|) * d(n, g)``; ``h(goal) = 0``.
+
+    ``<Z_j>`` come from the 8-qubit QAOA state of the node (:mod:`qiskit_astar.circuits.qaoa`)
+    with ``(gamma, beta)`` optimised once for the start node and reused (cached on disk). Each
+    ``evaluate`` call is one job for the whole batch.
+
+    Not admissible for ``alpha > 0``, whatever the paper says: ``|<Z_j>| <= 1``, so
+    ``d(n, g) <= h(n) <= (1 + 8 alpha) d(n, g)``, and A* returns a path of cost at most
+    ``1 + 8 alpha`` times the optimum (weighted A*), not the optimum. Default alpha = 0.1:
+    within 1.8 times the optimum. ``bounded(h, 1)`` restores optimality.
+    """
+
+    eager_default = False  # one job per expansion, as in Algorithm 1
+
+    def __init__(
+        self,
+        graph: Graph,
+        *,
+        p: int = 1,
+        alpha: float = 0.1,
+        weights: tuple[float, float, float] = (1.0, 1.0, 1.0),
+        backend: str | Backend = "aer",
+        shots: int | None = None,
+        seed: int = 0,
+        cache: bool = True,
+        cache_dir: str | None = None,
+    ) -> None:
+        from . import __version__
+        from .backends import get_backend
+        from .circuits.qaoa import QAOAConfig, QAOAModel
+        from .optimize import ParameterCache, optimize_qaoa
+
+        self.graph = graph
+        self.config = QAOAConfig(p=p, alpha=alpha, weights=weights)
+        self.name = "qaoa"
+        self.model = QAOAModel(graph, self.config)
+        self.backend = (
+            get_backend(backend, shots=shots, seed=seed, cache_dir=cache_dir)
+            if isinstance(backend, str) else backend
+        )
+        fields = {
+            "model": {"p": self.config.p, "weights": list(self.config.weights)},
+            "environment": graph.env.fingerprint(),
+            "start": list(graph.env.start),
+            "goal": list(graph.env.goal),
+            "graph": graph.config.to_dict(),
+            "backend": self.backend.name,
+            "shots": self.backend.shots,
+            "seed": seed,
+            "version": __version__,
+        }
+        store = ParameterCache(cache_dir) if cache else None
+        key = ParameterCache.key(fields)
+        found = store.load(key) if store is not None else None
+        self.cache_status = "off" if store is None else ("hit" if found else "miss")
+        if found is None:
+            found = optimize_qaoa(self.model, self.backend, seed=seed)
+            if store is not None:
+                store.store(key, found, fields)
+        self.parameters = found
+        self.optimizer_evaluations = 0 if self.cache_status == "hit" else found.evaluations
+
+    def evaluate(self, nodes: Sequence[int]) -> np.ndarray:
+        nodes_arr = np.asarray(nodes, dtype=np.intp)
+        d = self.graph.distances_to_goal(nodes_arr)
+        out = np.zeros(len(nodes_arr))
+        todo = nodes_arr != self.graph.goal
+        if todo.any():
+            rows = self.model.rows(nodes_arr[todo], self.parameters.gamma, self.parameters.beta)
+            z = self.backend.expectation_values(
+                self.model.template, rows, self.model.observables, exact=self.model.exact_z
+            ).values
+            out[todo] = (1 + self.config.alpha * np.abs(z).sum(axis=1)) * d[todo]
+        return out
+
+    def stats(self) -> dict[str, Any]:
+        return {
+            **_backend_stats(self.backend),
+            "cache": self.cache_status,
+            "optimizer_evaluations": self.optimizer_evaluations,
+            "qaoa_energy": self.parameters.energy,
+            "qaoa_gamma": list(self.parameters.gamma),
+            "qaoa_beta": list(self.parameters.beta),
+            "bound": self.config.bound,
+        }

@@ -97,6 +97,7 @@ class PlanResult:
         d["path_nodes"] = list(self.path_nodes)
         d["start"], d["goal"] = list(self.start), list(self.goal)
         d["ratio"] = self.ratio
+        d.update(d.pop("extra"))  # planner-specific numbers sit at the top level
         return d
 
     def to_json(self, **kwargs: Any) -> str:

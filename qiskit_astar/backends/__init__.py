@@ -64,7 +64,11 @@ def get_backend(
         BackendError: the name is unknown, or ``ibm`` has no credentials.
         ValueError: an option does not suit the backend (shots on an exact one).
     """
-    cache = TranspileCache(False if no_disk_cache else cache_dir)
+    from pathlib import Path
+
+    cache = TranspileCache(
+        False if no_disk_cache else (None if cache_dir is None else Path(cache_dir) / "transpiled")
+    )
     mitigation = {"resilience_level": resilience_level, "twirling": twirling, "dd": dd}
     if name in ("exact", "aer") and shots is not None:
         raise ValueError(f"backend {name!r} computes exact values; use aer-shots for {shots} shots.")

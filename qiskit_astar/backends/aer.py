@@ -59,8 +59,7 @@ class AerBackend(_AerBase):
     def _probabilities(
         self, template: QuantumCircuit, rows: np.ndarray, exact: ExactFn | None
     ) -> Estimate:
-        circuit = self.transpiled(template).copy()
-        circuit.save_probabilities(label="p")
+        circuit = self._prepare(template, "probabilities", lambda: self._with_probabilities(template))
         values = bind_columns(template, circuit, rows)
         binds = [{p: values[:, j] for j, p in enumerate(circuit.parameters)}] if values.shape[1] else None
         t = time.perf_counter()
@@ -71,6 +70,11 @@ class AerBackend(_AerBase):
         probs = np.array([result.data(i)["p"] for i in range(len(rows))])
         self._account(rows, time.perf_counter() - t)
         return Estimate(probs)
+
+    def _with_probabilities(self, template: QuantumCircuit) -> QuantumCircuit:
+        circuit = self.transpiled(template).copy()
+        circuit.save_probabilities(label="p")
+        return circuit
 
     def _expectation_values(
         self,

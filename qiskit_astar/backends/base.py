@@ -165,6 +165,8 @@ class Backend(abc.ABC):
     def __init__(self, *, cache: TranspileCache | None = None) -> None:
         self.cache = cache if cache is not None else TranspileCache()
         self.usage = Usage()
+        # per template object: (template kept alive so its id stays unique, prepared circuit)
+        self._prepared: dict[tuple[int, str], tuple[QuantumCircuit, QuantumCircuit]] = {}
 
     # ------------------------------------------------------------------ public API
     def probabilities(
@@ -191,6 +193,19 @@ class Backend(abc.ABC):
 
     def transpiled(self, template: QuantumCircuit, *, measured: bool = False) -> QuantumCircuit:
         """The template as this backend runs it (ISA for devices), from the cache when possible."""
+        return self._prepare(template, "measured" if measured else "plain",
+                             lambda: self._transpiled(template, measured))
+
+    def _prepare(
+        self, template: QuantumCircuit, variant: str, build: Callable[[], QuantumCircuit]
+    ) -> QuantumCircuit:
+        """``build()`` once per template object and variant; later calls reuse it for free."""
+        key = (id(template), variant)
+        if key not in self._prepared or self._prepared[key][0] is not template:
+            self._prepared[key] = (template, build())
+        return self._prepared[key][1]
+
+    def _transpiled(self, template: QuantumCircuit, measured: bool) -> QuantumCircuit:
         self._check_width(template)
         circuit = template.copy()
         if measured:
