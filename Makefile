@@ -14,7 +14,7 @@ $(STAMP): pyproject.toml
 
 demo: $(STAMP)
 	mkdir -p $(OUT)
-	$(VENV)/bin/qiskit-astar plan --scenario 30-35 --seed 0 --planner euclidean,influence,zero \
+	$(VENV)/bin/qiskit-astar plan --scenario 30-35 --seed 0 --planner euclidean,influence,qaoa --backend aer \
 		--plot $(OUT)/plan-30-35.png
 
 test: $(STAMP)

@@ -50,37 +50,47 @@ def compare(label, env, config, heuristic_cls, rounds):
     G = g.to_networkx()
     pts = [tuple(p) for p in g.points.tolist()]
     if heuristic_cls is OctileHeuristic:
+
         def h(a, b):
             dx, dy = abs(pts[a][0] - pts[b][0]), abs(pts[a][1] - pts[b][1])
             return max(dx, dy) + (math.sqrt(2) - 1) * min(dx, dy)
     else:
+
         def h(a, b):
             return math.dist(pts[a], pts[b])
+
     ours = astar(g, heuristic_cls(g))
     path = nx.astar_path(G, g.start, g.goal, heuristic=h, weight="weight")
     assert abs(nx.path_weight(G, path, "weight") - ours.cost) < 1e-6, label
-    ours_s, lazy_s, nx_s = side_by_side([
-        lambda: astar(g, heuristic_cls(g)),
-        lambda: astar(g, heuristic_cls(g), eager=False),
-        lambda: nx.astar_path(G, g.start, g.goal, heuristic=h, weight="weight"),
-    ], rounds=rounds)
-    print(f"{label:<18} {g.num_nodes:>8} {build_s:>9.3f} {ours_s:>9.5f} {lazy_s:>9.5f} "
-          f"{nx_s:>9.5f} {nx_s / ours_s:>8.2f}x {nx_s / lazy_s:>8.2f}x")
+    ours_s, lazy_s, nx_s = side_by_side(
+        [
+            lambda: astar(g, heuristic_cls(g)),
+            lambda: astar(g, heuristic_cls(g), eager=False),
+            lambda: nx.astar_path(G, g.start, g.goal, heuristic=h, weight="weight"),
+        ],
+        rounds=rounds,
+    )
+    print(
+        f"{label:<18} {g.num_nodes:>8} {build_s:>9.3f} {ours_s:>9.5f} {lazy_s:>9.5f} "
+        f"{nx_s:>9.5f} {nx_s / ours_s:>8.2f}x {nx_s / lazy_s:>8.2f}x"
+    )
 
 
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--maze-problems", type=int, default=3)
     args = ap.parse_args()
-    print(f"{'problem':<18} {'nodes':>8} {'build s':>9} {'ours s':>9} {'lazy s':>9} "
-          f"{'nx s':>9} {'nx/ours':>9} {'nx/lazy':>9}")
+    print(
+        f"{'problem':<18} {'nodes':>8} {'build s':>9} {'ours s':>9} {'lazy s':>9} "
+        f"{'nx s':>9} {'nx/ours':>9} {'nx/lazy':>9}"
+    )
     for name in SCENARIOS:
         compare(name, generate_scenario(name, seed=0), GraphConfig(), EuclideanHeuristic, 9)
     maze = MOVINGAI / "maze512-32-9.map"
     if maze.exists():
         problems = load_movingai_scen(f"{maze}.scen")
         env = load_movingai_map(maze)
-        for prob in problems[-args.maze_problems:]:
+        for prob in problems[-args.maze_problems :]:
             e = env.replace(start=prob.start, goal=prob.goal)
             compare(f"maze512 b{prob.bucket}", e, GraphConfig(kind="grid8"), OctileHeuristic, 2)
 

@@ -53,26 +53,53 @@ def _parser() -> argparse.ArgumentParser:
     pl.add_argument("--k", type=_positive_int, default=8, help="neighbours for knn (default 8)")
     pl.add_argument("--resolution", type=float, default=1.0, help="lattice spacing (default 1)")
     pl.add_argument(
-        "--planner", default="euclidean",
+        "--planner",
+        default="euclidean",
         help=f"heuristic, or several separated by commas: {', '.join(PLANNERS)}",
     )
     pl.add_argument("--bound", type=float, metavar="W", help="clip h to W * d(n, g)")
     mode = pl.add_mutually_exclusive_group()
-    mode.add_argument("--eager", dest="eager", action="store_true", default=None,
-                      help="evaluate the heuristic for every reachable node in one batch")
-    mode.add_argument("--lazy", dest="eager", action="store_false",
-                      help="evaluate the new neighbours of each expanded node in one batch")
+    mode.add_argument(
+        "--eager",
+        dest="eager",
+        action="store_true",
+        default=None,
+        help="evaluate the heuristic for every reachable node in one batch",
+    )
+    mode.add_argument(
+        "--lazy",
+        dest="eager",
+        action="store_false",
+        help="evaluate the new neighbours of each expanded node in one batch",
+    )
     q = pl.add_argument_group("quantum planners (qaoa)")
-    q.add_argument("--backend", default="aer", help="exact, aer (default), aer-shots, fake:NAME, ibm[:NAME]")
+    q.add_argument(
+        "--backend", default="aer", help="exact, aer (default), aer-shots, fake:NAME, ibm[:NAME]"
+    )
     q.add_argument("--shots", type=_positive_int, help="shots per circuit on sampling backends")
     q.add_argument("--p", type=_positive_int, default=1, help="QAOA layers (default 1)")
     q.add_argument("--alpha", type=float, help="weight of the quantum term (qaoa default 0.1)")
     q.add_argument("--no-cache", action="store_true", help="do not read or write cached parameters")
-    q.add_argument("--cache-dir", help="cache folder (default $QISKIT_ASTAR_CACHE_DIR or the user cache)")
+    q.add_argument(
+        "--cache-dir", help="cache folder (default $QISKIT_ASTAR_CACHE_DIR or the user cache)"
+    )
     pl.add_argument("--json", action="store_true", help="print JSON (a list for several planners)")
     pl.add_argument("--plot", metavar="FILE.png", help="write a figure of the paths")
     pl.add_argument("--show-graph", action="store_true", help="draw the graph's edges in --plot")
     pl.add_argument("--save-env", metavar="FILE.geojson", help="write the environment as GeoJSON")
+
+    ci = sub.add_parser(
+        "circuits", help="resource counts of a planner's template (logical and ISA)"
+    )
+    ci.add_argument("--planner", default="qaoa", help="qaoa")
+    ci.add_argument("--scenario", default="30-35", help="scenario whose graph sizes the template")
+    ci.add_argument("--backend", help="also transpile for this backend (e.g. fake:FakeFez)")
+    ci.add_argument("--p", type=_positive_int, default=1, help="QAOA layers (default 1)")
+    ci.add_argument(
+        "--optimization-level", type=int, default=2, help="transpiler level (default 2)"
+    )
+    ci.add_argument("--json", action="store_true")
+    ci.add_argument("--draw", metavar="FILE.png", help="draw the logical template (matplotlib)")
 
     bk = sub.add_parser("backends", help="list the backends usable here and why others are not")
     bk.add_argument("--json", action="store_true")
@@ -100,8 +127,13 @@ def _environment(args: argparse.Namespace) -> Environment:
 def _quantum_options(planner: str, args: argparse.Namespace) -> dict[str, object]:
     if planner != "qaoa":
         return {}
-    opts: dict[str, object] = {"backend": args.backend, "shots": args.shots, "p": args.p,
-                               "cache": not args.no_cache, "cache_dir": args.cache_dir}
+    opts: dict[str, object] = {
+        "backend": args.backend,
+        "shots": args.shots,
+        "p": args.p,
+        "cache": not args.no_cache,
+        "cache_dir": args.cache_dir,
+    }
     if args.alpha is not None:
         opts["alpha"] = args.alpha
     return opts
@@ -118,8 +150,15 @@ def _cmd_plan(args: argparse.Namespace) -> int:
     graph = build_graph(env, config)
     refs = references(graph)
     results = [
-        plan(env, planner=name.strip(), graph=graph, bound=args.bound, eager=args.eager, refs=refs,
-             options=_quantum_options(name.strip(), args))
+        plan(
+            env,
+            planner=name.strip(),
+            graph=graph,
+            bound=args.bound,
+            eager=args.eager,
+            refs=refs,
+            options=_quantum_options(name.strip(), args),
+        )
         for name in args.planner.split(",")
     ]
     if args.plot:
@@ -130,9 +169,11 @@ def _cmd_plan(args: argparse.Namespace) -> int:
         dicts = [r.to_dict() for r in results]
         print(json.dumps(dicts[0] if len(dicts) == 1 else dicts, indent=1))
     else:
-        print(f"{env.name or 'environment'}: {len(env.obstacles)} obstacles, density "
-              f"{env.density:.1%}, {config.kind.value} graph with {graph.num_nodes} nodes, "
-              f"{len(graph.edges)} edges")
+        print(
+            f"{env.name or 'environment'}: {len(env.obstacles)} obstacles, density "
+            f"{env.density:.1%}, {config.kind.value} graph with {graph.num_nodes} nodes, "
+            f"{len(graph.edges)} edges"
+        )
         print(format_table(results))
         if args.plot:
             print(f"figure written to {args.plot}")
@@ -146,11 +187,46 @@ def _cmd_scen(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps(report.to_dict(), indent=1))
     else:
-        print(f"{report.map}: {report.matched}/{report.problems} problems match the published "
-              f"optimal length within {report.tolerance:g} (worst difference "
-              f"{report.worst_difference:.2e}) with the {report.graph} graph, "
-              f"{report.seconds:.1f} s")
+        print(
+            f"{report.map}: {report.matched}/{report.problems} problems match the published "
+            f"optimal length within {report.tolerance:g} (worst difference "
+            f"{report.worst_difference:.2e}) with the {report.graph} graph, "
+            f"{report.seconds:.1f} s"
+        )
     return 0 if report.matched == report.problems else 1
+
+
+def _cmd_circuits(args: argparse.Namespace) -> int:
+    from .backends import get_backend
+    from .backends.resources import template_report
+
+    if args.planner != "qaoa":
+        raise ValueError(f"circuits knows the planner 'qaoa', got {args.planner!r}.")
+    from .circuits.qaoa import QAOAConfig, QAOAModel
+
+    model = QAOAModel(build_graph(generate_scenario(args.scenario, seed=0)), QAOAConfig(p=args.p))
+    backend = (
+        get_backend(args.backend, optimization_level=args.optimization_level)
+        if args.backend
+        else None
+    )
+    report = template_report(model.template, backend)
+    if args.draw:
+        fig = model.template.draw(output="mpl", fold=60)
+        fig.savefig(args.draw, dpi=80, bbox_inches="tight")
+    if args.json:
+        print(json.dumps(report, indent=1))
+    else:
+        for part in ("logical", "transpiled"):
+            if part in report:
+                c = report[part]
+                where = report.get("backend", "") if part == "transpiled" else ""
+                print(
+                    f"{part:<10} {where:<16} qubits {c['qubits']:>3}  depth {c['depth']:>5}  "
+                    f"2q gates {c['two_qubit_gates']:>5}  2q depth {c['two_qubit_depth']:>5}  "
+                    f"parameters {c['parameters']}"
+                )
+    return 0
 
 
 def _cmd_backends(args: argparse.Namespace) -> int:
@@ -168,7 +244,12 @@ def _cmd_backends(args: argparse.Namespace) -> int:
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command; return its exit status (0 ok, 2 bad input, 3 no path)."""
     args = _parser().parse_args(argv)
-    commands = {"plan": _cmd_plan, "scen": _cmd_scen, "backends": _cmd_backends}
+    commands = {
+        "plan": _cmd_plan,
+        "scen": _cmd_scen,
+        "backends": _cmd_backends,
+        "circuits": _cmd_circuits,
+    }
     try:
         return commands[args.command](args)
     except NoPathError as exc:

@@ -59,6 +59,7 @@ class Environment:
         ...                   start=(1, 1), goal=(9, 1))
         >>> round(env.density, 3)
         0.16
+
     """
 
     bounds: tuple[float, float, float, float]
@@ -228,6 +229,7 @@ class Environment:
         Raises:
             EnvironmentError_: the collection is malformed, holds a non-polygon obstacle or an
                 invalid polygon, or lacks a bbox, start or goal.
+
         """
         if not isinstance(data, dict) or data.get("type") != "FeatureCollection":
             got = data.get("type") if isinstance(data, dict) else type(data).__name__
@@ -250,7 +252,9 @@ class Environment:
             try:
                 geom = shape(feat["geometry"])
             except Exception as exc:  # shapely raises several types for bad coordinates
-                raise EnvironmentError_(f"GeoJSON feature {i} ({geom_type}) is malformed: {exc}.") from exc
+                raise EnvironmentError_(
+                    f"GeoJSON feature {i} ({geom_type}) is malformed: {exc}."
+                ) from exc
             if geom_type == "Point" and role in ("start", "goal"):
                 points[role] = (geom.x, geom.y)
             elif geom_type in ("Polygon", "MultiPolygon"):
@@ -481,6 +485,7 @@ def generate_scenario(name: str, *, seed: int = 0, max_attempts: int = 500) -> E
 
     Raises:
         ValueError: the name is not one of :data:`SCENARIOS`, or no layout was found.
+
     """
     from .graph import GraphConfig, build_graph
 
@@ -496,7 +501,9 @@ def generate_scenario(name: str, *, seed: int = 0, max_attempts: int = 500) -> E
         base_r = math.sqrt(sc.density * area / sc.obstacles / math.pi)
         shapes = [_star_polygon(rng, c, 1.0) for c in centres]
 
-        def covered(scale: float, shapes: list[Polygon] = shapes, centres: np.ndarray = centres) -> float:
+        def covered(
+            scale: float, shapes: list[Polygon] = shapes, centres: np.ndarray = centres
+        ) -> float:
             polys = [
                 shapely.affinity.scale(p, scale, scale, origin=(c[0], c[1]))
                 for p, c in zip(shapes, centres, strict=True)
@@ -530,4 +537,6 @@ def generate_scenario(name: str, *, seed: int = 0, max_attempts: int = 500) -> E
         graph = build_graph(env, GraphConfig())
         if graph.connected():
             return env
-    raise ValueError(f"no layout for scenario {name!r} with seed {seed} in {max_attempts} attempts.")
+    raise ValueError(
+        f"no layout for scenario {name!r} with seed {seed} in {max_attempts} attempts."
+    )

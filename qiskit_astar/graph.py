@@ -143,6 +143,7 @@ class Graph:
 
         Raises:
             GraphError: ``start`` or ``goal`` is not a vertex of this graph.
+
         """
         env = self.env.replace(start=tuple(start), goal=tuple(goal))
         ends = []
@@ -151,8 +152,14 @@ class Graph:
             if node < 0:
                 raise GraphError(f"{name} {getattr(env, name)} is not a vertex of this graph.")
             ends.append(node)
-        new = Graph(env=env, config=self.config, points=self.points, edges=self.edges,
-                    start=ends[0], goal=ends[1])
+        new = Graph(
+            env=env,
+            config=self.config,
+            points=self.points,
+            edges=self.edges,
+            start=ends[0],
+            goal=ends[1],
+        )
         for cached in ("weights", "adjacency", "adjacency_lists"):  # same edges: share them
             if cached in self.__dict__:
                 new.__dict__[cached] = self.__dict__[cached]
@@ -224,6 +231,7 @@ def build_graph(env: Environment, config: GraphConfig | None = None) -> Graph:
     Raises:
         GraphError: the lattice is too large, ``grid8`` start or goal is not a lattice point,
             or ``vertices`` has too many corners.
+
     """
     config = GraphConfig() if config is None else config
     if config.kind is GraphKind.VERTICES:
@@ -331,7 +339,8 @@ def _knn_graph(env: Environment, config: GraphConfig, points: np.ndarray) -> Gra
 
 def _free_space(env: Environment) -> tuple[shapely.Geometry, np.ndarray, np.ndarray]:
     """Closed free space F, its reflex corners, and its pinch points (where its boundary touches
-    itself, closing a zero-width passage)."""
+    itself, closing a zero-width passage).
+    """
     free = env.domain.difference(env.union) if env.obstacles else env.domain
     free = shapely.orient_polygons(free)  # exteriors counter-clockwise: free space on the left
     polys = list(getattr(free, "geoms", [free]))
@@ -350,7 +359,8 @@ def _free_space(env: Environment) -> tuple[shapely.Geometry, np.ndarray, np.ndar
 
 def _reflex_corners(ring: shapely.LinearRing) -> np.ndarray:
     """Ring vertices where the free space (on the ring's left) turns right: the only places a
-    shortest path can bend."""
+    shortest path can bend.
+    """
     xy = shapely.get_coordinates(ring)[:-1]
     if len(xy) < 3:
         return np.zeros((0, 2))

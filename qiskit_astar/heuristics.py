@@ -179,6 +179,7 @@ def bounded(h: Heuristic, w: float, graph: Graph | None = None) -> BoundedHeuris
         >>> h = bounded(InfluenceHeuristic(g), 1.0)
         >>> bool(np.all(h.evaluate(range(g.num_nodes)) <= g.distances_to_goal() + 1e-12))
         True
+
     """
     graph = graph if graph is not None else getattr(h, "graph", None)
     if graph is None:
@@ -248,7 +249,8 @@ class QAOAHeuristic:
         self.model = QAOAModel(graph, self.config)
         self.backend = (
             get_backend(backend, shots=shots, seed=seed, cache_dir=cache_dir)
-            if isinstance(backend, str) else backend
+            if isinstance(backend, str)
+            else backend
         )
         fields = {
             "model": {"p": self.config.p, "weights": list(self.config.weights)},

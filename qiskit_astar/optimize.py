@@ -113,6 +113,8 @@ class ParameterCache:
         """Write the optimum atomically, with the fields it was keyed by (for humans)."""
         payload = {**asdict(params), "key_fields": fields}
         try:
-            atomic_write_text(self.directory / f"{key}.json", json.dumps(payload, indent=1, default=str))
+            atomic_write_text(
+                self.directory / f"{key}.json", json.dumps(payload, indent=1, default=str)
+            )
         except OSError as exc:
             warnings.warn(f"cannot write QAOA parameter cache: {exc}", RuntimeWarning, stacklevel=3)

@@ -85,6 +85,7 @@ def plan(
         >>> r = plan(generate_scenario("20-30", seed=0), planner="euclidean")
         >>> r.length == r.optimal_length, r.exact_length <= r.length
         (True, True)
+
     """
     t0 = time.perf_counter()
     if isinstance(graph, Graph):

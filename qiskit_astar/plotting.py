@@ -55,8 +55,15 @@ def plot_plan(
                 ax.fill(*hole.xy, color="white", zorder=2, linewidth=0)
     for i, r in enumerate(results):
         xy = np.asarray(r.path)
-        ax.plot(xy[:, 0], xy[:, 1], "-", color=_COLOURS[i % len(_COLOURS)], linewidth=2, zorder=3,
-                label=f"{r.planner}: {r.length:.2f} (opt {r.optimal_length:.2f})")
+        ax.plot(
+            xy[:, 0],
+            xy[:, 1],
+            "-",
+            color=_COLOURS[i % len(_COLOURS)],
+            linewidth=2,
+            zorder=3,
+            label=f"{r.planner}: {r.length:.2f} (opt {r.optimal_length:.2f})",
+        )
     ax.plot(*env.start, "^", color="green", markersize=10, zorder=4, label="start")
     ax.plot(*env.goal, "X", color="red", markersize=10, zorder=4, label="goal")
     ax.set_xlim(xmin, xmax)

@@ -107,18 +107,42 @@ class PlanResult:
 
 def format_table(results: Sequence[PlanResult]) -> str:
     """A plain-text table of planners side by side: length, optima, counts, time."""
-    head = ("planner", "length", "optimal", "exact", "ratio", "expanded", "h evals",
-            "batches", "jobs", "circuits", "shots", "seconds")
+    head = (
+        "planner",
+        "length",
+        "optimal",
+        "exact",
+        "ratio",
+        "expanded",
+        "h evals",
+        "batches",
+        "jobs",
+        "circuits",
+        "shots",
+        "seconds",
+    )
     rows = [head]
     for r in results:
-        rows.append((
-            r.planner, f"{r.length:.3f}", f"{r.optimal_length:.3f}",
-            "-" if r.exact_length is None else f"{r.exact_length:.3f}", f"{r.ratio:.3f}",
-            str(r.expansions), str(r.heuristic_evaluations), str(r.heuristic_batches),
-            str(r.jobs), str(r.circuits), str(r.shots), f"{r.seconds.total:.3f}",
-        ))
+        rows.append(
+            (
+                r.planner,
+                f"{r.length:.3f}",
+                f"{r.optimal_length:.3f}",
+                "-" if r.exact_length is None else f"{r.exact_length:.3f}",
+                f"{r.ratio:.3f}",
+                str(r.expansions),
+                str(r.heuristic_evaluations),
+                str(r.heuristic_batches),
+                str(r.jobs),
+                str(r.circuits),
+                str(r.shots),
+                f"{r.seconds.total:.3f}",
+            )
+        )
     widths = [max(len(row[i]) for row in rows) for i in range(len(head))]
-    lines = ["  ".join(c.rjust(w) if i else c.ljust(w) for i, (c, w) in enumerate(zip(row, widths)))
-             for row in rows]
+    lines = [
+        "  ".join(c.rjust(w) if i else c.ljust(w) for i, (c, w) in enumerate(zip(row, widths)))
+        for row in rows
+    ]
     lines.insert(1, "  ".join("-" * w for w in widths))
     return "\n".join(lines)

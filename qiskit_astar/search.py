@@ -125,6 +125,7 @@ def astar(graph: Graph, heuristic: Heuristic, *, eager: bool | None = None) -> S
         >>> r = astar(g, EuclideanHeuristic(g))
         >>> math.isclose(r.cost, g.optimal_length())
         True
+
     """
     t0 = time.perf_counter()
     n = graph.num_nodes

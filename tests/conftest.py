@@ -25,3 +25,17 @@ def movingai() -> Path:
     if not (MOVINGAI / "arena.map").exists():
         pytest.skip(f"Moving AI files not found in {MOVINGAI}")
     return MOVINGAI
+
+
+@pytest.fixture(autouse=True, scope="session")
+def _private_cache_dir(tmp_path_factory: pytest.TempPathFactory):
+    """Keep the suite's transpile and parameter caches out of the user's cache folder."""
+    import os
+
+    old = os.environ.get("QISKIT_ASTAR_CACHE_DIR")
+    os.environ["QISKIT_ASTAR_CACHE_DIR"] = str(tmp_path_factory.mktemp("cache"))
+    yield
+    if old is None:
+        os.environ.pop("QISKIT_ASTAR_CACHE_DIR", None)
+    else:
+        os.environ["QISKIT_ASTAR_CACHE_DIR"] = old

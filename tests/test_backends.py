@@ -51,7 +51,7 @@ def test_aer_agrees_with_statevector_in_one_job(template, rows, tmp_path):
     evs = aer.expectation_values(template, rows, Z8)
     assert aer.usage.jobs == 1 and aer.usage.rows == 1000 and evs.stderr is None
     probs = aer.probabilities(template, rows)
-    assert aer.usage.jobs == 2 and aer.usage.transpiles == 1 and aer.usage.cache_hits == 1
+    assert aer.usage.jobs == 2 and aer.usage.transpiles == 1  # transpiled once, bound twice
     ref_evs, ref_probs = _statevector(template, rows)
     np.testing.assert_allclose(evs.values, ref_evs, atol=1e-10)
     np.testing.assert_allclose(probs.values, ref_probs, atol=1e-10)
@@ -104,12 +104,21 @@ def test_fake_device_end_to_end_isa():
 @pytest.mark.parametrize(
     ("call", "error", "match"),
     [
-        (lambda b, t: b.probabilities(t, np.zeros((3, 39))), ValueError,
-         r"rows must have shape \(N, 40\) for the template's 40 parameters, got \(3, 39\)"),
-        (lambda b, t: b.probabilities(t, np.full((2, 40), np.nan)), ValueError,
-         r"rows\[0, 0\] \(parameter 'θ\[0\]'\) is nan, not a finite number"),
-        (lambda b, t: b.expectation_values(t, np.zeros((1, 40)), ["ZZ"]), ValueError,
-         "observable 0 acts on 2 qubits, the template has 8"),
+        (
+            lambda b, t: b.probabilities(t, np.zeros((3, 39))),
+            ValueError,
+            r"rows must have shape \(N, 40\) for the template's 40 parameters, got \(3, 39\)",
+        ),
+        (
+            lambda b, t: b.probabilities(t, np.full((2, 40), np.nan)),
+            ValueError,
+            r"rows\[0, 0\] \(parameter 'θ\[0\]'\) is nan, not a finite number",
+        ),
+        (
+            lambda b, t: b.expectation_values(t, np.zeros((1, 40)), ["ZZ"]),
+            ValueError,
+            "observable 0 acts on 2 qubits, the template has 8",
+        ),
     ],
 )
 def test_bad_rows(template, call, error, match):
@@ -161,8 +170,14 @@ print(json.dumps(b.usage.to_dict()))
 
 def test_second_process_reuses_disk_cache(tmp_path):
     code = _REUSE.format(tests=os.path.dirname(__file__), cache=str(tmp_path))
-    runs = [json.loads(subprocess.run([sys.executable, "-c", code], capture_output=True,
-                                      text=True, check=True).stdout) for _ in range(2)]
+    runs = [
+        json.loads(
+            subprocess.run(
+                [sys.executable, "-c", code], capture_output=True, text=True, check=True
+            ).stdout
+        )
+        for _ in range(2)
+    ]
     assert runs[0]["transpiles"] == 1 and runs[0]["cache_hits"] == 0
     assert runs[1]["transpiles"] == 0 and runs[1]["cache_hits"] == 1
 
@@ -170,8 +185,8 @@ def test_second_process_reuses_disk_cache(tmp_path):
 def test_truncated_cache_entry_is_rebuilt(tmp_path):
     qc = random_template(4, 6)
     get_backend("fake:FakeManilaV2", cache_dir=str(tmp_path)).transpiled(qc)
-    (entry,) = tmp_path.glob("*.qpy")
-    other = tmp_path / "unrelated.qpy"
+    (entry,) = (tmp_path / "transpiled").glob("*.qpy")
+    other = tmp_path / "transpiled" / "unrelated.qpy"
     other.write_bytes(b"keep me")
     entry.write_bytes(entry.read_bytes()[: entry.stat().st_size // 2])  # cut mid-write
     fresh = get_backend("fake:FakeManilaV2", cache_dir=str(tmp_path))
@@ -198,8 +213,9 @@ TOKEN = "SECRET-TOKEN-do-not-print-0123456789"
 def _cli(home, *argv, env_extra=None):
     env = {k: v for k, v in os.environ.items() if not k.startswith("QISKIT_IBM")}
     env.update(HOME=str(home), QISKIT_ASTAR_CACHE_DIR=str(home / "cache"), **(env_extra or {}))
-    return subprocess.run([sys.executable, "-m", "qiskit_astar.cli", *argv], capture_output=True,
-                          text=True, env=env)
+    return subprocess.run(
+        [sys.executable, "-m", "qiskit_astar.cli", *argv], capture_output=True, text=True, env=env
+    )
 
 
 def test_backends_without_credentials(tmp_path):
@@ -209,8 +225,10 @@ def test_backends_without_credentials(tmp_path):
     assert ibm["available"] is False and ibm["detail"] == "no credentials found"
     env = {k: v for k, v in os.environ.items() if not k.startswith("QISKIT_IBM")}
     env["HOME"] = str(tmp_path)
-    code = "from qiskit_astar.backends import get_backend\ntry:\n get_backend('ibm')\n" \
-           "except Exception as e:\n print(e)"
+    code = (
+        "from qiskit_astar.backends import get_backend\ntry:\n get_backend('ibm')\n"
+        "except Exception as e:\n print(e)"
+    )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env)
     assert "ibm: no IBM Quantum credentials found; set QISKIT_IBM_TOKEN" in out.stdout
 
@@ -219,10 +237,18 @@ def test_token_never_appears(tmp_path):
     from qiskit_ibm_runtime import QiskitRuntimeService
 
     filename = tmp_path / ".qiskit" / "qiskit-ibm.json"
-    QiskitRuntimeService.save_account(token=TOKEN, instance="crn:fake-instance", name="fake",
-                                      filename=str(filename), set_as_default=True)
-    outputs = [_cli(tmp_path, "backends", "--json"), _cli(tmp_path, "backends"),
-               _cli(tmp_path, "backends", "--json", env_extra={"QISKIT_IBM_TOKEN": TOKEN})]
+    QiskitRuntimeService.save_account(
+        token=TOKEN,
+        instance="crn:fake-instance",
+        name="fake",
+        filename=str(filename),
+        set_as_default=True,
+    )
+    outputs = [
+        _cli(tmp_path, "backends", "--json"),
+        _cli(tmp_path, "backends"),
+        _cli(tmp_path, "backends", "--json", env_extra={"QISKIT_IBM_TOKEN": TOKEN}),
+    ]
     for proc in outputs:
         assert proc.returncode == 0, proc.stderr
         assert TOKEN not in proc.stdout + proc.stderr

@@ -17,12 +17,34 @@ def run(capsys, *argv):
 
 def test_plan_json(capsys, tmp_path):
     png = tmp_path / "p.png"
-    code, out, _ = run(capsys, "plan", "--scenario", "20-30", "--seed", "2", "--json",
-                       "--plot", str(png), "--save-env", str(tmp_path / "e.geojson"))
+    code, out, _ = run(
+        capsys,
+        "plan",
+        "--scenario",
+        "20-30",
+        "--seed",
+        "2",
+        "--json",
+        "--plot",
+        str(png),
+        "--save-env",
+        str(tmp_path / "e.geojson"),
+    )
     assert code == 0 and png.stat().st_size > 1000
     d = json.loads(out)
-    for key in ("planner", "graph", "path", "length", "optimal_length", "exact_length",
-                "expansions", "heuristic_evaluations", "heuristic_batches", "density", "seconds"):
+    for key in (
+        "planner",
+        "graph",
+        "path",
+        "length",
+        "optimal_length",
+        "exact_length",
+        "expansions",
+        "heuristic_evaluations",
+        "heuristic_batches",
+        "density",
+        "seconds",
+    ):
         assert key in d
     assert d["length"] == pytest.approx(d["optimal_length"])
     code, out2, _ = run(capsys, "plan", "--env", str(tmp_path / "e.geojson"), "--json")
@@ -30,25 +52,53 @@ def test_plan_json(capsys, tmp_path):
 
 
 def test_plan_several_planners_table(capsys):
-    code, out, _ = run(capsys, "plan", "--scenario", "20-17", "--planner", "euclidean,influence",
-                       "--graph", "grid8", "--lazy")
+    code, out, _ = run(
+        capsys,
+        "plan",
+        "--scenario",
+        "20-17",
+        "--planner",
+        "euclidean,influence",
+        "--graph",
+        "grid8",
+        "--lazy",
+    )
     assert code == 0 and "influence" in out and "euclidean" in out
 
 
 def test_plan_map(capsys, movingai):
-    code, out, _ = run(capsys, "plan", "--map", str(movingai / "arena.map"), "--graph", "grid8",
-                       "--planner", "octile", "--start", "3,3", "--goal", "40,40", "--json")
+    code, out, _ = run(
+        capsys,
+        "plan",
+        "--map",
+        str(movingai / "arena.map"),
+        "--graph",
+        "grid8",
+        "--planner",
+        "octile",
+        "--start",
+        "3,3",
+        "--goal",
+        "40,40",
+        "--json",
+    )
     assert code == 0 and json.loads(out)["length"] > 0
 
 
 @pytest.mark.parametrize(
     ("argv", "message"),
     [
-        (["plan", "--scenario", "20-30", "--start", "5,-3"], "start (5.0, -3.0) is outside the domain"),
+        (
+            ["plan", "--scenario", "20-30", "--start", "5,-3"],
+            "start (5.0, -3.0) is outside the domain",
+        ),
         (["plan", "--scenario", "99-1"], "unknown scenario '99-1'"),
         (["plan", "--scenario", "20-30", "--planner", "nope"], "unknown planner 'nope'"),
         (["plan", "--scenario", "20-30", "--resolution", "0"], "resolution must be > 0, got 0.0"),
-        (["plan", "--scenario", "20-30", "--k", "0"], "GraphConfig.k must be an integer >= 1, got 0"),
+        (
+            ["plan", "--scenario", "20-30", "--k", "0"],
+            "GraphConfig.k must be an integer >= 1, got 0",
+        ),
         (["plan", "--scenario", "20-30", "--resolution", "0.001"], "exceeds the limit"),
         (["plan", "--scenario", "20-30", "--graph", "hex"], "unknown graph kind 'hex'"),
         (["plan", "--env", "/nonexistent.geojson"], "cannot read /nonexistent.geojson"),
@@ -66,28 +116,58 @@ def test_start_inside_obstacle(capsys, tmp_path):
     ring = env["features"][0]["geometry"]["coordinates"][0]
     cx = sum(p[0] for p in ring[:-1]) / (len(ring) - 1)
     cy = sum(p[1] for p in ring[:-1]) / (len(ring) - 1)
-    code, _, err = run(capsys, "plan", "--env", str(tmp_path / "e.geojson"), "--start", f"{cx},{cy}")
+    code, _, err = run(
+        capsys, "plan", "--env", str(tmp_path / "e.geojson"), "--start", f"{cx},{cy}"
+    )
     assert code == 2 and "is inside or on an obstacle" in err
 
 
 def test_no_path_exit_3(tmp_path):
-    env = {"type": "FeatureCollection", "bbox": [0, 0, 10, 10], "features": [
-        {"type": "Feature", "properties": {},
-         "geometry": {"type": "Polygon", "coordinates": [[[4, 0], [6, 0], [6, 10], [4, 10], [4, 0]]]}},
-        {"type": "Feature", "properties": {"role": "start"}, "geometry": {"type": "Point", "coordinates": [1, 1]}},
-        {"type": "Feature", "properties": {"role": "goal"}, "geometry": {"type": "Point", "coordinates": [9, 1]}},
-    ]}
+    env = {
+        "type": "FeatureCollection",
+        "bbox": [0, 0, 10, 10],
+        "features": [
+            {
+                "type": "Feature",
+                "properties": {},
+                "geometry": {
+                    "type": "Polygon",
+                    "coordinates": [[[4, 0], [6, 0], [6, 10], [4, 10], [4, 0]]],
+                },
+            },
+            {
+                "type": "Feature",
+                "properties": {"role": "start"},
+                "geometry": {"type": "Point", "coordinates": [1, 1]},
+            },
+            {
+                "type": "Feature",
+                "properties": {"role": "goal"},
+                "geometry": {"type": "Point", "coordinates": [9, 1]},
+            },
+        ],
+    }
     path = tmp_path / "wall.geojson"
     path.write_text(json.dumps(env))
-    proc = subprocess.run([sys.executable, "-m", "qiskit_astar.cli", "plan", "--env", str(path)],
-                          capture_output=True, text=True)
+    proc = subprocess.run(
+        [sys.executable, "-m", "qiskit_astar.cli", "plan", "--env", str(path)],
+        capture_output=True,
+        text=True,
+    )
     assert proc.returncode == 3
     assert proc.stderr.startswith("qiskit-astar: no path:") and "Traceback" not in proc.stderr
 
 
 def test_scen_arena_matches_every_published_length(capsys, movingai):
-    code, out, _ = run(capsys, "scen", str(movingai / "arena.map"), str(movingai / "arena.map.scen"),
-                       "--graph", "grid8", "--json")
+    code, out, _ = run(
+        capsys,
+        "scen",
+        str(movingai / "arena.map"),
+        str(movingai / "arena.map.scen"),
+        "--graph",
+        "grid8",
+        "--json",
+    )
     d = json.loads(out)
     assert code == 0 and d["problems"] == 160 and d["matched"] == 160
     assert d["worst_difference"] < 1e-3
@@ -106,3 +186,66 @@ def test_scen_maze_500(capsys, movingai):
     code, out, _ = run(capsys, "scen", str(maze), f"{maze}.scen", "--limit", "500", "--json")
     d = json.loads(out)
     assert code == 0 and d["matched"] == d["problems"] == 500
+
+
+def test_plan_qaoa_json_and_cache(capsys, tmp_path):
+    argv = [
+        "plan",
+        "--scenario",
+        "20-17",
+        "--planner",
+        "qaoa",
+        "--backend",
+        "aer",
+        "--eager",
+        "--cache-dir",
+        str(tmp_path),
+        "--json",
+    ]
+    code, out, _ = run(capsys, *argv)
+    first = json.loads(out)
+    assert code == 0 and first["cache"] == "miss" and first["optimizer_evaluations"] > 0
+    code, out, _ = run(capsys, *argv)
+    second = json.loads(out)
+    assert second["cache"] == "hit" and second["optimizer_evaluations"] == 0
+    assert second["jobs"] == 1 and second["circuits"] > 0 and second["path"] == first["path"]
+    assert second["length"] <= second["bound"] * second["optimal_length"]
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (["plan", "--scenario", "20-17", "--planner", "qaoa", "--p", "0"], "QAOAConfig.p must be"),
+        (
+            ["plan", "--scenario", "20-17", "--planner", "qaoa", "--alpha", "12"],
+            "alpha must be in [0, 10]",
+        ),
+        (
+            ["plan", "--scenario", "20-17", "--planner", "qaoa", "--backend", "nope"],
+            "unknown backend 'nope'",
+        ),
+    ],
+)
+def test_plan_qaoa_bad_input(capsys, argv, message):
+    code, _, err = run(capsys, *argv)
+    assert code == 2 and message in err and "Traceback" not in err
+
+
+def test_circuits_report(capsys, tmp_path, monkeypatch):
+    monkeypatch.setenv("QISKIT_ASTAR_CACHE_DIR", str(tmp_path))
+    png = tmp_path / "qaoa.png"
+    code, out, _ = run(
+        capsys,
+        "circuits",
+        "--planner",
+        "qaoa",
+        "--backend",
+        "fake:FakeFez",
+        "--json",
+        "--draw",
+        str(png),
+    )
+    d = json.loads(out)
+    assert code == 0 and d["logical"]["qubits"] == 8 and d["logical"]["two_qubit_gates"] == 254
+    assert d["transpiled"]["two_qubit_gates"] > 0 and d["transpiled"]["qubits"] == 8
+    assert png.stat().st_size > 0

@@ -25,7 +25,10 @@ def _env(**kw):
         ({"goal": (6, 4)}, r"goal \(6.0, 4.0\) is inside or on an obstacle"),  # on the boundary
         ({"goal": (11, 1)}, r"goal \(11.0, 1.0\) is outside the domain"),
         ({"bounds": (0, 0, 0, 10)}, "xmin < xmax"),
-        ({"obstacles": [Polygon([(0, 0), (2, 2), (2, 0), (0, 2)])]}, "obstacle 0 is not a valid polygon"),
+        (
+            {"obstacles": [Polygon([(0, 0), (2, 2), (2, 0), (0, 2)])]},
+            "obstacle 0 is not a valid polygon",
+        ),
         ({"obstacles": [LineString([(0, 0), (1, 1)])]}, "obstacle 0 must be a shapely Polygon"),
         ({"start": (float("nan"), 1)}, "start must be finite"),
     ],
@@ -60,17 +63,39 @@ def test_geojson_multipolygon_and_overrides():
     [
         (lambda d: d.update(type="Feature"), "must be a FeatureCollection, got 'Feature'"),
         (lambda d: d.pop("bbox"), "needs a top-level 'bbox'"),
-        (lambda d: d["features"].append(
-            {"type": "Feature", "properties": {},
-             "geometry": {"type": "LineString", "coordinates": [[0, 0], [1, 1]]}}),
-         "feature 3 has geometry 'LineString'"),
-        (lambda d: d["features"].append(
-            {"type": "Feature", "properties": {},
-             "geometry": {"type": "Polygon", "coordinates": [[[0, 0], [2, 2], [2, 0], [0, 2], [0, 0]]]}}),
-         "feature 3 is not a valid polygon: Self-intersection"),
-        (lambda d: d["features"].append(
-            {"type": "Feature", "properties": {}, "geometry": {"type": "Polygon", "coordinates": "x"}}),
-         "feature 3 \\(Polygon\\) is malformed"),
+        (
+            lambda d: d["features"].append(
+                {
+                    "type": "Feature",
+                    "properties": {},
+                    "geometry": {"type": "LineString", "coordinates": [[0, 0], [1, 1]]},
+                }
+            ),
+            "feature 3 has geometry 'LineString'",
+        ),
+        (
+            lambda d: d["features"].append(
+                {
+                    "type": "Feature",
+                    "properties": {},
+                    "geometry": {
+                        "type": "Polygon",
+                        "coordinates": [[[0, 0], [2, 2], [2, 0], [0, 2], [0, 0]]],
+                    },
+                }
+            ),
+            "feature 3 is not a valid polygon: Self-intersection",
+        ),
+        (
+            lambda d: d["features"].append(
+                {
+                    "type": "Feature",
+                    "properties": {},
+                    "geometry": {"type": "Polygon", "coordinates": "x"},
+                }
+            ),
+            "feature 3 \\(Polygon\\) is malformed",
+        ),
         (lambda d: d["features"].pop(), "no goal"),
     ],
 )

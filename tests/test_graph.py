@@ -49,8 +49,9 @@ def test_edges_never_touch_obstacles(kind):
 
 def test_corner_touching_obstacles_close_the_diagonal():
     # two squares touching at (2, 2): the zero-width passage between them is closed
-    env = Environment(bounds=(0, 0, 4, 4), obstacles=[box(1, 1, 2, 2), box(2, 2, 3, 3)],
-                      start=(1, 3), goal=(3, 1))
+    env = Environment(
+        bounds=(0, 0, 4, 4), obstacles=[box(1, 1, 2, 2), box(2, 2, 3, 3)], start=(1, 3), goal=(3, 1)
+    )
     for kind in ("knn", "grid8", "vertices"):
         g = build_graph(env, GraphConfig(kind=kind))
         through = shapely.linestrings(g.points[g.edges]).tolist()
@@ -67,7 +68,9 @@ def test_vertices_graph_goes_along_edges_and_is_exact():
 
 
 def test_obstacle_touching_domain_edge_closes_passage():
-    env = Environment(bounds=(0, 0, 10, 10), obstacles=[box(4, 0, 6, 10)], start=(1, 1), goal=(9, 1))
+    env = Environment(
+        bounds=(0, 0, 10, 10), obstacles=[box(4, 0, 6, 10)], start=(1, 1), goal=(9, 1)
+    )
     for kind in ("knn", "grid8", "vertices"):
         assert not build_graph(env, GraphConfig(kind=kind)).connected(), kind
 

@@ -36,7 +36,8 @@ def test_aer_equals_exact_on_every_node(model):
 def test_aer_shots_within_five_standard_errors(model):
     rows = model.rows(np.arange(40), GAMMA, BETA)
     est = get_backend("aer-shots", shots=4000, seed=5).expectation_values(
-        model.template, rows, model.observables)
+        model.template, rows, model.observables
+    )
     z = np.abs(est.values - model.exact_z(rows)) / np.maximum(est.stderr, 1e-9)
     assert z.max() < 5
 
@@ -59,8 +60,16 @@ def test_encoding_layer_gives_the_single_qubit_states_of_eq_19_21(model):
     xt, yt = (x - xmin) / (xmax - xmin), (y - ymin) / (ymax - ymin)
     theta = (np.arctan2(goal[1] - y, goal[0] - x) / (2 * np.pi)) % 1
     dist = np.hypot(*(goal - (x, y))) / np.hypot(xmax - xmin, ymax - ymin)
-    expected = [_ry0(np.pi * xt), _rx0(np.pi * xt), _ry0(np.pi * yt), _rx0(np.pi * yt),
-                _ry0(np.pi * theta), np.array([1, 0]), _ry0(np.pi * dist), np.array([1, 0])]
+    expected = [
+        _ry0(np.pi * xt),
+        _rx0(np.pi * xt),
+        _ry0(np.pi * yt),
+        _rx0(np.pi * yt),
+        _ry0(np.pi * theta),
+        np.array([1, 0]),
+        _ry0(np.pi * dist),
+        np.array([1, 0]),
+    ]
     for q, vec in enumerate(expected):
         rho = partial_trace(state, [k for k in range(NUM_QUBITS) if k != q]).data
         np.testing.assert_allclose(rho, np.outer(vec, vec.conj()), atol=1e-12)
@@ -75,8 +84,9 @@ def test_phase_layer_is_exp_minus_i_gamma_hp(model):
     enc = cfg.template.copy_empty_like()
     for inst in cfg.template.data[:NUM_QUBITS]:
         enc.append(inst)
-    ref = enc.assign_parameters({p: rows[0][list(cfg.template.parameters).index(p)]
-                                 for p in enc.parameters})
+    ref = enc.assign_parameters(
+        {p: rows[0][list(cfg.template.parameters).index(p)] for p in enc.parameters}
+    )
     ref.append(DiagonalGate(list(np.exp(-1j * 0.9 * cfg.cost_diagonals(node)[0]))), range(8))
     assert ours.equiv(Statevector(ref))
 
@@ -86,13 +96,16 @@ def test_costs_scaled_with_empty_slots_at_one(model):
     assert costs.min() == 0 and costs.max() == 1
     degrees = np.diff(model.graph.adjacency.indptr)
     low = int(np.argmin(degrees))
-    assert np.all(costs[low, degrees[low]:] == 1)
+    assert np.all(costs[low, degrees[low] :] == 1)
 
 
 @pytest.mark.parametrize("name", sorted(SCENARIOS))
 def test_path_within_the_bound_on_six_scenarios(name, tmp_path):
-    r = plan(generate_scenario(name, seed=0), planner="qaoa",
-             options={"backend": "exact", "cache_dir": str(tmp_path), "alpha": 0.5})
+    r = plan(
+        generate_scenario(name, seed=0),
+        planner="qaoa",
+        options={"backend": "exact", "cache_dir": str(tmp_path), "alpha": 0.5},
+    )
     assert r.length <= (1 + 0.5 * 8) * r.optimal_length + 1e-9
     assert r.optimal_length <= r.length and r.extra["bound"] == 5.0
 
@@ -134,9 +147,11 @@ def test_heuristic_is_zero_at_goal_and_within_bound(tmp_path):
 
 @pytest.mark.parametrize(
     ("kwargs", "match"),
-    [({"p": 0}, r"QAOAConfig.p must be an integer >= 1, got 0"),
-     ({"alpha": 10.5}, r"QAOAConfig.alpha must be in \[0, 10\], got 10.5"),
-     ({"alpha": -1}, r"QAOAConfig.alpha must be in \[0, 10\], got -1")],
+    [
+        ({"p": 0}, r"QAOAConfig.p must be an integer >= 1, got 0"),
+        ({"alpha": 10.5}, r"QAOAConfig.alpha must be in \[0, 10\], got 10.5"),
+        ({"alpha": -1}, r"QAOAConfig.alpha must be in \[0, 10\], got -1"),
+    ],
 )
 def test_bad_settings(kwargs, match):
     with pytest.raises(ValueError, match=match):

@@ -32,8 +32,12 @@ def scenes(draw):
         angle = draw(st.floats(0, 90))
         obstacles.append(shapely.affinity.rotate(box(x, y, x + w, y + h), angle))
     free = shapely.union_all(obstacles) if obstacles else shapely.Polygon()
-    cells = [(float(i), float(j)) for i in range(size + 1) for j in range(size + 1)
-             if not free.intersects(shapely.Point(i, j))]
+    cells = [
+        (float(i), float(j))
+        for i in range(size + 1)
+        for j in range(size + 1)
+        if not free.intersects(shapely.Point(i, j))
+    ]
     if len(cells) < 2:
         return None
     a, b = draw(st.sampled_from(cells)), draw(st.sampled_from(cells))
@@ -69,8 +73,9 @@ def test_admissible_astar_equals_networkx_dijkstra(env, kind, eager):
         assert r.path[0] == g.start and r.path[-1] == g.goal
         assert g.path_length(r.path) == pytest.approx(r.cost)
         # the path is collision-free: no segment touches an obstacle
-        segs = shapely.linestrings(np.stack((g.points[list(r.path[:-1])],
-                                             g.points[list(r.path[1:])]), axis=1))
+        segs = shapely.linestrings(
+            np.stack((g.points[list(r.path[:-1])], g.points[list(r.path[1:])]), axis=1)
+        )
         assert not (env.obstacles and shapely.intersects(segs, env.union).any())
 
 
@@ -157,8 +162,19 @@ def test_plan_reports_optima(name):
     assert r.exact_length <= r.optimal_length + 1e-9
     assert r.exact_length >= math.dist(env.start, env.goal) - 1e-9
     d = r.to_dict()
-    for key in ("planner", "graph", "path", "length", "optimal_length", "exact_length",
-                "expansions", "heuristic_evaluations", "heuristic_batches", "density", "seconds"):
+    for key in (
+        "planner",
+        "graph",
+        "path",
+        "length",
+        "optimal_length",
+        "exact_length",
+        "expansions",
+        "heuristic_evaluations",
+        "heuristic_batches",
+        "density",
+        "seconds",
+    ):
         assert key in d
     assert set(d["seconds"]) >= {"graph", "heuristic", "search", "total"}
 

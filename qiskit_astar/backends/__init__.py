@@ -20,6 +20,7 @@ Example:
     >>> est = backend.expectation_values(qc, np.array([[0.0], [np.pi]]), ["Z"])
     >>> np.round(est.values[:, 0], 6).tolist(), backend.usage.jobs
     ([1.0, -1.0], 1)
+
 """
 
 from __future__ import annotations
@@ -63,6 +64,7 @@ def get_backend(
     Raises:
         BackendError: the name is unknown, or ``ibm`` has no credentials.
         ValueError: an option does not suit the backend (shots on an exact one).
+
     """
     from pathlib import Path
 
@@ -71,7 +73,9 @@ def get_backend(
     )
     mitigation = {"resilience_level": resilience_level, "twirling": twirling, "dd": dd}
     if name in ("exact", "aer") and shots is not None:
-        raise ValueError(f"backend {name!r} computes exact values; use aer-shots for {shots} shots.")
+        raise ValueError(
+            f"backend {name!r} computes exact values; use aer-shots for {shots} shots."
+        )
     if name == "exact":
         from .exact import ExactBackend
 
@@ -88,15 +92,24 @@ def get_backend(
         from .ibm import FakeDeviceBackend
 
         return FakeDeviceBackend(
-            name.removeprefix("fake:"), shots=shots or 1024, seed=seed,
-            optimization_level=optimization_level, mitigation=mitigation, cache=cache,
+            name.removeprefix("fake:"),
+            shots=shots or 1024,
+            seed=seed,
+            optimization_level=optimization_level,
+            mitigation=mitigation,
+            cache=cache,
         )
     if name == "ibm" or name.startswith("ibm:"):
         from .ibm import IBMBackend
 
         return IBMBackend(
-            name.removeprefix("ibm").removeprefix(":") or None, shots=shots or 1024, seed=seed,
-            optimization_level=optimization_level, session=session, cache=cache, **mitigation,
+            name.removeprefix("ibm").removeprefix(":") or None,
+            shots=shots or 1024,
+            seed=seed,
+            optimization_level=optimization_level,
+            session=session,
+            cache=cache,
+            **mitigation,
         )
     raise BackendError(f"unknown backend {name!r}; choose {BACKEND_NAMES}.")
 
@@ -114,8 +127,14 @@ def available_backends() -> list[dict[str, Any]]:
         {"name": "exact", "available": True, "detail": "numpy/scipy reference, no circuits"},
         {"name": "aer", "available": True, "detail": f"Aer statevector on {', '.join(devices)}"},
         {"name": "aer-shots", "available": True, "detail": "Aer SamplerV2, seeded shots"},
-        {"name": "fake:NAME", "available": True,
-         "detail": f"{len(fakes)} fake devices, e.g. {', '.join(fakes[:4])}"},
-        {"name": "ibm[:NAME]", "available": creds is not None,
-         "detail": f"credentials from {creds}" if creds else "no credentials found"},
+        {
+            "name": "fake:NAME",
+            "available": True,
+            "detail": f"{len(fakes)} fake devices, e.g. {', '.join(fakes[:4])}",
+        },
+        {
+            "name": "ibm[:NAME]",
+            "available": creds is not None,
+            "detail": f"credentials from {creds}" if creds else "no credentials found",
+        },
     ]

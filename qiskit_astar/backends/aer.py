@@ -59,9 +59,15 @@ class AerBackend(_AerBase):
     def _probabilities(
         self, template: QuantumCircuit, rows: np.ndarray, exact: ExactFn | None
     ) -> Estimate:
-        circuit = self._prepare(template, "probabilities", lambda: self._with_probabilities(template))
+        circuit = self._prepare(
+            template, "probabilities", lambda: self._with_probabilities(template)
+        )
         values = bind_columns(template, circuit, rows)
-        binds = [{p: values[:, j] for j, p in enumerate(circuit.parameters)}] if values.shape[1] else None
+        binds = (
+            [{p: values[:, j] for j, p in enumerate(circuit.parameters)}]
+            if values.shape[1]
+            else None
+        )
         t = time.perf_counter()
         try:
             result = self._sim.run(circuit, parameter_binds=binds).result()
@@ -135,7 +141,9 @@ class AerShotsBackend(_AerBase):
         except Exception as exc:
             raise BackendError(f"Aer sampler job failed: {exc}") from exc
         self._account(rows, time.perf_counter() - t)
-        probs = probabilities_from_bits(bits.array.reshape(len(rows), self.shots, -1), template.num_qubits)
+        probs = probabilities_from_bits(
+            bits.array.reshape(len(rows), self.shots, -1), template.num_qubits
+        )
         return Estimate(probs, np.sqrt(probs * (1 - probs) / self.shots))
 
     def _expectation_values(

@@ -175,7 +175,9 @@ class Backend(abc.ABC):
         """Basis-state probabilities ``(N, 2**n)`` of ``template`` bound to each row."""
         rows = _check_rows(template, rows)
         if template.num_qubits > 20:
-            raise ValueError(f"probabilities of {template.num_qubits} qubits would not fit in memory.")
+            raise ValueError(
+                f"probabilities of {template.num_qubits} qubits would not fit in memory."
+            )
         return self._chunked(lambda r: self._probabilities(template, r, exact), rows)
 
     def expectation_values(
@@ -193,8 +195,11 @@ class Backend(abc.ABC):
 
     def transpiled(self, template: QuantumCircuit, *, measured: bool = False) -> QuantumCircuit:
         """The template as this backend runs it (ISA for devices), from the cache when possible."""
-        return self._prepare(template, "measured" if measured else "plain",
-                             lambda: self._transpiled(template, measured))
+        return self._prepare(
+            template,
+            "measured" if measured else "plain",
+            lambda: self._transpiled(template, measured),
+        )
 
     def _prepare(
         self, template: QuantumCircuit, variant: str, build: Callable[[], QuantumCircuit]

@@ -46,12 +46,14 @@ def template_structure(circuit: QuantumCircuit) -> list[Any]:
     """
     out: list[Any] = [circuit.num_qubits, circuit.num_clbits]
     for inst in circuit.data:
-        out.append([
-            inst.operation.name,
-            [circuit.find_bit(q).index for q in inst.qubits],
-            [circuit.find_bit(c).index for c in inst.clbits],
-            [str(p) for p in inst.operation.params],
-        ])
+        out.append(
+            [
+                inst.operation.name,
+                [circuit.find_bit(q).index for q in inst.qubits],
+                [circuit.find_bit(c).index for c in inst.clbits],
+                [str(p) for p in inst.operation.params],
+            ]
+        )
     return out
 
 
@@ -133,4 +135,6 @@ class TranspileCache:
         try:
             atomic_write_bytes(path, buf.getvalue())
         except OSError as exc:  # a read-only cache must not stop a plan
-            warnings.warn(f"cannot write transpile cache {path}: {exc}", RuntimeWarning, stacklevel=4)
+            warnings.warn(
+                f"cannot write transpile cache {path}: {exc}", RuntimeWarning, stacklevel=4
+            )

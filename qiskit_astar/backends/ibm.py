@@ -31,7 +31,13 @@ from .base import (
 )
 from .cache import TranspileCache
 
-__all__ = ["FakeDeviceBackend", "IBMBackend", "credentials_source", "fake_device", "fake_device_names"]
+__all__ = [
+    "FakeDeviceBackend",
+    "IBMBackend",
+    "credentials_source",
+    "fake_device",
+    "fake_device_names",
+]
 
 HOW_TO_CONFIGURE = (
     "set QISKIT_IBM_TOKEN (and QISKIT_IBM_INSTANCE) in the environment, or save an account once "
@@ -41,7 +47,8 @@ HOW_TO_CONFIGURE = (
 
 def credentials_source() -> str | None:
     """Where IBM Quantum credentials would come from, without reading them out or calling the
-    network; ``None`` when there are none."""
+    network; ``None`` when there are none.
+    """
     if os.environ.get("QISKIT_IBM_TOKEN"):
         return "environment variable QISKIT_IBM_TOKEN"
     try:
@@ -101,7 +108,9 @@ class _RuntimeBackend(Backend):
         if isinstance(shots, bool) or not isinstance(shots, int) or shots < 1:
             raise ValueError(f"shots must be an integer >= 1, got {shots!r}.")
         if optimization_level not in (0, 1, 2, 3):
-            raise ValueError(f"optimization_level must be 0, 1, 2 or 3, got {optimization_level!r}.")
+            raise ValueError(
+                f"optimization_level must be 0, 1, 2 or 3, got {optimization_level!r}."
+            )
         super().__init__(cache=cache)
         self.shots = shots
         self.optimization_level = optimization_level
@@ -164,7 +173,9 @@ class _RuntimeBackend(Backend):
         t = time.perf_counter()
         bits = self._run(self._sampler(), [(isa, values)])[0].data.meas
         self._account(rows, time.perf_counter() - t)
-        probs = probabilities_from_bits(bits.array.reshape(len(rows), self.shots, -1), template.num_qubits)
+        probs = probabilities_from_bits(
+            bits.array.reshape(len(rows), self.shots, -1), template.num_qubits
+        )
         return Estimate(probs, np.sqrt(probs * (1 - probs) / self.shots))
 
 

@@ -106,6 +106,7 @@ def qaoa_template(p: int, slots: int) -> QuantumCircuit:
         >>> qc = qaoa_template(1, 8)
         >>> qc.num_qubits, qc.num_parameters, qc.count_ops()["cx"]
         (8, 264, 254)
+
     """
     if not 1 <= slots <= 1 << NUM_QUBITS:
         raise ValueError(f"slots must be in [1, {1 << NUM_QUBITS}], got {slots}.")
@@ -125,7 +126,9 @@ def qaoa_template(p: int, slots: int) -> QuantumCircuit:
 
 def z_observables() -> list[SparsePauliOp]:
     """``Z_j`` on each of the eight qubits (eq 24)."""
-    return [SparsePauliOp.from_sparse_list([("Z", [j], 1.0)], NUM_QUBITS) for j in range(NUM_QUBITS)]
+    return [
+        SparsePauliOp.from_sparse_list([("Z", [j], 1.0)], NUM_QUBITS) for j in range(NUM_QUBITS)
+    ]
 
 
 class QAOAModel:
@@ -133,6 +136,7 @@ class QAOAModel:
 
     Raises:
         ValueError: a node has more neighbours than the 8-qubit register can index (256).
+
     """
 
     def __init__(self, graph: Graph, config: QAOAConfig) -> None:
@@ -197,7 +201,9 @@ class QAOAModel:
         diag[:, : self.slots] = self.costs(np.asarray(nodes, dtype=np.intp))
         return diag
 
-    def rows(self, nodes: Sequence[int] | np.ndarray, gamma: np.ndarray, beta: np.ndarray) -> np.ndarray:
+    def rows(
+        self, nodes: Sequence[int] | np.ndarray, gamma: np.ndarray, beta: np.ndarray
+    ) -> np.ndarray:
         """Parameter rows ``(N, P)`` in the order of ``template.parameters``.
 
         The phase of ``Z_S`` in layer l is ``2 gamma_l h_S`` with ``h = W diag / 256`` the
@@ -213,7 +219,9 @@ class QAOAModel:
             "phase": phases,
             "beta": np.broadcast_to(beta, (len(nodes), self.config.p)),
         }
-        return np.column_stack([columns[p.vector.name][:, p.index] for p in self.template.parameters])
+        return np.column_stack(
+            [columns[p.vector.name][:, p.index] for p in self.template.parameters]
+        )
 
     # ---------------------------------------------------------------- numpy formulation
     def _split(self, rows: np.ndarray) -> dict[str, np.ndarray]:
