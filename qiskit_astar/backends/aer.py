@@ -18,8 +18,8 @@ from .base import (
     Backend,
     Estimate,
     ExactFn,
+    SampledExpectations,
     bind_columns,
-    diagonal_expectations,
     probabilities_from_bits,
 )
 from .cache import TranspileCache
@@ -102,7 +102,7 @@ class AerBackend(_AerBase):
         return Estimate(evs.reshape(len(rows), len(observables)))
 
 
-class AerShotsBackend(_AerBase):
+class AerShotsBackend(SampledExpectations, _AerBase):
     """Aer sampling: seeded bitstrings from ``SamplerV2``, estimates with standard errors.
 
     (Aer's ``EstimatorV2`` with a precision only adds Gaussian noise to the exact value; this
@@ -145,16 +145,6 @@ class AerShotsBackend(_AerBase):
             bits.array.reshape(len(rows), self.shots, -1), template.num_qubits
         )
         return Estimate(probs, np.sqrt(probs * (1 - probs) / self.shots))
-
-    def _expectation_values(
-        self,
-        template: QuantumCircuit,
-        rows: np.ndarray,
-        observables: list[SparsePauliOp],
-        exact: ExactFn | None,
-    ) -> Estimate:
-        probs = self._probabilities(template, rows, exact).values
-        return diagonal_expectations(probs, observables, self.shots)
 
     def describe(self) -> dict[str, Any]:
         return {**super().describe(), "seed": self.seed}

@@ -30,6 +30,7 @@ from .cache import TranspileCache
 __all__ = [
     "Backend",
     "Estimate",
+    "SampledExpectations",
     "ExactFn",
     "Usage",
     "bind_columns",
@@ -271,6 +272,22 @@ class Backend(abc.ABC):
         values = np.concatenate([p.values for p in parts])
         errs = None if parts[0].stderr is None else np.concatenate([p.stderr for p in parts])  # type: ignore[misc]
         return Estimate(values, errs)
+
+
+class SampledExpectations:
+    """Mixin for sampling backends: I/Z expectation values from one sampler job's bitstrings."""
+
+    shots: int | None
+
+    def _expectation_values(
+        self,
+        template: QuantumCircuit,
+        rows: np.ndarray,
+        observables: list[SparsePauliOp],
+        exact: ExactFn | None,
+    ) -> Estimate:
+        probs = self._probabilities(template, rows, exact).values  # type: ignore[attr-defined]
+        return diagonal_expectations(probs, observables, self.shots)
 
 
 def bind_columns(template: QuantumCircuit, circuit: QuantumCircuit, rows: np.ndarray) -> np.ndarray:

@@ -25,8 +25,8 @@ from .base import (
     Backend,
     Estimate,
     ExactFn,
+    SampledExpectations,
     bind_columns,
-    diagonal_expectations,
     probabilities_from_bits,
 )
 from .cache import TranspileCache
@@ -179,7 +179,7 @@ class _RuntimeBackend(Backend):
         return Estimate(probs, np.sqrt(probs * (1 - probs) / self.shots))
 
 
-class FakeDeviceBackend(_RuntimeBackend):
+class FakeDeviceBackend(SampledExpectations, _RuntimeBackend):
     """A qiskit-ibm-runtime fake device through local testing mode (Aer with its noise model).
 
     Expectation values are estimated from the sampler's bitstrings (I/Z observables), since the
@@ -210,16 +210,6 @@ class FakeDeviceBackend(_RuntimeBackend):
         if self.seed is not None:
             sampler.options.simulator.seed_simulator = self.seed
         return sampler
-
-    def _expectation_values(
-        self,
-        template: QuantumCircuit,
-        rows: np.ndarray,
-        observables: list[SparsePauliOp],
-        exact: ExactFn | None,
-    ) -> Estimate:
-        probs = self._probabilities(template, rows, exact).values
-        return diagonal_expectations(probs, observables, self.shots)
 
     def describe(self) -> dict[str, Any]:
         return {
