@@ -70,6 +70,10 @@ def main():
     ):
         r = plan(env, planner="qaoa", graph=graph, eager=eager, options=opts)
         rows.append((label, r))
+    cold_eager = plan(
+        env, planner="qaoa", graph=graph, eager=True, options={**opts, "cache_dir": tempfile.mkdtemp()}
+    )
+    rows.insert(1, ("cold cache, eager", cold_eager))
     h = QAOAHeuristic(graph, **opts)
     naive = NaiveQAOA(graph, h.parameters, h.config)
     t = time.perf_counter()
@@ -77,7 +81,7 @@ def main():
 
     res = astar(graph, naive, eager=False)
     naive_s = time.perf_counter() - t
-    ref = rows[1][1]
+    ref = rows[2][1]
     assert abs(res.cost - ref.length) < 1e-9, (res.cost, ref.length)
     print(f"QAOA-A* on {args.scenario} seed 0, backend {args.backend}; paper: 169.69 s")
     print(
@@ -95,8 +99,8 @@ def main():
     )
     print(
         f"warm-cache search time (heuristic + search, reference optima excluded): "
-        f"lazy {rows[1][1].seconds.heuristic + rows[1][1].seconds.search:.3f} s, "
-        f"eager {rows[2][1].seconds.heuristic + rows[2][1].seconds.search:.3f} s"
+        f"lazy {rows[2][1].seconds.heuristic + rows[2][1].seconds.search:.3f} s, "
+        f"eager {rows[3][1].seconds.heuristic + rows[3][1].seconds.search:.3f} s"
     )
 
 
