@@ -215,7 +215,10 @@ class QAOAHeuristic:
 
     ``<Z_j>`` come from the 8-qubit QAOA state of the node (:mod:`qiskit_astar.circuits.qaoa`)
     with ``(gamma, beta)`` optimised once for the start node and reused (cached on disk). Each
-    ``evaluate`` call is one job for the whole batch.
+    ``evaluate`` call is one job for the whole batch. By default A* evaluates every reachable
+    node in one job before searching (eager): the same values and path as Algorithm 1's
+    per-expansion schedule (``eager=False``), at one job instead of one per expansion; Aer
+    spends about 25 ms assembling the circuit for every job, whatever its size.
 
     Not admissible for ``alpha > 0``, whatever the paper says: ``|<Z_j>| <= 1``, so
     ``d(n, g) <= h(n) <= (1 + 8 alpha) d(n, g)``, and A* returns a path of cost at most
@@ -223,7 +226,7 @@ class QAOAHeuristic:
     within 1.8 times the optimum. ``bounded(h, 1)`` restores optimality.
     """
 
-    eager_default = False  # one job per expansion, as in Algorithm 1
+    eager_default = True  # one job for the whole plan; --lazy gives Algorithm 1's job per expansion
 
     def __init__(
         self,
