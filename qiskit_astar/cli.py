@@ -7,6 +7,8 @@ import json
 import sys
 from collections.abc import Sequence
 
+import numpy as np
+
 from .environment import SCENARIOS, Environment, generate_scenario, load_movingai_map
 from .exceptions import NoPathError, QiskitAStarError
 from .graph import GraphConfig, GraphKind, build_graph
@@ -72,13 +74,17 @@ def _parser() -> argparse.ArgumentParser:
         action="store_false",
         help="evaluate the new neighbours of each expanded node in one batch",
     )
-    q = pl.add_argument_group("quantum planners (qaoa)")
+    q = pl.add_argument_group("quantum planners (qaoa, cqrw)")
     q.add_argument(
         "--backend", default="aer", help="exact, aer (default), aer-shots, fake:NAME, ibm[:NAME]"
     )
     q.add_argument("--shots", type=_positive_int, help="shots per circuit on sampling backends")
     q.add_argument("--p", type=_positive_int, default=1, help="QAOA layers (default 1)")
-    q.add_argument("--alpha", type=float, help="weight of the quantum term (qaoa default 0.1)")
+    q.add_argument("--alpha", type=float, help="weight of the quantum term (qaoa 0.1, cqrw 0.2)")
+    q.add_argument("--qubits", type=_positive_int, default=4, help="cqrw: 2**Q local nodes (4)")
+    q.add_argument("--time", type=float, default=1.0, help="cqrw: walk time T (default 1)")
+    q.add_argument("--steps", type=_positive_int, default=3, help="cqrw: Trotter steps N (3)")
+    q.add_argument("--formula", default="suzuki2", help="cqrw: lie or suzuki2 (default)")
     q.add_argument("--no-cache", action="store_true", help="do not read or write cached parameters")
     q.add_argument(
         "--cache-dir", help="cache folder (default $QISKIT_ASTAR_CACHE_DIR or the user cache)"
@@ -91,10 +97,13 @@ def _parser() -> argparse.ArgumentParser:
     ci = sub.add_parser(
         "circuits", help="resource counts of a planner's template (logical and ISA)"
     )
-    ci.add_argument("--planner", default="qaoa", help="qaoa")
+    ci.add_argument("--planner", default="qaoa", help="qaoa or cqrw")
     ci.add_argument("--scenario", default="30-35", help="scenario whose graph sizes the template")
     ci.add_argument("--backend", help="also transpile for this backend (e.g. fake:FakeFez)")
     ci.add_argument("--p", type=_positive_int, default=1, help="QAOA layers (default 1)")
+    ci.add_argument("--qubits", type=_positive_int, default=4, help="cqrw qubits (default 4)")
+    ci.add_argument("--steps", type=_positive_int, default=3, help="cqrw Trotter steps (3)")
+    ci.add_argument("--formula", default="suzuki2", help="cqrw: lie or suzuki2 (default)")
     ci.add_argument(
         "--optimization-level", type=int, default=2, help="transpiler level (default 2)"
     )
@@ -125,15 +134,14 @@ def _environment(args: argparse.Namespace) -> Environment:
 
 
 def _quantum_options(planner: str, args: argparse.Namespace) -> dict[str, object]:
-    if planner != "qaoa":
+    if planner not in ("qaoa", "cqrw"):
         return {}
-    opts: dict[str, object] = {
-        "backend": args.backend,
-        "shots": args.shots,
-        "p": args.p,
-        "cache": not args.no_cache,
-        "cache_dir": args.cache_dir,
-    }
+    opts: dict[str, object] = {"backend": args.backend, "shots": args.shots,
+                               "cache_dir": args.cache_dir}
+    if planner == "qaoa":
+        opts.update(p=args.p, cache=not args.no_cache)
+    else:
+        opts.update(qubits=args.qubits, time=args.time, steps=args.steps, formula=args.formula)
     if args.alpha is not None:
         opts["alpha"] = args.alpha
     return opts
@@ -200,19 +208,27 @@ def _cmd_circuits(args: argparse.Namespace) -> int:
     from .backends import get_backend
     from .backends.resources import template_report
 
-    if args.planner != "qaoa":
-        raise ValueError(f"circuits knows the planner 'qaoa', got {args.planner!r}.")
-    from .circuits.qaoa import QAOAConfig, QAOAModel
+    if args.planner == "qaoa":
+        from .circuits.qaoa import QAOAConfig, qaoa_template
 
-    model = QAOAModel(build_graph(generate_scenario(args.scenario, seed=0)), QAOAConfig(p=args.p))
+        graph = build_graph(generate_scenario(args.scenario, seed=0))
+        slots = int(max(1, np.diff(graph.adjacency.indptr).max()))
+        template = qaoa_template(QAOAConfig(p=args.p).p, slots)
+    elif args.planner == "cqrw":
+        from .circuits.cqrw import CQRWConfig, cqrw_template
+
+        cfg = CQRWConfig(qubits=args.qubits, steps=args.steps, formula=args.formula)
+        template = cqrw_template(cfg.qubits, cfg.steps, cfg.formula)
+    else:
+        raise ValueError(f"circuits knows the planners qaoa and cqrw, got {args.planner!r}.")
     backend = (
         get_backend(args.backend, optimization_level=args.optimization_level)
         if args.backend
         else None
     )
-    report = template_report(model.template, backend)
+    report = template_report(template, backend)
     if args.draw:
-        fig = model.template.draw(output="mpl", fold=60)
+        fig = template.draw(output="mpl", fold=60)
         fig.savefig(args.draw, dpi=80, bbox_inches="tight")
     if args.json:
         print(json.dumps(report, indent=1))

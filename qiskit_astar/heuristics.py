@@ -34,6 +34,7 @@ if TYPE_CHECKING:
 __all__ = [
     "CLASSICAL_HEURISTICS",
     "BoundedHeuristic",
+    "CQRWHeuristic",
     "QAOAHeuristic",
     "EuclideanHeuristic",
     "Heuristic",
@@ -299,4 +300,82 @@ class QAOAHeuristic:
             "qaoa_gamma": list(self.parameters.gamma),
             "qaoa_beta": list(self.parameters.beta),
             "bound": self.config.bound,
+        }
+
+
+class CQRWHeuristic:
+    """The CQRW-A* heuristic of Alg. 2 line 28: ``alpha / p_goal + (1 - alpha) * d(n, g)``.
+
+    ``p_goal`` is the walk's probability at the goal when the goal is in the node's local
+    subgraph, else the proximity-weighted sum ``sum_j P_j / (1 + d(v_j, g))`` (eq 33, SPEC 6);
+    it is floored at ``1 / (2 shots)`` when estimated from shots (at 1e-12 otherwise, so that
+    ``h`` stays finite). ``h(goal) = 0``. The probabilities come from the Trotterised walk
+    circuit (:mod:`qiskit_astar.circuits.cqrw`), one job per batch; the ``exact`` backend uses
+    the ideal walk. Not admissible: ``alpha / p_goal`` has no bound; ``bounded(h, w)`` gives one.
+
+    ``stats()["trotter_error"]`` is the largest total variation distance, over the evaluated
+    nodes, between the product formula's and the ideal walk's distributions (numpy, exact).
+    """
+
+    eager_default = True  # one job per plan; Aer assembles the ~5,000-gate template per job
+
+    def __init__(
+        self,
+        graph: Graph,
+        *,
+        qubits: int = 4,
+        gamma: float = 0.25,
+        time: float = 1.0,
+        steps: int = 3,
+        formula: str = "suzuki2",
+        beta: float = 1.0,
+        lam: float = 1.0,
+        alpha: float = 0.2,
+        backend: str | Backend = "aer",
+        shots: int | None = None,
+        seed: int = 0,
+        cache_dir: str | None = None,
+    ) -> None:
+        from .backends import get_backend
+        from .circuits.cqrw import CQRWConfig, CQRWModel
+
+        self.graph = graph
+        self.config = CQRWConfig(qubits=qubits, gamma=gamma, time=time, steps=steps,
+                                 formula=formula, beta=beta, lam=lam, alpha=alpha)
+        self.name = "cqrw"
+        self.model = CQRWModel(graph, self.config)
+        self.backend = (
+            get_backend(backend, shots=shots, seed=seed, cache_dir=cache_dir)
+            if isinstance(backend, str) else backend
+        )
+        self.trotter_error = 0.0
+
+    def evaluate(self, nodes: Sequence[int]) -> np.ndarray:
+        g, cfg, model = self.graph, self.config, self.model
+        nodes_arr = np.asarray(nodes, dtype=np.intp)
+        out = np.zeros(len(nodes_arr))
+        todo = np.flatnonzero(nodes_arr != g.goal)
+        if len(todo) == 0:
+            return out
+        batch = nodes_arr[todo]
+        rows = model.rows(batch)
+        ideal = model.ideal_probabilities(rows)
+        probs = self.backend.probabilities(model.template, rows, exact=lambda _: ideal).values
+        trotter = 0.5 * np.abs(model.product_formula_probabilities(rows) - ideal).sum(axis=1)
+        self.trotter_error = max(self.trotter_error, float(trotter.max()))
+        dgoal = g.distances_to_goal()
+        floor = 1 / (2 * self.backend.shots) if self.backend.shots else 1e-12
+        for r, n in enumerate(batch):
+            loc = model.local_nodes(int(n))
+            p = probs[r, : len(loc)]
+            hit = np.flatnonzero(loc == g.goal)
+            p_goal = p[hit[0]] if len(hit) else float(np.sum(p / (1 + dgoal[loc])))
+            out[todo[r]] = cfg.alpha / max(p_goal, floor) + (1 - cfg.alpha) * dgoal[n]
+        return out
+
+    def stats(self) -> dict[str, Any]:
+        return {
+            **_backend_stats(self.backend),
+            "trotter_error": self.trotter_error,
+            "cqrw": self.config.to_dict(),
         }

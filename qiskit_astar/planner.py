@@ -10,7 +10,7 @@ from typing import Any
 from .environment import Environment
 from .exceptions import GraphError
 from .graph import Graph, GraphConfig, GraphKind, build_graph
-from .heuristics import CLASSICAL_HEURISTICS, Heuristic, QAOAHeuristic, bounded
+from .heuristics import CLASSICAL_HEURISTICS, CQRWHeuristic, Heuristic, QAOAHeuristic, bounded
 from .result import PlanResult, Timings
 from .search import astar
 
@@ -18,7 +18,11 @@ __all__ = ["PLANNERS", "References", "make_heuristic", "plan", "references"]
 
 HeuristicFactory = Callable[..., Heuristic]
 
-PLANNERS: dict[str, HeuristicFactory] = {**CLASSICAL_HEURISTICS, "qaoa": QAOAHeuristic}
+PLANNERS: dict[str, HeuristicFactory] = {
+    **CLASSICAL_HEURISTICS,
+    "qaoa": QAOAHeuristic,
+    "cqrw": CQRWHeuristic,
+}
 """Planner (heuristic) names and their factories ``factory(graph, **options)``."""
 
 

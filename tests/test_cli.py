@@ -249,3 +249,18 @@ def test_circuits_report(capsys, tmp_path, monkeypatch):
     assert code == 0 and d["logical"]["qubits"] == 8 and d["logical"]["two_qubit_gates"] == 254
     assert d["transpiled"]["two_qubit_gates"] > 0 and d["transpiled"]["qubits"] == 8
     assert png.stat().st_size > 0
+
+
+def test_plan_cqrw_json(capsys):
+    code, out, _ = run(capsys, "plan", "--scenario", "20-17", "--planner", "cqrw", "--backend",
+                       "exact", "--steps", "4", "--formula", "lie", "--json")
+    d = json.loads(out)
+    assert code == 0 and d["trotter_error"] <= 0.05 and d["cqrw"]["steps"] == 4
+    for key in ("jobs", "circuits", "shots", "trotter_error", "optimal_length", "exact_length"):
+        assert key in d
+
+
+def test_circuits_cqrw(capsys):
+    code, out, _ = run(capsys, "circuits", "--planner", "cqrw", "--steps", "1", "--json")
+    d = json.loads(out)
+    assert code == 0 and d["logical"]["qubits"] == 4 and d["logical"]["parameters"] == 135

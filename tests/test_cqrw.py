@@ -1,0 +1,124 @@
+from __future__ import annotations
+
+import networkx as nx
+import numpy as np
+import pytest
+import shapely
+from scipy.sparse import csr_matrix
+from scipy.sparse.linalg import expm_multiply
+
+from qiskit_astar import SCENARIOS, build_graph, generate_scenario, plan
+from qiskit_astar.backends import get_backend
+from qiskit_astar.circuits.cqrw import CQRWConfig, CQRWModel, cqrw_template, even_y_paulis
+
+
+@pytest.fixture(scope="module")
+def model():
+    return CQRWModel(build_graph(generate_scenario("20-30", seed=0)), CQRWConfig())
+
+
+def test_aer_equals_the_exact_product_formula_on_every_node(model):
+    rows = model.rows(np.arange(model.graph.num_nodes))
+    aer = get_backend("aer", no_disk_cache=True)
+    probs = aer.probabilities(model.template, rows).values
+    assert aer.usage.jobs == 1
+    np.testing.assert_allclose(probs, model.product_formula_probabilities(rows), atol=1e-8)
+    np.testing.assert_allclose(probs.sum(axis=1), 1, atol=1e-10)
+
+
+def test_hamiltonian_hermitian_and_ideal_walk_matches_expm_multiply(model):
+    nodes = np.arange(0, model.graph.num_nodes, 7)
+    hams, _ = model.hamiltonians(nodes)
+    np.testing.assert_array_equal(hams, hams.transpose(0, 2, 1))
+    ideal = model.ideal_probabilities(model.rows(nodes))
+    start = np.eye(model.size)[0].astype(complex)
+    for h, p in zip(hams, ideal, strict=True):
+        ref = np.abs(expm_multiply(-1j * model.config.time * csr_matrix(h), start)) ** 2
+        np.testing.assert_allclose(p, ref, atol=1e-12)
+    np.testing.assert_allclose(ideal.sum(axis=1), 1, atol=1e-12)
+
+
+def test_laplacian_weights_follow_eq_29(model):
+    g, cfg = model.graph, model.config
+    node = 40
+    hams, (loc,) = model.hamiltonians([node])
+    lap = -hams[0] / cfg.gamma
+    np.testing.assert_allclose(lap.sum(axis=1), 0, atol=1e-12)  # L = D - A has zero row sums
+    i, j = np.argwhere(np.triu(-lap, 1) > 0)[0]
+    u, v = loc[i], loc[j]
+    dist = np.hypot(*(g.points[u] - g.points[v]))
+    dg = g.distances_to_goal([u, v])
+    infl = model._influence[[u, v]]
+    expected = (1 + cfg.beta * abs(dg[0] - dg[1]) / dist) / (1 + cfg.lam * infl.sum() / 2) / dist
+    assert -lap[i, j] == pytest.approx(expected)
+
+
+def test_local_subgraph_is_the_nearest_by_hops(model):
+    g = model.graph
+    G = g.to_networkx()
+    for node in (0, 55, g.start):
+        loc = model.local_nodes(node)
+        assert loc[0] == node and len(loc) == 16 and len(set(loc.tolist())) == 16
+        hops = nx.single_source_shortest_path_length(G, node)
+        worst_in = max(hops[int(v)] for v in loc)
+        assert sum(1 for h in hops.values() if h < worst_in) <= 16  # no closer node left out
+
+
+def test_aer_shots_within_five_standard_errors(model):
+    rows = model.rows(np.arange(30))
+    est = get_backend("aer-shots", shots=8000, seed=2).probabilities(model.template, rows)
+    true = model.product_formula_probabilities(rows)
+    big = true * 8000 >= 20
+    z = np.abs(est.values - true)[big] / np.sqrt(true * (1 - true) / 8000)[big]
+    assert z.max() < 5
+
+
+@pytest.mark.parametrize("name", sorted(SCENARIOS))
+def test_defaults_keep_trotter_error_below_one_percent(name):
+    env = generate_scenario(name, seed=0)
+    r = plan(env, planner="cqrw", options={"backend": "exact"})
+    assert r.extra["trotter_error"] <= 0.01
+    g = build_graph(env)
+    pts = np.asarray(r.path)
+    segs = shapely.linestrings(np.stack((pts[:-1], pts[1:]), axis=1))
+    assert not shapely.intersects(segs, env.union).any()  # collision-free
+    assert r.length >= r.optimal_length - 1e-9 and r.optimal_length == pytest.approx(g.optimal_length())
+
+
+def test_cqrw_plan_on_aer_counts_jobs():
+    r = plan(generate_scenario("20-17", seed=1), planner="cqrw", options={"backend": "aer"})
+    assert r.jobs == 1 and r.circuits == r.heuristic_evaluations - 1  # the goal needs no circuit
+    lazy = plan(generate_scenario("20-17", seed=1), planner="cqrw", eager=False,
+                options={"backend": "exact"})
+    assert lazy.heuristic_batches > 1 and lazy.length == pytest.approx(r.length)
+
+
+def test_shot_floor_keeps_h_finite():
+    g = build_graph(generate_scenario("20-17", seed=0))
+    from qiskit_astar.heuristics import CQRWHeuristic
+
+    h = CQRWHeuristic(g, backend="aer-shots", shots=64)
+    values = h.evaluate(range(g.num_nodes))
+    assert np.isfinite(values).all() and values[g.goal] == 0
+    assert values.max() <= 0.2 * 2 * 64 + 0.8 * g.distances_to_goal().max() + 1e-9
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "match"),
+    [({"qubits": 0}, r"CQRWConfig.qubits must be an integer in \[1, 8\], got 0"),
+     ({"qubits": 9}, r"CQRWConfig.qubits must be an integer in \[1, 8\], got 9"),
+     ({"time": 0}, r"CQRWConfig.time must be > 0, got 0"),
+     ({"time": -1.0}, r"CQRWConfig.time must be > 0, got -1.0"),
+     ({"steps": 0}, r"CQRWConfig.steps must be an integer >= 1, got 0"),
+     ({"formula": "rk4"}, r"CQRWConfig.formula must be one of lie, suzuki2, got 'rk4'"),
+     ({"alpha": 2}, r"CQRWConfig.alpha must be in \[0, 1\], got 2")],
+)
+def test_bad_settings(kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        CQRWConfig(**kwargs)
+
+
+def test_template_shape():
+    assert len(even_y_paulis(4)) == 135  # real symmetric 16x16: 136 strings, identity dropped
+    qc = cqrw_template(4, 2, "lie")
+    assert qc.num_qubits == 4 and qc.num_parameters == 135
