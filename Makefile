@@ -14,8 +14,9 @@ $(STAMP): pyproject.toml
 
 demo: $(STAMP)
 	mkdir -p $(OUT)
-	$(VENV)/bin/qiskit-astar plan --scenario 30-35 --seed 0 --planner euclidean,influence,qaoa --backend aer \
-		--plot $(OUT)/plan-30-35.png
+	$(VENV)/bin/qiskit-astar plan --scenario 30-35 --seed 0 --planner euclidean,influence,qaoa,cqrw \
+		--backend aer --plot $(OUT)/plan-30-35.png
+	$(VENV)/bin/qiskit-astar reproduce --seeds 1 --backend aer --out $(OUT)/reproduction
 
 test: $(STAMP)
 	$(PY) -m pytest

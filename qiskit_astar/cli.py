@@ -110,6 +110,18 @@ def _parser() -> argparse.ArgumentParser:
     ci.add_argument("--json", action="store_true")
     ci.add_argument("--draw", metavar="FILE.png", help="draw the logical template (matplotlib)")
 
+    rp = sub.add_parser("reproduce", help="the paper's experiment: six scenarios x planners x seeds")
+    rp.add_argument("--seeds", type=_positive_int, default=1, help="seeds per scenario (default 1)")
+    rp.add_argument("--scenarios", default=",".join(SCENARIOS), help="comma-separated names")
+    rp.add_argument("--planners", default="influence,euclidean,qaoa,cqrw")
+    rp.add_argument("--backend", default="aer")
+    rp.add_argument("--shots", type=_positive_int)
+    rp.add_argument("--jobs", type=_positive_int, default=1, help="parallel processes (default 1)")
+    rp.add_argument("--out", metavar="DIR", help="write cells, CSV, JSON, Markdown and figures")
+    rp.add_argument("--resume", action="store_true", help="skip cells already in --out")
+    rp.add_argument("--cache-dir", help="cache folder")
+    rp.add_argument("--json", action="store_true", help="print the summary rows as JSON")
+
     bk = sub.add_parser("backends", help="list the backends usable here and why others are not")
     bk.add_argument("--json", action="store_true")
 
@@ -245,6 +257,34 @@ def _cmd_circuits(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_reproduce(args: argparse.Namespace) -> int:
+    from .experiments import ReproductionSettings, markdown_report, reproduce, summarize, write_outputs
+
+    scenarios = tuple(s.strip() for s in args.scenarios.split(",") if s.strip())
+    for name in scenarios:
+        if name not in SCENARIOS:
+            raise ValueError(f"unknown scenario {name!r}; choose one of {', '.join(SCENARIOS)}.")
+    settings = ReproductionSettings(
+        scenarios=scenarios, seeds=tuple(range(args.seeds)),
+        planners=tuple(p.strip() for p in args.planners.split(",")),
+        backend=args.backend, shots=args.shots, cache_dir=args.cache_dir,
+    )
+    if args.resume and not args.out:
+        raise ValueError("--resume needs --out DIR (the folder of an earlier run).")
+    cells = reproduce(settings, out=args.out, jobs=args.jobs, resume=args.resume,
+                      progress=sys.stderr.isatty())
+    rows = summarize(cells, settings.planners)
+    if args.out:
+        write_outputs(cells, settings, args.out)
+    if args.json:
+        print(json.dumps(rows, indent=1))
+    else:
+        print(markdown_report(rows, settings), end="")
+        if args.out:
+            print(f"\nCSV, JSON, Markdown and figures written to {args.out}")
+    return 0
+
+
 def _cmd_backends(args: argparse.Namespace) -> int:
     from .backends import available_backends
 
@@ -264,6 +304,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         "plan": _cmd_plan,
         "scen": _cmd_scen,
         "backends": _cmd_backends,
+        "reproduce": _cmd_reproduce,
         "circuits": _cmd_circuits,
     }
     try:

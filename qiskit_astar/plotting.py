@@ -81,3 +81,56 @@ def save_figure(fig: Figure, path: str | Path) -> None:
 
     fig.savefig(path, dpi=120, bbox_inches="tight")
     plt.close(fig)
+
+
+def plot_reproduction_scene(cell: dict[str, Any]) -> Figure:
+    """One scene of a reproduction (paper Fig. 5-10): the planners' paths over the obstacles."""
+    env = Environment.from_geojson(cell["environment"])
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6.4, 6.4))
+    for ob in env.obstacles:
+        for poly in _polygons(ob):
+            ax.fill(*poly.exterior.xy, color="0.35", alpha=0.8, linewidth=0)
+    for i, (name, r) in enumerate(cell["planners"].items()):
+        xy = np.asarray(r["path"])
+        ax.plot(xy[:, 0], xy[:, 1], "-", color=_COLOURS[i % len(_COLOURS)], linewidth=2,
+                label=f"{name}: {r['length']:.2f}")
+    ax.plot(*env.start, "^", color="green", markersize=10, label="start")
+    ax.plot(*env.goal, "X", color="red", markersize=10, label="goal")
+    xmin, ymin, xmax, ymax = env.bounds
+    ax.set_xlim(xmin, xmax)
+    ax.set_ylim(ymin, ymax)
+    ax.set_aspect("equal")
+    ax.set_title(f"{cell['scenario']} seed {cell['seed']} (density {cell['density']:.1%}); "
+                 f"optimum {next(iter(cell['planners'].values()))['optimal_length']:.2f}")
+    ax.legend(loc="upper left", fontsize=8, framealpha=0.9)
+    return fig  # type: ignore[no-any-return]
+
+
+def plot_summary(rows: Sequence[dict[str, Any]]) -> Figure:
+    """Length ratio to the optimum and time (log scale) per planner and scenario."""
+    import matplotlib.pyplot as plt
+
+    scenarios = list(dict.fromkeys(r["scenario"] for r in rows))
+    planners = list(dict.fromkeys(r["planner"] for r in rows))
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(12, 4.5))
+    width = 0.8 / len(planners)
+    x = np.arange(len(scenarios))
+    for i, name in enumerate(planners):
+        sel = {r["scenario"]: r for r in rows if r["planner"] == name}
+        ratio = [sel[s]["length_mean"] / sel[s]["optimal_length"] for s in scenarios]
+        err = [sel[s]["length_std"] / sel[s]["optimal_length"] for s in scenarios]
+        secs = [max(sel[s]["seconds"], 1e-5) for s in scenarios]
+        a1.bar(x + i * width, ratio, width, yerr=err, label=name, color=_COLOURS[i % len(_COLOURS)])
+        a2.bar(x + i * width, secs, width, label=name, color=_COLOURS[i % len(_COLOURS)])
+    for ax in (a1, a2):
+        ax.set_xticks(x + width * (len(planners) - 1) / 2, scenarios)
+    a1.axhline(1, color="k", linewidth=0.8)
+    a1.set_ylabel("path length / optimum on the graph")
+    a1.set_ylim(0.95, None)
+    a2.set_yscale("log")
+    a2.set_ylabel("seconds per plan (log)")
+    a1.legend(fontsize=8)
+    fig.tight_layout()
+    return fig
