@@ -15,17 +15,22 @@ target (see :mod:`.cache`) and every row is bound to the same transpiled circuit
 from __future__ import annotations
 
 import abc
+import hashlib
+import io
+import json
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 from qiskit import QuantumCircuit
 from qiskit.quantum_info import SparsePauliOp
 
+from .._io import atomic_write_bytes
 from ..exceptions import BackendError
-from .cache import TranspileCache
+from .cache import TranspileCache, template_structure
 
 __all__ = [
     "Backend",
@@ -74,6 +79,10 @@ class Usage:
     """Time spent transpiling or loading transpiled templates."""
     run_seconds: float = 0.0
     """Time spent in jobs (submission to result)."""
+    resumed_jobs: int = 0
+    """Jobs whose results were read from checkpoints instead of being submitted."""
+    qpu_seconds: float = 0.0
+    """Quantum time the service reported for its jobs (``job.usage()``; 0 locally)."""
 
     def to_dict(self) -> dict[str, Any]:
         """A JSON-ready copy."""
@@ -179,7 +188,8 @@ class Backend(abc.ABC):
             raise ValueError(
                 f"probabilities of {template.num_qubits} qubits would not fit in memory."
             )
-        return self._chunked(lambda r: self._probabilities(template, r, exact), rows)
+        key = ["probabilities", template_structure(template)]
+        return self._chunked(lambda r: self._probabilities(template, r, exact), rows, key)
 
     def expectation_values(
         self,
@@ -192,7 +202,8 @@ class Backend(abc.ABC):
         """Values ``(N, K)`` of ``K`` observables on ``template`` bound to each row."""
         rows = _check_rows(template, rows)
         obs = _as_observables(observables, template.num_qubits)
-        return self._chunked(lambda r: self._expectation_values(template, r, obs, exact), rows)
+        key = ["expectation_values", template_structure(template), [str(o) for o in obs]]
+        return self._chunked(lambda r: self._expectation_values(template, r, obs, exact), rows, key)
 
     def transpiled(self, template: QuantumCircuit, *, measured: bool = False) -> QuantumCircuit:
         """The template as this backend runs it (ISA for devices), from the cache when possible."""
@@ -256,6 +267,34 @@ class Backend(abc.ABC):
     def _check_width(self, template: QuantumCircuit) -> None:
         """Raise when the template is wider than the target."""
 
+    checkpoint_dir: Path | None = None
+    """When set, each finished job's results are written here, and a job whose results are
+    already there (same backend, template, observables, rows) is not submitted again."""
+
+    def _checkpointed(
+        self, run: Callable[[np.ndarray], Estimate], rows: np.ndarray, key: list[Any]
+    ) -> Estimate:
+        if self.checkpoint_dir is None:
+            return run(rows)
+        digest = hashlib.sha256(
+            json.dumps([self.name, self.shots, key], default=str).encode() + rows.tobytes()
+        ).hexdigest()[:32]
+        path = Path(self.checkpoint_dir) / f"job-{digest}.npz"
+        if path.exists():
+            try:
+                with np.load(path) as data:
+                    est = Estimate(data["values"], data["stderr"] if "stderr" in data else None)
+                self.usage.resumed_jobs += 1
+                return est
+            except (OSError, ValueError, KeyError):
+                pass  # a damaged checkpoint is recomputed
+        est = run(rows)
+        buf = io.BytesIO()
+        arrays = {"values": est.values} | ({} if est.stderr is None else {"stderr": est.stderr})
+        np.savez(buf, **arrays)
+        atomic_write_bytes(path, buf.getvalue())
+        return est
+
     def _account(self, rows: np.ndarray, seconds: float) -> None:
         self.usage.jobs += 1
         self.usage.pubs += 1
@@ -264,9 +303,14 @@ class Backend(abc.ABC):
         self.usage.shots += len(rows) * (self.shots or 0)
         self.usage.run_seconds += seconds
 
-    def _chunked(self, run: Callable[[np.ndarray], Estimate], rows: np.ndarray) -> Estimate:
+    def _chunked(
+        self,
+        run: Callable[[np.ndarray], Estimate],
+        rows: np.ndarray,
+        key: list[Any],
+    ) -> Estimate:
         size = self.max_rows or len(rows)
-        parts = [run(rows[i : i + size]) for i in range(0, len(rows), size)]
+        parts = [self._checkpointed(run, rows[i : i + size], key) for i in range(0, len(rows), size)]
         if len(parts) == 1:
             return parts[0]
         values = np.concatenate([p.values for p in parts])
