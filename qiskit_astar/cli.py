@@ -85,6 +85,16 @@ def _parser() -> argparse.ArgumentParser:
     q.add_argument("--time", type=float, default=1.0, help="cqrw: walk time T (default 1)")
     q.add_argument("--steps", type=_positive_int, default=3, help="cqrw: Trotter steps N (3)")
     q.add_argument("--formula", default="suzuki2", help="cqrw: lie or suzuki2 (default)")
+    q.add_argument("--preset", choices=("default", "hardware"), default="default",
+                   help="hardware: small circuits for current devices (qiskit_astar.planner.PRESETS)")
+    q.add_argument("--optimization-level", type=int, default=2, help="transpiler level for devices")
+    q.add_argument("--resilience-level", type=int, help="ibm: Estimator resilience level 0-2")
+    q.add_argument("--twirling", action="store_true", help="ibm: gate and measurement twirling")
+    q.add_argument("--dd", metavar="SEQUENCE", help="ibm: dynamical decoupling (XX, XpXm, XY4)")
+    q.add_argument("--session", action="store_true", help="ibm: one Session instead of a Batch")
+    q.add_argument("--run-dir", metavar="DIR", help="write each finished job's results here")
+    q.add_argument("--resume", action="store_true", help="continue the run in --run-dir")
+    q.add_argument("--yes", action="store_true", help="ibm: submit without asking")
     q.add_argument("--no-cache", action="store_true", help="do not read or write cached parameters")
     q.add_argument(
         "--cache-dir", help="cache folder (default $QISKIT_ASTAR_CACHE_DIR or the user cache)"
@@ -107,6 +117,10 @@ def _parser() -> argparse.ArgumentParser:
     ci.add_argument(
         "--optimization-level", type=int, default=2, help="transpiler level (default 2)"
     )
+    ci.add_argument("--preset", choices=("default", "hardware"), default="default",
+                    help="hardware: the small settings of qiskit_astar.planner.PRESETS")
+    ci.add_argument("--all-fakes", action="store_true",
+                    help="report for a set of current fake devices (Heron and Eagle)")
     ci.add_argument("--json", action="store_true")
     ci.add_argument("--draw", metavar="FILE.png", help="draw the logical template (matplotlib)")
 
@@ -146,40 +160,77 @@ def _environment(args: argparse.Namespace) -> Environment:
 
 
 def _quantum_options(planner: str, args: argparse.Namespace) -> dict[str, object]:
+    from pathlib import Path
+
+    from .backends import get_backend
+    from .planner import PRESETS
+
     if planner not in ("qaoa", "cqrw"):
         return {}
-    opts: dict[str, object] = {"backend": args.backend, "shots": args.shots,
-                               "cache_dir": args.cache_dir}
+    backend = get_backend(
+        args.backend, shots=args.shots, cache_dir=args.cache_dir,
+        optimization_level=args.optimization_level, resilience_level=args.resilience_level,
+        twirling=args.twirling, dd=args.dd, session=args.session,
+    )
+    if args.run_dir:
+        backend.checkpoint_dir = Path(args.run_dir) / "jobs"
+    opts: dict[str, object] = {"backend": backend, "cache_dir": args.cache_dir}
     if planner == "qaoa":
         opts.update(p=args.p, cache=not args.no_cache)
     else:
         opts.update(qubits=args.qubits, time=args.time, steps=args.steps, formula=args.formula)
     if args.alpha is not None:
         opts["alpha"] = args.alpha
+    opts.update(PRESETS[args.preset][planner])
     return opts
+
+
+def _confirm_submission(plans: list[dict[str, object]], args: argparse.Namespace) -> None:
+    """Print the job plan of IBM submissions; go on only with --yes or a yes on a terminal."""
+    for jp in plans:
+        print(f"job plan on {jp['backend']} ({jp['device']}): {jp['setup_jobs']} set-up jobs "
+              f"({jp['setup'] or 'none'}), heuristic jobs: {jp['heuristic_jobs']}, 1 PUB each, "
+              f"{jp['rows']} rows x {jp['shots_per_row']} shots; estimated QPU time "
+              f"{jp['estimated_qpu_seconds']:.1f} s (estimated success per shot "
+              f"{jp['estimated_success']:.3g})", file=sys.stderr)
+    if args.yes:
+        return
+    if sys.stdin.isatty():
+        answer = input("submit these jobs to IBM Quantum? [y/N] ").strip().lower()
+        if answer in ("y", "yes"):
+            return
+    raise ValueError("nothing submitted: pass --yes to submit the jobs above.")
 
 
 def _cmd_plan(args: argparse.Namespace) -> int:
     from .planner import plan, references
     from .result import format_table
 
+    from pathlib import Path
+
+    from .planner import job_plan
+
     env = _environment(args)
     if args.save_env:
         env.save_geojson(args.save_env)
+    jobs_dir = Path(args.run_dir, "jobs") if args.run_dir else None
+    if jobs_dir is not None and not args.resume and jobs_dir.exists() and any(jobs_dir.iterdir()):
+        raise ValueError(f"run folder {args.run_dir} holds an earlier run's jobs; pass --resume "
+                         "to continue it, or choose another folder.")
+    if args.resume and not args.run_dir:
+        raise ValueError("--resume needs --run-dir DIR (the folder of the run to continue).")
     config = GraphConfig(kind=GraphKind.parse(args.graph), k=args.k, resolution=args.resolution)
     graph = build_graph(env, config)
     refs = references(graph)
+    names = [name.strip() for name in args.planner.split(",")]
+    options = {name: _quantum_options(name, args) for name in names}
+    if args.backend.startswith("ibm") and any(options.values()):
+        _confirm_submission([job_plan(graph, n, o, eager=args.eager is not False)
+                             for n, o in options.items() if o], args)
     results = [
-        plan(
-            env,
-            planner=name.strip(),
-            graph=graph,
-            bound=args.bound,
-            eager=args.eager,
-            refs=refs,
-            options=_quantum_options(name.strip(), args),
-        )
-        for name in args.planner.split(",")
+        plan(env, planner=name, graph=graph, bound=args.bound, eager=args.eager, refs=refs,
+             options=options[name])
+        for name in names
     ]
     if args.plot:
         from .plotting import plot_plan, save_figure
@@ -216,44 +267,60 @@ def _cmd_scen(args: argparse.Namespace) -> int:
     return 0 if report.matched == report.problems else 1
 
 
+ALL_FAKES = ("FakeFez", "FakeTorino", "FakeMarrakesh", "FakeKingston", "FakeSherbrooke",
+             "FakeBrisbane", "FakeKyiv")
+"""Current Heron (first four) and Eagle devices for ``circuits --all-fakes``."""
+
+
 def _cmd_circuits(args: argparse.Namespace) -> int:
     from .backends import get_backend
     from .backends.resources import template_report
+    from .planner import PRESETS
 
+    graph = build_graph(generate_scenario(args.scenario, seed=0))
+    extra: dict[str, object] = {}
     if args.planner == "qaoa":
         from .circuits.qaoa import QAOAConfig, qaoa_template
 
-        graph = build_graph(generate_scenario(args.scenario, seed=0))
+        opts = {"p": args.p, **PRESETS[args.preset]["qaoa"]}
         slots = int(max(1, np.diff(graph.adjacency.indptr).max()))
-        template = qaoa_template(QAOAConfig(p=args.p).p, slots)
+        template = qaoa_template(QAOAConfig(**opts).p, slots)
     elif args.planner == "cqrw":
-        from .circuits.cqrw import CQRWConfig, cqrw_template
+        from .circuits.cqrw import CQRWConfig, CQRWModel
 
-        cfg = CQRWConfig(qubits=args.qubits, steps=args.steps, formula=args.formula)
-        template = cqrw_template(cfg.qubits, cfg.steps, cfg.formula)
+        opts = {"qubits": args.qubits, "steps": args.steps, "formula": args.formula,
+                **PRESETS[args.preset]["cqrw"]}
+        model = CQRWModel(graph, CQRWConfig(**opts))
+        template = model.template
+        rows = model.rows(np.arange(graph.num_nodes))
+        tvd = 0.5 * np.abs(model.product_formula_probabilities(rows)
+                           - model.ideal_probabilities(rows)).sum(axis=1)
+        extra["trotter_error"] = float(tvd.max())
     else:
         raise ValueError(f"circuits knows the planners qaoa and cqrw, got {args.planner!r}.")
-    backend = (
-        get_backend(args.backend, optimization_level=args.optimization_level)
-        if args.backend
-        else None
-    )
-    report = template_report(template, backend)
+    names = [f"fake:{n}" for n in ALL_FAKES] if args.all_fakes else [args.backend]
+    reports = []
+    for name in names:
+        backend = get_backend(name, optimization_level=args.optimization_level) if name else None
+        reports.append({**template_report(template, backend), **extra, "settings": opts})
     if args.draw:
         fig = template.draw(output="mpl", fold=60)
         fig.savefig(args.draw, dpi=80, bbox_inches="tight")
     if args.json:
-        print(json.dumps(report, indent=1))
-    else:
-        for part in ("logical", "transpiled"):
-            if part in report:
-                c = report[part]
-                where = report.get("backend", "") if part == "transpiled" else ""
-                print(
-                    f"{part:<10} {where:<16} qubits {c['qubits']:>3}  depth {c['depth']:>5}  "
-                    f"2q gates {c['two_qubit_gates']:>5}  2q depth {c['two_qubit_depth']:>5}  "
-                    f"parameters {c['parameters']}"
-                )
+        print(json.dumps(reports if args.all_fakes else reports[0], indent=1))
+        return 0
+    print(f"{args.planner} {opts}" + (f", Trotter error {extra['trotter_error']:.4f} (max TVD "
+                                      f"on {args.scenario})" if extra else ""))
+    for i, report in enumerate(reports):
+        parts = ["logical"] if i == 0 else []
+        parts += ["transpiled"] if "transpiled" in report else []
+        for part in parts:
+            c = report[part]
+            where = c.get("device", "") if part == "transpiled" else ""
+            success = f"  est. success {c['estimated_success']:.3g}" if "estimated_success" in c else ""
+            print(f"{part:<10} {where:<16} qubits {c['qubits']:>3}  depth {c['depth']:>5}  "
+                  f"2q gates {c['two_qubit_gates']:>5}  2q depth {c['two_qubit_depth']:>5}  "
+                  f"parameters {c['parameters']}{success}")
     return 0
 
 

@@ -208,6 +208,9 @@ def _backend_stats(backend: Backend) -> dict[str, Any]:
         "transpile_cache_hits": u.cache_hits,
         "transpile_seconds": u.transpile_seconds,
         "run_seconds": u.run_seconds,
+        "resumed_jobs": u.resumed_jobs,
+        "qpu_seconds": u.qpu_seconds,
+        "backend_settings": backend.describe(),
     }
 
 

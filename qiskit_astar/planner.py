@@ -14,7 +14,7 @@ from .heuristics import CLASSICAL_HEURISTICS, CQRWHeuristic, Heuristic, QAOAHeur
 from .result import PlanResult, Timings
 from .search import astar
 
-__all__ = ["PLANNERS", "References", "make_heuristic", "plan", "references"]
+__all__ = ["PLANNERS", "PRESETS", "References", "job_plan", "make_heuristic", "plan", "references"]
 
 HeuristicFactory = Callable[..., Heuristic]
 
@@ -24,6 +24,20 @@ PLANNERS: dict[str, HeuristicFactory] = {
     "cqrw": CQRWHeuristic,
 }
 """Planner (heuristic) names and their factories ``factory(graph, **options)``."""
+
+
+PRESETS: dict[str, dict[str, dict[str, Any]]] = {
+    "default": {"qaoa": {}, "cqrw": {}},
+    "hardware": {
+        # The 8-qubit QAOA model needs 254 CX for its diagonal at any p: p = 1 is all that
+        # can be cut. Its estimated success on current devices stays low (qiskit-astar circuits).
+        "qaoa": {"p": 1},
+        # Four local nodes, one Lie-Trotter step: 7 two-qubit gates on FakeFez, estimated
+        # success about 0.97, at a Trotter error (max TVD) of 0.014 on 30-35 seed 0.
+        "cqrw": {"qubits": 2, "steps": 1, "formula": "lie"},
+    },
+}
+"""Named settings of the quantum planners; ``hardware`` keeps ISA circuits small."""
 
 
 def make_heuristic(name: str, graph: Graph, **options: Any) -> Heuristic:
@@ -137,3 +151,56 @@ def plan(
         extra=extra,
         **counts,
     )
+
+
+def job_plan(
+    graph: Graph, planner: str, options: dict[str, Any], *, eager: bool = True
+) -> dict[str, Any]:
+    """What a quantum plan will submit, and an estimate of its QPU time, before it runs.
+
+    QPU seconds = rows x shots x (the ISA circuit's duration + the device's repetition delay),
+    from the device's own timing data; service overheads come on top.
+    """
+    from .backends import Backend
+    from .backends.resources import device_report
+
+    backend = options["backend"]
+    if not isinstance(backend, Backend) or not hasattr(backend, "device"):
+        raise ValueError("job_plan needs a device backend object (fake:NAME or ibm[:NAME]).")
+    if planner == "qaoa":
+        from .circuits.qaoa import QAOAConfig, QAOAModel
+
+        template = QAOAModel(graph, QAOAConfig(p=options.get("p", 1))).template
+        from .optimize import optimize_qaoa
+
+        maxiter = optimize_qaoa.__kwdefaults__["maxiter"]
+        setup = {"jobs": maxiter, "rows": maxiter, "why": "COBYLA on the start node (at most)"}
+    elif planner == "cqrw":
+        from .circuits.cqrw import CQRWConfig, CQRWModel
+
+        keys = ("qubits", "gamma", "time", "steps", "formula", "beta", "lam", "alpha")
+        template = CQRWModel(graph, CQRWConfig(**{k: options[k] for k in keys if k in options})).template
+        setup = {"jobs": 0, "rows": 0, "why": ""}
+    else:
+        raise ValueError(f"job_plan is for quantum planners, got {planner!r}.")
+    report = device_report(template, backend)
+    rows = max(len(graph.reachable) - 1, 0) if eager else None
+    shots = int(backend.shots or 0)
+    heuristic_jobs = 1 if eager else None
+    if eager and backend.max_rows:
+        heuristic_jobs = -(-rows // backend.max_rows)  # type: ignore[operator]
+    total_rows = setup["rows"] + (rows or 0)
+    return {
+        "backend": backend.name,
+        "device": report["device"],
+        "setup_jobs": setup["jobs"],
+        "setup": setup["why"],
+        "heuristic_jobs": heuristic_jobs if eager else "one per expansion (not known in advance)",
+        "pubs_per_job": 1,
+        "rows": total_rows,
+        "shots_per_row": shots,
+        "shot_seconds": report["shot_seconds"],
+        "estimated_qpu_seconds": total_rows * shots * report["shot_seconds"],
+        "estimated_success": report["estimated_success"],
+        "two_qubit_gates": report["two_qubit_gates"],
+    }

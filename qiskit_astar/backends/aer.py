@@ -33,7 +33,7 @@ _OPTIONS = {"runtime_parameter_bind_enable": True, "fusion_enable": False}
 class _AerBase(Backend):
     def __init__(self, *, device: str = "CPU", cache: TranspileCache | None = None) -> None:
         super().__init__(cache=cache)
-        self.device = device
+        self.simulator_device = device  # "CPU" or "GPU"
         self._sim = AerSimulator(method="statevector", device=device, **_OPTIONS)
 
     def _target_key(self) -> dict[str, Any]:
@@ -44,7 +44,7 @@ class _AerBase(Backend):
         return transpile(circuit, backend=self._sim, optimization_level=1, seed_transpiler=0)
 
     def describe(self) -> dict[str, Any]:
-        return {**super().describe(), "device": self.device, "aer": qiskit_aer.__version__}
+        return {**super().describe(), "device": self.simulator_device, "aer": qiskit_aer.__version__}
 
 
 class AerBackend(_AerBase):

@@ -161,9 +161,14 @@ class _RuntimeBackend(Backend):
     def _run(self, primitive: Any, pubs: list[Any]) -> Any:
         job = primitive.run(pubs)
         try:
-            return job.result()
+            result = job.result()
         except Exception as exc:
             raise BackendError(f"job {job.job_id()} on {self.name} failed: {exc}") from exc
+        try:
+            self.usage.qpu_seconds += float(job.usage())  # the service's own count
+        except Exception:  # local testing mode has no usage
+            pass
+        return result
 
     def _probabilities(
         self, template: QuantumCircuit, rows: np.ndarray, exact: ExactFn | None
