@@ -1,0 +1,40 @@
+"""Suite-wide options and fixtures (tests, doctests and the example notebooks)."""
+
+from __future__ import annotations
+
+import os
+import tempfile
+
+import pytest
+
+
+def pytest_addoption(parser: pytest.Parser) -> None:
+    parser.addoption("--runslow", action="store_true", default=False, help="run slow tests")
+
+
+def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
+    if config.getoption("--runslow"):
+        return
+    skip = pytest.mark.skip(reason="slow: run with --runslow")
+    for item in items:
+        if "slow" in item.keywords:
+            item.add_marker(skip)
+
+
+def pytest_configure(config: pytest.Config) -> None:
+    """Keep the suite's transpile and parameter caches out of the user's cache folder; the
+    notebook kernels inherit the variable too."""
+    config._qiskit_astar_cache = tempfile.TemporaryDirectory(prefix="qiskit-astar-tests-")
+    config._qiskit_astar_old_cache = os.environ.get("QISKIT_ASTAR_CACHE_DIR")
+    os.environ["QISKIT_ASTAR_CACHE_DIR"] = config._qiskit_astar_cache.name
+
+
+def pytest_unconfigure(config: pytest.Config) -> None:
+    old = getattr(config, "_qiskit_astar_old_cache", None)
+    if old is None:
+        os.environ.pop("QISKIT_ASTAR_CACHE_DIR", None)
+    else:
+        os.environ["QISKIT_ASTAR_CACHE_DIR"] = old
+    cache = getattr(config, "_qiskit_astar_cache", None)
+    if cache is not None:
+        cache.cleanup()
