@@ -9,10 +9,12 @@ import pytest
 
 
 def pytest_addoption(parser: pytest.Parser) -> None:
+    """``--runslow`` runs the tests marked slow."""
     parser.addoption("--runslow", action="store_true", default=False, help="run slow tests")
 
 
 def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
+    """Skip slow tests unless ``--runslow``."""
     if config.getoption("--runslow"):
         return
     skip = pytest.mark.skip(reason="slow: run with --runslow")
@@ -23,13 +25,15 @@ def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item
 
 def pytest_configure(config: pytest.Config) -> None:
     """Keep the suite's transpile and parameter caches out of the user's cache folder; the
-    notebook kernels inherit the variable too."""
+    notebook kernels inherit the variable too.
+    """
     config._qiskit_astar_cache = tempfile.TemporaryDirectory(prefix="qiskit-astar-tests-")
     config._qiskit_astar_old_cache = os.environ.get("QISKIT_ASTAR_CACHE_DIR")
     os.environ["QISKIT_ASTAR_CACHE_DIR"] = config._qiskit_astar_cache.name
 
 
 def pytest_unconfigure(config: pytest.Config) -> None:
+    """Restore the cache variable and remove the temporary cache."""
     old = getattr(config, "_qiskit_astar_old_cache", None)
     if old is None:
         os.environ.pop("QISKIT_ASTAR_CACHE_DIR", None)

@@ -57,14 +57,10 @@ def main():
     sh.expectation_values(qc, rows, Z8)
     shots_s = (time.perf_counter() - t) / len(rows)
     print(f"{'path':<42} {'ms/row':>9} {'ratio':>8}")
-    print(
-        f"{'aer batched (1 job, ' + str(len(rows)) + ' rows)':<42} {batched_s * 1e3:>9.3f} {1:>7.1f}x"
-    )
+    print(f"{'aer batched (1 job, ' + str(len(rows)) + ' rows)':<42} {batched_s * 1e3:>9.3f} {1:>7.1f}x")
     print(f"{'aer one job per row':<42} {single_s * 1e3:>9.3f} {single_s / batched_s:>7.1f}x")
     print(f"{'qiskit StatevectorEstimator':<42} {sv_s * 1e3:>9.3f} {sv_s / batched_s:>7.1f}x")
-    print(
-        f"{'aer-shots batched, 1024 shots':<42} {shots_s * 1e3:>9.3f} {shots_s / batched_s:>7.1f}x"
-    )
+    print(f"{'aer-shots batched, 1024 shots':<42} {shots_s * 1e3:>9.3f} {shots_s / batched_s:>7.1f}x")
 
 
 if __name__ == "__main__":

@@ -73,8 +73,11 @@ def main():
     env = generate_scenario(args.scenario, seed=0)
     graph = build_graph(env)
     runs = []
-    for label, backend, eager in (("exact (ideal walk)", "exact", True), ("aer, eager", "aer", True),
-                                  ("aer-shots 1024, eager", "aer-shots", True)):
+    for label, backend, eager in (
+        ("exact (ideal walk)", "exact", True),
+        ("aer, eager", "aer", True),
+        ("aer-shots 1024, eager", "aer-shots", True),
+    ):
         r = plan(env, planner="cqrw", graph=graph, eager=eager, options={"backend": backend})
         runs.append((label, r, r.seconds.heuristic + r.seconds.search))
     naive = NaiveCQRW(graph)
@@ -94,18 +97,28 @@ def main():
         res_cost = lazy.length
         naive_label = f"naive (extrap. {len(sample)}->{calls})"
     aer_s = runs[1][2]
-    print(f"CQRW-A* on {args.scenario} seed 0; paper: 515.52 s. Seconds are heuristic + search "
-          "(graph and reference optima excluded).")
-    print(f"{'run':<26} {'seconds':>8} {'jobs':>5} {'circuits':>8} {'length':>8} {'optimal':>8} "
-          f"{'trotter':>8} {'naive/this':>10}")
+    print(
+        f"CQRW-A* on {args.scenario} seed 0; paper: 515.52 s. Seconds are heuristic + search "
+        "(graph and reference optima excluded)."
+    )
+    print(
+        f"{'run':<26} {'seconds':>8} {'jobs':>5} {'circuits':>8} {'length':>8} {'optimal':>8} "
+        f"{'trotter':>8} {'naive/this':>10}"
+    )
     for label, r, s in runs:
-        print(f"{label:<26} {s:>8.3f} {r.jobs:>5} {r.circuits:>8} {r.length:>8.3f} "
-              f"{r.optimal_length:>8.3f} {r.extra['trotter_error']:>8.4f} {naive_s / s:>9.1f}x")
-    print(f"{naive_label:<26} {naive_s:>8.3f} {calls:>5} {calls:>8} "
-          f"{res_cost:>8.3f} {runs[0][1].optimal_length:>8.3f} {'':>8} {1:>9.1f}x")
-    print(f"aer / exact: {aer_s / runs[0][2]:.1f}x slower; per heuristic call: batched aer "
-          f"{aer_s / max(runs[1][1].circuits, 1) * 1e3:.2f} ms, naive {naive_s / calls * 1e3:.1f} ms "
-          f"({naive_s / calls / (aer_s / max(runs[1][1].circuits, 1)):.0f}x)")
+        print(
+            f"{label:<26} {s:>8.3f} {r.jobs:>5} {r.circuits:>8} {r.length:>8.3f} "
+            f"{r.optimal_length:>8.3f} {r.extra['trotter_error']:>8.4f} {naive_s / s:>9.1f}x"
+        )
+    print(
+        f"{naive_label:<26} {naive_s:>8.3f} {calls:>5} {calls:>8} "
+        f"{res_cost:>8.3f} {runs[0][1].optimal_length:>8.3f} {'':>8} {1:>9.1f}x"
+    )
+    print(
+        f"aer / exact: {aer_s / runs[0][2]:.1f}x slower; per heuristic call: batched aer "
+        f"{aer_s / max(runs[1][1].circuits, 1) * 1e3:.2f} ms, naive {naive_s / calls * 1e3:.1f} ms "
+        f"({naive_s / calls / (aer_s / max(runs[1][1].circuits, 1)):.0f}x)"
+    )
 
 
 if __name__ == "__main__":

@@ -27,21 +27,31 @@ from bench_qaoa import NaiveQAOA  # noqa: E402
 
 
 def timed_plan(env, graph, planner, backend, shots=None):
-    r = plan(env, planner=planner, graph=graph,
-             options={"backend": backend, "shots": shots, "cache_dir": tempfile.mkdtemp()})
+    r = plan(
+        env,
+        planner=planner,
+        graph=graph,
+        options={"backend": backend, "shots": shots, "cache_dir": tempfile.mkdtemp()},
+    )
     return r.seconds.total - r.seconds.reference, r
 
 
 def naive_seconds(env, graph, planner, calls_sample):
-    lazy = plan(env, planner=planner, graph=graph, eager=False,
-                options={"backend": "exact", "cache_dir": tempfile.mkdtemp()})
+    lazy = plan(
+        env,
+        planner=planner,
+        graph=graph,
+        eager=False,
+        options={"backend": "exact", "cache_dir": tempfile.mkdtemp()},
+    )
     if planner == "qaoa":
         h = QAOAHeuristic(graph, backend="exact", cache_dir=tempfile.mkdtemp())
         naive = NaiveQAOA(graph, h.parameters, h.config)
     else:
         naive = NaiveCQRW(graph)
-    sample = [n for n in dict.fromkeys([*lazy.path_nodes, *range(graph.num_nodes)])
-              if n != graph.goal][:calls_sample]
+    sample = [n for n in dict.fromkeys([*lazy.path_nodes, *range(graph.num_nodes)]) if n != graph.goal][
+        :calls_sample
+    ]
     t = time.perf_counter()
     naive.evaluate(sample)
     return (time.perf_counter() - t) / len(sample) * lazy.heuristic_evaluations, lazy
@@ -54,25 +64,36 @@ def main():
     env = generate_scenario("30-35", seed=0)
     graph = build_graph(env)
     print("30-35 seed 0: seconds per plan (reference optima excluded), cold caches")
-    print(f"{'planner':<8} {'exact':>8} {'aer':>8} {'aer-shots':>10} {'naive*':>9} "
-          f"{'aer/exact':>10} {'shots/aer':>10} {'naive/aer':>10}")
+    print(
+        f"{'planner':<8} {'exact':>8} {'aer':>8} {'aer-shots':>10} {'naive*':>9} "
+        f"{'aer/exact':>10} {'shots/aer':>10} {'naive/aer':>10}"
+    )
     for planner in ("qaoa", "cqrw"):
         exact_s, _ = timed_plan(env, graph, planner, "exact")
         aer_s, _ = timed_plan(env, graph, planner, "aer")
         shots_s, _ = timed_plan(env, graph, planner, "aer-shots", 1024)
         naive_s, _ = naive_seconds(env, graph, planner, args.naive_calls)
-        print(f"{planner:<8} {exact_s:>8.3f} {aer_s:>8.3f} {shots_s:>10.3f} {naive_s:>9.1f} "
-              f"{aer_s / exact_s:>9.1f}x {shots_s / aer_s:>9.1f}x {naive_s / aer_s:>9.1f}x")
+        print(
+            f"{planner:<8} {exact_s:>8.3f} {aer_s:>8.3f} {shots_s:>10.3f} {naive_s:>9.1f} "
+            f"{aer_s / exact_s:>9.1f}x {shots_s / aer_s:>9.1f}x {naive_s / aer_s:>9.1f}x"
+        )
     print(f"* naive: {args.naive_calls} calls timed, extrapolated to the lazy search's calls")
     t = time.perf_counter()
-    cells = reproduce(ReproductionSettings(scenarios=tuple(
-        ["20-17", "20-30", "20-35", "30-17", "30-30", "30-35"]), seeds=(0,), backend="aer",
-        cache_dir=tempfile.mkdtemp()))
+    cells = reproduce(
+        ReproductionSettings(
+            scenarios=tuple(["20-17", "20-30", "20-35", "30-17", "30-30", "30-35"]),
+            seeds=(0,),
+            backend="aer",
+            cache_dir=tempfile.mkdtemp(),
+        )
+    )
     wall = time.perf_counter() - t
     quantum = sum(c["planners"][p]["seconds"] for c in cells for p in ("qaoa", "cqrw"))
-    print(f"reproduction, 6 scenarios x 1 seed on aer: {wall:.1f} s wall; quantum planners "
-          f"{quantum:.1f} s against the paper's {PAPER_QUANTUM_SECONDS} s: "
-          f"{PAPER_QUANTUM_SECONDS / quantum:.0f}x faster")
+    print(
+        f"reproduction, 6 scenarios x 1 seed on aer: {wall:.1f} s wall; quantum planners "
+        f"{quantum:.1f} s against the paper's {PAPER_QUANTUM_SECONDS} s: "
+        f"{PAPER_QUANTUM_SECONDS / quantum:.0f}x faster"
+    )
 
 
 if __name__ == "__main__":

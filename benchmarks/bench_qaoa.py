@@ -71,7 +71,11 @@ def main():
         r = plan(env, planner="qaoa", graph=graph, eager=eager, options=opts)
         rows.append((label, r))
     cold_eager = plan(
-        env, planner="qaoa", graph=graph, eager=True, options={**opts, "cache_dir": tempfile.mkdtemp()}
+        env,
+        planner="qaoa",
+        graph=graph,
+        eager=True,
+        options={**opts, "cache_dir": tempfile.mkdtemp()},
     )
     rows.insert(1, ("cold cache, eager", cold_eager))
     h = QAOAHeuristic(graph, **opts)
@@ -85,8 +89,7 @@ def main():
     assert abs(res.cost - ref.length) < 1e-9, (res.cost, ref.length)
     print(f"QAOA-A* on {args.scenario} seed 0, backend {args.backend}; paper: 169.69 s")
     print(
-        f"{'run':<22} {'seconds':>8} {'jobs':>6} {'circuits':>9} {'length':>8} {'optimal':>8} "
-        f"{'vs naive':>9}"
+        f"{'run':<22} {'seconds':>8} {'jobs':>6} {'circuits':>9} {'length':>8} {'optimal':>8} {'vs naive':>9}"
     )
     for label, r in rows:
         print(

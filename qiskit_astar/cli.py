@@ -75,9 +75,7 @@ def _parser() -> argparse.ArgumentParser:
         help="evaluate the new neighbours of each expanded node in one batch",
     )
     q = pl.add_argument_group("quantum planners (qaoa, cqrw)")
-    q.add_argument(
-        "--backend", default="aer", help="exact, aer (default), aer-shots, fake:NAME, ibm[:NAME]"
-    )
+    q.add_argument("--backend", default="aer", help="exact, aer (default), aer-shots, fake:NAME, ibm[:NAME]")
     q.add_argument("--shots", type=_positive_int, help="shots per circuit on sampling backends")
     q.add_argument("--p", type=_positive_int, default=1, help="QAOA layers (default 1)")
     q.add_argument("--alpha", type=float, help="weight of the quantum term (qaoa 0.1, cqrw 0.2)")
@@ -85,8 +83,12 @@ def _parser() -> argparse.ArgumentParser:
     q.add_argument("--time", type=float, default=1.0, help="cqrw: walk time T (default 1)")
     q.add_argument("--steps", type=_positive_int, default=3, help="cqrw: Trotter steps N (3)")
     q.add_argument("--formula", default="suzuki2", help="cqrw: lie or suzuki2 (default)")
-    q.add_argument("--preset", choices=("default", "hardware"), default="default",
-                   help="hardware: small circuits for current devices (qiskit_astar.planner.PRESETS)")
+    q.add_argument(
+        "--preset",
+        choices=("default", "hardware"),
+        default="default",
+        help="hardware: small circuits for current devices (qiskit_astar.planner.PRESETS)",
+    )
     q.add_argument("--optimization-level", type=int, default=2, help="transpiler level for devices")
     q.add_argument("--resilience-level", type=int, help="ibm: Estimator resilience level 0-2")
     q.add_argument("--twirling", action="store_true", help="ibm: gate and measurement twirling")
@@ -96,17 +98,13 @@ def _parser() -> argparse.ArgumentParser:
     q.add_argument("--resume", action="store_true", help="continue the run in --run-dir")
     q.add_argument("--yes", action="store_true", help="ibm: submit without asking")
     q.add_argument("--no-cache", action="store_true", help="do not read or write cached parameters")
-    q.add_argument(
-        "--cache-dir", help="cache folder (default $QISKIT_ASTAR_CACHE_DIR or the user cache)"
-    )
+    q.add_argument("--cache-dir", help="cache folder (default $QISKIT_ASTAR_CACHE_DIR or the user cache)")
     pl.add_argument("--json", action="store_true", help="print JSON (a list for several planners)")
     pl.add_argument("--plot", metavar="FILE.png", help="write a figure of the paths")
     pl.add_argument("--show-graph", action="store_true", help="draw the graph's edges in --plot")
     pl.add_argument("--save-env", metavar="FILE.geojson", help="write the environment as GeoJSON")
 
-    ci = sub.add_parser(
-        "circuits", help="resource counts of a planner's template (logical and ISA)"
-    )
+    ci = sub.add_parser("circuits", help="resource counts of a planner's template (logical and ISA)")
     ci.add_argument("--planner", default="qaoa", help="qaoa or cqrw")
     ci.add_argument("--scenario", default="30-35", help="scenario whose graph sizes the template")
     ci.add_argument("--backend", help="also transpile for this backend (e.g. fake:FakeFez)")
@@ -114,13 +112,18 @@ def _parser() -> argparse.ArgumentParser:
     ci.add_argument("--qubits", type=_positive_int, default=4, help="cqrw qubits (default 4)")
     ci.add_argument("--steps", type=_positive_int, default=3, help="cqrw Trotter steps (3)")
     ci.add_argument("--formula", default="suzuki2", help="cqrw: lie or suzuki2 (default)")
+    ci.add_argument("--optimization-level", type=int, default=2, help="transpiler level (default 2)")
     ci.add_argument(
-        "--optimization-level", type=int, default=2, help="transpiler level (default 2)"
+        "--preset",
+        choices=("default", "hardware"),
+        default="default",
+        help="hardware: the small settings of qiskit_astar.planner.PRESETS",
     )
-    ci.add_argument("--preset", choices=("default", "hardware"), default="default",
-                    help="hardware: the small settings of qiskit_astar.planner.PRESETS")
-    ci.add_argument("--all-fakes", action="store_true",
-                    help="report for a set of current fake devices (Heron and Eagle)")
+    ci.add_argument(
+        "--all-fakes",
+        action="store_true",
+        help="report for a set of current fake devices (Heron and Eagle)",
+    )
     ci.add_argument("--json", action="store_true")
     ci.add_argument("--draw", metavar="FILE.png", help="draw the logical template (matplotlib)")
 
@@ -168,9 +171,14 @@ def _quantum_options(planner: str, args: argparse.Namespace) -> dict[str, object
     if planner not in ("qaoa", "cqrw"):
         return {}
     backend = get_backend(
-        args.backend, shots=args.shots, cache_dir=args.cache_dir,
-        optimization_level=args.optimization_level, resilience_level=args.resilience_level,
-        twirling=args.twirling, dd=args.dd, session=args.session,
+        args.backend,
+        shots=args.shots,
+        cache_dir=args.cache_dir,
+        optimization_level=args.optimization_level,
+        resilience_level=args.resilience_level,
+        twirling=args.twirling,
+        dd=args.dd,
+        session=args.session,
     )
     if args.run_dir:
         backend.checkpoint_dir = Path(args.run_dir) / "jobs"
@@ -188,11 +196,14 @@ def _quantum_options(planner: str, args: argparse.Namespace) -> dict[str, object
 def _confirm_submission(plans: list[dict[str, object]], args: argparse.Namespace) -> None:
     """Print the job plan of IBM submissions; go on only with --yes or a yes on a terminal."""
     for jp in plans:
-        print(f"job plan on {jp['backend']} ({jp['device']}): {jp['setup_jobs']} set-up jobs "
-              f"({jp['setup'] or 'none'}), heuristic jobs: {jp['heuristic_jobs']}, 1 PUB each, "
-              f"{jp['rows']} rows x {jp['shots_per_row']} shots; estimated QPU time "
-              f"{jp['estimated_qpu_seconds']:.1f} s (estimated success per shot "
-              f"{jp['estimated_success']:.3g})", file=sys.stderr)
+        print(
+            f"job plan on {jp['backend']} ({jp['device']}): {jp['setup_jobs']} set-up jobs "
+            f"({jp['setup'] or 'none'}), heuristic jobs: {jp['heuristic_jobs']}, 1 PUB each, "
+            f"{jp['rows']} rows x {jp['shots_per_row']} shots; estimated QPU time "
+            f"{jp['estimated_qpu_seconds']:.1f} s (estimated success per shot "
+            f"{jp['estimated_success']:.3g})",
+            file=sys.stderr,
+        )
     if args.yes:
         return
     if sys.stdin.isatty():
@@ -203,20 +214,20 @@ def _confirm_submission(plans: list[dict[str, object]], args: argparse.Namespace
 
 
 def _cmd_plan(args: argparse.Namespace) -> int:
-    from .planner import plan, references
-    from .result import format_table
-
     from pathlib import Path
 
-    from .planner import job_plan
+    from .planner import job_plan, plan, references
+    from .result import format_table
 
     env = _environment(args)
     if args.save_env:
         env.save_geojson(args.save_env)
     jobs_dir = Path(args.run_dir, "jobs") if args.run_dir else None
     if jobs_dir is not None and not args.resume and jobs_dir.exists() and any(jobs_dir.iterdir()):
-        raise ValueError(f"run folder {args.run_dir} holds an earlier run's jobs; pass --resume "
-                         "to continue it, or choose another folder.")
+        raise ValueError(
+            f"run folder {args.run_dir} holds an earlier run's jobs; pass --resume "
+            "to continue it, or choose another folder."
+        )
     if args.resume and not args.run_dir:
         raise ValueError("--resume needs --run-dir DIR (the folder of the run to continue).")
     config = GraphConfig(kind=GraphKind.parse(args.graph), k=args.k, resolution=args.resolution)
@@ -225,11 +236,20 @@ def _cmd_plan(args: argparse.Namespace) -> int:
     names = [name.strip() for name in args.planner.split(",")]
     options = {name: _quantum_options(name, args) for name in names}
     if args.backend.startswith("ibm") and any(options.values()):
-        _confirm_submission([job_plan(graph, n, o, eager=args.eager is not False)
-                             for n, o in options.items() if o], args)
+        _confirm_submission(
+            [job_plan(graph, n, o, eager=args.eager is not False) for n, o in options.items() if o],
+            args,
+        )
     results = [
-        plan(env, planner=name, graph=graph, bound=args.bound, eager=args.eager, refs=refs,
-             options=options[name])
+        plan(
+            env,
+            planner=name,
+            graph=graph,
+            bound=args.bound,
+            eager=args.eager,
+            refs=refs,
+            options=options[name],
+        )
         for name in names
     ]
     if args.plot:
@@ -267,8 +287,15 @@ def _cmd_scen(args: argparse.Namespace) -> int:
     return 0 if report.matched == report.problems else 1
 
 
-ALL_FAKES = ("FakeFez", "FakeTorino", "FakeMarrakesh", "FakeKingston", "FakeSherbrooke",
-             "FakeBrisbane", "FakeKyiv")
+ALL_FAKES = (
+    "FakeFez",
+    "FakeTorino",
+    "FakeMarrakesh",
+    "FakeKingston",
+    "FakeSherbrooke",
+    "FakeBrisbane",
+    "FakeKyiv",
+)
 """Current Heron (first four) and Eagle devices for ``circuits --all-fakes``."""
 
 
@@ -288,13 +315,18 @@ def _cmd_circuits(args: argparse.Namespace) -> int:
     elif args.planner == "cqrw":
         from .circuits.cqrw import CQRWConfig, CQRWModel
 
-        opts = {"qubits": args.qubits, "steps": args.steps, "formula": args.formula,
-                **PRESETS[args.preset]["cqrw"]}
+        opts = {
+            "qubits": args.qubits,
+            "steps": args.steps,
+            "formula": args.formula,
+            **PRESETS[args.preset]["cqrw"],
+        }
         model = CQRWModel(graph, CQRWConfig(**opts))
         template = model.template
         rows = model.rows(np.arange(graph.num_nodes))
-        tvd = 0.5 * np.abs(model.product_formula_probabilities(rows)
-                           - model.ideal_probabilities(rows)).sum(axis=1)
+        tvd = 0.5 * np.abs(model.product_formula_probabilities(rows) - model.ideal_probabilities(rows)).sum(
+            axis=1
+        )
         extra["trotter_error"] = float(tvd.max())
     else:
         raise ValueError(f"circuits knows the planners qaoa and cqrw, got {args.planner!r}.")
@@ -309,8 +341,10 @@ def _cmd_circuits(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps(reports if args.all_fakes else reports[0], indent=1))
         return 0
-    print(f"{args.planner} {opts}" + (f", Trotter error {extra['trotter_error']:.4f} (max TVD "
-                                      f"on {args.scenario})" if extra else ""))
+    print(
+        f"{args.planner} {opts}"
+        + (f", Trotter error {extra['trotter_error']:.4f} (max TVD on {args.scenario})" if extra else "")
+    )
     for i, report in enumerate(reports):
         parts = ["logical"] if i == 0 else []
         parts += ["transpiled"] if "transpiled" in report else []
@@ -318,28 +352,40 @@ def _cmd_circuits(args: argparse.Namespace) -> int:
             c = report[part]
             where = c.get("device", "") if part == "transpiled" else ""
             success = f"  est. success {c['estimated_success']:.3g}" if "estimated_success" in c else ""
-            print(f"{part:<10} {where:<16} qubits {c['qubits']:>3}  depth {c['depth']:>5}  "
-                  f"2q gates {c['two_qubit_gates']:>5}  2q depth {c['two_qubit_depth']:>5}  "
-                  f"parameters {c['parameters']}{success}")
+            print(
+                f"{part:<10} {where:<16} qubits {c['qubits']:>3}  depth {c['depth']:>5}  "
+                f"2q gates {c['two_qubit_gates']:>5}  2q depth {c['two_qubit_depth']:>5}  "
+                f"parameters {c['parameters']}{success}"
+            )
     return 0
 
 
 def _cmd_reproduce(args: argparse.Namespace) -> int:
-    from .experiments import ReproductionSettings, markdown_report, reproduce, summarize, write_outputs
+    from .experiments import (
+        ReproductionSettings,
+        markdown_report,
+        reproduce,
+        summarize,
+        write_outputs,
+    )
 
     scenarios = tuple(s.strip() for s in args.scenarios.split(",") if s.strip())
     for name in scenarios:
         if name not in SCENARIOS:
             raise ValueError(f"unknown scenario {name!r}; choose one of {', '.join(SCENARIOS)}.")
     settings = ReproductionSettings(
-        scenarios=scenarios, seeds=tuple(range(args.seeds)),
+        scenarios=scenarios,
+        seeds=tuple(range(args.seeds)),
         planners=tuple(p.strip() for p in args.planners.split(",")),
-        backend=args.backend, shots=args.shots, cache_dir=args.cache_dir,
+        backend=args.backend,
+        shots=args.shots,
+        cache_dir=args.cache_dir,
     )
     if args.resume and not args.out:
         raise ValueError("--resume needs --out DIR (the folder of an earlier run).")
-    cells = reproduce(settings, out=args.out, jobs=args.jobs, resume=args.resume,
-                      progress=sys.stderr.isatty())
+    cells = reproduce(
+        settings, out=args.out, jobs=args.jobs, resume=args.resume, progress=sys.stderr.isatty()
+    )
     rows = summarize(cells, settings.planners)
     if args.out:
         write_outputs(cells, settings, args.out)

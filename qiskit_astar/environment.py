@@ -93,8 +93,7 @@ class Environment:
         for i, ob in enumerate(obstacles):
             if not isinstance(ob, Polygon | MultiPolygon):
                 raise EnvironmentError_(
-                    f"obstacle {i} must be a shapely Polygon or MultiPolygon, "
-                    f"got {type(ob).__name__}."
+                    f"obstacle {i} must be a shapely Polygon or MultiPolygon, got {type(ob).__name__}."
                 )
             if ob.is_empty:
                 raise EnvironmentError_(f"obstacle {i} is empty.")
@@ -252,9 +251,7 @@ class Environment:
             try:
                 geom = shape(feat["geometry"])
             except Exception as exc:  # shapely raises several types for bad coordinates
-                raise EnvironmentError_(
-                    f"GeoJSON feature {i} ({geom_type}) is malformed: {exc}."
-                ) from exc
+                raise EnvironmentError_(f"GeoJSON feature {i} ({geom_type}) is malformed: {exc}.") from exc
             if geom_type == "Point" and role in ("start", "goal"):
                 points[role] = (geom.x, geom.y)
             elif geom_type in ("Polygon", "MultiPolygon"):
@@ -501,9 +498,7 @@ def generate_scenario(name: str, *, seed: int = 0, max_attempts: int = 500) -> E
         base_r = math.sqrt(sc.density * area / sc.obstacles / math.pi)
         shapes = [_star_polygon(rng, c, 1.0) for c in centres]
 
-        def covered(
-            scale: float, shapes: list[Polygon] = shapes, centres: np.ndarray = centres
-        ) -> float:
+        def covered(scale: float, shapes: list[Polygon] = shapes, centres: np.ndarray = centres) -> float:
             polys = [
                 shapely.affinity.scale(p, scale, scale, origin=(c[0], c[1]))
                 for p, c in zip(shapes, centres, strict=True)
@@ -537,6 +532,4 @@ def generate_scenario(name: str, *, seed: int = 0, max_attempts: int = 500) -> E
         graph = build_graph(env, GraphConfig())
         if graph.connected():
             return env
-    raise ValueError(
-        f"no layout for scenario {name!r} with seed {seed} in {max_attempts} attempts."
-    )
+    raise ValueError(f"no layout for scenario {name!r} with seed {seed} in {max_attempts} attempts.")

@@ -116,17 +116,23 @@ PLANNER_LABELS = {
 }
 
 PAPER_RESULTS: dict[tuple[str, str], tuple[float, float]] = {
-    ("20-17", "influence"): (32.57, 0.073), ("20-17", "qaoa"): (28.67, 121.66),
+    ("20-17", "influence"): (32.57, 0.073),
+    ("20-17", "qaoa"): (28.67, 121.66),
     ("20-17", "cqrw"): (26.09, 65.74),
-    ("20-30", "influence"): (27.73, 0.64), ("20-30", "qaoa"): (21.71, 90.09),
+    ("20-30", "influence"): (27.73, 0.64),
+    ("20-30", "qaoa"): (21.71, 90.09),
     ("20-30", "cqrw"): (26.37, 66.26),
-    ("20-35", "influence"): (34.30, 0.24), ("20-35", "qaoa"): (27.45, 96.89),
+    ("20-35", "influence"): (34.30, 0.24),
+    ("20-35", "qaoa"): (27.45, 96.89),
     ("20-35", "cqrw"): (28.72, 83.69),
-    ("30-17", "influence"): (43.66, 0.28), ("30-17", "qaoa"): (41.78, 178.02),
+    ("30-17", "influence"): (43.66, 0.28),
+    ("30-17", "qaoa"): (41.78, 178.02),
     ("30-17", "cqrw"): (40.70, 197.60),
-    ("30-30", "influence"): (50.00, 1.91), ("30-30", "qaoa"): (48.17, 186.86),
+    ("30-30", "influence"): (50.00, 1.91),
+    ("30-30", "qaoa"): (48.17, 186.86),
     ("30-30", "cqrw"): (46.29, 211.80),
-    ("30-35", "influence"): (48.18, 0.92), ("30-35", "qaoa"): (42.10, 169.69),
+    ("30-35", "influence"): (48.18, 0.92),
+    ("30-35", "qaoa"): (42.10, 169.69),
     ("30-35", "cqrw"): (39.30, 515.52),
 }
 """The paper's tables 1-6 (SPEC 8): (path length, seconds) per scenario and planner."""
@@ -134,8 +140,18 @@ PAPER_RESULTS: dict[tuple[str, str], tuple[float, float]] = {
 PAPER_QUANTUM_SECONDS = 1983.8
 """Sum of the paper's QAOA-A* and CQRW-A* times over the six scenarios."""
 
-_CELL_FIELDS = ("length", "optimal_length", "exact_length", "ratio", "expansions",
-                "heuristic_evaluations", "heuristic_batches", "jobs", "circuits", "shots")
+_CELL_FIELDS = (
+    "length",
+    "optimal_length",
+    "exact_length",
+    "ratio",
+    "expansions",
+    "heuristic_evaluations",
+    "heuristic_batches",
+    "jobs",
+    "circuits",
+    "shots",
+)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -170,14 +186,27 @@ def run_cell(scenario: str, seed: int, settings: ReproductionSettings) -> dict[s
     graph = build_graph(env)
     graph_seconds = time.perf_counter() - t
     refs = references(graph)
-    quantum = {"backend": settings.backend, "shots": settings.shots, "cache_dir": settings.cache_dir}
+    quantum = {
+        "backend": settings.backend,
+        "shots": settings.shots,
+        "cache_dir": settings.cache_dir,
+    }
     results = {}
     for name in settings.planners:
-        r = plan(env, planner=name, graph=graph, refs=refs,
-                 options=quantum if name in ("qaoa", "cqrw") else None)
+        r = plan(
+            env,
+            planner=name,
+            graph=graph,
+            refs=refs,
+            options=quantum if name in ("qaoa", "cqrw") else None,
+        )
         d = r.to_dict()
-        results[name] = {**{k: d[k] for k in _CELL_FIELDS}, "seconds": d["seconds"]["total"],
-                         "path": d["path"], "trotter_error": d.get("trotter_error")}
+        results[name] = {
+            **{k: d[k] for k in _CELL_FIELDS},
+            "seconds": d["seconds"]["total"],
+            "path": d["path"],
+            "trotter_error": d.get("trotter_error"),
+        }
     return {
         "scenario": scenario,
         "seed": seed,
@@ -279,8 +308,17 @@ def summarize(cells: list[dict[str, object]], planners: tuple[str, ...]) -> list
                 "length_min": float(lengths.min()),
                 "length_max": float(lengths.max()),
             }
-            for key in ("optimal_length", "exact_length", "ratio", "expansions",
-                        "heuristic_evaluations", "jobs", "circuits", "shots", "seconds"):
+            for key in (
+                "optimal_length",
+                "exact_length",
+                "ratio",
+                "expansions",
+                "heuristic_evaluations",
+                "jobs",
+                "circuits",
+                "shots",
+                "seconds",
+            ):
                 row[key] = float(np.mean([r[key] for r in rs]))
             row["perfect_expansions"] = float(np.mean([c["perfect_expansions"] for c in group]))
             row["straight_line"] = float(np.mean([c["straight_line"] for c in group]))
@@ -303,8 +341,7 @@ def markdown_report(rows: list[dict[str, object]], settings: ReproductionSetting
         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
-        paper = ("" if r["paper_length"] is None
-                 else f"{r['paper_length']:.2f} / {r['paper_seconds']:g}")
+        paper = "" if r["paper_length"] is None else f"{r['paper_length']:.2f} / {r['paper_seconds']:g}"
         lines.append(
             f"| {r['scenario']} | {r['density']:.1%} | {PLANNER_LABELS.get(str(r['planner']), r['planner'])} "
             f"| {r['length_mean']:.2f} ± {r['length_std']:.2f} [{r['length_min']:.2f}, "
@@ -312,10 +349,15 @@ def markdown_report(rows: list[dict[str, object]], settings: ReproductionSetting
             f"{r['ratio']:.3f} | {r['expansions']:.0f} | {r['heuristic_evaluations']:.0f} | "
             f"{r['jobs']:.0f} | {r['circuits']:.0f} | {r['shots']:.0f} | {r['seconds']:.3f} | {paper} |"
         )
-    lines += ["", "### Audit (computed from the runs above)", "",
-              "The paper's obstacles are not published, so its numbers are set against our "
-              "optima on scenes generated by the same protocol (means over seeds); a paper "
-              "length below the straight line from start to goal is impossible on any scene.", ""]
+    lines += [
+        "",
+        "### Audit (computed from the runs above)",
+        "",
+        "The paper's obstacles are not published, so its numbers are set against our "
+        "optima on scenes generated by the same protocol (means over seeds); a paper "
+        "length below the straight line from start to goal is impossible on any scene.",
+        "",
+    ]
     lines += [
         "| scenario | straight line | paper planner | paper length | below straight line? | "
         "paper / our optimum | paper / our exact optimum |",
@@ -332,17 +374,25 @@ def markdown_report(rows: list[dict[str, object]], settings: ReproductionSetting
             f"{'**yes: no path is that short**' if length < straight - 1e-9 else 'no'} | "
             f"{length / float(ref['optimal_length']):.3f} | {length / float(ref['exact_length']):.3f} |"  # type: ignore[arg-type]
         )
-    lines += ["", "| scenario | planner | expanded | / euclidean | / perfect heuristic |",
-              "|---|---|---|---|---|"]
+    lines += [
+        "",
+        "| scenario | planner | expanded | / euclidean | / perfect heuristic |",
+        "|---|---|---|---|---|",
+    ]
     for r in rows:
         base = by.get((r["scenario"], "euclidean"))
         vs_e = f"{r['expansions'] / base['expansions']:.2f}" if base else "-"  # type: ignore[operator]
-        lines.append(f"| {r['scenario']} | {PLANNER_LABELS.get(str(r['planner']), r['planner'])} | "
-                     f"{r['expansions']:.0f} | {vs_e} | "
-                     f"{r['expansions'] / r['perfect_expansions']:.2f} |")  # type: ignore[operator]
+        lines.append(
+            f"| {r['scenario']} | {PLANNER_LABELS.get(str(r['planner']), r['planner'])} | "
+            f"{r['expansions']:.0f} | {vs_e} | "
+            f"{r['expansions'] / r['perfect_expansions']:.2f} |"
+        )  # type: ignore[operator]
     quantum = sum(float(r["seconds"]) for r in rows if r["planner"] in ("qaoa", "cqrw"))  # type: ignore[arg-type]
-    lines += ["", f"Quantum planners' total time, averaged over seeds: {quantum:.1f} s against "
-              f"the paper's {PAPER_QUANTUM_SECONDS} s ({PAPER_QUANTUM_SECONDS / max(quantum, 1e-9):.0f}x)."]
+    lines += [
+        "",
+        f"Quantum planners' total time, averaged over seeds: {quantum:.1f} s against "
+        f"the paper's {PAPER_QUANTUM_SECONDS} s ({PAPER_QUANTUM_SECONDS / max(quantum, 1e-9):.0f}x).",
+    ]
     return "\n".join(lines) + "\n"
 
 
@@ -358,8 +408,11 @@ def write_outputs(
     out = Path(out)
     rows = summarize(cells, settings.planners)
     written = []
-    summary = {"settings": {**settings.__dict__}, "rows": rows, "cells": [
-        {k: v for k, v in c.items() if k != "environment"} for c in cells]}
+    summary = {
+        "settings": {**settings.__dict__},
+        "rows": rows,
+        "cells": [{k: v for k, v in c.items() if k != "environment"} for c in cells],
+    }
     atomic_write_text(out / "reproduction.json", json.dumps(summary, indent=1, default=str))
     buf = io.StringIO()
     w = csv.DictWriter(buf, fieldnames=list(rows[0]))

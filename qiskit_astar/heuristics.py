@@ -343,13 +343,22 @@ class CQRWHeuristic:
         from .circuits.cqrw import CQRWConfig, CQRWModel
 
         self.graph = graph
-        self.config = CQRWConfig(qubits=qubits, gamma=gamma, time=time, steps=steps,
-                                 formula=formula, beta=beta, lam=lam, alpha=alpha)
+        self.config = CQRWConfig(
+            qubits=qubits,
+            gamma=gamma,
+            time=time,
+            steps=steps,
+            formula=formula,
+            beta=beta,
+            lam=lam,
+            alpha=alpha,
+        )
         self.name = "cqrw"
         self.model = CQRWModel(graph, self.config)
         self.backend = (
             get_backend(backend, shots=shots, seed=seed, cache_dir=cache_dir)
-            if isinstance(backend, str) else backend
+            if isinstance(backend, str)
+            else backend
         )
         self.trotter_error = 0.0
 

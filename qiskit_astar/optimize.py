@@ -61,9 +61,7 @@ def optimize_qaoa(
         probs = backend.probabilities(model.template, rows, exact=model.exact_probabilities).values
         return float(model.energy(probs, start)[0])
 
-    res = minimize(
-        objective, x0, method="COBYLA", tol=1e-3, options={"maxiter": maxiter, "rhobeg": 0.5}
-    )
+    res = minimize(objective, x0, method="COBYLA", tol=1e-3, options={"maxiter": maxiter, "rhobeg": 0.5})
     return OptimizedParameters(
         gamma=tuple(float(v) for v in res.x[:p]),
         beta=tuple(float(v) for v in res.x[p:]),
@@ -113,8 +111,6 @@ class ParameterCache:
         """Write the optimum atomically, with the fields it was keyed by (for humans)."""
         payload = {**asdict(params), "key_fields": fields}
         try:
-            atomic_write_text(
-                self.directory / f"{key}.json", json.dumps(payload, indent=1, default=str)
-            )
+            atomic_write_text(self.directory / f"{key}.json", json.dumps(payload, indent=1, default=str))
         except OSError as exc:
             warnings.warn(f"cannot write QAOA parameter cache: {exc}", RuntimeWarning, stacklevel=3)

@@ -153,9 +153,7 @@ def plan(
     )
 
 
-def job_plan(
-    graph: Graph, planner: str, options: dict[str, Any], *, eager: bool = True
-) -> dict[str, Any]:
+def job_plan(graph: Graph, planner: str, options: dict[str, Any], *, eager: bool = True) -> dict[str, Any]:
     """What a quantum plan will submit, and an estimate of its QPU time, before it runs.
 
     QPU seconds = rows x shots x (the ISA circuit's duration + the device's repetition delay),

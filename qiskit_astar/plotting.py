@@ -94,16 +94,24 @@ def plot_reproduction_scene(cell: dict[str, Any]) -> Figure:
             ax.fill(*poly.exterior.xy, color="0.35", alpha=0.8, linewidth=0)
     for i, (name, r) in enumerate(cell["planners"].items()):
         xy = np.asarray(r["path"])
-        ax.plot(xy[:, 0], xy[:, 1], "-", color=_COLOURS[i % len(_COLOURS)], linewidth=2,
-                label=f"{name}: {r['length']:.2f}")
+        ax.plot(
+            xy[:, 0],
+            xy[:, 1],
+            "-",
+            color=_COLOURS[i % len(_COLOURS)],
+            linewidth=2,
+            label=f"{name}: {r['length']:.2f}",
+        )
     ax.plot(*env.start, "^", color="green", markersize=10, label="start")
     ax.plot(*env.goal, "X", color="red", markersize=10, label="goal")
     xmin, ymin, xmax, ymax = env.bounds
     ax.set_xlim(xmin, xmax)
     ax.set_ylim(ymin, ymax)
     ax.set_aspect("equal")
-    ax.set_title(f"{cell['scenario']} seed {cell['seed']} (density {cell['density']:.1%}); "
-                 f"optimum {next(iter(cell['planners'].values()))['optimal_length']:.2f}")
+    ax.set_title(
+        f"{cell['scenario']} seed {cell['seed']} (density {cell['density']:.1%}); "
+        f"optimum {next(iter(cell['planners'].values()))['optimal_length']:.2f}"
+    )
     ax.legend(loc="upper left", fontsize=8, framealpha=0.9)
     return fig  # type: ignore[no-any-return]
 

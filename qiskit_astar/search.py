@@ -164,7 +164,7 @@ def astar(graph: Graph, heuristic: Heuristic, *, eager: bool | None = None) -> S
             todo = [v for v in nbrs if h[v] is None]
             if todo:
                 memo.fill(todo)
-        for v, w in zip(nbrs, data[lo:hi]):
+        for v, w in zip(nbrs, data[lo:hi]):  # noqa: B905 - equal CSR slices; hot loop
             ng = gu + w
             if ng < g[v]:
                 if closed[v]:

@@ -172,9 +172,7 @@ def test_second_process_reuses_disk_cache(tmp_path):
     code = _REUSE.format(tests=os.path.dirname(__file__), cache=str(tmp_path))
     runs = [
         json.loads(
-            subprocess.run(
-                [sys.executable, "-c", code], capture_output=True, text=True, check=True
-            ).stdout
+            subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
         )
         for _ in range(2)
     ]

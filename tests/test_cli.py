@@ -116,9 +116,7 @@ def test_start_inside_obstacle(capsys, tmp_path):
     ring = env["features"][0]["geometry"]["coordinates"][0]
     cx = sum(p[0] for p in ring[:-1]) / (len(ring) - 1)
     cy = sum(p[1] for p in ring[:-1]) / (len(ring) - 1)
-    code, _, err = run(
-        capsys, "plan", "--env", str(tmp_path / "e.geojson"), "--start", f"{cx},{cy}"
-    )
+    code, _, err = run(capsys, "plan", "--env", str(tmp_path / "e.geojson"), "--start", f"{cx},{cy}")
     assert code == 2 and "is inside or on an obstacle" in err
 
 
@@ -252,8 +250,21 @@ def test_circuits_report(capsys, tmp_path, monkeypatch):
 
 
 def test_plan_cqrw_json(capsys):
-    code, out, _ = run(capsys, "plan", "--scenario", "20-17", "--planner", "cqrw", "--backend",
-                       "exact", "--steps", "4", "--formula", "lie", "--json")
+    code, out, _ = run(
+        capsys,
+        "plan",
+        "--scenario",
+        "20-17",
+        "--planner",
+        "cqrw",
+        "--backend",
+        "exact",
+        "--steps",
+        "4",
+        "--formula",
+        "lie",
+        "--json",
+    )
     d = json.loads(out)
     assert code == 0 and d["trotter_error"] <= 0.05 and d["cqrw"]["steps"] == 4
     for key in ("jobs", "circuits", "shots", "trotter_error", "optimal_length", "exact_length"):

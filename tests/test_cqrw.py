@@ -88,8 +88,12 @@ def test_defaults_keep_trotter_error_below_one_percent(name):
 def test_cqrw_plan_on_aer_counts_jobs():
     r = plan(generate_scenario("20-17", seed=1), planner="cqrw", options={"backend": "aer"})
     assert r.jobs == 1 and r.circuits == r.heuristic_evaluations - 1  # the goal needs no circuit
-    lazy = plan(generate_scenario("20-17", seed=1), planner="cqrw", eager=False,
-                options={"backend": "exact"})
+    lazy = plan(
+        generate_scenario("20-17", seed=1),
+        planner="cqrw",
+        eager=False,
+        options={"backend": "exact"},
+    )
     assert lazy.heuristic_batches > 1 and lazy.length == pytest.approx(r.length)
 
 
@@ -105,13 +109,15 @@ def test_shot_floor_keeps_h_finite():
 
 @pytest.mark.parametrize(
     ("kwargs", "match"),
-    [({"qubits": 0}, r"CQRWConfig.qubits must be an integer in \[1, 8\], got 0"),
-     ({"qubits": 9}, r"CQRWConfig.qubits must be an integer in \[1, 8\], got 9"),
-     ({"time": 0}, r"CQRWConfig.time must be > 0, got 0"),
-     ({"time": -1.0}, r"CQRWConfig.time must be > 0, got -1.0"),
-     ({"steps": 0}, r"CQRWConfig.steps must be an integer >= 1, got 0"),
-     ({"formula": "rk4"}, r"CQRWConfig.formula must be one of lie, suzuki2, got 'rk4'"),
-     ({"alpha": 2}, r"CQRWConfig.alpha must be in \[0, 1\], got 2")],
+    [
+        ({"qubits": 0}, r"CQRWConfig.qubits must be an integer in \[1, 8\], got 0"),
+        ({"qubits": 9}, r"CQRWConfig.qubits must be an integer in \[1, 8\], got 9"),
+        ({"time": 0}, r"CQRWConfig.time must be > 0, got 0"),
+        ({"time": -1.0}, r"CQRWConfig.time must be > 0, got -1.0"),
+        ({"steps": 0}, r"CQRWConfig.steps must be an integer >= 1, got 0"),
+        ({"formula": "rk4"}, r"CQRWConfig.formula must be one of lie, suzuki2, got 'rk4'"),
+        ({"alpha": 2}, r"CQRWConfig.alpha must be in \[0, 1\], got 2"),
+    ],
 )
 def test_bad_settings(kwargs, match):
     with pytest.raises(ValueError, match=match):

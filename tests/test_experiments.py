@@ -7,8 +7,7 @@ import numpy as np
 import pytest
 import shapely
 
-from qiskit_astar import Environment, SCENARIOS
-from qiskit_astar import experiments
+from qiskit_astar import SCENARIOS, Environment, experiments
 from qiskit_astar.cli import main
 from qiskit_astar.experiments import ReproductionSettings, reproduce, summarize, write_outputs
 
@@ -32,7 +31,8 @@ def test_lengths_are_the_lengths_of_the_paths(cells):
             assert r["length"] >= r["exact_length"] - 1e-9
             assert r["optimal_length"] >= r["exact_length"] - 1e-9
         assert cell["planners"]["euclidean"]["length"] == pytest.approx(
-            cell["planners"]["euclidean"]["optimal_length"])
+            cell["planners"]["euclidean"]["optimal_length"]
+        )
 
 
 def test_summary_and_outputs(cells, tmp_path):
@@ -42,18 +42,42 @@ def test_summary_and_outputs(cells, tmp_path):
     assert qaoa["paper_length"] == 28.67 and qaoa["seeds"] == 2
     written = write_outputs(cells, SETTINGS, tmp_path)
     names = {p.name for p in written}
-    assert {"reproduction.csv", "reproduction.json", "reproduction.md", "summary.png",
-            "scenario-20-17.png"} <= names
+    assert {
+        "reproduction.csv",
+        "reproduction.json",
+        "reproduction.md",
+        "summary.png",
+        "scenario-20-17.png",
+    } <= names
     md = (tmp_path / "reproduction.md").read_text()
     assert "Audit" in md and "| 20-17 | 22.63 |" in md
 
 
 def test_audit_flags_the_impossible_paper_length():
-    rows = [{"scenario": "20-30", "planner": "euclidean", "straight_line": math.dist((2, 2), (18, 18)),
-             "optimal_length": 24.0, "exact_length": 23.0, "expansions": 10, "perfect_expansions": 5,
-             "seconds": 0.1, "density": 0.3, "length_mean": 24.0, "length_std": 0.0,
-             "length_min": 24.0, "length_max": 24.0, "ratio": 1.0, "heuristic_evaluations": 1,
-             "jobs": 0, "circuits": 0, "shots": 0, "paper_length": None, "paper_seconds": None}]
+    rows = [
+        {
+            "scenario": "20-30",
+            "planner": "euclidean",
+            "straight_line": math.dist((2, 2), (18, 18)),
+            "optimal_length": 24.0,
+            "exact_length": 23.0,
+            "expansions": 10,
+            "perfect_expansions": 5,
+            "seconds": 0.1,
+            "density": 0.3,
+            "length_mean": 24.0,
+            "length_std": 0.0,
+            "length_min": 24.0,
+            "length_max": 24.0,
+            "ratio": 1.0,
+            "heuristic_evaluations": 1,
+            "jobs": 0,
+            "circuits": 0,
+            "shots": 0,
+            "paper_length": None,
+            "paper_seconds": None,
+        }
+    ]
     md = experiments.markdown_report(rows, SETTINGS)
     line = [ln for ln in md.splitlines() if "| 20-30 |" in ln and "21.71" in ln][0]
     assert "no path is that short" in line
@@ -89,8 +113,18 @@ def test_interrupt_keeps_finished_cells_and_resume_runs_the_rest(tmp_path, monke
 
 
 def test_cli_reproduce(capsys, tmp_path):
-    code = main(["reproduce", "--scenarios", "20-17", "--planners", "influence,euclidean",
-                 "--out", str(tmp_path), "--json"])
+    code = main(
+        [
+            "reproduce",
+            "--scenarios",
+            "20-17",
+            "--planners",
+            "influence,euclidean",
+            "--out",
+            str(tmp_path),
+            "--json",
+        ]
+    )
     out, _ = capsys.readouterr()
     rows = json.loads(out)
     assert code == 0 and [r["planner"] for r in rows] == ["influence", "euclidean"]

@@ -68,9 +68,7 @@ def test_vertices_graph_goes_along_edges_and_is_exact():
 
 
 def test_obstacle_touching_domain_edge_closes_passage():
-    env = Environment(
-        bounds=(0, 0, 10, 10), obstacles=[box(4, 0, 6, 10)], start=(1, 1), goal=(9, 1)
-    )
+    env = Environment(bounds=(0, 0, 10, 10), obstacles=[box(4, 0, 6, 10)], start=(1, 1), goal=(9, 1))
     for kind in ("knn", "grid8", "vertices"):
         assert not build_graph(env, GraphConfig(kind=kind)).connected(), kind
 

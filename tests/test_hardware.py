@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import json
 
-import numpy as np
 import pytest
 from qiskit_ibm_runtime.fake_provider import FakeManilaV2
 from shapely.geometry import box
@@ -20,14 +19,23 @@ TOKEN = "FAKE-TOKEN-never-shown-42"
 
 @pytest.fixture
 def tiny():
-    return Environment(bounds=(0, 0, 5, 5), obstacles=[box(2.2, 1.2, 2.8, 3.8)], start=(1, 2),
-                       goal=(4, 2), name="tiny")
+    return Environment(
+        bounds=(0, 0, 5, 5),
+        obstacles=[box(2.2, 1.2, 2.8, 3.8)],
+        start=(1, 2),
+        goal=(4, 2),
+        name="tiny",
+    )
 
 
 def test_eager_plan_on_fake_fez_is_one_isa_job(tiny):
     backend = get_backend("fake:FakeFez", shots=400, no_disk_cache=True)
-    r = plan(tiny, planner="cqrw", eager=True,
-             options={"backend": backend, **PRESETS["hardware"]["cqrw"]})
+    r = plan(
+        tiny,
+        planner="cqrw",
+        eager=True,
+        options={"backend": backend, **PRESETS["hardware"]["cqrw"]},
+    )
     assert r.jobs == 1 and r.circuits == r.heuristic_evaluations - 1 and r.shots == 400 * r.circuits
     model = CQRWModel(build_graph(tiny), CQRWConfig(**PRESETS["hardware"]["cqrw"]))
     isa = backend.transpiled(model.template, measured=True)
@@ -87,8 +95,20 @@ def fake_account(monkeypatch):
 
 
 def test_ibm_plan_prints_the_job_plan_and_needs_yes(fake_account, capsys, tmp_path):
-    argv = ["plan", "--scenario", "20-17", "--planner", "cqrw", "--preset", "hardware",
-            "--backend", "ibm:fake_manila", "--shots", "200", "--json"]
+    argv = [
+        "plan",
+        "--scenario",
+        "20-17",
+        "--planner",
+        "cqrw",
+        "--preset",
+        "hardware",
+        "--backend",
+        "ibm:fake_manila",
+        "--shots",
+        "200",
+        "--json",
+    ]
     code = main(argv)
     out, err = capsys.readouterr()
     assert code == 2 and out == ""
@@ -118,9 +138,25 @@ def test_job_plan_estimate_from_device_timing(tiny):
 
 
 def test_mitigation_reported_not_applied_on_fake(capsys):
-    code = main(["plan", "--scenario", "20-17", "--planner", "cqrw", "--preset", "hardware",
-                 "--backend", "fake:FakeManilaV2", "--shots", "100", "--twirling", "--dd", "XY4",
-                 "--json"])
+    code = main(
+        [
+            "plan",
+            "--scenario",
+            "20-17",
+            "--planner",
+            "cqrw",
+            "--preset",
+            "hardware",
+            "--backend",
+            "fake:FakeManilaV2",
+            "--shots",
+            "100",
+            "--twirling",
+            "--dd",
+            "XY4",
+            "--json",
+        ]
+    )
     d = json.loads(capsys.readouterr().out)
     assert code == 0
     assert d["backend_settings"]["mitigation"] == {"twirling": True, "dd": "XY4"}
@@ -130,8 +166,19 @@ def test_mitigation_reported_not_applied_on_fake(capsys):
 def test_run_dir_needs_resume(tmp_path, capsys):
     (tmp_path / "jobs").mkdir()
     (tmp_path / "jobs" / "job-x.npz").write_bytes(b"x")
-    code = main(["plan", "--scenario", "20-17", "--planner", "cqrw", "--backend", "exact",
-                 "--run-dir", str(tmp_path)])
+    code = main(
+        [
+            "plan",
+            "--scenario",
+            "20-17",
+            "--planner",
+            "cqrw",
+            "--backend",
+            "exact",
+            "--run-dir",
+            str(tmp_path),
+        ]
+    )
     assert code == 2 and "pass --resume" in capsys.readouterr().err
 
 

@@ -84,9 +84,7 @@ def test_phase_layer_is_exp_minus_i_gamma_hp(model):
     enc = cfg.template.copy_empty_like()
     for inst in cfg.template.data[:NUM_QUBITS]:
         enc.append(inst)
-    ref = enc.assign_parameters(
-        {p: rows[0][list(cfg.template.parameters).index(p)] for p in enc.parameters}
-    )
+    ref = enc.assign_parameters({p: rows[0][list(cfg.template.parameters).index(p)] for p in enc.parameters})
     ref.append(DiagonalGate(list(np.exp(-1j * 0.9 * cfg.cost_diagonals(node)[0]))), range(8))
     assert ours.equiv(Statevector(ref))
 

@@ -73,9 +73,7 @@ def get_backend(
     )
     mitigation = {"resilience_level": resilience_level, "twirling": twirling, "dd": dd}
     if name in ("exact", "aer") and shots is not None:
-        raise ValueError(
-            f"backend {name!r} computes exact values; use aer-shots for {shots} shots."
-        )
+        raise ValueError(f"backend {name!r} computes exact values; use aer-shots for {shots} shots.")
     if name == "exact":
         from .exact import ExactBackend
 

@@ -44,7 +44,11 @@ class _AerBase(Backend):
         return transpile(circuit, backend=self._sim, optimization_level=1, seed_transpiler=0)
 
     def describe(self) -> dict[str, Any]:
-        return {**super().describe(), "device": self.simulator_device, "aer": qiskit_aer.__version__}
+        return {
+            **super().describe(),
+            "device": self.simulator_device,
+            "aer": qiskit_aer.__version__,
+        }
 
 
 class AerBackend(_AerBase):
@@ -56,18 +60,10 @@ class AerBackend(_AerBase):
         super().__init__(device=device, cache=cache)
         self._estimator = AerEstimator(options={"backend_options": {"device": device, **_OPTIONS}})
 
-    def _probabilities(
-        self, template: QuantumCircuit, rows: np.ndarray, exact: ExactFn | None
-    ) -> Estimate:
-        circuit = self._prepare(
-            template, "probabilities", lambda: self._with_probabilities(template)
-        )
+    def _probabilities(self, template: QuantumCircuit, rows: np.ndarray, exact: ExactFn | None) -> Estimate:
+        circuit = self._prepare(template, "probabilities", lambda: self._with_probabilities(template))
         values = bind_columns(template, circuit, rows)
-        binds = (
-            [{p: values[:, j] for j, p in enumerate(circuit.parameters)}]
-            if values.shape[1]
-            else None
-        )
+        binds = [{p: values[:, j] for j, p in enumerate(circuit.parameters)}] if values.shape[1] else None
         t = time.perf_counter()
         try:
             result = self._sim.run(circuit, parameter_binds=binds).result()
@@ -130,9 +126,7 @@ class AerShotsBackend(SampledExpectations, _AerBase):
             options={"backend_options": {"device": device, **_OPTIONS}},
         )
 
-    def _probabilities(
-        self, template: QuantumCircuit, rows: np.ndarray, exact: ExactFn | None
-    ) -> Estimate:
+    def _probabilities(self, template: QuantumCircuit, rows: np.ndarray, exact: ExactFn | None) -> Estimate:
         circuit = self.transpiled(template, measured=True)
         values = bind_columns(template, circuit, rows)
         t = time.perf_counter()
@@ -141,9 +135,7 @@ class AerShotsBackend(SampledExpectations, _AerBase):
         except Exception as exc:
             raise BackendError(f"Aer sampler job failed: {exc}") from exc
         self._account(rows, time.perf_counter() - t)
-        probs = probabilities_from_bits(
-            bits.array.reshape(len(rows), self.shots, -1), template.num_qubits
-        )
+        probs = probabilities_from_bits(bits.array.reshape(len(rows), self.shots, -1), template.num_qubits)
         return Estimate(probs, np.sqrt(probs * (1 - probs) / self.shots))
 
     def describe(self) -> dict[str, Any]:

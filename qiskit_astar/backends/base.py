@@ -155,9 +155,7 @@ def _as_observables(observables: Sequence[Any], num_qubits: int) -> list[SparseP
     for k, obs in enumerate(observables):
         op = obs if isinstance(obs, SparsePauliOp) else SparsePauliOp(obs)
         if op.num_qubits != num_qubits:
-            raise ValueError(
-                f"observable {k} acts on {op.num_qubits} qubits, the template has {num_qubits}."
-            )
+            raise ValueError(f"observable {k} acts on {op.num_qubits} qubits, the template has {num_qubits}.")
         out.append(op)
     return out
 
@@ -185,9 +183,7 @@ class Backend(abc.ABC):
         """Basis-state probabilities ``(N, 2**n)`` of ``template`` bound to each row."""
         rows = _check_rows(template, rows)
         if template.num_qubits > 20:
-            raise ValueError(
-                f"probabilities of {template.num_qubits} qubits would not fit in memory."
-            )
+            raise ValueError(f"probabilities of {template.num_qubits} qubits would not fit in memory.")
         key = ["probabilities", template_structure(template)]
         return self._chunked(lambda r: self._probabilities(template, r, exact), rows, key)
 
@@ -242,9 +238,7 @@ class Backend(abc.ABC):
 
     # ------------------------------------------------------------------ for subclasses
     @abc.abstractmethod
-    def _probabilities(
-        self, template: QuantumCircuit, rows: np.ndarray, exact: ExactFn | None
-    ) -> Estimate:
+    def _probabilities(self, template: QuantumCircuit, rows: np.ndarray, exact: ExactFn | None) -> Estimate:
         """One job for a chunk of rows."""
 
     @abc.abstractmethod
@@ -264,8 +258,8 @@ class Backend(abc.ABC):
     def _transpile(self, circuit: QuantumCircuit) -> QuantumCircuit:
         raise BackendError(f"backend {self.name!r} does not transpile circuits.")
 
-    def _check_width(self, template: QuantumCircuit) -> None:
-        """Raise when the template is wider than the target."""
+    def _check_width(self, template: QuantumCircuit) -> None:  # noqa: B027 - optional hook
+        """Raise when the template is wider than the target (devices override this)."""
 
     checkpoint_dir: Path | None = None
     """When set, each finished job's results are written here, and a job whose results are

@@ -135,6 +135,4 @@ class TranspileCache:
         try:
             atomic_write_bytes(path, buf.getvalue())
         except OSError as exc:  # a read-only cache must not stop a plan
-            warnings.warn(
-                f"cannot write transpile cache {path}: {exc}", RuntimeWarning, stacklevel=4
-            )
+            warnings.warn(f"cannot write transpile cache {path}: {exc}", RuntimeWarning, stacklevel=4)

@@ -35,9 +35,7 @@ class ExactBackend(Backend):
         self.usage.run_seconds += time.perf_counter() - t
         return Estimate(values)
 
-    def _probabilities(
-        self, template: QuantumCircuit, rows: np.ndarray, exact: ExactFn | None
-    ) -> Estimate:
+    def _probabilities(self, template: QuantumCircuit, rows: np.ndarray, exact: ExactFn | None) -> Estimate:
         return self._call(exact, rows)
 
     def _expectation_values(

@@ -108,9 +108,7 @@ class _RuntimeBackend(Backend):
         if isinstance(shots, bool) or not isinstance(shots, int) or shots < 1:
             raise ValueError(f"shots must be an integer >= 1, got {shots!r}.")
         if optimization_level not in (0, 1, 2, 3):
-            raise ValueError(
-                f"optimization_level must be 0, 1, 2 or 3, got {optimization_level!r}."
-            )
+            raise ValueError(f"optimization_level must be 0, 1, 2 or 3, got {optimization_level!r}.")
         super().__init__(cache=cache)
         self.shots = shots
         self.optimization_level = optimization_level
@@ -170,17 +168,13 @@ class _RuntimeBackend(Backend):
             pass
         return result
 
-    def _probabilities(
-        self, template: QuantumCircuit, rows: np.ndarray, exact: ExactFn | None
-    ) -> Estimate:
+    def _probabilities(self, template: QuantumCircuit, rows: np.ndarray, exact: ExactFn | None) -> Estimate:
         isa = self.transpiled(template, measured=True)
         values = bind_columns(template, isa, rows)
         t = time.perf_counter()
         bits = self._run(self._sampler(), [(isa, values)])[0].data.meas
         self._account(rows, time.perf_counter() - t)
-        probs = probabilities_from_bits(
-            bits.array.reshape(len(rows), self.shots, -1), template.num_qubits
-        )
+        probs = probabilities_from_bits(bits.array.reshape(len(rows), self.shots, -1), template.num_qubits)
         return Estimate(probs, np.sqrt(probs * (1 - probs) / self.shots))
 
 

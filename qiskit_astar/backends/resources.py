@@ -20,9 +20,7 @@ def resource_counts(circuit: QuantumCircuit) -> dict[str, Any]:
         for q in inst.qubits
         if inst.operation.name != "barrier"
     }
-    two = sum(
-        1 for inst in circuit.data if len(inst.qubits) == 2 and inst.operation.name != "barrier"
-    )
+    two = sum(1 for inst in circuit.data if len(inst.qubits) == 2 and inst.operation.name != "barrier")
     return {
         "qubits": len(active),
         "depth": circuit.depth(),
@@ -50,7 +48,8 @@ def template_report(template: QuantumCircuit, backend: Backend | None = None) ->
 def estimated_success(isa: QuantumCircuit, target: Any) -> float:
     """Product over the ISA circuit's operations of ``1 - error`` from the device's own gate and
     readout error rates (``Target`` instruction properties); an upper bound on the chance that
-    a shot runs without any error."""
+    a shot runs without any error.
+    """
     p = 1.0
     for inst in isa.data:
         name = inst.operation.name
@@ -65,7 +64,8 @@ def estimated_success(isa: QuantumCircuit, target: Any) -> float:
 
 def device_report(template: QuantumCircuit, backend: Backend) -> dict[str, Any]:
     """ISA counts of ``template`` on a device backend with its estimated success probability
-    and the duration of one shot (circuit schedule plus the device's repetition delay)."""
+    and the duration of one shot (circuit schedule plus the device's repetition delay).
+    """
     isa = backend.transpiled(template, measured=True)
     device = backend.device  # type: ignore[attr-defined]
     target = device.target

@@ -14,10 +14,11 @@ is a sum of the Pauli strings with an even number of Y (136 for q = 4); the temp
 Pauli rotations ``exp(-i c_k dt P_k)``. The per-node coefficients ``c_k dt`` are the circuit's
 parameters, so a batch of nodes is one PUB of rows for ONE template per ``(q, N, formula)``.
 
-Two numpy references come with it: :meth:`CQRWModel.ideal_probabilities`, the walk itself by
-matrix exponentiation (scipy ``expm``; the paper says "sparse matrix exponentiation", and
-tests check it against ``expm_multiply``), the ``exact`` backend's values, and :meth:`CQRWModel.product_formula_probabilities`, what the circuit computes,
-so that circuit error and Trotter error are told apart.
+Two numpy references come with it. :meth:`CQRWModel.ideal_probabilities` is the walk itself by
+matrix exponentiation (scipy ``expm``; the paper says "sparse matrix exponentiation", and the
+tests check it against ``expm_multiply``): the ``exact`` backend's values.
+:meth:`CQRWModel.product_formula_probabilities` is what the circuit computes. Circuit error
+and Trotter error are thus told apart.
 """
 
 from __future__ import annotations
@@ -64,7 +65,8 @@ class Formula(str, enum.Enum):
 class CQRWConfig:
     """Settings of the CQRW heuristic (SPEC 6). The defaults keep the Trotter error (total
     variation distance between the circuit's and the ideal walk's distribution) below 0.01 on
-    the paper's six scenarios (tests/test_cqrw.py measures it)."""
+    the paper's six scenarios (tests/test_cqrw.py measures it).
+    """
 
     qubits: int = 4
     """q: the local subgraph has 2**q nodes; in [1, 8]."""
@@ -105,15 +107,21 @@ class CQRWConfig:
     def to_dict(self) -> dict[str, object]:
         """Settings for reports."""
         return {
-            "qubits": int(self.qubits), "gamma": float(self.gamma), "time": float(self.time),
-            "steps": int(self.steps), "formula": self.formula.value, "beta": float(self.beta),
-            "lam": float(self.lam), "alpha": float(self.alpha),
+            "qubits": int(self.qubits),
+            "gamma": float(self.gamma),
+            "time": float(self.time),
+            "steps": int(self.steps),
+            "formula": self.formula.value,
+            "beta": float(self.beta),
+            "lam": float(self.lam),
+            "alpha": float(self.alpha),
         }
 
 
 def even_y_paulis(qubits: int) -> list[Pauli]:
     """The Pauli strings with an even number of Y on ``qubits`` qubits (a basis of real
-    symmetric matrices), identity excluded, in lexicographic label order."""
+    symmetric matrices), identity excluded, in lexicographic label order.
+    """
     out = []
     for letters in itertools.product("IXYZ", repeat=qubits):
         label = "".join(letters)
@@ -162,6 +170,7 @@ def cqrw_template(qubits: int, steps: int, formula: Formula | str) -> QuantumCir
         >>> qc = cqrw_template(2, 1, "lie")
         >>> qc.num_qubits, qc.num_parameters
         (2, 9)
+
     """
     formula = Formula.parse(formula)
     paulis = even_y_paulis(qubits)
@@ -261,7 +270,8 @@ class CQRWModel:
     # ---------------------------------------------------------------- numpy references
     def ideal_probabilities(self, rows: np.ndarray) -> np.ndarray:
         """``(N, m)`` probabilities of the ideal walk ``exp(-i H T)|0>`` by matrix
-        exponentiation (scipy's batched ``expm``), H rebuilt from the rows (the exact backend)."""
+        exponentiation (scipy's batched ``expm``), H rebuilt from the rows (the exact backend).
+        """
         theta = np.empty_like(rows)
         theta[:, [p.index for p in self.template.parameters]] = rows
         coeffs = theta * (self.config.steps / self.config.time)

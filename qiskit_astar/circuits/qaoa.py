@@ -126,9 +126,7 @@ def qaoa_template(p: int, slots: int) -> QuantumCircuit:
 
 def z_observables() -> list[SparsePauliOp]:
     """``Z_j`` on each of the eight qubits (eq 24)."""
-    return [
-        SparsePauliOp.from_sparse_list([("Z", [j], 1.0)], NUM_QUBITS) for j in range(NUM_QUBITS)
-    ]
+    return [SparsePauliOp.from_sparse_list([("Z", [j], 1.0)], NUM_QUBITS) for j in range(NUM_QUBITS)]
 
 
 class QAOAModel:
@@ -201,9 +199,7 @@ class QAOAModel:
         diag[:, : self.slots] = self.costs(np.asarray(nodes, dtype=np.intp))
         return diag
 
-    def rows(
-        self, nodes: Sequence[int] | np.ndarray, gamma: np.ndarray, beta: np.ndarray
-    ) -> np.ndarray:
+    def rows(self, nodes: Sequence[int] | np.ndarray, gamma: np.ndarray, beta: np.ndarray) -> np.ndarray:
         """Parameter rows ``(N, P)`` in the order of ``template.parameters``.
 
         The phase of ``Z_S`` in layer l is ``2 gamma_l h_S`` with ``h = W diag / 256`` the
@@ -219,9 +215,7 @@ class QAOAModel:
             "phase": phases,
             "beta": np.broadcast_to(beta, (len(nodes), self.config.p)),
         }
-        return np.column_stack(
-            [columns[p.vector.name][:, p.index] for p in self.template.parameters]
-        )
+        return np.column_stack([columns[p.vector.name][:, p.index] for p in self.template.parameters])
 
     # ---------------------------------------------------------------- numpy formulation
     def _split(self, rows: np.ndarray) -> dict[str, np.ndarray]:
