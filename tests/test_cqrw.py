@@ -128,3 +128,5 @@ def test_template_shape():
     assert len(even_y_paulis(4)) == 135  # real symmetric 16x16: 136 strings, identity dropped
     qc = cqrw_template(4, 2, "lie")
     assert qc.num_qubits == 4 and qc.num_parameters == 135
+    # rows are built without the circuit: their columns must be its parameters in order
+    assert [p.index for p in qc.parameters] == list(range(135))

@@ -193,6 +193,7 @@ class CQRWModel:
         self.size = 1 << config.qubits
         self._influence = influence(graph, np.arange(graph.num_nodes))
         self._dgoal = graph.distances_to_goal()
+        self._local: dict[int, np.ndarray] = {}
 
     @cached_property
     def template(self) -> QuantumCircuit:
@@ -214,6 +215,11 @@ class CQRWModel:
 
         Fewer when the component is smaller; the remaining basis states are isolated.
         """
+        if node not in self._local:
+            self._local[node] = self._nearest_by_hops(node)
+        return self._local[node]
+
+    def _nearest_by_hops(self, node: int) -> np.ndarray:
         a = self.graph.adjacency
         hops = {node: 0}
         queue = deque([node])
@@ -263,25 +269,22 @@ class CQRWModel:
         """Parameter rows ``(N, P)``: ``theta[k] = c_k T / N`` with ``c_k = Tr(P_k H) / m``."""
         hams, _ = self.hamiltonians(nodes)
         coeffs = np.einsum("kij,nji->nk", self._pauli_matrices, hams) / self.size
-        theta = coeffs * (self.config.time / self.config.steps)
-        order = [p.index for p in self.template.parameters]
-        return theta[:, order]
+        # the template's parameters are theta[0..K-1], which qiskit orders by index: the rows'
+        # columns are the Pauli terms in order, and the exact path never builds the circuit
+        return coeffs * (self.config.time / self.config.steps)
 
     # ---------------------------------------------------------------- numpy references
     def ideal_probabilities(self, rows: np.ndarray) -> np.ndarray:
         """``(N, m)`` probabilities of the ideal walk ``exp(-i H T)|0>`` by matrix
         exponentiation (scipy's batched ``expm``), H rebuilt from the rows (the exact backend).
         """
-        theta = np.empty_like(rows)
-        theta[:, [p.index for p in self.template.parameters]] = rows
-        coeffs = theta * (self.config.steps / self.config.time)
+        coeffs = rows * (self.config.steps / self.config.time)
         hams = np.einsum("nk,kij->nij", coeffs, self._pauli_matrices)
         return np.abs(expm(-1j * self.config.time * hams)[:, :, 0]) ** 2
 
     def product_formula_probabilities(self, rows: np.ndarray) -> np.ndarray:
         """``(N, m)`` probabilities of the template's product formula, computed in numpy."""
-        theta = np.empty_like(rows)
-        theta[:, [p.index for p in self.template.parameters]] = rows
+        theta = rows
         n = len(rows)
         psi = np.zeros((n, self.size), dtype=complex)
         psi[:, 0] = 1
