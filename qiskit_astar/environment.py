@@ -14,7 +14,7 @@ from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeAlias
 
 import numpy as np
 import shapely
@@ -33,7 +33,7 @@ __all__ = [
     "load_movingai_scen",
 ]
 
-Obstacle = Polygon | MultiPolygon
+Obstacle: TypeAlias = Polygon | MultiPolygon
 
 
 def _point(value: Iterable[float], what: str) -> tuple[float, float]:
@@ -170,7 +170,7 @@ class Environment:
 
     def replace(self, **changes: Any) -> Environment:
         """A copy with some fields changed (validated again)."""
-        fields = {
+        fields: dict[str, Any] = {
             "bounds": self.bounds,
             "obstacles": self.obstacles,
             "start": self.start,

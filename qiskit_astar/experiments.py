@@ -8,6 +8,7 @@ import sys
 import time
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -176,7 +177,7 @@ class ReproductionSettings:
         return [(s, seed) for s in self.scenarios for seed in self.seeds]
 
 
-def run_cell(scenario: str, seed: int, settings: ReproductionSettings) -> dict[str, object]:
+def run_cell(scenario: str, seed: int, settings: ReproductionSettings) -> dict[str, Any]:
     """All planners on one generated scene and one graph: JSON-ready results."""
     from .environment import generate_scenario
     from .planner import plan, references
@@ -232,7 +233,7 @@ def reproduce(
     jobs: int = 1,
     resume: bool = False,
     progress: bool = False,
-) -> list[dict[str, object]]:
+) -> list[dict[str, Any]]:
     """Run every (scenario, seed) cell; with ``out``, each finished cell is written there
     atomically as it completes, and ``resume`` skips cells already on disk.
 
@@ -246,7 +247,7 @@ def reproduce(
     if jobs < 1:
         raise ValueError(f"--jobs must be >= 1, got {jobs}.")
     out_dir = Path(out) if out is not None else None
-    done: dict[tuple[str, int], dict[str, object]] = {}
+    done: dict[tuple[str, int], dict[str, Any]] = {}
     todo = []
     for scenario, seed in settings.cells():
         path = _cell_path(out_dir, scenario, seed) if out_dir else None
@@ -260,8 +261,8 @@ def reproduce(
                 pass  # an unreadable cell is simply computed again
         todo.append((scenario, seed))
 
-    def finish(cell: dict[str, object]) -> None:
-        key = (str(cell["scenario"]), int(cell["seed"]))  # type: ignore[call-overload]
+    def finish(cell: dict[str, Any]) -> None:
+        key = (str(cell["scenario"]), int(cell["seed"]))
         done[key] = cell
         if out_dir is not None:
             atomic_write_text(_cell_path(out_dir, *key), json.dumps(cell))
@@ -290,15 +291,15 @@ def reproduce(
     return [done[c] for c in settings.cells() if c in done]
 
 
-def summarize(cells: list[dict[str, object]], planners: tuple[str, ...]) -> list[dict[str, object]]:
+def summarize(cells: list[dict[str, Any]], planners: tuple[str, ...]) -> list[dict[str, Any]]:
     """One row per (scenario, planner): statistics over seeds."""
     rows = []
     for scenario in dict.fromkeys(str(c["scenario"]) for c in cells):
         group = [c for c in cells if c["scenario"] == scenario]
         for name in planners:
-            rs = [c["planners"][name] for c in group]  # type: ignore[index]
+            rs = [c["planners"][name] for c in group]
             lengths = np.array([r["length"] for r in rs])
-            row: dict[str, object] = {
+            row: dict[str, Any] = {
                 "scenario": scenario,
                 "planner": name,
                 "seeds": len(rs),
@@ -328,7 +329,7 @@ def summarize(cells: list[dict[str, object]], planners: tuple[str, ...]) -> list
     return rows
 
 
-def markdown_report(rows: list[dict[str, object]], settings: ReproductionSettings) -> str:
+def markdown_report(rows: list[dict[str, Any]], settings: ReproductionSettings) -> str:
     """The results table with the paper's numbers beside ours, then the audit."""
     seeds = len(settings.seeds)
     lines = [
@@ -368,11 +369,11 @@ def markdown_report(rows: list[dict[str, object]], settings: ReproductionSetting
         ref = by.get((scenario, "euclidean")) or by.get((scenario, name))
         if ref is None:
             continue
-        straight = float(ref["straight_line"])  # type: ignore[arg-type]
+        straight = float(ref["straight_line"])
         lines.append(
             f"| {scenario} | {straight:.2f} | {PLANNER_LABELS[name]} | {length:.2f} | "
             f"{'**yes: no path is that short**' if length < straight - 1e-9 else 'no'} | "
-            f"{length / float(ref['optimal_length']):.3f} | {length / float(ref['exact_length']):.3f} |"  # type: ignore[arg-type]
+            f"{length / float(ref['optimal_length']):.3f} | {length / float(ref['exact_length']):.3f} |"
         )
     lines += [
         "",
@@ -381,13 +382,13 @@ def markdown_report(rows: list[dict[str, object]], settings: ReproductionSetting
     ]
     for r in rows:
         base = by.get((r["scenario"], "euclidean"))
-        vs_e = f"{r['expansions'] / base['expansions']:.2f}" if base else "-"  # type: ignore[operator]
+        vs_e = f"{r['expansions'] / base['expansions']:.2f}" if base else "-"
         lines.append(
             f"| {r['scenario']} | {PLANNER_LABELS.get(str(r['planner']), r['planner'])} | "
             f"{r['expansions']:.0f} | {vs_e} | "
             f"{r['expansions'] / r['perfect_expansions']:.2f} |"
-        )  # type: ignore[operator]
-    quantum = sum(float(r["seconds"]) for r in rows if r["planner"] in ("qaoa", "cqrw"))  # type: ignore[arg-type]
+        )
+    quantum = sum(float(r["seconds"]) for r in rows if r["planner"] in ("qaoa", "cqrw"))
     lines += [
         "",
         f"Quantum planners' total time, averaged over seeds: {quantum:.1f} s against "
@@ -396,9 +397,7 @@ def markdown_report(rows: list[dict[str, object]], settings: ReproductionSetting
     return "\n".join(lines) + "\n"
 
 
-def write_outputs(
-    cells: list[dict[str, object]], settings: ReproductionSettings, out: str | Path
-) -> list[Path]:
+def write_outputs(cells: list[dict[str, Any]], settings: ReproductionSettings, out: str | Path) -> list[Path]:
     """CSV and JSON of the summary, the per-cell JSON, the Markdown report and the figures."""
     import csv
 

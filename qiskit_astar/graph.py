@@ -285,7 +285,7 @@ def _grid8_graph(
     nx_, ny_ = shape
     ids = np.full(nx_ * ny_, -1, dtype=np.intp)
     ids[free] = np.arange(int(free.sum()))
-    ids = ids.reshape(nx_, ny_)
+    grid = ids.reshape(nx_, ny_)
     points = lattice[free]
     ends = []
     for name in ("start", "goal"):
@@ -300,8 +300,8 @@ def _grid8_graph(
     for di, dj in ((1, 0), (0, 1), (1, 1), (1, -1)):
         i0, i1 = max(0, -di), nx_ - max(0, di)
         j0, j1 = max(0, -dj), ny_ - max(0, dj)
-        a = ids[i0:i1, j0:j1]
-        b = ids[i0 + di : i1 + di, j0 + dj : j1 + dj]
+        a = grid[i0:i1, j0:j1]
+        b = grid[i0 + di : i1 + di, j0 + dj : j1 + dj]
         ok = (a >= 0) & (b >= 0)
         pairs.append(np.column_stack((a[ok], b[ok])))
     cand = np.concatenate(pairs)

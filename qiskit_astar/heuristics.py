@@ -52,7 +52,7 @@ class Heuristic(Protocol):
     name: str
     """Short name used in reports."""
 
-    def evaluate(self, nodes: Sequence[int]) -> np.ndarray:
+    def evaluate(self, nodes: Sequence[int] | np.ndarray) -> np.ndarray:
         """Heuristic values of ``nodes`` (indices into the graph), shape ``(len(nodes),)``."""
         ...
 
@@ -70,7 +70,7 @@ class _GraphHeuristic(abc.ABC):
     def __init__(self, graph: Graph) -> None:
         self.graph = graph
 
-    def evaluate(self, nodes: Sequence[int]) -> np.ndarray:
+    def evaluate(self, nodes: Sequence[int] | np.ndarray) -> np.ndarray:
         return self._values(np.asarray(nodes, dtype=np.intp))
 
     @abc.abstractmethod
@@ -162,7 +162,7 @@ class BoundedHeuristic:
         self.name = f"bounded({base.name}, {w:g})"
         self.eager_default = bool(getattr(base, "eager_default", False))
 
-    def evaluate(self, nodes: Sequence[int]) -> np.ndarray:
+    def evaluate(self, nodes: Sequence[int] | np.ndarray) -> np.ndarray:
         cap = self.w * self.graph.distances_to_goal(nodes)
         return np.minimum(np.asarray(self.base.evaluate(nodes), dtype=float), cap)
 
@@ -281,7 +281,7 @@ class QAOAHeuristic:
         self.parameters = found
         self.optimizer_evaluations = 0 if self.cache_status == "hit" else found.evaluations
 
-    def evaluate(self, nodes: Sequence[int]) -> np.ndarray:
+    def evaluate(self, nodes: Sequence[int] | np.ndarray) -> np.ndarray:
         nodes_arr = np.asarray(nodes, dtype=np.intp)
         d = self.graph.distances_to_goal(nodes_arr)
         out = np.zeros(len(nodes_arr))
@@ -340,7 +340,7 @@ class CQRWHeuristic:
         cache_dir: str | None = None,
     ) -> None:
         from .backends import get_backend
-        from .circuits.cqrw import CQRWConfig, CQRWModel
+        from .circuits.cqrw import CQRWConfig, CQRWModel, Formula
 
         self.graph = graph
         self.config = CQRWConfig(
@@ -348,7 +348,7 @@ class CQRWHeuristic:
             gamma=gamma,
             time=time,
             steps=steps,
-            formula=formula,
+            formula=Formula.parse(formula),
             beta=beta,
             lam=lam,
             alpha=alpha,
@@ -362,7 +362,7 @@ class CQRWHeuristic:
         )
         self.trotter_error = 0.0
 
-    def evaluate(self, nodes: Sequence[int]) -> np.ndarray:
+    def evaluate(self, nodes: Sequence[int] | np.ndarray) -> np.ndarray:
         g, cfg, model = self.graph, self.config, self.model
         nodes_arr = np.asarray(nodes, dtype=np.intp)
         out = np.zeros(len(nodes_arr))

@@ -24,7 +24,10 @@ from .backends import Backend
 from .backends.cache import default_cache_dir
 from .circuits.qaoa import QAOAModel
 
-__all__ = ["OptimizedParameters", "ParameterCache", "optimize_qaoa"]
+__all__ = ["DEFAULT_MAXITER", "OptimizedParameters", "ParameterCache", "optimize_qaoa"]
+
+DEFAULT_MAXITER = 60
+"""COBYLA's iteration limit: one job each on a circuit backend."""
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -42,7 +45,7 @@ class OptimizedParameters:
 
 
 def optimize_qaoa(
-    model: QAOAModel, backend: Backend, *, seed: int = 0, maxiter: int = 60
+    model: QAOAModel, backend: Backend, *, seed: int = 0, maxiter: int = DEFAULT_MAXITER
 ) -> OptimizedParameters:
     """Minimise ``<H_P>`` of the start node over ``(gamma, beta)`` with COBYLA.
 

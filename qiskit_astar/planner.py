@@ -169,10 +169,13 @@ def job_plan(graph: Graph, planner: str, options: dict[str, Any], *, eager: bool
         from .circuits.qaoa import QAOAConfig, QAOAModel
 
         template = QAOAModel(graph, QAOAConfig(p=options.get("p", 1))).template
-        from .optimize import optimize_qaoa
+        from .optimize import DEFAULT_MAXITER as maxiter
 
-        maxiter = optimize_qaoa.__kwdefaults__["maxiter"]
-        setup = {"jobs": maxiter, "rows": maxiter, "why": "COBYLA on the start node (at most)"}
+        setup: dict[str, Any] = {
+            "jobs": maxiter,
+            "rows": maxiter,
+            "why": "COBYLA on the start node (at most)",
+        }
     elif planner == "cqrw":
         from .circuits.cqrw import CQRWConfig, CQRWModel
 
@@ -186,7 +189,7 @@ def job_plan(graph: Graph, planner: str, options: dict[str, Any], *, eager: bool
     shots = int(backend.shots or 0)
     heuristic_jobs = 1 if eager else None
     if eager and backend.max_rows:
-        heuristic_jobs = -(-rows // backend.max_rows)  # type: ignore[operator]
+        heuristic_jobs = -(-(rows or 0) // backend.max_rows)
     total_rows = setup["rows"] + (rows or 0)
     return {
         "backend": backend.name,

@@ -76,7 +76,7 @@ class _Memo:
 
     def _evaluate(self, nodes: Sequence[int] | np.ndarray) -> np.ndarray:
         t = time.perf_counter()
-        out = np.asarray(self.heuristic.evaluate(nodes), dtype=float)
+        out = np.asarray(self.heuristic.evaluate(nodes), dtype=np.float64)
         self.seconds += time.perf_counter() - t
         if out.shape != (len(nodes),):
             raise ValueError(

@@ -71,7 +71,6 @@ def get_backend(
     cache = TranspileCache(
         False if no_disk_cache else (None if cache_dir is None else Path(cache_dir) / "transpiled")
     )
-    mitigation = {"resilience_level": resilience_level, "twirling": twirling, "dd": dd}
     if name in ("exact", "aer") and shots is not None:
         raise ValueError(f"backend {name!r} computes exact values; use aer-shots for {shots} shots.")
     if name == "exact":
@@ -94,7 +93,7 @@ def get_backend(
             shots=shots or 1024,
             seed=seed,
             optimization_level=optimization_level,
-            mitigation=mitigation,
+            mitigation={"resilience_level": resilience_level, "twirling": twirling, "dd": dd},
             cache=cache,
         )
     if name == "ibm" or name.startswith("ibm:"):
@@ -107,7 +106,9 @@ def get_backend(
             optimization_level=optimization_level,
             session=session,
             cache=cache,
-            **mitigation,
+            resilience_level=resilience_level,
+            twirling=twirling,
+            dd=dd,
         )
     raise BackendError(f"unknown backend {name!r}; choose {BACKEND_NAMES}.")
 

@@ -284,7 +284,9 @@ class Backend(abc.ABC):
                 pass  # a damaged checkpoint is recomputed
         est = run(rows)
         buf = io.BytesIO()
-        arrays = {"values": est.values} | ({} if est.stderr is None else {"stderr": est.stderr})
+        arrays: dict[str, Any] = {"values": est.values}
+        if est.stderr is not None:
+            arrays["stderr"] = est.stderr
         np.savez(buf, **arrays)
         atomic_write_bytes(path, buf.getvalue())
         return est

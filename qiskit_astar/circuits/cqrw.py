@@ -240,7 +240,7 @@ class CQRWModel:
         order = np.lexsort((d, h))
         return cand[order][: self.size]
 
-    def hamiltonians(self, nodes: Sequence[int]) -> tuple[np.ndarray, list[np.ndarray]]:
+    def hamiltonians(self, nodes: Sequence[int] | np.ndarray) -> tuple[np.ndarray, list[np.ndarray]]:
         """``(N, m, m)`` matrices ``H = -gamma L`` (eq 29-30) and each node's local nodes."""
         cfg, g = self.config, self.graph
         indptr, indices, weights = g.adjacency.indptr, g.adjacency.indices, g.adjacency.data
@@ -265,7 +265,7 @@ class CQRWModel:
             pos[loc] = -1
         return out, locals_
 
-    def rows(self, nodes: Sequence[int]) -> np.ndarray:
+    def rows(self, nodes: Sequence[int] | np.ndarray) -> np.ndarray:
         """Parameter rows ``(N, P)``: ``theta[k] = c_k T / N`` with ``c_k = Tr(P_k H) / m``."""
         hams, _ = self.hamiltonians(nodes)
         coeffs = np.einsum("kij,nji->nk", self._pauli_matrices, hams) / self.size

@@ -199,7 +199,12 @@ class QAOAModel:
         diag[:, : self.slots] = self.costs(np.asarray(nodes, dtype=np.intp))
         return diag
 
-    def rows(self, nodes: Sequence[int] | np.ndarray, gamma: np.ndarray, beta: np.ndarray) -> np.ndarray:
+    def rows(
+        self,
+        nodes: Sequence[int] | np.ndarray,
+        gamma: Sequence[float] | np.ndarray,
+        beta: Sequence[float] | np.ndarray,
+    ) -> np.ndarray:
         """Parameter rows ``(N, P)`` in the order of ``template.parameters``.
 
         The phase of ``Z_S`` in layer l is ``2 gamma_l h_S`` with ``h = W diag / 256`` the
