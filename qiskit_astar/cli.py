@@ -230,7 +230,7 @@ def _cmd_plan(args: argparse.Namespace) -> int:
         )
     if args.resume and not args.run_dir:
         raise ValueError("--resume needs --run-dir DIR (the folder of the run to continue).")
-    config = GraphConfig(kind=GraphKind.parse(args.graph), k=args.k, resolution=args.resolution)
+    config = GraphConfig(kind=GraphKind.parse(args.graph, "--graph"), k=args.k, resolution=args.resolution)
     graph = build_graph(env, config)
     refs = references(graph)
     names = [name.strip() for name in args.planner.split(",")]

@@ -71,7 +71,7 @@ def check_scen(
     that many problems evenly spread over the file (all buckets), not the first ones.
     """
     t0 = time.perf_counter()
-    kind = GraphKind.parse(graph)
+    kind = GraphKind.parse(graph, "--graph")
     if kind is GraphKind.VERTICES:
         raise ValueError("scen compares grid paths; use --graph grid8 or knn.")
     problems = load_movingai_scen(scen_path)

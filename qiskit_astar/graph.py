@@ -8,7 +8,6 @@ cKDTree for nearest neighbours.
 
 from __future__ import annotations
 
-import enum
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -21,6 +20,7 @@ import shapely
 from scipy.sparse import csgraph
 from scipy.spatial import cKDTree
 
+from ._choices import Choice
 from .environment import Environment
 from .exceptions import GraphError
 
@@ -32,7 +32,7 @@ __all__ = ["Graph", "GraphConfig", "GraphKind", "build_graph"]
 _EPS = 1e-9
 
 
-class GraphKind(str, enum.Enum):
+class GraphKind(Choice):
     """The graph constructions of SPEC 3."""
 
     KNN = "knn"
@@ -41,15 +41,6 @@ class GraphKind(str, enum.Enum):
     """Lattice points joined by the 8 lattice moves (Moving AI's rule on cell maps)."""
     VERTICES = "vertices"
     """Visibility graph over obstacle corners, start and goal: the exact Euclidean optimum."""
-
-    @classmethod
-    def parse(cls, value: str | GraphKind) -> GraphKind:
-        """The kind named ``value``; the error lists the valid names."""
-        try:
-            return cls(value)
-        except ValueError:
-            valid = ", ".join(k.value for k in cls)
-            raise ValueError(f"unknown graph kind {value!r}; choose one of {valid}.") from None
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -68,7 +59,7 @@ class GraphConfig:
     """Largest number of corners for ``vertices`` (all corner pairs are tested)."""
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "kind", GraphKind.parse(self.kind))
+        object.__setattr__(self, "kind", GraphKind.parse(self.kind, "GraphConfig.kind"))
         if isinstance(self.k, bool) or not isinstance(self.k, int | np.integer) or self.k < 1:
             raise ValueError(f"GraphConfig.k must be an integer >= 1, got {self.k!r}.")
         if not (isinstance(self.resolution, int | float) and math.isfinite(self.resolution)):

@@ -197,6 +197,15 @@ CLASSICAL_HEURISTICS: dict[str, type[_GraphHeuristic]] = {
 """Classical heuristics by name; each is built as ``cls(graph)``."""
 
 
+def _backend(backend: str | Backend, *, shots: int | None, seed: int, cache_dir: str | None) -> Backend:
+    """A backend object: ``backend`` itself, or the one it names."""
+    if not isinstance(backend, str):
+        return backend
+    from .backends import get_backend
+
+    return get_backend(backend, shots=shots, seed=seed, cache_dir=cache_dir)
+
+
 def _backend_stats(backend: Backend) -> dict[str, Any]:
     u = backend.usage
     return {
@@ -246,7 +255,6 @@ class QAOAHeuristic:
         cache_dir: str | None = None,
     ) -> None:
         from . import __version__
-        from .backends import get_backend
         from .circuits.qaoa import QAOAConfig, QAOAModel
         from .optimize import ParameterCache, optimize_qaoa
 
@@ -254,11 +262,7 @@ class QAOAHeuristic:
         self.config = QAOAConfig(p=p, alpha=alpha, weights=weights)
         self.name = "qaoa"
         self.model = QAOAModel(graph, self.config)
-        self.backend = (
-            get_backend(backend, shots=shots, seed=seed, cache_dir=cache_dir)
-            if isinstance(backend, str)
-            else backend
-        )
+        self.backend = _backend(backend, shots=shots, seed=seed, cache_dir=cache_dir)
         fields = {
             "model": {"p": self.config.p, "weights": list(self.config.weights)},
             "environment": graph.env.fingerprint(),
@@ -339,7 +343,6 @@ class CQRWHeuristic:
         seed: int = 0,
         cache_dir: str | None = None,
     ) -> None:
-        from .backends import get_backend
         from .circuits.cqrw import CQRWConfig, CQRWModel, Formula
 
         self.graph = graph
@@ -348,18 +351,14 @@ class CQRWHeuristic:
             gamma=gamma,
             time=time,
             steps=steps,
-            formula=Formula.parse(formula),
+            formula=Formula.parse(formula, "CQRWConfig.formula"),
             beta=beta,
             lam=lam,
             alpha=alpha,
         )
         self.name = "cqrw"
         self.model = CQRWModel(graph, self.config)
-        self.backend = (
-            get_backend(backend, shots=shots, seed=seed, cache_dir=cache_dir)
-            if isinstance(backend, str)
-            else backend
-        )
+        self.backend = _backend(backend, shots=shots, seed=seed, cache_dir=cache_dir)
         self.trotter_error = 0.0
 
     def evaluate(self, nodes: Sequence[int] | np.ndarray) -> np.ndarray:

@@ -41,38 +41,38 @@ def plot_plan(
         fig, ax = plt.subplots(figsize=(6.4, 6.4))
     else:
         fig = ax.figure  # type: ignore[assignment]
-    xmin, ymin, xmax, ymax = env.bounds
     if graph is not None:
         from matplotlib.collections import LineCollection
 
         segs = graph.points[graph.edges]
         ax.add_collection(LineCollection(segs, colors="0.8", linewidths=0.4, zorder=1))
         ax.plot(*graph.points.T, ".", color="0.6", markersize=2, zorder=1)
+    paths = [(f"{r.planner}: {r.length:.2f} (opt {r.optimal_length:.2f})", r.path) for r in results]
+    _draw_scene(ax, env, paths, title if title is not None else (env.name or "plan"))
+    return fig  # type: ignore[return-value]
+
+
+def _draw_scene(ax: Axes, env: Environment, paths: Sequence[tuple[str, Any]], title: str) -> None:
+    """Obstacles, labelled paths, start and goal, on the domain's extent."""
     for ob in env.obstacles:
         for poly in _polygons(ob):
             ax.fill(*poly.exterior.xy, color="0.35", alpha=0.8, zorder=2, linewidth=0)
             for hole in poly.interiors:
                 ax.fill(*hole.xy, color="white", zorder=2, linewidth=0)
-    for i, r in enumerate(results):
-        xy = np.asarray(r.path)
+    for i, (label, path) in enumerate(paths):
+        xy = np.asarray(path)
         ax.plot(
-            xy[:, 0],
-            xy[:, 1],
-            "-",
-            color=_COLOURS[i % len(_COLOURS)],
-            linewidth=2,
-            zorder=3,
-            label=f"{r.planner}: {r.length:.2f} (opt {r.optimal_length:.2f})",
+            xy[:, 0], xy[:, 1], "-", color=_COLOURS[i % len(_COLOURS)], linewidth=2, zorder=3, label=label
         )
     ax.plot(*env.start, "^", color="green", markersize=10, zorder=4, label="start")
     ax.plot(*env.goal, "X", color="red", markersize=10, zorder=4, label="goal")
+    xmin, ymin, xmax, ymax = env.bounds
     ax.set_xlim(xmin, xmax)
     ax.set_ylim(ymin, ymax)
     ax.set_aspect("equal")
-    ax.set_title(title if title is not None else (env.name or "plan"))
-    if results:
+    ax.set_title(title)
+    if paths:
         ax.legend(loc="upper left", fontsize=8, framealpha=0.9)
-    return fig  # type: ignore[return-value]
 
 
 def save_figure(fig: Figure, path: str | Path) -> None:
@@ -85,35 +85,15 @@ def save_figure(fig: Figure, path: str | Path) -> None:
 
 def plot_reproduction_scene(cell: dict[str, Any]) -> Figure:
     """One scene of a reproduction (paper Fig. 5-10): the planners' paths over the obstacles."""
-    env = Environment.from_geojson(cell["environment"])
     import matplotlib.pyplot as plt
 
+    env = Environment.from_geojson(cell["environment"])
     fig, ax = plt.subplots(figsize=(6.4, 6.4))
-    for ob in env.obstacles:
-        for poly in _polygons(ob):
-            ax.fill(*poly.exterior.xy, color="0.35", alpha=0.8, linewidth=0)
-    for i, (name, r) in enumerate(cell["planners"].items()):
-        xy = np.asarray(r["path"])
-        ax.plot(
-            xy[:, 0],
-            xy[:, 1],
-            "-",
-            color=_COLOURS[i % len(_COLOURS)],
-            linewidth=2,
-            label=f"{name}: {r['length']:.2f}",
-        )
-    ax.plot(*env.start, "^", color="green", markersize=10, label="start")
-    ax.plot(*env.goal, "X", color="red", markersize=10, label="goal")
-    xmin, ymin, xmax, ymax = env.bounds
-    ax.set_xlim(xmin, xmax)
-    ax.set_ylim(ymin, ymax)
-    ax.set_aspect("equal")
-    ax.set_title(
-        f"{cell['scenario']} seed {cell['seed']} (density {cell['density']:.1%}); "
-        f"optimum {next(iter(cell['planners'].values()))['optimal_length']:.2f}"
-    )
-    ax.legend(loc="upper left", fontsize=8, framealpha=0.9)
-    return fig  # type: ignore[no-any-return]
+    paths = [(f"{name}: {r['length']:.2f}", r["path"]) for name, r in cell["planners"].items()]
+    optimum = next(iter(cell["planners"].values()))["optimal_length"]
+    title = f"{cell['scenario']} seed {cell['seed']} (density {cell['density']:.1%}); optimum {optimum:.2f}"
+    _draw_scene(ax, env, paths, title)
+    return fig
 
 
 def plot_summary(rows: Sequence[dict[str, Any]]) -> Figure:

@@ -100,7 +100,10 @@ def test_plan_map(capsys, movingai):
             "GraphConfig.k must be an integer >= 1, got 0",
         ),
         (["plan", "--scenario", "20-30", "--resolution", "0.001"], "exceeds the limit"),
-        (["plan", "--scenario", "20-30", "--graph", "hex"], "unknown graph kind 'hex'"),
+        (
+            ["plan", "--scenario", "20-30", "--graph", "hex"],
+            "--graph must be one of knn, grid8, vertices, got 'hex'",
+        ),
         (["plan", "--env", "/nonexistent.geojson"], "cannot read /nonexistent.geojson"),
     ],
 )

@@ -88,7 +88,7 @@ def test_exact_is_a_lower_bound(seed):
         ({"k": 0}, r"GraphConfig.k must be an integer >= 1, got 0"),
         ({"resolution": 0}, r"GraphConfig.resolution must be > 0, got 0"),
         ({"resolution": -1.0}, r"GraphConfig.resolution must be > 0, got -1.0"),
-        ({"kind": "hex"}, r"unknown graph kind 'hex'; choose one of knn, grid8, vertices"),
+        ({"kind": "hex"}, r"GraphConfig.kind must be one of knn, grid8, vertices, got 'hex'"),
     ],
 )
 def test_bad_config(kwargs, match):

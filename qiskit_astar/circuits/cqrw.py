@@ -23,7 +23,6 @@ and Trotter error are thus told apart.
 
 from __future__ import annotations
 
-import enum
 import itertools
 import math
 from collections import deque
@@ -37,28 +36,19 @@ from qiskit.circuit import ParameterVector
 from qiskit.quantum_info import Pauli
 from scipy.linalg import expm
 
+from .._choices import Choice
 from ..graph import Graph
 
 __all__ = ["CQRWConfig", "CQRWModel", "Formula", "cqrw_template", "even_y_paulis"]
 
 
-class Formula(str, enum.Enum):
+class Formula(Choice):
     """Product formulas for ``exp(-i H T)``."""
 
     LIE = "lie"
     """First order: ``(prod_k e^{-i c_k dt P_k})^N``."""
     SUZUKI2 = "suzuki2"
     """Second order (symmetric): half steps forward, full step on the last term, back."""
-
-    @classmethod
-    def parse(cls, value: str | Formula) -> Formula:
-        """The formula named ``value``; the error lists the valid names."""
-        try:
-            return cls(value)
-        except ValueError:
-            raise ValueError(
-                f"CQRWConfig.formula must be one of {', '.join(f.value for f in cls)}, got {value!r}."
-            ) from None
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -86,7 +76,7 @@ class CQRWConfig:
     """Weight of ``1/p_goal`` in ``h = alpha/p_goal + (1 - alpha) d(n, g)``; in [0, 1]."""
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "formula", Formula.parse(self.formula))
+        object.__setattr__(self, "formula", Formula.parse(self.formula, "CQRWConfig.formula"))
         q = self.qubits
         if isinstance(q, bool) or not isinstance(q, int | np.integer) or not 1 <= q <= 8:
             raise ValueError(f"CQRWConfig.qubits must be an integer in [1, 8], got {q!r}.")
@@ -172,7 +162,7 @@ def cqrw_template(qubits: int, steps: int, formula: Formula | str) -> QuantumCir
         (2, 9)
 
     """
-    formula = Formula.parse(formula)
+    formula = Formula.parse(formula, "formula")
     paulis = even_y_paulis(qubits)
     theta = ParameterVector("theta", len(paulis))
     qc = QuantumCircuit(qubits, name=f"cqrw_q{qubits}_n{steps}_{formula.value}")
