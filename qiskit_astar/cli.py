@@ -138,6 +138,7 @@ def _parser() -> argparse.ArgumentParser:
     rp.add_argument("--resume", action="store_true", help="skip cells already in --out")
     rp.add_argument("--cache-dir", help="cache folder")
     rp.add_argument("--json", action="store_true", help="print the summary rows as JSON")
+    rp.add_argument("--yes", action="store_true", help="ibm: submit without asking")
 
     bk = sub.add_parser("backends", help="list the backends usable here and why others are not")
     bk.add_argument("--json", action="store_true")
@@ -193,11 +194,12 @@ def _quantum_options(planner: str, args: argparse.Namespace) -> dict[str, object
     return opts
 
 
-def _confirm_submission(plans: list[dict[str, object]], args: argparse.Namespace) -> None:
+def _confirm_submission(plans: list[dict[str, object]], args: argparse.Namespace, *, repeat: int = 1) -> None:
     """Print the job plan of IBM submissions; go on only with --yes or a yes on a terminal."""
     for jp in plans:
+        times = f"{repeat} plans, each: " if repeat > 1 else ""
         print(
-            f"job plan on {jp['backend']} ({jp['device']}): {jp['setup_jobs']} set-up jobs "
+            f"job plan on {jp['backend']} ({jp['device']}): {times}{jp['setup_jobs']} set-up jobs "
             f"({jp['setup'] or 'none'}), heuristic jobs: {jp['heuristic_jobs']}, 1 PUB each, "
             f"{jp['rows']} rows x {jp['shots_per_row']} shots; estimated QPU time "
             f"{jp['estimated_qpu_seconds']:.1f} s (estimated success per shot "
@@ -252,6 +254,14 @@ def _cmd_plan(args: argparse.Namespace) -> int:
         )
         for name in names
     ]
+    if args.backend.startswith("ibm"):
+        for r in results:
+            if r.backend:
+                print(
+                    f"{r.planner}: QPU time used {r.extra['qpu_seconds']:.1f} s (the service's "
+                    "job.usage()), against the estimate above",
+                    file=sys.stderr,
+                )
     if args.plot:
         from .plotting import plot_plan, save_figure
 
@@ -383,6 +393,15 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
     )
     if args.resume and not args.out:
         raise ValueError("--resume needs --out DIR (the folder of an earlier run).")
+    quantum = [p for p in settings.planners if p in ("qaoa", "cqrw")]
+    if args.backend.startswith("ibm") and quantum:
+        from .backends import get_backend
+        from .planner import job_plan
+
+        graph = build_graph(generate_scenario(scenarios[-1], seed=0))
+        backend = get_backend(args.backend, shots=args.shots, cache_dir=args.cache_dir)
+        plans = [job_plan(graph, p, {"backend": backend}) for p in quantum]
+        _confirm_submission(plans, args, repeat=len(settings.cells()))
     cells = reproduce(
         settings, out=args.out, jobs=args.jobs, resume=args.resume, progress=sys.stderr.isatty()
     )

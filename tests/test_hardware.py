@@ -188,3 +188,22 @@ def test_circuits_all_fakes_with_success(capsys):
     assert code == 0 and len(reports) == 7
     assert all(0 < r["transpiled"]["estimated_success"] <= 1 for r in reports)
     assert reports[0]["trotter_error"] < 0.05
+
+
+def test_reproduce_on_ibm_needs_yes(fake_account, capsys):
+    code = main(
+        [
+            "reproduce",
+            "--scenarios",
+            "20-17",
+            "--planners",
+            "euclidean,cqrw",
+            "--backend",
+            "ibm:fake_manila",
+            "--shots",
+            "100",
+        ]
+    )
+    err = capsys.readouterr().err
+    assert code == 2 and "job plan on ibm:fake_manila (fake_manila): 1 plans, each" not in err
+    assert "job plan on ibm:fake_manila" in err and "nothing submitted: pass --yes" in err
