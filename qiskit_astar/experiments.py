@@ -207,6 +207,7 @@ def run_cell(scenario: str, seed: int, settings: ReproductionSettings) -> dict[s
             "seconds": d["seconds"]["total"],
             "path": d["path"],
             "trotter_error": d.get("trotter_error"),
+            "cache": d.get("cache"),  # qaoa: a cached optimum skips the optimisation time
         }
     return {
         "scenario": scenario,
