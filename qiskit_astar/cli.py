@@ -242,18 +242,23 @@ def _cmd_plan(args: argparse.Namespace) -> int:
             [job_plan(graph, n, o, eager=args.eager is not False) for n, o in options.items() if o],
             args,
         )
-    results = [
-        plan(
-            env,
-            planner=name,
-            graph=graph,
-            bound=args.bound,
-            eager=args.eager,
-            refs=refs,
-            options=options[name],
-        )
-        for name in names
-    ]
+    try:
+        results = [
+            plan(
+                env,
+                planner=name,
+                graph=graph,
+                bound=args.bound,
+                eager=args.eager,
+                refs=refs,
+                options=options[name],
+            )
+            for name in names
+        ]
+    finally:  # the CLI made these backends: close any IBM Batch or Session they opened
+        for opts in options.values():
+            if opts:
+                opts["backend"].close()  # type: ignore[attr-defined]
     if args.backend.startswith("ibm"):
         for r in results:
             if r.backend:
@@ -317,11 +322,10 @@ def _cmd_circuits(args: argparse.Namespace) -> int:
     graph = build_graph(generate_scenario(args.scenario, seed=0))
     extra: dict[str, object] = {}
     if args.planner == "qaoa":
-        from .circuits.qaoa import QAOAConfig, qaoa_template
+        from .circuits.qaoa import QAOAConfig, QAOAModel
 
         opts = {"p": args.p, **PRESETS[args.preset]["qaoa"]}
-        slots = int(max(1, np.diff(graph.adjacency.indptr).max()))
-        template = qaoa_template(QAOAConfig(**opts).p, slots)
+        template = QAOAModel(graph, QAOAConfig(**opts)).template
     elif args.planner == "cqrw":
         from .circuits.cqrw import CQRWConfig, CQRWModel
 
@@ -334,10 +338,7 @@ def _cmd_circuits(args: argparse.Namespace) -> int:
         model = CQRWModel(graph, CQRWConfig(**opts))
         template = model.template
         rows = model.rows(np.arange(graph.num_nodes))
-        tvd = 0.5 * np.abs(model.product_formula_probabilities(rows) - model.ideal_probabilities(rows)).sum(
-            axis=1
-        )
-        extra["trotter_error"] = float(tvd.max())
+        extra["trotter_error"] = float(model.trotter_errors(rows).max())
     else:
         raise ValueError(f"circuits knows the planners qaoa and cqrw, got {args.planner!r}.")
     names = [f"fake:{n}" for n in ALL_FAKES] if args.all_fakes else [args.backend]

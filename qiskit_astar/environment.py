@@ -455,7 +455,7 @@ SCENARIOS: dict[str, Scenario] = {
 }
 """The paper's six scenarios by name."""
 
-_DENSITY_TOLERANCE = 0.002  # the generator aims well inside the promised one point
+_DENSITY_TOLERANCE = 0.001  # the generator aims well inside the promised one point
 
 
 def _star_polygon(rng: np.random.Generator, centre: np.ndarray, radius: float) -> Polygon:
@@ -471,7 +471,7 @@ def generate_scenario(name: str, *, seed: int = 0, max_attempts: int = 500) -> E
     """Generate one of the paper's scenarios (SPEC 3, 8) reproducibly from a seed.
 
     Random simple polygons, as many as the paper says, are placed uniformly and scaled
-    together until the union covers the target density (within 0.2 percentage points); a
+    together until the union covers the target density (within 0.1 percentage points); a
     layout is kept only if start and goal are free, at least half a unit from any obstacle,
     and joined in the default ``knn`` graph.
 
@@ -511,7 +511,7 @@ def generate_scenario(name: str, *, seed: int = 0, max_attempts: int = 500) -> E
         for _ in range(60):
             mid = (lo + hi) / 2
             got = covered(mid)
-            if abs(got - sc.density) <= _DENSITY_TOLERANCE / 2:
+            if abs(got - sc.density) <= _DENSITY_TOLERANCE:
                 break
             lo, hi = (mid, hi) if got < sc.density else (lo, mid)
         else:

@@ -151,7 +151,7 @@ class Graph:
             start=ends[0],
             goal=ends[1],
         )
-        for cached in ("weights", "adjacency", "adjacency_lists"):  # same edges: share them
+        for cached in ("weights", "adjacency", "adjacency_lists", "influence"):  # same vertices
             if cached in self.__dict__:
                 new.__dict__[cached] = self.__dict__[cached]
         return new
@@ -165,6 +165,17 @@ class Graph:
     def _goal_distances(self) -> np.ndarray:
         d = self.points - self.points[self.goal]
         return np.hypot(d[:, 0], d[:, 1])
+
+    @cached_property
+    def influence(self) -> np.ndarray:
+        """Obstacle influence I(p) = sum_i 1 / d(p, O_i)^2 (eq 12) of every vertex; inf on an
+        obstacle. Shared by the influence heuristic and both quantum models.
+        """
+        d = self.env.obstacle_distances(self.points)
+        if d.shape[1] == 0:
+            return np.zeros(self.num_nodes)
+        with np.errstate(divide="ignore"):
+            return np.sum(1.0 / d**2, axis=1)
 
     def distances_to_goal(self, nodes: Sequence[int] | np.ndarray | None = None) -> np.ndarray:
         """Euclidean distance d(n, g) of each node (all nodes when ``nodes`` is None)."""
@@ -266,6 +277,18 @@ def _locate(points: np.ndarray, p: tuple[float, float]) -> int:
     return int(hits[0]) if len(hits) else -1
 
 
+def _join_endpoints(env: Environment, points: np.ndarray) -> tuple[np.ndarray, list[int]]:
+    """Eq 6: start and goal join the vertex set (added unless they are vertices already)."""
+    ends = []
+    for p in (env.start, env.goal):
+        node = _locate(points, p)
+        if node < 0:
+            points = np.vstack((points, p))
+            node = len(points) - 1
+        ends.append(node)
+    return points, ends
+
+
 def _grid8_graph(
     env: Environment,
     config: GraphConfig,
@@ -302,14 +325,7 @@ def _grid8_graph(
 
 
 def _knn_graph(env: Environment, config: GraphConfig, points: np.ndarray) -> Graph:
-    ends = []
-    for name in ("start", "goal"):
-        p = getattr(env, name)
-        node = _locate(points, p)
-        if node < 0:  # eq 6: start and goal join the free lattice points
-            points = np.vstack((points, p))
-            node = len(points) - 1
-        ends.append(node)
+    points, ends = _join_endpoints(env, points)
     n = len(points)
     if n < 2:
         raise GraphError("the lattice has fewer than two free points; use a finer resolution.")
@@ -371,15 +387,7 @@ def _vertices_graph(env: Environment, config: GraphConfig) -> Graph:
             f"the vertices graph would have {len(corners):,} corners, more than its limit of "
             f"{config.max_corners:,}; use the knn or grid8 graph."
         )
-    points = corners
-    ends = []
-    for name in ("start", "goal"):
-        p = getattr(env, name)
-        node = _locate(points, p)
-        if node < 0:
-            points = np.vstack((points, p))
-            node = len(points) - 1
-        ends.append(node)
+    points, ends = _join_endpoints(env, corners)
     n = len(points)
     iu, ju = np.triu_indices(n, k=1)
     cand = np.column_stack((iu, ju))

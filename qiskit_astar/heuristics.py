@@ -136,16 +136,7 @@ class InfluenceHeuristic(_GraphHeuristic):
         super().__init__(graph)
 
     def _values(self, nodes: np.ndarray) -> np.ndarray:
-        return self.graph.distances_to_goal(nodes) * (1.0 + influence(self.graph, nodes))
-
-
-def influence(graph: Graph, nodes: np.ndarray) -> np.ndarray:
-    """Obstacle influence I(p) = sum_i 1 / d(p, O_i)^2 of eq 12 for graph nodes."""
-    d = graph.env.obstacle_distances(graph.points[nodes])
-    if d.shape[1] == 0:
-        return np.zeros(len(nodes))
-    with np.errstate(divide="ignore"):
-        return np.sum(1.0 / d**2, axis=1)
+        return self.graph.distances_to_goal(nodes) * (1.0 + self.graph.influence[nodes])
 
 
 class BoundedHeuristic:
@@ -372,8 +363,7 @@ class CQRWHeuristic:
         rows = model.rows(batch)
         ideal = model.ideal_probabilities(rows)
         probs = self.backend.probabilities(model.template, rows, exact=lambda _: ideal).values
-        trotter = 0.5 * np.abs(model.product_formula_probabilities(rows) - ideal).sum(axis=1)
-        self.trotter_error = max(self.trotter_error, float(trotter.max()))
+        self.trotter_error = max(self.trotter_error, float(model.trotter_errors(rows, ideal).max()))
         dgoal = g.distances_to_goal()
         floor = 1 / (2 * self.backend.shots) if self.backend.shots else 1e-12
         for r, n in enumerate(batch):

@@ -50,7 +50,7 @@ def optimize_qaoa(
     """Minimise ``<H_P>`` of the start node over ``(gamma, beta)`` with COBYLA.
 
     ``maxiter = 60`` and ``tol = 1e-3`` by default: on the 30-35 and 20-30 scenarios (seed 0)
-    150 iterations lower the energy by less than 0.05 %, at 2.5 times the jobs.
+    150 iterations (tol 1e-4) lower the energy by 0.04 and 0.05 %, at 2.5 times the jobs.
     """
     p = model.config.p
     start = np.array([model.graph.start])

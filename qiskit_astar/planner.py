@@ -112,9 +112,15 @@ def plan(
         g = build_graph(env, graph)
         graph_seconds = time.perf_counter() - t0
     h = make_heuristic(planner, g, **(options or {}))
+    # a backend made here from its name is closed here (an IBM Batch must not stay open)
+    owned = getattr(h, "backend", None) if isinstance((options or {}).get("backend"), str) else None
     if bound is not None:
         h = bounded(h, bound, g)
-    result = astar(g, h, eager=eager)
+    try:
+        result = astar(g, h, eager=eager)
+    finally:
+        if owned is not None:
+            owned.close()
     ref = refs if refs is not None else references(g)
     stats = result.stats
     extra = dict(h.stats())

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import math
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass, field
@@ -99,10 +98,6 @@ class PlanResult:
         d["ratio"] = self.ratio
         d.update(d.pop("extra"))  # planner-specific numbers sit at the top level
         return d
-
-    def to_json(self, **kwargs: Any) -> str:
-        """:meth:`to_dict` as JSON text."""
-        return json.dumps(self.to_dict(), **kwargs)
 
 
 def format_table(results: Sequence[PlanResult]) -> str:

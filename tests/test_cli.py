@@ -5,6 +5,7 @@ import subprocess
 import sys
 
 import pytest
+from _contract import PLAN_JSON_KEYS
 
 from qiskit_astar.cli import main
 
@@ -32,20 +33,7 @@ def test_plan_json(capsys, tmp_path):
     )
     assert code == 0 and png.stat().st_size > 1000
     d = json.loads(out)
-    for key in (
-        "planner",
-        "graph",
-        "path",
-        "length",
-        "optimal_length",
-        "exact_length",
-        "expansions",
-        "heuristic_evaluations",
-        "heuristic_batches",
-        "density",
-        "seconds",
-    ):
-        assert key in d
+    assert set(PLAN_JSON_KEYS) <= set(d)
     assert d["length"] == pytest.approx(d["optimal_length"])
     code, out2, _ = run(capsys, "plan", "--env", str(tmp_path / "e.geojson"), "--json")
     assert json.loads(out2)["length"] == pytest.approx(d["length"])

@@ -48,7 +48,8 @@ def test_laplacian_weights_follow_eq_29(model):
     u, v = loc[i], loc[j]
     dist = np.hypot(*(g.points[u] - g.points[v]))
     dg = g.distances_to_goal([u, v])
-    infl = model._influence[[u, v]]
+    d = g.env.obstacle_distances(g.points[[u, v]])
+    infl = np.sum(1 / d**2, axis=1)  # eq 12, straight from the geometry
     expected = (1 + cfg.beta * abs(dg[0] - dg[1]) / dist) / (1 + cfg.lam * infl.sum() / 2) / dist
     assert -lap[i, j] == pytest.approx(expected)
 

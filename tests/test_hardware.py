@@ -207,3 +207,20 @@ def test_reproduce_on_ibm_needs_yes(fake_account, capsys):
     err = capsys.readouterr().err
     assert code == 2 and "job plan on ibm:fake_manila (fake_manila): 1 plans, each" not in err
     assert "job plan on ibm:fake_manila" in err and "nothing submitted: pass --yes" in err
+
+
+def test_plan_closes_the_batch_it_opened(fake_account, monkeypatch):
+    from qiskit_astar.backends.ibm import IBMBackend
+
+    closed = []
+    real = IBMBackend.close
+    monkeypatch.setattr(
+        IBMBackend, "close", lambda self: closed.append(self._batch is not None) or real(self)
+    )
+    env = Environment(bounds=(0, 0, 4, 4), start=(0, 0), goal=(3, 2))
+    plan(
+        env,
+        planner="cqrw",
+        options={"backend": "ibm:fake_manila", "shots": 50, **PRESETS["hardware"]["cqrw"]},
+    )
+    assert closed == [True]  # the Batch plan() opened through its own backend was closed

@@ -6,6 +6,7 @@ import networkx as nx
 import numpy as np
 import pytest
 import shapely
+from _contract import PLAN_JSON_KEYS
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from shapely.geometry import box
@@ -162,20 +163,7 @@ def test_plan_reports_optima(name):
     assert r.exact_length <= r.optimal_length + 1e-9
     assert r.exact_length >= math.dist(env.start, env.goal) - 1e-9
     d = r.to_dict()
-    for key in (
-        "planner",
-        "graph",
-        "path",
-        "length",
-        "optimal_length",
-        "exact_length",
-        "expansions",
-        "heuristic_evaluations",
-        "heuristic_batches",
-        "density",
-        "seconds",
-    ):
-        assert key in d
+    assert set(PLAN_JSON_KEYS) <= set(d)
     assert set(d["seconds"]) >= {"graph", "heuristic", "search", "total"}
 
 

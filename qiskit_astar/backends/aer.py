@@ -20,7 +20,7 @@ from .base import (
     ExactFn,
     SampledExpectations,
     bind_columns,
-    probabilities_from_bits,
+    sampled_estimate,
 )
 from .cache import TranspileCache
 
@@ -135,8 +135,7 @@ class AerShotsBackend(SampledExpectations, _AerBase):
         except Exception as exc:
             raise BackendError(f"Aer sampler job failed: {exc}") from exc
         self._account(rows, time.perf_counter() - t)
-        probs = probabilities_from_bits(bits.array.reshape(len(rows), self.shots, -1), template.num_qubits)
-        return Estimate(probs, np.sqrt(probs * (1 - probs) / self.shots))
+        return sampled_estimate(bits, len(rows), self.shots, template.num_qubits)
 
     def describe(self) -> dict[str, Any]:
         return {**super().describe(), "seed": self.seed}

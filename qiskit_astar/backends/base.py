@@ -41,6 +41,7 @@ __all__ = [
     "bind_columns",
     "diagonal_expectations",
     "probabilities_from_bits",
+    "sampled_estimate",
 ]
 
 ExactFn = Callable[[np.ndarray], np.ndarray]
@@ -120,6 +121,14 @@ def probabilities_from_bits(array: np.ndarray, num_bits: int) -> np.ndarray:
     return np.bincount(flat, minlength=n_rows * dim).reshape(n_rows, dim) / shots
 
 
+def sampled_estimate(bits: Any, rows: int, shots: int | None, num_qubits: int) -> Estimate:
+    """Probabilities ``(rows, 2**n)`` and binomial standard errors from a sampler's BitArray."""
+    if not shots:
+        raise BackendError("a sampling backend needs shots >= 1.")
+    probs = probabilities_from_bits(bits.array.reshape(rows, shots, -1), num_qubits)
+    return Estimate(probs, np.sqrt(probs * (1 - probs) / shots))
+
+
 def _diagonals(observables: Sequence[SparsePauliOp], num_qubits: int) -> np.ndarray:
     """``(K, 2**n)`` diagonals of I/Z observables; BackendError for any X or Y."""
     states = np.arange(1 << num_qubits)
@@ -184,8 +193,11 @@ class Backend(abc.ABC):
         rows = _check_rows(template, rows)
         if template.num_qubits > 20:
             raise ValueError(f"probabilities of {template.num_qubits} qubits would not fit in memory.")
-        key = ["probabilities", template_structure(template)]
-        return self._chunked(lambda r: self._probabilities(template, r, exact), rows, key)
+        return self._chunked(
+            lambda r: self._probabilities(template, r, exact),
+            rows,
+            key=lambda: ["probabilities", template_structure(template)],
+        )
 
     def expectation_values(
         self,
@@ -198,8 +210,11 @@ class Backend(abc.ABC):
         """Values ``(N, K)`` of ``K`` observables on ``template`` bound to each row."""
         rows = _check_rows(template, rows)
         obs = _as_observables(observables, template.num_qubits)
-        key = ["expectation_values", template_structure(template), [str(o) for o in obs]]
-        return self._chunked(lambda r: self._expectation_values(template, r, obs, exact), rows, key)
+        return self._chunked(
+            lambda r: self._expectation_values(template, r, obs, exact),
+            rows,
+            key=lambda: ["expectation_values", template_structure(template), [str(o) for o in obs]],
+        )
 
     def transpiled(self, template: QuantumCircuit, *, measured: bool = False) -> QuantumCircuit:
         """The template as this backend runs it (ISA for devices), from the cache when possible."""
@@ -235,6 +250,9 @@ class Backend(abc.ABC):
     def describe(self) -> dict[str, Any]:
         """Name, kind and settings for reports."""
         return {"name": self.name, "shots": self.shots}
+
+    def close(self) -> None:  # noqa: B027 - a no-op unless the backend holds a connection
+        """Release what the backend holds open (an IBM Batch or Session); nothing locally."""
 
     # ------------------------------------------------------------------ for subclasses
     @abc.abstractmethod
@@ -303,10 +321,14 @@ class Backend(abc.ABC):
         self,
         run: Callable[[np.ndarray], Estimate],
         rows: np.ndarray,
-        key: list[Any],
+        key: Callable[[], list[Any]],
     ) -> Estimate:
+        """Run ``rows`` in jobs of at most ``max_rows``; ``key()`` (the template's structure, a
+        walk over every instruction) is only computed when checkpoints are kept.
+        """
         size = self.max_rows or len(rows)
-        parts = [self._checkpointed(run, rows[i : i + size], key) for i in range(0, len(rows), size)]
+        stable = key() if self.checkpoint_dir is not None else []
+        parts = [self._checkpointed(run, rows[i : i + size], stable) for i in range(0, len(rows), size)]
         if len(parts) == 1:
             return parts[0]
         values = np.concatenate([p.values for p in parts])

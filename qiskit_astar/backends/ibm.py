@@ -27,7 +27,7 @@ from .base import (
     ExactFn,
     SampledExpectations,
     bind_columns,
-    probabilities_from_bits,
+    sampled_estimate,
 )
 from .cache import TranspileCache
 
@@ -174,8 +174,7 @@ class _RuntimeBackend(Backend):
         t = time.perf_counter()
         bits = self._run(self._sampler(), [(isa, values)])[0].data.meas
         self._account(rows, time.perf_counter() - t)
-        probs = probabilities_from_bits(bits.array.reshape(len(rows), self.shots, -1), template.num_qubits)
-        return Estimate(probs, np.sqrt(probs * (1 - probs) / self.shots))
+        return sampled_estimate(bits, len(rows), self.shots, template.num_qubits)
 
 
 class FakeDeviceBackend(SampledExpectations, _RuntimeBackend):

@@ -176,12 +176,9 @@ class CQRWModel:
     """The CQRW model of one graph: local subgraphs, Hamiltonians, rows and numpy references."""
 
     def __init__(self, graph: Graph, config: CQRWConfig) -> None:
-        from ..heuristics import influence
-
         self.graph = graph
         self.config = config
         self.size = 1 << config.qubits
-        self._influence = influence(graph, np.arange(graph.num_nodes))
         self._dgoal = graph.distances_to_goal()
         self._local: dict[int, np.ndarray] = {}
 
@@ -234,6 +231,7 @@ class CQRWModel:
         """``(N, m, m)`` matrices ``H = -gamma L`` (eq 29-30) and each node's local nodes."""
         cfg, g = self.config, self.graph
         indptr, indices, weights = g.adjacency.indptr, g.adjacency.indices, g.adjacency.data
+        infl = g.influence
         pos = np.full(g.num_nodes, -1)
         out = np.zeros((len(nodes), self.size, self.size))
         locals_ = []
@@ -248,7 +246,7 @@ class CQRWModel:
             keep = j >= 0  # edges of G inside the subgraph
             i, j, dist = i[keep], j[keep], weights[at][keep]  # dist = |vi - vj|
             bias = 1 + cfg.beta * np.abs(self._dgoal[loc[i]] - self._dgoal[loc[j]]) / dist
-            penalty = 1 / (1 + cfg.lam * (self._influence[loc[i]] + self._influence[loc[j]]) / 2)
+            penalty = 1 / (1 + cfg.lam * (infl[loc[i]] + infl[loc[j]]) / 2)
             adj = np.zeros((self.size, self.size))
             adj[i, j] = bias * penalty / dist
             out[r] = -cfg.gamma * (np.diag(adj.sum(axis=1)) - adj)  # H = -gamma (D - A)
@@ -271,6 +269,13 @@ class CQRWModel:
         coeffs = rows * (self.config.steps / self.config.time)
         hams = np.einsum("nk,kij->nij", coeffs, self._pauli_matrices)
         return np.abs(expm(-1j * self.config.time * hams)[:, :, 0]) ** 2
+
+    def trotter_errors(self, rows: np.ndarray, ideal: np.ndarray | None = None) -> np.ndarray:
+        """Per row, the total variation distance between the product formula's distribution
+        (what the circuit computes) and the ideal walk's (``ideal``, computed when None).
+        """
+        ideal = self.ideal_probabilities(rows) if ideal is None else ideal
+        return 0.5 * np.abs(self.product_formula_probabilities(rows) - ideal).sum(axis=1)
 
     def product_formula_probabilities(self, rows: np.ndarray) -> np.ndarray:
         """``(N, m)`` probabilities of the template's product formula, computed in numpy."""

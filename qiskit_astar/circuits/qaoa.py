@@ -148,9 +148,6 @@ class QAOAModel:
                 f"node {worst} has {self.slots} neighbours, more than the {1 << NUM_QUBITS} basis "
                 f"states of the {NUM_QUBITS}-qubit register can index; use a smaller k."
             )
-        from ..heuristics import influence
-
-        self._influence = influence(graph, np.arange(graph.num_nodes))
 
     @cached_property
     def template(self) -> QuantumCircuit:
@@ -188,7 +185,7 @@ class QAOAModel:
             if len(nb) == 0:
                 continue
             step = np.hypot(*(g.points[nb] - g.points[c]).T)
-            cost = w1 * dgoal[nb] + w2 * self._influence[nb] + w3 * step
+            cost = w1 * dgoal[nb] + w2 * self.graph.influence[nb] + w3 * step
             span = cost.max() - cost.min()
             out[r, : len(nb)] = (cost - cost.min()) / span if span > 0 else 0.0
         return out
