@@ -4,11 +4,10 @@ from pathlib import Path
 
 import pytest
 
-MOVINGAI = Path(__file__).resolve().parents[1].parent / "shared" / "conformance" / "movingai"
+MOVINGAI = Path(__file__).resolve().parent / "data" / "movingai"
+"""The Moving AI benchmark files, vendored with their origin and licence (README.md there)."""
 
 
 @pytest.fixture
 def movingai() -> Path:
-    if not (MOVINGAI / "arena.map").exists():
-        pytest.skip(f"Moving AI files not found in {MOVINGAI}")
     return MOVINGAI
