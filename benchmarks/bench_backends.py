@@ -33,7 +33,7 @@ def main():
     args = ap.parse_args()
     qc = random_template()
     rows = np.random.default_rng(1).uniform(-np.pi, np.pi, (args.rows, 40))
-    aer = get_backend("aer", no_disk_cache=True, device=args.device)
+    aer = get_backend("aer", disk_cache=False, device=args.device)
     aer.expectation_values(qc, rows[:2], Z8)  # transpile once, outside the timing
     t = time.perf_counter()
     batched = aer.expectation_values(qc, rows, Z8).values
@@ -51,7 +51,7 @@ def main():
     sv = est.run([(qc, Z8, rows[: args.single_rows, None, :])]).result()[0].data.evs
     sv_s = (time.perf_counter() - t) / args.single_rows
     np.testing.assert_allclose(sv, batched[: args.single_rows], atol=1e-10)
-    sh = get_backend("aer-shots", shots=1024, no_disk_cache=True, device=args.device)
+    sh = get_backend("aer-shots", shots=1024, disk_cache=False, device=args.device)
     sh.expectation_values(qc, rows[:2], Z8)
     t = time.perf_counter()
     sh.expectation_values(qc, rows, Z8)

@@ -22,7 +22,9 @@ from qiskit.synthesis import SuzukiTrotter
 from qiskit_aer import AerSimulator
 
 from qiskit_astar import build_graph, generate_scenario, plan
-from qiskit_astar.heuristics import CQRWHeuristic
+from qiskit_astar.backends import ExactBackend
+from qiskit_astar.heuristics import CQRWHeuristic, HeuristicStats
+from qiskit_astar.models import CQRWConfig, CQRWModel
 from qiskit_astar.search import astar
 
 
@@ -33,7 +35,8 @@ class NaiveCQRW(CQRWHeuristic):
     eager_default = False
 
     def __init__(self, graph):
-        super().__init__(graph, backend="exact")
+        model = CQRWModel(graph, CQRWConfig())
+        super().__init__(model, ExactBackend(model))
         self.sim = AerSimulator(method="statevector")
         self.jobs = 0
         cfg = self.config
@@ -61,7 +64,7 @@ class NaiveCQRW(CQRWHeuristic):
         return np.array(out)
 
     def stats(self):
-        return {"jobs": self.jobs}
+        return HeuristicStats(jobs=self.jobs)
 
 
 def main():
@@ -78,10 +81,10 @@ def main():
         ("aer, eager", "aer", True),
         ("aer-shots 1024, eager", "aer-shots", True),
     ):
-        r = plan(env, planner="cqrw", graph=graph, eager=eager, options={"backend": backend})
+        r = plan(env, planner="cqrw", graph=graph, eager=eager, backend=backend)
         runs.append((label, r, r.seconds.heuristic + r.seconds.search))
     naive = NaiveCQRW(graph)
-    lazy = plan(env, planner="cqrw", graph=graph, eager=False, options={"backend": "exact"})
+    lazy = plan(env, planner="cqrw", graph=graph, eager=False, backend="exact")
     calls = lazy.heuristic_evaluations
     if args.naive_full:
         t = time.perf_counter()

@@ -18,8 +18,11 @@ import time
 from pathlib import Path
 
 from qiskit_astar import build_graph, generate_scenario, plan
-from qiskit_astar.experiments import PAPER_QUANTUM_SECONDS, ReproductionSettings, reproduce
-from qiskit_astar.heuristics import QAOAHeuristic
+from qiskit_astar.backends import BackendConfig, ExactBackend
+from qiskit_astar.experiments import ReproductionSettings, reproduce
+from qiskit_astar.experiments.report import PAPER_QUANTUM_SECONDS
+from qiskit_astar.heuristics import find_parameters
+from qiskit_astar.models import QAOAConfig, QAOAModel
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from bench_cqrw import NaiveCQRW  # noqa: E402
@@ -27,26 +30,23 @@ from bench_qaoa import NaiveQAOA  # noqa: E402
 
 
 def timed_plan(env, graph, planner, backend, shots=None):
-    r = plan(
-        env,
-        planner=planner,
-        graph=graph,
-        options={"backend": backend, "shots": shots, "cache_dir": tempfile.mkdtemp()},
-    )
+    with tempfile.TemporaryDirectory() as cache:
+        r = plan(
+            env,
+            planner=planner,
+            graph=graph,
+            backend=BackendConfig(name=backend, shots=shots, cache_dir=cache),
+            cache_dir=cache,
+        )
     return r.seconds.total - r.seconds.reference, r
 
 
 def naive_seconds(env, graph, planner, calls_sample):
-    lazy = plan(
-        env,
-        planner=planner,
-        graph=graph,
-        eager=False,
-        options={"backend": "exact", "cache_dir": tempfile.mkdtemp()},
-    )
+    lazy = plan(env, planner=planner, graph=graph, eager=False, backend="exact", use_cache=False)
     if planner == "qaoa":
-        h = QAOAHeuristic(graph, backend="exact", cache_dir=tempfile.mkdtemp())
-        naive = NaiveQAOA(graph, h.parameters, h.config)
+        model = QAOAModel(graph, QAOAConfig())
+        params, _ = find_parameters(model, ExactBackend(model))
+        naive = NaiveQAOA(graph, params, model.config)
     else:
         naive = NaiveCQRW(graph)
     sample = [n for n in dict.fromkeys([*lazy.path_nodes, *range(graph.num_nodes)]) if n != graph.goal][
@@ -79,16 +79,17 @@ def main():
         )
     print(f"* naive: {args.naive_calls} calls timed, extrapolated to the lazy search's calls")
     t = time.perf_counter()
-    cells = reproduce(
-        ReproductionSettings(
-            scenarios=tuple(["20-17", "20-30", "20-35", "30-17", "30-30", "30-35"]),
-            seeds=(0,),
-            backend="aer",
-            cache_dir=tempfile.mkdtemp(),
+    with tempfile.TemporaryDirectory() as cache:
+        cells = reproduce(
+            ReproductionSettings(
+                scenarios=("20-17", "20-30", "20-35", "30-17", "30-30", "30-35"),
+                seeds=(0,),
+                backend=BackendConfig(name="aer", cache_dir=cache),
+                cache_dir=cache,
+            )
         )
-    )
     wall = time.perf_counter() - t
-    quantum = sum(c["planners"][p]["seconds"] for c in cells for p in ("qaoa", "cqrw"))
+    quantum = sum(c.planners[p].seconds for c in cells for p in ("qaoa", "cqrw"))
     print(
         f"reproduction, 6 scenarios x 1 seed on aer: {wall:.1f} s wall; quantum planners "
         f"{quantum:.1f} s against the paper's {PAPER_QUANTUM_SECONDS} s: "

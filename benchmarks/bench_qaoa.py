@@ -16,8 +16,10 @@ from qiskit import transpile
 from qiskit_aer import AerSimulator
 
 from qiskit_astar import build_graph, generate_scenario, plan
-from qiskit_astar.circuits.qaoa import QAOAModel
-from qiskit_astar.heuristics import QAOAHeuristic
+from qiskit_astar.backends import get_backend
+from qiskit_astar.heuristics import HeuristicStats, find_parameters
+from qiskit_astar.models import QAOAConfig, QAOAModel
+from qiskit_astar.search import astar
 
 
 class NaiveQAOA:
@@ -50,7 +52,7 @@ class NaiveQAOA:
         return np.array(out)
 
     def stats(self):
-        return {"jobs": self.jobs}
+        return HeuristicStats(jobs=self.jobs)
 
 
 def main():
@@ -60,29 +62,24 @@ def main():
     args = ap.parse_args()
     env = generate_scenario(args.scenario, seed=0)
     graph = build_graph(env)
-    cache = tempfile.mkdtemp()
-    opts = {"backend": args.backend, "cache_dir": cache}
+    cache = tempfile.TemporaryDirectory()  # never the user's cache; removed at exit
+    opts = {"backend": args.backend, "cache_dir": cache.name}
     rows = []
     for label, eager in (
         ("cold cache, lazy", False),
         ("warm cache, lazy", False),
         ("warm cache, eager", True),
     ):
-        r = plan(env, planner="qaoa", graph=graph, eager=eager, options=opts)
+        r = plan(env, planner="qaoa", graph=graph, eager=eager, **opts)
         rows.append((label, r))
-    cold_eager = plan(
-        env,
-        planner="qaoa",
-        graph=graph,
-        eager=True,
-        options={**opts, "cache_dir": tempfile.mkdtemp()},
-    )
+    with tempfile.TemporaryDirectory() as cold:
+        cold_eager = plan(env, planner="qaoa", graph=graph, eager=True, backend=args.backend, cache_dir=cold)
     rows.insert(1, ("cold cache, eager", cold_eager))
-    h = QAOAHeuristic(graph, **opts)
-    naive = NaiveQAOA(graph, h.parameters, h.config)
+    model = QAOAModel(graph, QAOAConfig())
+    with get_backend(args.backend, reference=model, cache_dir=cache.name) as backend:
+        params, _ = find_parameters(model, backend)
+    naive = NaiveQAOA(graph, params, model.config)
     t = time.perf_counter()
-    from qiskit_astar.search import astar
-
     res = astar(graph, naive, eager=False)
     naive_s = time.perf_counter() - t
     ref = rows[2][1]

@@ -18,11 +18,11 @@ from pathlib import Path
 import networkx as nx
 
 from qiskit_astar import SCENARIOS, astar, build_graph, generate_scenario, load_movingai_map
-from qiskit_astar.environment import load_movingai_scen
 from qiskit_astar.graph import GraphConfig
 from qiskit_astar.heuristics import EuclideanHeuristic, OctileHeuristic
+from qiskit_astar.io import load_movingai_scen
 
-MOVINGAI = Path(__file__).resolve().parents[2] / "shared" / "conformance" / "movingai"
+MOVINGAI = Path(__file__).resolve().parents[1] / "tests" / "data" / "movingai"
 
 
 def side_by_side(fns, rounds=7, budget=0.03):

@@ -1,29 +1,30 @@
 """qiskit_astar: quantum-heuristic A* path planning (QAOA-A*, CQRW-A*) with Qiskit.
 
 The workflow names: build an :class:`Environment` (or generate one of the paper's scenarios),
-:func:`plan` a path with a named heuristic, and read the :class:`PlanResult`.
+:func:`plan` a path with a named planner, and read the :class:`PlanResult`.
 """
 
 from __future__ import annotations
 
-from .environment import (
-    SCENARIOS,
-    Environment,
-    generate_scenario,
-    load_movingai_map,
-    load_movingai_scen,
-)
+from ._version import __version__
+from .backends import BackendConfig, get_backend
+from .environment import Environment
 from .exceptions import BackendError, EnvironmentError_, GraphError, NoPathError, QiskitAStarError
 from .graph import Graph, GraphConfig, GraphKind, build_graph
 from .heuristics import bounded
+from .io import load_geojson, load_movingai_map, load_movingai_scen, save_geojson
+from .models import CQRWConfig, QAOAConfig
 from .planner import PLANNERS, plan
 from .result import PlanResult
+from .scenarios import SCENARIOS, generate_scenario
 from .search import astar
 
 __all__ = [
     "PLANNERS",
     "SCENARIOS",
+    "BackendConfig",
     "BackendError",
+    "CQRWConfig",
     "Environment",
     "EnvironmentError_",
     "Graph",
@@ -32,14 +33,17 @@ __all__ = [
     "GraphKind",
     "NoPathError",
     "PlanResult",
+    "QAOAConfig",
     "QiskitAStarError",
+    "__version__",
     "astar",
     "bounded",
     "build_graph",
     "generate_scenario",
+    "get_backend",
+    "load_geojson",
     "load_movingai_map",
     "load_movingai_scen",
     "plan",
+    "save_geojson",
 ]
-
-__version__ = "0.1.0"

@@ -23,11 +23,12 @@ from scipy.spatial import cKDTree
 from ._choices import Choice
 from .environment import Environment
 from .exceptions import GraphError
+from .visibility import free_space, visible_pairs
 
 if TYPE_CHECKING:
     import networkx as nx
 
-__all__ = ["Graph", "GraphConfig", "GraphKind", "build_graph"]
+__all__ = ["Graph", "GraphConfig", "GraphKind", "build_graph", "check_influence_defined"]
 
 _EPS = 1e-9
 
@@ -219,6 +220,20 @@ class Graph:
         return g
 
 
+def check_influence_defined(graph: Graph, who: str) -> None:
+    """Refuse the ``vertices`` graph for ``who``, a user of the obstacle influence (eq 12).
+
+    Raises:
+        GraphError: the graph's nodes lie on obstacles, where 1/d^2 is infinite.
+
+    """
+    if graph.kind is GraphKind.VERTICES:
+        raise GraphError(
+            f"{who} uses the obstacle influence of eq 12, undefined on the vertices graph (its "
+            "nodes lie on obstacles, where 1/d^2 is infinite); use knn or grid8."
+        )
+
+
 def build_graph(env: Environment, config: GraphConfig | None = None) -> Graph:
     """Build the graph of ``config.kind`` over ``env`` (SPEC 3).
 
@@ -344,56 +359,13 @@ def _knn_graph(env: Environment, config: GraphConfig, points: np.ndarray) -> Gra
     return Graph(env=env, config=config, points=points, edges=edges, start=ends[0], goal=ends[1])
 
 
-def _free_space(env: Environment) -> tuple[shapely.Geometry, np.ndarray, np.ndarray]:
-    """Closed free space F, its reflex corners, and its pinch points (where its boundary touches
-    itself, closing a zero-width passage).
-    """
-    free = env.domain.difference(env.union) if env.obstacles else env.domain
-    free = shapely.orient_polygons(free)  # exteriors counter-clockwise: free space on the left
-    polys = list(getattr(free, "geoms", [free]))
-    rings = [r for p in polys for r in (p.exterior, *p.interiors)]
-    tree = shapely.STRtree(rings)
-    left, right = tree.query(rings, predicate="intersects")
-    pinch = []
-    for i, j in zip(left, right, strict=True):
-        if i < j:
-            touch = rings[i].intersection(rings[j])
-            pinch.extend(shapely.get_coordinates(touch))
-    corners = np.unique(np.concatenate([_reflex_corners(r) for r in rings]), axis=0)
-    pinch_arr = np.unique(np.asarray(pinch).reshape(-1, 2), axis=0)
-    return free, corners, pinch_arr
-
-
-def _reflex_corners(ring: shapely.LinearRing) -> np.ndarray:
-    """Ring vertices where the free space (on the ring's left) turns right: the only places a
-    shortest path can bend.
-    """
-    xy = shapely.get_coordinates(ring)[:-1]
-    if len(xy) < 3:
-        return np.zeros((0, 2))
-    a = xy - np.roll(xy, 1, axis=0)
-    b = np.roll(xy, -1, axis=0) - xy
-    cross = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
-    return xy[cross < -_EPS * np.hypot(*a.T) * np.hypot(*b.T)]
-
-
 def _vertices_graph(env: Environment, config: GraphConfig) -> Graph:
-    free, corners, pinch = _free_space(env)
-    if len(pinch):
-        far = np.min(np.linalg.norm(corners[:, None] - pinch[None], axis=2), axis=1) > _EPS
-        corners = corners[far]
-    if len(corners) > config.max_corners:
+    space = free_space(env)
+    if len(space.corners) > config.max_corners:
         raise GraphError(
-            f"the vertices graph would have {len(corners):,} corners, more than its limit of "
+            f"the vertices graph would have {len(space.corners):,} corners, more than its limit of "
             f"{config.max_corners:,}; use the knn or grid8 graph."
         )
-    points, ends = _join_endpoints(env, corners)
-    n = len(points)
-    iu, ju = np.triu_indices(n, k=1)
-    cand = np.column_stack((iu, ju))
-    segments = shapely.linestrings(np.stack((points[iu], points[ju]), axis=1))
-    shapely.prepare(free)
-    ok = shapely.covered_by(segments, free)
-    if len(pinch):
-        ok &= ~shapely.intersects(segments, shapely.multipoints(pinch))
-    return Graph(env=env, config=config, points=points, edges=cand[ok], start=ends[0], goal=ends[1])
+    points, ends = _join_endpoints(env, space.corners)
+    edges = visible_pairs(space, points)
+    return Graph(env=env, config=config, points=points, edges=edges, start=ends[0], goal=ends[1])

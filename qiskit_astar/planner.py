@@ -1,76 +1,212 @@
-"""``plan``: one call from an environment to a :class:`PlanResult` (SPEC 2)."""
+"""``plan``: one call from an environment to a :class:`PlanResult` (SPEC 2), and the ONE
+registry of planners that the CLI, the job plan and the reproduction read.
+
+Each :class:`Planner` declares its heuristic, and for the quantum planners its config class,
+its model, its CLI options, its presets and what its job plan needs, so nothing else in the
+package branches on a planner's name.
+"""
 
 from __future__ import annotations
 
+import contextlib
+import dataclasses
 import time
-from collections.abc import Callable
-from dataclasses import dataclass
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
 from typing import Any
 
+from .backends import Backend, BackendConfig, get_backend
+from .backends.resources import JobPlan, job_plan
 from .environment import Environment
-from .exceptions import GraphError
-from .graph import Graph, GraphConfig, GraphKind, build_graph
-from .heuristics import CLASSICAL_HEURISTICS, CQRWHeuristic, Heuristic, QAOAHeuristic, bounded
-from .result import PlanResult, Timings
+from .graph import Graph, GraphConfig, build_graph
+from .heuristics import (
+    CQRWHeuristic,
+    EuclideanHeuristic,
+    Heuristic,
+    InfluenceHeuristic,
+    OctileHeuristic,
+    ParameterCache,
+    QAOAHeuristic,
+    ZeroHeuristic,
+    bounded,
+    find_parameters,
+)
+from .heuristics.qaoa_parameters import DEFAULT_MAXITER
+from .models import CQRWConfig, CQRWModel, QAOAConfig, QAOAModel
+from .result import PlanResult, References, Timings, references
 from .search import astar
 
-__all__ = ["PLANNERS", "PRESETS", "References", "job_plan", "make_heuristic", "plan", "references"]
-
-HeuristicFactory = Callable[..., Heuristic]
-
-PLANNERS: dict[str, HeuristicFactory] = {
-    **CLASSICAL_HEURISTICS,
-    "qaoa": QAOAHeuristic,
-    "cqrw": CQRWHeuristic,
-}
-"""Planner (heuristic) names and their factories ``factory(graph, **options)``."""
+__all__ = ["PLANNERS", "Option", "Planner", "get_planner", "plan"]
 
 
-PRESETS: dict[str, dict[str, dict[str, Any]]] = {
-    "default": {"qaoa": {}, "cqrw": {}},
-    "hardware": {
-        # The 8-qubit QAOA model needs 254 CX for its diagonal at any p: p = 1 is all that
-        # can be cut. Its estimated success on current devices stays low (qiskit-astar circuits).
-        "qaoa": {"p": 1},
-        # Four local nodes, one Lie-Trotter step: 7 two-qubit gates on FakeFez, estimated
-        # success about 0.97, at a Trotter error (max TVD) of 0.014 on 30-35 seed 0.
-        "cqrw": {"qubits": 2, "steps": 1, "formula": "lie"},
-    },
-}
-"""Named settings of the quantum planners; ``hardware`` keeps ISA circuits small."""
+@dataclass(frozen=True)
+class Option:
+    """A planner setting the CLI offers as ``--flag``."""
+
+    field: str
+    """The config field it sets."""
+    flag: str
+    """The command-line flag."""
+    kind: type
+    """The value's type: int, float or str."""
+    help: str
+    """One line for ``--help``."""
 
 
-def make_heuristic(name: str, graph: Graph, **options: Any) -> Heuristic:
-    """Build the heuristic ``name`` for ``graph``; the error lists the known names."""
-    if name not in PLANNERS:
-        raise ValueError(f"unknown planner {name!r}; choose one of {', '.join(PLANNERS)}.")
-    return PLANNERS[name](graph, **options)
+Build = Callable[..., Heuristic]
 
 
 @dataclass(frozen=True, kw_only=True)
-class References:
-    """The optima a plan is judged against."""
+class Planner:
+    """One planner: how to build its heuristic and, for a quantum one, its model and settings."""
 
-    optimal_length: float
-    """Dijkstra on the search graph."""
-    exact_length: float | None
-    """Dijkstra on the ``vertices`` graph (None when it is too large to build)."""
-    seconds: float
-    """Time it took to compute both."""
+    name: str
+    """The name ``plan(planner=...)`` and ``--planner`` take."""
+    summary: str
+    """One line for listings."""
+    build: Build
+    """Classical: ``build(graph)``. Quantum: ``build(model, backend, *, seed, cache)``; it may run
+    set-up jobs (QAOA's parameter optimisation) before returning the heuristic."""
+    config: type | None = None
+    """The frozen config class of a quantum planner (None: closed-form heuristic)."""
+    model: Callable[[Graph, Any], Any] | None = None
+    """``model(graph, config)``: the planner's model, with ``.template``."""
+    options: tuple[Option, ...] = ()
+    """Settings the CLI offers."""
+    presets: Mapping[str, Mapping[str, Any]] = field(default_factory=lambda: {"default": {}})
+    """Named settings; ``hardware`` keeps ISA circuits small."""
+    setup_jobs: int = 0
+    """Jobs the build step may submit before the heuristic's first (at most)."""
+    setup: str = ""
+    """What those jobs are for."""
+
+    @property
+    def quantum(self) -> bool:
+        """Whether the planner runs circuits on a backend."""
+        return self.config is not None
+
+    def make_config(self, preset: str = "default", **settings: Any) -> Any:
+        """The config of ``preset`` with ``settings`` on top.
+
+        Raises:
+            ValueError: the preset is unknown, or a setting is not one of this planner's.
+
+        """
+        if self.config is None:
+            if settings:
+                raise ValueError(f"planner {self.name!r} takes no settings, got {', '.join(settings)}.")
+            return None
+        if preset not in self.presets:
+            raise ValueError(
+                f"{self.name} has no preset {preset!r}; choose one of {', '.join(self.presets)}."
+            )
+        known = {f.name for f in dataclasses.fields(self.config)}
+        unknown = sorted(set(settings) - known)
+        if unknown:
+            raise ValueError(
+                f"{', '.join(unknown)} {'is' if len(unknown) == 1 else 'are'} no setting of {self.name}; "
+                f"its settings are {', '.join(sorted(known))}."
+            )
+        return self.config(**{**self.presets[preset], **settings})
+
+    def job_plan(self, graph: Graph, config: Any, backend: Backend, *, eager: bool = True) -> JobPlan:
+        """What a plan with this planner will submit to ``backend`` (a device), before it runs."""
+        if self.model is None:
+            raise ValueError(f"job_plan is for quantum planners, got {self.name!r}.")
+        template = self.model(graph, config).template
+        rows = max(len(graph.reachable) - 1, 0) if eager else 0
+        if eager:
+            jobs: int | str = -(-rows // backend.max_rows) if backend.max_rows else 1
+        else:
+            jobs = "one per expansion (not known in advance)"
+        return job_plan(
+            template, backend, rows=rows, heuristic_jobs=jobs, setup_jobs=self.setup_jobs, setup=self.setup
+        )
 
 
-def references(graph: Graph) -> References:
-    """Compute the Dijkstra optimum of ``graph`` and the exact continuous optimum of its env."""
-    t = time.perf_counter()
-    optimal = graph.optimal_length()
-    if graph.kind is GraphKind.VERTICES:
-        exact: float | None = optimal
-    else:
-        try:
-            exact = build_graph(graph.env, GraphConfig(kind=GraphKind.VERTICES)).optimal_length()
-        except GraphError:
-            exact = None
-    return References(optimal_length=optimal, exact_length=exact, seconds=time.perf_counter() - t)
+def _build_qaoa(model: QAOAModel, backend: Backend, *, seed: int, cache: ParameterCache | None) -> Heuristic:
+    parameters, status = find_parameters(model, backend, seed=seed, cache=cache)
+    return QAOAHeuristic(model, backend, parameters, provenance=status)
+
+
+def _build_cqrw(model: CQRWModel, backend: Backend, *, seed: int, cache: ParameterCache | None) -> Heuristic:
+    return CQRWHeuristic(model, backend)
+
+
+_ALPHA = Option("alpha", "--alpha", float, "weight of the quantum term (qaoa 0.1, cqrw 0.2)")
+
+PLANNERS: dict[str, Planner] = {
+    p.name: p
+    for p in (
+        Planner(name="zero", summary="h = 0: Dijkstra", build=ZeroHeuristic),
+        Planner(
+            name="euclidean", summary="straight-line distance (eq 11): optimal", build=EuclideanHeuristic
+        ),
+        Planner(name="octile", summary="octile distance, grid8 only: optimal", build=OctileHeuristic),
+        Planner(
+            name="influence",
+            summary="the paper's Classical-A* (eq 12-13): not admissible",
+            build=InfluenceHeuristic,
+        ),
+        Planner(
+            name="qaoa",
+            summary="QAOA-A* (eq 25): 8-qubit QAOA state per node",
+            build=_build_qaoa,
+            config=QAOAConfig,
+            model=QAOAModel,
+            options=(Option("p", "--p", int, "QAOA layers (default 1)"), _ALPHA),
+            # The 8-qubit model needs 254 CX for its diagonal at any p: p = 1 is all that can be
+            # cut. Its estimated success on current devices stays low (qiskit-astar circuits).
+            presets={"default": {}, "hardware": {"p": 1}},
+            setup_jobs=DEFAULT_MAXITER,
+            setup="COBYLA on the start node (at most)",
+        ),
+        Planner(
+            name="cqrw",
+            summary="CQRW-A* (Alg. 2): Trotterised walk on the 2^q-node local subgraph",
+            build=_build_cqrw,
+            config=CQRWConfig,
+            model=CQRWModel,
+            options=(
+                Option("qubits", "--qubits", int, "cqrw: 2**Q local nodes (default 4)"),
+                Option("time", "--time", float, "cqrw: walk time T (default 1)"),
+                Option("steps", "--steps", int, "cqrw: Trotter steps N (default 3)"),
+                Option("formula", "--formula", str, "cqrw: lie or suzuki2 (default)"),
+                _ALPHA,
+            ),
+            # Four local nodes, one Lie-Trotter step: 7 two-qubit gates on FakeFez, estimated
+            # success about 0.97, at a Trotter error (max TVD) of 0.014 on 30-35 seed 0.
+            presets={"default": {}, "hardware": {"qubits": 2, "steps": 1, "formula": "lie"}},
+        ),
+    )
+}
+"""Every planner by name."""
+
+
+def get_planner(name: str) -> Planner:
+    """The planner called ``name``; the error lists the known names."""
+    if not isinstance(name, str):
+        raise TypeError(f"planner must be a str, got {type(name).__name__}.")
+    if name not in PLANNERS:
+        raise ValueError(f"unknown planner {name!r}; choose one of {', '.join(PLANNERS)}.")
+    return PLANNERS[name]
+
+
+def _backend_context(
+    backend: str | BackendConfig | Backend, model: Any, cache_dir: str | None
+) -> contextlib.AbstractContextManager[Backend]:
+    """The backend to use: a given object stays open (its creator closes it); one made here
+    from a name or a config is closed here (an IBM Batch must not stay open).
+    """
+    if isinstance(backend, Backend):
+        return contextlib.nullcontext(backend)
+    if isinstance(backend, str):
+        backend = BackendConfig(name=backend, cache_dir=cache_dir)
+    if not isinstance(backend, BackendConfig):
+        raise TypeError(
+            f"plan() backend must be a str, BackendConfig or Backend, got {type(backend).__name__}."
+        )
+    return get_backend(backend, reference=model)
 
 
 def plan(
@@ -78,55 +214,79 @@ def plan(
     *,
     planner: str = "euclidean",
     graph: Graph | GraphConfig | None = None,
+    config: Any = None,
+    preset: str = "default",
+    backend: str | BackendConfig | Backend = "aer",
     bound: float | None = None,
     eager: bool | None = None,
-    options: dict[str, Any] | None = None,
     refs: References | None = None,
+    seed: int = 0,
+    cache_dir: str | None = None,
+    use_cache: bool = True,
 ) -> PlanResult:
     """Plan a path from ``env.start`` to ``env.goal`` with A* and the named heuristic.
 
     Args:
         env: the environment.
-        planner: heuristic name, one of :data:`PLANNERS`.
+        planner: one of :data:`PLANNERS`.
         graph: a prebuilt graph of ``env`` (to compare planners on one graph) or the settings
             to build one; default ``GraphConfig()`` (knn, k = 8, resolution 1).
+        config: a quantum planner's settings: its config object (``QAOAConfig``,
+            ``CQRWConfig``), or a mapping of settings put over ``preset``; None: the preset.
+        preset: named settings of a quantum planner (``default``, ``hardware``).
+        backend: where a quantum planner's circuits run: a name, a :class:`BackendConfig`
+            (both made and closed here) or a backend object (left open for its creator).
         bound: if given, clip the heuristic to ``bound * d(n, g)`` (path cost <= bound * optimum).
         eager: evaluate every reachable node in one batch first (None: the heuristic's default).
-        options: keyword options for the heuristic's factory.
         refs: precomputed :class:`References` for this graph (computed when None).
+        seed: seed of QAOA's optimiser start (and of a backend made from a name).
+        cache_dir: cache folder (QAOA parameters; transpiled templates of a backend made from
+            a name); None: ``$QISKIT_ASTAR_CACHE_DIR`` or the user cache.
+        use_cache: read and write the QAOA parameter cache.
 
     Raises:
         NoPathError: start and goal are not connected.
+        ValueError: an unknown planner, preset or setting.
 
     Example:
-        >>> from qiskit_astar.environment import generate_scenario
+        >>> from qiskit_astar.scenarios import generate_scenario
         >>> r = plan(generate_scenario("20-30", seed=0), planner="euclidean")
         >>> r.length == r.optimal_length, r.exact_length <= r.length
         (True, True)
 
     """
+    if not isinstance(env, Environment):
+        raise TypeError(f"plan() env must be an Environment, got {type(env).__name__}.")
+    spec = get_planner(planner)
     t0 = time.perf_counter()
     if isinstance(graph, Graph):
         g, graph_seconds = graph, 0.0
-    else:
+    elif graph is None or isinstance(graph, GraphConfig):
         g = build_graph(env, graph)
         graph_seconds = time.perf_counter() - t0
-    h = make_heuristic(planner, g, **(options or {}))
-    # a backend made here from its name is closed here (an IBM Batch must not stay open)
-    owned = getattr(h, "backend", None) if isinstance((options or {}).get("backend"), str) else None
-    if bound is not None:
-        h = bounded(h, bound, g)
-    try:
+    else:
+        raise TypeError(f"plan() graph must be a Graph or GraphConfig, got {type(graph).__name__}.")
+    if spec.quantum:
+        if config is None or isinstance(config, Mapping):
+            config = spec.make_config(preset, **dict(config or {}))
+        elif not isinstance(config, spec.config):  # type: ignore[arg-type]
+            raise TypeError(
+                f"plan() config of {planner} must be a {spec.config.__name__} or a mapping, "  # type: ignore[union-attr]
+                f"got {type(config).__name__}."
+            )
+        model = spec.model(g, config)  # type: ignore[misc]
+        cache = ParameterCache(cache_dir) if use_cache else None
+        with _backend_context(backend, model, cache_dir) as be:
+            h = _maybe_bounded(spec.build(model, be, seed=seed, cache=cache), bound, g)
+            result = astar(g, h, eager=eager)
+    else:
+        if config is not None:
+            raise ValueError(f"planner {planner!r} takes no config, got {config!r}.")
+        h = _maybe_bounded(spec.build(g), bound, g)
         result = astar(g, h, eager=eager)
-    finally:
-        if owned is not None:
-            owned.close()
+    stats = h.stats()
     ref = refs if refs is not None else references(g)
-    stats = result.stats
-    extra = dict(h.stats())
-    counts = {key: int(extra.pop(key, 0)) for key in ("jobs", "circuits", "shots")}
-    backend = extra.pop("backend", None)
-    total = time.perf_counter() - t0
+    s = result.stats
     return PlanResult(
         planner=h.name,
         graph=g.kind.value,
@@ -139,75 +299,27 @@ def plan(
         length=g.path_length(result.path),
         optimal_length=ref.optimal_length,
         exact_length=ref.exact_length,
-        expansions=stats.expansions,
-        generated=stats.generated,
-        reopenings=stats.reopenings,
-        heuristic_evaluations=stats.heuristic_evaluations,
-        heuristic_batches=stats.heuristic_batches,
-        eager=bool(eager if eager is not None else getattr(h, "eager_default", False)),
+        expansions=s.expansions,
+        generated=s.generated,
+        reopenings=s.reopenings,
+        heuristic_evaluations=s.heuristic_evaluations,
+        heuristic_batches=s.heuristic_batches,
+        eager=bool(h.eager_default if eager is None else eager),
         density=env.density,
         seconds=Timings(
             graph=graph_seconds,
-            heuristic=stats.heuristic_seconds,
-            search=stats.search_seconds,
+            heuristic=s.heuristic_seconds,
+            search=s.search_seconds,
             reference=ref.seconds,
-            total=total,
+            total=time.perf_counter() - t0,
         ),
-        backend=backend,
-        extra=extra,
-        **counts,
+        backend=stats.backend,
+        jobs=stats.jobs,
+        circuits=stats.circuits,
+        shots=stats.shots,
+        extra=stats.extra(),
     )
 
 
-def job_plan(graph: Graph, planner: str, options: dict[str, Any], *, eager: bool = True) -> dict[str, Any]:
-    """What a quantum plan will submit, and an estimate of its QPU time, before it runs.
-
-    QPU seconds = rows x shots x (the ISA circuit's duration + the device's repetition delay),
-    from the device's own timing data; service overheads come on top.
-    """
-    from .backends import Backend
-    from .backends.resources import device_report
-
-    backend = options["backend"]
-    if not isinstance(backend, Backend) or not hasattr(backend, "device"):
-        raise ValueError("job_plan needs a device backend object (fake:NAME or ibm[:NAME]).")
-    if planner == "qaoa":
-        from .circuits.qaoa import QAOAConfig, QAOAModel
-
-        template = QAOAModel(graph, QAOAConfig(p=options.get("p", 1))).template
-        from .optimize import DEFAULT_MAXITER as maxiter
-
-        setup: dict[str, Any] = {
-            "jobs": maxiter,
-            "rows": maxiter,
-            "why": "COBYLA on the start node (at most)",
-        }
-    elif planner == "cqrw":
-        from .circuits.cqrw import CQRWConfig, CQRWModel
-
-        keys = ("qubits", "gamma", "time", "steps", "formula", "beta", "lam", "alpha")
-        template = CQRWModel(graph, CQRWConfig(**{k: options[k] for k in keys if k in options})).template
-        setup = {"jobs": 0, "rows": 0, "why": ""}
-    else:
-        raise ValueError(f"job_plan is for quantum planners, got {planner!r}.")
-    report = device_report(template, backend)
-    rows = max(len(graph.reachable) - 1, 0) if eager else None
-    shots = int(backend.shots or 0)
-    heuristic_jobs = 1 if eager else None
-    if eager and backend.max_rows:
-        heuristic_jobs = -(-(rows or 0) // backend.max_rows)
-    total_rows = setup["rows"] + (rows or 0)
-    return {
-        "backend": backend.name,
-        "device": report["device"],
-        "setup_jobs": setup["jobs"],
-        "setup": setup["why"],
-        "heuristic_jobs": heuristic_jobs if eager else "one per expansion (not known in advance)",
-        "pubs_per_job": 1,
-        "rows": total_rows,
-        "shots_per_row": shots,
-        "shot_seconds": report["shot_seconds"],
-        "estimated_qpu_seconds": total_rows * shots * report["shot_seconds"],
-        "estimated_success": report["estimated_success"],
-        "two_qubit_gates": report["two_qubit_gates"],
-    }
+def _maybe_bounded(h: Heuristic, bound: float | None, g: Graph) -> Heuristic:
+    return h if bound is None else bounded(h, bound, g)

@@ -9,6 +9,9 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from .environment import Environment
+from .experiments import Cell, SummaryRow, summarize
+from .experiments.reproduction import ReproductionSettings
+from .io.geojson import environment_from_geojson
 from .result import PlanResult
 
 if TYPE_CHECKING:
@@ -17,7 +20,7 @@ if TYPE_CHECKING:
 
     from .graph import Graph
 
-__all__ = ["plot_plan", "save_figure"]
+__all__ = ["plot_plan", "plot_reproduction_scene", "plot_summary", "save_figure", "write_figures"]
 
 _COLOURS = ("tab:blue", "tab:orange", "tab:green", "tab:purple", "tab:brown", "tab:pink")
 
@@ -83,33 +86,33 @@ def save_figure(fig: Figure, path: str | Path) -> None:
     plt.close(fig)
 
 
-def plot_reproduction_scene(cell: dict[str, Any]) -> Figure:
+def plot_reproduction_scene(cell: Cell) -> Figure:
     """One scene of a reproduction (paper Fig. 5-10): the planners' paths over the obstacles."""
     import matplotlib.pyplot as plt
 
-    env = Environment.from_geojson(cell["environment"])
+    env = environment_from_geojson(cell.environment)
     fig, ax = plt.subplots(figsize=(6.4, 6.4))
-    paths = [(f"{name}: {r['length']:.2f}", r["path"]) for name, r in cell["planners"].items()]
-    optimum = next(iter(cell["planners"].values()))["optimal_length"]
-    title = f"{cell['scenario']} seed {cell['seed']} (density {cell['density']:.1%}); optimum {optimum:.2f}"
+    paths = [(f"{name}: {r.length:.2f}", r.path) for name, r in cell.planners.items()]
+    optimum = next(iter(cell.planners.values())).optimal_length
+    title = f"{cell.scenario} seed {cell.seed} (density {cell.density:.1%}); optimum {optimum:.2f}"
     _draw_scene(ax, env, paths, title)
     return fig
 
 
-def plot_summary(rows: Sequence[dict[str, Any]]) -> Figure:
+def plot_summary(rows: Sequence[SummaryRow]) -> Figure:
     """Length ratio to the optimum and time (log scale) per planner and scenario."""
     import matplotlib.pyplot as plt
 
-    scenarios = list(dict.fromkeys(r["scenario"] for r in rows))
-    planners = list(dict.fromkeys(r["planner"] for r in rows))
+    scenarios = list(dict.fromkeys(r.scenario for r in rows))
+    planners = list(dict.fromkeys(r.planner for r in rows))
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(12, 4.5))
     width = 0.8 / len(planners)
     x = np.arange(len(scenarios))
     for i, name in enumerate(planners):
-        sel = {r["scenario"]: r for r in rows if r["planner"] == name}
-        ratio = [sel[s]["length_mean"] / sel[s]["optimal_length"] for s in scenarios]
-        err = [sel[s]["length_std"] / sel[s]["optimal_length"] for s in scenarios]
-        secs = [max(sel[s]["seconds"], 1e-5) for s in scenarios]
+        sel = {r.scenario: r for r in rows if r.planner == name}
+        ratio = [sel[s].length_mean / sel[s].optimal_length for s in scenarios]
+        err = [sel[s].length_std / sel[s].optimal_length for s in scenarios]
+        secs = [max(sel[s].seconds, 1e-5) for s in scenarios]
         a1.bar(x + i * width, ratio, width, yerr=err, label=name, color=_COLOURS[i % len(_COLOURS)])
         a2.bar(x + i * width, secs, width, label=name, color=_COLOURS[i % len(_COLOURS)])
     for ax in (a1, a2):
@@ -122,3 +125,17 @@ def plot_summary(rows: Sequence[dict[str, Any]]) -> Figure:
     a1.legend(fontsize=8)
     fig.tight_layout()
     return fig
+
+
+def write_figures(cells: Sequence[Cell], settings: ReproductionSettings, out: str | Path) -> list[Path]:
+    """One figure per scenario (its first seed) and the summary figure, as PNG in ``out``."""
+    out = Path(out)
+    written = []
+    for scenario in settings.scenarios:
+        first = next((c for c in cells if c.scenario == scenario), None)
+        if first is not None:
+            path = out / f"scenario-{scenario}.png"
+            save_figure(plot_reproduction_scene(first), path)
+            written.append(path)
+    save_figure(plot_summary(summarize(cells, settings.planners)), out / "summary.png")
+    return [*written, out / "summary.png"]

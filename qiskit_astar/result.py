@@ -3,11 +3,41 @@
 from __future__ import annotations
 
 import math
+import time
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass, field
 from typing import Any
 
-__all__ = ["PlanResult", "Timings", "format_table"]
+from .exceptions import GraphError
+from .graph import Graph, GraphConfig, GraphKind, build_graph
+
+__all__ = ["PlanResult", "References", "Timings", "format_table", "references"]
+
+
+@dataclass(frozen=True, kw_only=True)
+class References:
+    """The optima a plan is judged against."""
+
+    optimal_length: float
+    """Dijkstra on the search graph."""
+    exact_length: float | None
+    """Dijkstra on the ``vertices`` graph (None when it is too large to build)."""
+    seconds: float
+    """Time it took to compute both."""
+
+
+def references(graph: Graph) -> References:
+    """Compute the Dijkstra optimum of ``graph`` and the exact continuous optimum of its env."""
+    t = time.perf_counter()
+    optimal = graph.optimal_length()
+    if graph.kind is GraphKind.VERTICES:
+        exact: float | None = optimal
+    else:
+        try:
+            exact = build_graph(graph.env, GraphConfig(kind=GraphKind.VERTICES)).optimal_length()
+        except GraphError:
+            exact = None
+    return References(optimal_length=optimal, exact_length=exact, seconds=time.perf_counter() - t)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -86,8 +116,10 @@ class PlanResult:
 
     @property
     def ratio(self) -> float:
-        """``length / optimal_length``: 1 for an optimal planner."""
-        return self.length / self.optimal_length if self.optimal_length > 0 else math.nan
+        """``length / optimal_length``: 1 for an optimal planner (and for start == goal)."""
+        if self.optimal_length > 0:
+            return self.length / self.optimal_length
+        return 1.0 if self.length == 0 else math.nan
 
     def to_dict(self) -> dict[str, Any]:
         """A JSON-ready dictionary (the ``plan --json`` object)."""

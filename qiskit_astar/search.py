@@ -24,7 +24,7 @@ import numpy as np
 
 from .exceptions import NoPathError
 from .graph import Graph
-from .heuristics import Heuristic
+from .heuristics.base import Heuristic
 
 __all__ = ["SearchResult", "SearchStats", "astar"]
 
@@ -108,8 +108,7 @@ def astar(graph: Graph, heuristic: Heuristic, *, eager: bool | None = None) -> S
         heuristic: batched heuristic towards ``graph.goal``.
         eager: evaluate the heuristic for every node reachable from the start in one call
             before searching (one job for a whole plan on a quantum backend). ``None`` takes
-            the heuristic's own ``eager_default`` (True for the closed-form classical ones,
-            for which one vectorised call is cheapest; False when absent).
+            the heuristic's own ``eager_default``.
 
     Returns:
         The path, its cost and the search statistics.
@@ -118,9 +117,9 @@ def astar(graph: Graph, heuristic: Heuristic, *, eager: bool | None = None) -> S
         NoPathError: the goal cannot be reached from the start.
 
     Example:
-        >>> from qiskit_astar.environment import generate_scenario
         >>> from qiskit_astar.graph import build_graph
         >>> from qiskit_astar.heuristics import EuclideanHeuristic
+        >>> from qiskit_astar.scenarios import generate_scenario
         >>> g = build_graph(generate_scenario("20-17", seed=0))
         >>> r = astar(g, EuclideanHeuristic(g))
         >>> math.isclose(r.cost, g.optimal_length())
@@ -132,7 +131,7 @@ def astar(graph: Graph, heuristic: Heuristic, *, eager: bool | None = None) -> S
     indptr, indices, data = graph.adjacency_lists
     start, goal = graph.start, graph.goal
     if eager is None:
-        eager = bool(getattr(heuristic, "eager_default", False))
+        eager = bool(heuristic.eager_default)
     memo = _Memo(heuristic, n, eager=eager)
     if eager:
         memo.fill_all(graph.reachable)

@@ -13,7 +13,7 @@ from qiskit.circuit import ParameterVector
 from qiskit.quantum_info import SparsePauliOp, Statevector
 
 from qiskit_astar import BackendError
-from qiskit_astar.backends import TranspileCache, available_backends, get_backend
+from qiskit_astar.backends import BackendConfig, TranspileCache, available_backends, get_backend
 
 Z8 = [SparsePauliOp("I" * (7 - j) + "Z" + "I" * j) for j in range(8)]
 
@@ -85,7 +85,7 @@ def test_fake_device_end_to_end_isa():
     qc.ry(th[0], 0)
     qc.cx(0, 1)
     qc.rx(th[1], 1)
-    fake = get_backend("fake:FakeFez", shots=2000, no_disk_cache=True)
+    fake = get_backend("fake:FakeFez", shots=2000, disk_cache=False)
     isa = fake.transpiled(qc, measured=True)
     target = fake.device.target
     for inst in isa.data:  # every operation is native on the qubits it acts on
@@ -123,7 +123,7 @@ def test_fake_device_end_to_end_isa():
 )
 def test_bad_rows(template, call, error, match):
     with pytest.raises(error, match=match):
-        call(get_backend("aer", no_disk_cache=True), template)
+        call(get_backend("aer", disk_cache=False), template)
 
 
 def test_unknown_and_misused_backends():
@@ -133,8 +133,49 @@ def test_unknown_and_misused_backends():
         get_backend("fake:FakeNowhere")
     with pytest.raises(ValueError, match="computes exact values; use aer-shots"):
         get_backend("aer", shots=100)
-    with pytest.raises(BackendError, match="exact backend needs the model's own formulation"):
-        get_backend("exact").probabilities(random_template(2, 2), np.zeros((1, 2)))
+    with pytest.raises(
+        BackendError, match="the exact backend computes a model's numpy reference: pass reference="
+    ):
+        get_backend("exact")
+    with pytest.raises(TypeError, match="get_backend\\(\\) config must be a str or BackendConfig, got int"):
+        get_backend(3)
+
+
+@pytest.mark.parametrize(
+    ("settings", "error", "match"),
+    [
+        (
+            {"name": "aer-shots", "shots": 0},
+            ValueError,
+            r"BackendConfig.shots must be an integer in \[1, 1e\+06\], got 0",
+        ),
+        ({"name": "aer-shots", "shots": -5}, ValueError, r"BackendConfig.shots must be an integer in"),
+        (
+            {"name": "aer-shots", "shots": 2.5},
+            TypeError,
+            r"BackendConfig.shots must be an integer .* got float",
+        ),
+        (
+            {"name": "fake:FakeFez", "optimization_level": 4},
+            ValueError,
+            r"optimization_level must be an integer in \[0, 3\]",
+        ),
+        (
+            {"name": "aer", "max_rows": 0},
+            ValueError,
+            r"BackendConfig.max_rows must be an integer >= 1, got 0",
+        ),
+    ],
+)
+def test_backend_settings_are_checked_not_reinterpreted(settings, error, match):
+    """Issue 14, item 2: --shots 0 became 1024."""
+    with pytest.raises(error, match=match):
+        BackendConfig(**settings)
+
+
+def test_default_shots_only_when_none_are_given():
+    assert get_backend("aer-shots").shots == 1024
+    assert get_backend("aer-shots", shots=7).shots == 7
 
 
 def test_circuit_wider_than_device():
@@ -151,8 +192,7 @@ def test_sampling_rejects_non_diagonal_observables(template):
 
 
 def test_chunking_splits_jobs(template, rows):
-    aer = get_backend("aer", no_disk_cache=True)
-    aer.max_rows = 300
+    aer = get_backend("aer", disk_cache=False, max_rows=300)
     est = aer.probabilities(template, rows)
     assert aer.usage.jobs == 4 and est.values.shape == (1000, 256)
 
@@ -242,19 +282,23 @@ def test_token_never_appears(tmp_path):
         filename=str(filename),
         set_as_default=True,
     )
+    token_env = {"QISKIT_IBM_TOKEN": TOKEN}
+    plan = ("plan", "--scenario", "20-17", "--planner", "qaoa,cqrw", "--preset", "hardware", "--json")
     outputs = [
         _cli(tmp_path, "backends", "--json"),
         _cli(tmp_path, "backends"),
-        _cli(tmp_path, "backends", "--json", env_extra={"QISKIT_IBM_TOKEN": TOKEN}),
+        _cli(tmp_path, "backends", "--json", env_extra=token_env),
+        _cli(tmp_path, *plan, env_extra=token_env),  # writes both caches
     ]
     for proc in outputs:
         assert proc.returncode == 0, proc.stderr
         assert TOKEN not in proc.stdout + proc.stderr
     assert json.loads(outputs[0].stdout)[-1]["available"] is True
     assert "saved account fake" in outputs[0].stdout
-    for path in (tmp_path / "cache").rglob("*") if (tmp_path / "cache").exists() else []:
-        if path.is_file():
-            assert TOKEN.encode() not in path.read_bytes()
+    written = [p for p in (tmp_path / "cache").rglob("*") if p.is_file()]
+    assert {p.parent.name for p in written} == {"qaoa", "transpiled"}
+    for path in written:
+        assert TOKEN.encode() not in path.read_bytes()
 
 
 def test_ibm_code_path_through_local_testing_mode():

@@ -4,10 +4,18 @@ import json
 import subprocess
 import sys
 
+import networkx as nx
 import pytest
 from _contract import PLAN_JSON_KEYS
 
+from qiskit_astar import GraphConfig, build_graph, generate_scenario, load_movingai_map
 from qiskit_astar.cli import main
+
+
+def dijkstra(env, **graph):
+    """networkx's optimum on our graph of ``env``: the oracle of the planners' lengths."""
+    g = build_graph(env, GraphConfig(**graph))
+    return nx.dijkstra_path_length(g.to_networkx(), g.start, g.goal)
 
 
 def run(capsys, *argv):
@@ -51,7 +59,12 @@ def test_plan_several_planners_table(capsys):
         "grid8",
         "--lazy",
     )
-    assert code == 0 and "influence" in out and "euclidean" in out
+    rows = {line.split()[0]: line.split() for line in out.splitlines()[3:]}
+    best = dijkstra(generate_scenario("20-17"), kind="grid8")
+    assert code == 0 and float(rows["euclidean"][1]) == pytest.approx(best, abs=1e-3)
+    assert float(rows["influence"][1]) >= best - 1e-3 and float(rows["influence"][2]) == pytest.approx(
+        best, abs=1e-3
+    )
 
 
 def test_plan_map(capsys, movingai):
@@ -70,7 +83,8 @@ def test_plan_map(capsys, movingai):
         "40,40",
         "--json",
     )
-    assert code == 0 and json.loads(out)["length"] > 0
+    env = load_movingai_map(movingai / "arena.map", start=(3, 3), goal=(40, 40))
+    assert code == 0 and json.loads(out)["length"] == pytest.approx(dijkstra(env, kind="grid8"))
 
 
 @pytest.mark.parametrize(
@@ -80,13 +94,22 @@ def test_plan_map(capsys, movingai):
             ["plan", "--scenario", "20-30", "--start", "5,-3"],
             "start (5.0, -3.0) is outside the domain",
         ),
-        (["plan", "--scenario", "99-1"], "unknown scenario '99-1'"),
+        (["plan", "--scenario", "99-1"], "argument --scenario: invalid choice: '99-1'"),
+        (["plan", "--scenario", "20-30", "--shots", "0"], "argument --shots: must be in [1, 1000000], got 0"),
+        (["plan", "--scenario", "20-30", "--seed", "-1"], "argument --seed: must be >= 0, got -1"),
+        (["plan", "--scenario", "20-30", "--bound", "nan"], "argument --bound: expected a finite number"),
+        (["plan", "--scenario", "20-30", "--planner", "euclidean,euclidean"], "names one twice"),
+        (
+            ["plan", "--scenario", "20-30", "--p", "2"],
+            "--p applies to none of the planners chosen (euclidean)",
+        ),
+        (
+            ["plan", "--scenario", "20-30", "--planner", "cqrw", "--p", "2"],
+            "--p applies to none of the planners",
+        ),
         (["plan", "--scenario", "20-30", "--planner", "nope"], "unknown planner 'nope'"),
         (["plan", "--scenario", "20-30", "--resolution", "0"], "resolution must be > 0, got 0.0"),
-        (
-            ["plan", "--scenario", "20-30", "--k", "0"],
-            "GraphConfig.k must be an integer >= 1, got 0",
-        ),
+        (["plan", "--scenario", "20-30", "--k", "0"], "argument --k: must be in [1, 256], got 0"),
         (["plan", "--scenario", "20-30", "--resolution", "0.001"], "exceeds the limit"),
         (
             ["plan", "--scenario", "20-30", "--graph", "hex"],
@@ -204,7 +227,14 @@ def test_plan_qaoa_json_and_cache(capsys, tmp_path):
 @pytest.mark.parametrize(
     ("argv", "message"),
     [
-        (["plan", "--scenario", "20-17", "--planner", "qaoa", "--p", "0"], "QAOAConfig.p must be"),
+        (
+            ["plan", "--scenario", "20-17", "--planner", "qaoa", "--p", "0"],
+            "argument --p: must be >= 1, got 0",
+        ),
+        (
+            ["plan", "--scenario", "20-17", "--planner", "qaoa", "--p", "99"],
+            "QAOAConfig.p must be an integer in [1, 16]",
+        ),
         (
             ["plan", "--scenario", "20-17", "--planner", "qaoa", "--alpha", "12"],
             "alpha must be in [0, 10]",
@@ -258,8 +288,15 @@ def test_plan_cqrw_json(capsys):
     )
     d = json.loads(out)
     assert code == 0 and d["trotter_error"] <= 0.05 and d["cqrw"]["steps"] == 4
-    for key in ("jobs", "circuits", "shots", "trotter_error", "optimal_length", "exact_length"):
-        assert key in d
+    assert d["optimal_length"] == pytest.approx(dijkstra(generate_scenario("20-17")))
+    assert (d["jobs"], d["circuits"], d["shots"]) == (0, 0, 0)  # exact: no circuit ran
+
+
+def test_start_equal_goal_is_strict_json(capsys):
+    """Issue 14, item 10: the ratio was printed as NaN."""
+    code, out, _ = run(capsys, "plan", "--scenario", "20-17", "--start", "2,2", "--goal", "2,2", "--json")
+    d = json.loads(out, parse_constant=lambda c: pytest.fail(f"non-strict JSON constant {c}"))
+    assert code == 0 and d["length"] == 0 and d["ratio"] == 1.0
 
 
 def test_circuits_cqrw(capsys):

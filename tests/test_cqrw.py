@@ -4,12 +4,23 @@ import networkx as nx
 import numpy as np
 import pytest
 import shapely
+from qiskit import QuantumCircuit
 from scipy.sparse import csr_matrix
 from scipy.sparse.linalg import expm_multiply
 
-from qiskit_astar import SCENARIOS, build_graph, generate_scenario, plan
-from qiskit_astar.backends import get_backend
-from qiskit_astar.circuits.cqrw import CQRWConfig, CQRWModel, cqrw_template, even_y_paulis
+from qiskit_astar import (
+    SCENARIOS,
+    BackendError,
+    GraphConfig,
+    GraphError,
+    build_graph,
+    generate_scenario,
+    plan,
+)
+from qiskit_astar.backends import ExactBackend, get_backend
+from qiskit_astar.circuits.cqrw import cqrw_template, even_y_paulis
+from qiskit_astar.heuristics import CQRWHeuristic
+from qiskit_astar.models import CQRWConfig, CQRWModel
 
 
 @pytest.fixture(scope="module")
@@ -19,7 +30,7 @@ def model():
 
 def test_aer_equals_the_exact_product_formula_on_every_node(model):
     rows = model.rows(np.arange(model.graph.num_nodes))
-    aer = get_backend("aer", no_disk_cache=True)
+    aer = get_backend("aer", disk_cache=False)
     probs = aer.probabilities(model.template, rows).values
     assert aer.usage.jobs == 1
     np.testing.assert_allclose(probs, model.product_formula_probabilities(rows), atol=1e-8)
@@ -30,7 +41,7 @@ def test_hamiltonian_hermitian_and_ideal_walk_matches_expm_multiply(model):
     nodes = np.arange(0, model.graph.num_nodes, 7)
     hams, _ = model.hamiltonians(nodes)
     np.testing.assert_array_equal(hams, hams.transpose(0, 2, 1))
-    ideal = model.ideal_probabilities(model.rows(nodes))
+    ideal = model.reference_probabilities(model.rows(nodes))
     start = np.eye(model.size)[0].astype(complex)
     for h, p in zip(hams, ideal, strict=True):
         ref = np.abs(expm_multiply(-1j * model.config.time * csr_matrix(h), start)) ** 2
@@ -77,7 +88,7 @@ def test_aer_shots_within_five_standard_errors(model):
 @pytest.mark.parametrize("name", sorted(SCENARIOS))
 def test_defaults_keep_trotter_error_below_one_percent(name):
     env = generate_scenario(name, seed=0)
-    r = plan(env, planner="cqrw", options={"backend": "exact"})
+    r = plan(env, planner="cqrw", backend="exact")
     assert r.extra["trotter_error"] <= 0.01
     g = build_graph(env)
     pts = np.asarray(r.path)
@@ -87,22 +98,20 @@ def test_defaults_keep_trotter_error_below_one_percent(name):
 
 
 def test_cqrw_plan_on_aer_counts_jobs():
-    r = plan(generate_scenario("20-17", seed=1), planner="cqrw", options={"backend": "aer"})
+    r = plan(generate_scenario("20-17", seed=1), planner="cqrw", backend="aer")
     assert r.jobs == 1 and r.circuits == r.heuristic_evaluations - 1  # the goal needs no circuit
     lazy = plan(
         generate_scenario("20-17", seed=1),
         planner="cqrw",
         eager=False,
-        options={"backend": "exact"},
+        backend="exact",
     )
     assert lazy.heuristic_batches > 1 and lazy.length == pytest.approx(r.length)
 
 
 def test_shot_floor_keeps_h_finite():
     g = build_graph(generate_scenario("20-17", seed=0))
-    from qiskit_astar.heuristics import CQRWHeuristic
-
-    h = CQRWHeuristic(g, backend="aer-shots", shots=64)
+    h = CQRWHeuristic(CQRWModel(g, CQRWConfig()), get_backend("aer-shots", shots=64))
     values = h.evaluate(range(g.num_nodes))
     assert np.isfinite(values).all() and values[g.goal] == 0
     assert values.max() <= 0.2 * 2 * 64 + 0.8 * g.distances_to_goal().max() + 1e-9
@@ -115,7 +124,9 @@ def test_shot_floor_keeps_h_finite():
         ({"qubits": 9}, r"CQRWConfig.qubits must be an integer in \[1, 8\], got 9"),
         ({"time": 0}, r"CQRWConfig.time must be > 0, got 0"),
         ({"time": -1.0}, r"CQRWConfig.time must be > 0, got -1.0"),
-        ({"steps": 0}, r"CQRWConfig.steps must be an integer >= 1, got 0"),
+        ({"steps": 0}, r"CQRWConfig.steps must be an integer in \[1, 64\], got 0"),
+        ({"steps": 65}, r"CQRWConfig.steps must be an integer in \[1, 64\], got 65"),
+        ({"gamma": float("nan")}, r"CQRWConfig.gamma must be > 0, got nan"),
         ({"formula": "rk4"}, r"CQRWConfig.formula must be one of lie, suzuki2, got 'rk4'"),
         ({"alpha": 2}, r"CQRWConfig.alpha must be in \[0, 1\], got 2"),
     ],
@@ -131,3 +142,35 @@ def test_template_shape():
     assert qc.num_qubits == 4 and qc.num_parameters == 135
     # rows are built without the circuit: their columns must be its parameters in order
     assert [p.index for p in qc.parameters] == list(range(135))
+
+
+def test_trotter_error_is_computed_once_per_plan_not_per_batch(model, monkeypatch):
+    calls = []
+    real = CQRWModel.trotter_errors
+    monkeypatch.setattr(
+        CQRWModel, "trotter_errors", lambda self, rows: calls.append(len(rows)) or real(self, rows)
+    )
+    h = CQRWHeuristic(model, ExactBackend(model))
+    for chunk in np.array_split(np.arange(60), 6):  # six batches, as lazy A* makes them
+        h.evaluate(chunk)
+    assert calls == []
+    first = h.stats().trotter_error
+    assert h.stats().trotter_error == first and calls == [60]
+    rows = model.rows(np.arange(60))
+    expected = 0.5 * np.abs(
+        model.product_formula_probabilities(rows) - model.reference_probabilities(rows)
+    ).sum(1)
+    assert first == pytest.approx(expected.max())
+
+
+def test_vertices_graph_is_refused_with_a_message():
+    g = build_graph(generate_scenario("20-17", seed=0), GraphConfig(kind="vertices"))
+    with pytest.raises(
+        GraphError, match="CQRW-A\\* uses the obstacle influence of eq 12, undefined on the vertices"
+    ):
+        CQRWModel(g, CQRWConfig())
+
+
+def test_exact_backend_refuses_another_circuit(model):
+    with pytest.raises(BackendError, match="cannot run the circuit 'other'"):
+        ExactBackend(model).probabilities(QuantumCircuit(4, name="other"), np.zeros((1, 0)))

@@ -7,9 +7,11 @@ import numpy as np
 import pytest
 import shapely
 
-from qiskit_astar import SCENARIOS, Environment, experiments
+from qiskit_astar import SCENARIOS, experiments
 from qiskit_astar.cli import main
-from qiskit_astar.experiments import ReproductionSettings, reproduce, summarize, write_outputs
+from qiskit_astar.experiments import ReproductionSettings, SummaryRow, reproduce, summarize, write_outputs
+from qiskit_astar.experiments import reproduction as reproduction_module
+from qiskit_astar.io import environment_from_geojson
 
 SETTINGS = ReproductionSettings(scenarios=("20-17", "20-35"), seeds=(0, 1), backend="exact")
 
@@ -21,62 +23,64 @@ def cells():
 
 def test_lengths_are_the_lengths_of_the_paths(cells):
     for cell in cells:
-        env = Environment.from_geojson(cell["environment"])
-        assert abs(env.density - SCENARIOS[cell["scenario"]].density) <= 0.01
-        for name, r in cell["planners"].items():
-            xy = np.asarray(r["path"])
-            assert r["length"] == pytest.approx(np.hypot(*np.diff(xy, axis=0).T).sum())
+        env = environment_from_geojson(cell.environment)
+        assert abs(env.density - SCENARIOS[cell.scenario].density) <= 0.01
+        for name, r in cell.planners.items():
+            xy = np.asarray(r.path)
+            assert r.length == pytest.approx(np.hypot(*np.diff(xy, axis=0).T).sum())
             segs = shapely.linestrings(np.stack((xy[:-1], xy[1:]), axis=1))
             assert not shapely.intersects(segs, env.union).any(), name
-            assert r["length"] >= r["exact_length"] - 1e-9
-            assert r["optimal_length"] >= r["exact_length"] - 1e-9
-        assert cell["planners"]["euclidean"]["length"] == pytest.approx(
-            cell["planners"]["euclidean"]["optimal_length"]
-        )
+            assert r.length >= r.exact_length - 1e-9
+            assert r.optimal_length >= r.exact_length - 1e-9
+        euclid = cell.planners["euclidean"]
+        assert euclid.length == pytest.approx(euclid.optimal_length)
 
 
 def test_summary_and_outputs(cells, tmp_path):
     rows = summarize(cells, SETTINGS.planners)
-    assert len(rows) == 2 * 4
-    qaoa = [r for r in rows if r["planner"] == "qaoa" and r["scenario"] == "20-17"][0]
-    assert qaoa["paper_length"] == 28.67 and qaoa["seeds"] == 2
+    assert [(r.scenario, r.planner) for r in rows] == [
+        (s, p) for s in SETTINGS.scenarios for p in SETTINGS.planners
+    ]
+    qaoa = [r for r in rows if r.planner == "qaoa" and r.scenario == "20-17"][0]
+    lengths = [c.planners["qaoa"].length for c in cells if c.scenario == "20-17"]
+    assert qaoa.seeds == 2 and qaoa.length_mean == pytest.approx(np.mean(lengths))
+    assert qaoa.length_std == pytest.approx(np.std(lengths, ddof=1))
     written = write_outputs(cells, SETTINGS, tmp_path)
-    names = {p.name for p in written}
-    assert {
-        "reproduction.csv",
-        "reproduction.json",
-        "reproduction.md",
-        "summary.png",
-        "scenario-20-17.png",
-    } <= names
+    assert [p.name for p in written] == ["reproduction.json", "reproduction.csv", "reproduction.md"]
     md = (tmp_path / "reproduction.md").read_text()
-    assert "Audit" in md and "| 20-17 | 22.63 |" in md
+    straight = math.dist((2, 2), (18, 18))
+    assert "Audit" in md and f"| 20-17 | {straight:.2f} |" in md
+    back = json.loads((tmp_path / "reproduction.json").read_text())
+    assert back["rows"][0] == rows[0].to_dict() and back["settings"]["backend"]["name"] == "exact"
 
 
 def test_audit_flags_the_impossible_paper_length():
     rows = [
-        {
-            "scenario": "20-30",
-            "planner": "euclidean",
-            "straight_line": math.dist((2, 2), (18, 18)),
-            "optimal_length": 24.0,
-            "exact_length": 23.0,
-            "expansions": 10,
-            "perfect_expansions": 5,
-            "seconds": 0.1,
-            "density": 0.3,
-            "length_mean": 24.0,
-            "length_std": 0.0,
-            "length_min": 24.0,
-            "length_max": 24.0,
-            "ratio": 1.0,
-            "heuristic_evaluations": 1,
-            "jobs": 0,
-            "circuits": 0,
-            "shots": 0,
-            "paper_length": None,
-            "paper_seconds": None,
-        }
+        SummaryRow(
+            **{
+                "scenario": "20-30",
+                "planner": "euclidean",
+                "straight_line": math.dist((2, 2), (18, 18)),
+                "optimal_length": 24.0,
+                "exact_length": 23.0,
+                "expansions": 10,
+                "perfect_expansions": 5,
+                "seconds": 0.1,
+                "density": 0.3,
+                "length_mean": 24.0,
+                "length_std": 0.0,
+                "length_min": 24.0,
+                "length_max": 24.0,
+                "ratio": 1.0,
+                "heuristic_evaluations": 1,
+                "seeds": 1,
+                "jobs": 0,
+                "circuits": 0,
+                "shots": 0,
+                "paper_length": None,
+                "paper_seconds": None,
+            }
+        )
     ]
     md = experiments.markdown_report(rows, SETTINGS)
     line = [ln for ln in md.splitlines() if "| 20-30 |" in ln and "21.71" in ln][0]
@@ -86,14 +90,14 @@ def test_audit_flags_the_impossible_paper_length():
 def test_parallel_equals_serial(cells):
     par = reproduce(SETTINGS, jobs=2)
     for a, b in zip(cells, par, strict=True):
-        assert (a["scenario"], a["seed"]) == (b["scenario"], b["seed"])
+        assert (a.scenario, a.seed) == (b.scenario, b.seed)
         for name in SETTINGS.planners:
-            assert a["planners"][name]["path"] == b["planners"][name]["path"]
-            assert a["planners"][name]["length"] == b["planners"][name]["length"]
+            assert a.planners[name].path == b.planners[name].path
+            assert a.planners[name].length == b.planners[name].length
 
 
 def test_interrupt_keeps_finished_cells_and_resume_runs_the_rest(tmp_path, monkeypatch):
-    real = experiments.run_cell
+    real = reproduction_module.run_cell
     calls = []
 
     def flaky(scenario, seed, settings):
@@ -102,12 +106,12 @@ def test_interrupt_keeps_finished_cells_and_resume_runs_the_rest(tmp_path, monke
         calls.append((scenario, seed))
         return real(scenario, seed, settings)
 
-    monkeypatch.setattr(experiments, "run_cell", flaky)
+    monkeypatch.setattr(reproduction_module, "run_cell", flaky)
     with pytest.raises(KeyboardInterrupt):
         reproduce(SETTINGS, out=tmp_path)
     assert len(list((tmp_path / "cells").glob("*.json"))) == 2
     calls.clear()
-    monkeypatch.setattr(experiments, "run_cell", lambda *a: calls.append(a[:2]) or real(*a))
+    monkeypatch.setattr(reproduction_module, "run_cell", lambda *a: calls.append(a[:2]) or real(*a))
     done = reproduce(SETTINGS, out=tmp_path, resume=True)
     assert len(done) == 4 and calls == [("20-35", 0), ("20-35", 1)]
 
@@ -132,3 +136,68 @@ def test_cli_reproduce(capsys, tmp_path):
     code = main(["reproduce", "--scenarios", "99-9"])
     assert code == 2 and "unknown scenario '99-9'" in capsys.readouterr().err
     assert main(["reproduce", "--resume"]) == 2
+
+
+def test_resume_recomputes_cells_made_with_other_settings(tmp_path):
+    """Issue 14, item 1: resuming with another backend relabelled exact cells as aer-shots."""
+    small = ReproductionSettings(
+        scenarios=("20-17",), seeds=(0,), planners=("euclidean", "cqrw"), backend="exact"
+    )
+    reproduce(small, out=tmp_path)
+    lines = []
+    shots = ReproductionSettings(
+        scenarios=("20-17",),
+        seeds=(0,),
+        planners=("euclidean", "cqrw"),
+        backend=_shots(64),
+    )
+    (cell,) = reproduce(shots, out=tmp_path, resume=True, report=lines.append)
+    assert lines == ["resume: recomputing 1 stored cell(s): 1 made with other settings"]
+    assert cell.planners["cqrw"].shots == 64 * cell.planners["cqrw"].circuits > 0
+    stored = json.loads((tmp_path / "cells" / "20-17_seed0.json").read_text())
+    assert (
+        stored["produced_by"]["backend"]["name"] == "aer-shots"
+        and stored["produced_by"]["backend"]["shots"] == 64
+    )
+    lines.clear()
+    reproduce(shots, out=tmp_path, resume=True, report=lines.append)
+    assert lines == []  # now it matches: reused
+
+
+def _shots(n):
+    from qiskit_astar import BackendConfig
+
+    return BackendConfig(name="aer-shots", shots=n)
+
+
+@pytest.mark.parametrize(
+    "content",
+    ['{"planners": ["influence", "euclidean", "qaoa", "cqrw"]}', "[1, 2]", "{not json", ""],
+    ids=["wrong-shape", "list", "broken", "empty"],
+)
+def test_resume_recomputes_a_cell_of_the_wrong_shape(tmp_path, content):
+    """Issue 14, item 6: a KeyError traceback, and the run stayed stuck."""
+    small = ReproductionSettings(scenarios=("20-17",), seeds=(0,), planners=("euclidean",))
+    (tmp_path / "cells").mkdir()
+    (tmp_path / "cells" / "20-17_seed0.json").write_text(content)
+    lines = []
+    (cell,) = reproduce(small, out=tmp_path, resume=True, report=lines.append)
+    assert lines == ["resume: recomputing 1 stored cell(s): 1 unreadable"]
+    assert cell.planners["euclidean"].length == pytest.approx(cell.planners["euclidean"].optimal_length)
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (["--seeds", "0"], "argument --seeds: must be in [1, 10000], got 0"),
+        (["--seeds", "-1"], "argument --seeds: must be in [1, 10000], got -1"),
+        (["--scenarios", ""], "--scenarios has an empty name in ''"),
+        (["--planners", "euclidean,,qaoa"], "--planners has an empty name"),
+        (["--planners", "dijkstra"], "unknown planner 'dijkstra'"),
+    ],
+)
+def test_empty_or_bad_reproduction_is_an_error(capsys, argv, message):
+    """Issue 14, item 8: empty runs printed an empty report and exited 0."""
+    code = main(["reproduce", *argv])
+    err = capsys.readouterr().err
+    assert code == 2 and message in err and err.count("\n") == 1

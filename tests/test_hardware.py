@@ -9,10 +9,12 @@ from qiskit_ibm_runtime.fake_provider import FakeManilaV2
 from shapely.geometry import box
 
 from qiskit_astar import BackendError, Environment, build_graph, plan
-from qiskit_astar.backends import get_backend
-from qiskit_astar.circuits.cqrw import CQRWConfig, CQRWModel
+from qiskit_astar.backends import BackendConfig, get_backend
 from qiskit_astar.cli import main
-from qiskit_astar.planner import PRESETS, job_plan
+from qiskit_astar.models import CQRWConfig, CQRWModel
+from qiskit_astar.planner import PLANNERS
+
+HARDWARE = dict(PLANNERS["cqrw"].presets["hardware"])
 
 TOKEN = "FAKE-TOKEN-never-shown-42"
 
@@ -29,15 +31,10 @@ def tiny():
 
 
 def test_eager_plan_on_fake_fez_is_one_isa_job(tiny):
-    backend = get_backend("fake:FakeFez", shots=400, no_disk_cache=True)
-    r = plan(
-        tiny,
-        planner="cqrw",
-        eager=True,
-        options={"backend": backend, **PRESETS["hardware"]["cqrw"]},
-    )
+    backend = get_backend("fake:FakeFez", shots=400, disk_cache=False)
+    r = plan(tiny, planner="cqrw", eager=True, preset="hardware", backend=backend)
     assert r.jobs == 1 and r.circuits == r.heuristic_evaluations - 1 and r.shots == 400 * r.circuits
-    model = CQRWModel(build_graph(tiny), CQRWConfig(**PRESETS["hardware"]["cqrw"]))
+    model = CQRWModel(build_graph(tiny), CQRWConfig(**HARDWARE))
     isa = backend.transpiled(model.template, measured=True)
     assert backend.usage.transpiles == 1  # the plan's own transpile: this one came from memory
     target = backend.device.target
@@ -52,27 +49,52 @@ def test_eager_plan_on_fake_fez_is_one_isa_job(tiny):
 
 def test_failed_second_of_three_jobs_then_resume(tiny, tmp_path):
     graph = build_graph(tiny)
-    first = get_backend("aer-shots", shots=100, no_disk_cache=True)
-    first.max_rows = -(-(len(graph.reachable) - 1) // 3)  # three chunks
-    first.checkpoint_dir = tmp_path / "jobs"
+    settings = {
+        "shots": 100,
+        "disk_cache": False,
+        "max_rows": -(-(len(graph.reachable) - 1) // 3),  # three chunks
+        "checkpoint_dir": str(tmp_path / "jobs"),
+    }
+    first = get_backend("aer-shots", **settings)
     real = first._probabilities
     calls = []
 
-    def failing(template, rows, exact):
+    def failing(template, rows):
         calls.append(len(rows))
         if len(calls) == 2:
             raise BackendError("job 1234-fake on aer-shots failed: injected failure")
-        return real(template, rows, exact)
+        return real(template, rows)
 
     first._probabilities = failing
     with pytest.raises(BackendError, match="job 1234-fake on aer-shots failed: injected failure"):
-        plan(tiny, planner="cqrw", graph=graph, options={"backend": first})
+        plan(tiny, planner="cqrw", graph=graph, backend=first)
     assert len(list((tmp_path / "jobs").glob("*.npz"))) == 1
-    second = get_backend("aer-shots", shots=100, no_disk_cache=True)
-    second.max_rows, second.checkpoint_dir = first.max_rows, tmp_path / "jobs"
-    r = plan(tiny, planner="cqrw", graph=graph, options={"backend": second})
+    second = get_backend("aer-shots", **settings)
+    r = plan(tiny, planner="cqrw", graph=graph, backend=second)
     assert r.extra["resumed_jobs"] == 1 and r.jobs == 2  # exactly the missing jobs
     assert len(list((tmp_path / "jobs").glob("*.npz"))) == 3
+    uninterrupted = get_backend("aer-shots", **{**settings, "checkpoint_dir": None})
+    full = plan(tiny, planner="cqrw", graph=graph, backend=uninterrupted)
+    assert r.path == full.path and r.expansions == full.expansions  # seeded per job: same values
+
+
+@pytest.mark.parametrize(
+    "damage",
+    [lambda b: b[: len(b) // 2], lambda b: b"", lambda b: b"PK\x03\x04 not a zip"],
+    ids=["truncated", "empty", "foreign"],
+)
+def test_damaged_checkpoint_is_recomputed_not_fatal(tiny, tmp_path, damage):
+    """Issue 14, item 3: EOFError / BadZipFile tracebacks until the files were deleted."""
+    graph = build_graph(tiny)
+    settings = {"shots": 100, "disk_cache": False, "checkpoint_dir": str(tmp_path / "jobs")}
+    before = plan(tiny, planner="cqrw", graph=graph, backend=get_backend("aer-shots", **settings))
+    (ckpt,) = (tmp_path / "jobs").glob("*.npz")
+    ckpt.write_bytes(damage(ckpt.read_bytes()))
+    with pytest.warns(RuntimeWarning, match="ignoring damaged job checkpoint"):
+        after = plan(tiny, planner="cqrw", graph=graph, backend=get_backend("aer-shots", **settings))
+    assert after.extra["resumed_jobs"] == 0 and after.jobs == 1 and after.path == before.path
+    again = plan(tiny, planner="cqrw", graph=graph, backend=get_backend("aer-shots", **settings))
+    assert again.extra["resumed_jobs"] == 1 and again.jobs == 0
 
 
 class _FakeService:
@@ -124,17 +146,21 @@ def test_ibm_plan_prints_the_job_plan_and_needs_yes(fake_account, capsys, tmp_pa
 
 def test_job_plan_estimate_from_device_timing(tiny):
     graph = build_graph(tiny)
-    backend = get_backend("fake:FakeManilaV2", shots=1000, no_disk_cache=True)
-    jp = job_plan(graph, "cqrw", {"backend": backend, **PRESETS["hardware"]["cqrw"]})
+    backend = get_backend("fake:FakeManilaV2", shots=1000, disk_cache=False)
+    cqrw = PLANNERS["cqrw"]
+    jp = cqrw.job_plan(graph, cqrw.make_config("hardware"), backend)
     rows = len(graph.reachable) - 1
-    assert jp["heuristic_jobs"] == 1 and jp["rows"] == rows
-    assert jp["estimated_qpu_seconds"] == pytest.approx(rows * 1000 * jp["shot_seconds"])
-    assert 2e-4 < jp["shot_seconds"] < 1e-3 and 0 < jp["estimated_success"] <= 1
-    fez = get_backend("fake:FakeFez", shots=1000, no_disk_cache=True)
-    qaoa = job_plan(graph, "qaoa", {"backend": fez})
-    assert qaoa["setup_jobs"] == 60 and qaoa["rows"] == 60 + rows
+    assert jp.heuristic_jobs == 1 and jp.rows == rows
+    assert jp.estimated_qpu_seconds == pytest.approx(rows * 1000 * jp.shot_seconds)
+    # the device's own numbers: one shot is the ISA schedule plus the repetition delay
+    isa = backend.transpiled(CQRWModel(graph, cqrw.make_config("hardware")).template, measured=True)
+    delay = backend.device.configuration().default_rep_delay
+    assert jp.shot_seconds == pytest.approx(isa.estimate_duration(backend.device.target, unit="s") + delay)
+    fez = get_backend("fake:FakeFez", shots=1000, disk_cache=False)
+    qaoa = PLANNERS["qaoa"].job_plan(graph, PLANNERS["qaoa"].make_config(), fez)
+    assert qaoa.setup_jobs == 60 and qaoa.rows == 60 + rows
     with pytest.raises(ValueError, match="needs a device backend"):
-        job_plan(graph, "cqrw", {"backend": get_backend("aer")})
+        cqrw.job_plan(graph, cqrw.make_config(), get_backend("aer"))
 
 
 def test_mitigation_reported_not_applied_on_fake(capsys):
@@ -185,9 +211,31 @@ def test_run_dir_needs_resume(tmp_path, capsys):
 def test_circuits_all_fakes_with_success(capsys):
     code = main(["circuits", "--planner", "cqrw", "--preset", "hardware", "--all-fakes", "--json"])
     reports = json.loads(capsys.readouterr().out)
-    assert code == 0 and len(reports) == 7
-    assert all(0 < r["transpiled"]["estimated_success"] <= 1 for r in reports)
-    assert reports[0]["trotter_error"] < 0.05
+    assert code == 0
+    devices = ["fez", "torino", "marrakesh", "kingston", "sherbrooke", "brisbane", "kyiv"]
+    assert [r["transpiled"]["device"] for r in reports] == [f"fake_{d}" for d in devices]
+    # Fez, against qiskit's own transpiler and the device Target's error rates
+    from qiskit.transpiler import generate_preset_pass_manager
+    from qiskit_ibm_runtime.fake_provider import FakeFez
+
+    from qiskit_astar import generate_scenario
+
+    fez = FakeFez()
+    template = CQRWModel(build_graph(generate_scenario("30-35")), CQRWConfig(**HARDWARE)).template.copy()
+    template.measure_all()
+    isa = generate_preset_pass_manager(optimization_level=2, backend=fez, seed_transpiler=0).run(template)
+    two = [i for i in isa.data if len(i.qubits) == 2 and i.operation.name != "barrier"]
+    success = 1.0
+    for inst in isa.data:
+        if inst.operation.name == "barrier":
+            continue
+        props = fez.target[inst.operation.name].get(tuple(isa.find_bit(q).index for q in inst.qubits))
+        if props is not None and props.error is not None:
+            success *= 1 - props.error
+    assert reports[0]["transpiled"]["two_qubit_gates"] == len(two)
+    assert reports[0]["transpiled"]["estimated_success"] == pytest.approx(success)
+    model = CQRWModel(build_graph(generate_scenario("30-35")), CQRWConfig(**HARDWARE))
+    assert reports[0]["trotter_error"] == pytest.approx(model.circuit_diagnostics()["trotter_error"])
 
 
 def test_reproduce_on_ibm_needs_yes(fake_account, capsys):
@@ -218,9 +266,5 @@ def test_plan_closes_the_batch_it_opened(fake_account, monkeypatch):
         IBMBackend, "close", lambda self: closed.append(self._batch is not None) or real(self)
     )
     env = Environment(bounds=(0, 0, 4, 4), start=(0, 0), goal=(3, 2))
-    plan(
-        env,
-        planner="cqrw",
-        options={"backend": "ibm:fake_manila", "shots": 50, **PRESETS["hardware"]["cqrw"]},
-    )
+    plan(env, planner="cqrw", preset="hardware", backend=BackendConfig(name="ibm:fake_manila", shots=50))
     assert closed == [True]  # the Batch plan() opened through its own backend was closed

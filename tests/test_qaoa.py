@@ -2,16 +2,26 @@ from __future__ import annotations
 
 import json
 
+import networkx as nx
 import numpy as np
 import pytest
 from qiskit.circuit.library import DiagonalGate
 from qiskit.quantum_info import Statevector, partial_trace
 
-from qiskit_astar import SCENARIOS, Environment, build_graph, generate_scenario, plan
-from qiskit_astar.backends import get_backend
-from qiskit_astar.circuits.qaoa import NUM_QUBITS, QAOAConfig, QAOAModel, qaoa_template
+from qiskit_astar import SCENARIOS, Environment, GraphError, build_graph, generate_scenario, plan
+from qiskit_astar.backends import ExactBackend, get_backend
+from qiskit_astar.circuits.qaoa import NUM_QUBITS, qaoa_template
 from qiskit_astar.graph import GraphConfig
-from qiskit_astar.heuristics import QAOAHeuristic
+from qiskit_astar.heuristics import ParameterCache, QAOAHeuristic, find_parameters
+from qiskit_astar.models import QAOAConfig, QAOAModel
+
+
+def _heuristic(graph, cache_dir, **config):
+    """The QAOA-A* heuristic on the exact backend, parameters from the cache in ``cache_dir``."""
+    model = QAOAModel(graph, QAOAConfig(**config))
+    backend = ExactBackend(model)
+    params, status = find_parameters(model, backend, cache=ParameterCache(cache_dir))
+    return QAOAHeuristic(model, backend, params, provenance=status)
 
 
 @pytest.fixture(scope="module")
@@ -25,12 +35,12 @@ GAMMA, BETA = np.array([0.8, 1.9]), np.array([0.4, 2.2])
 def test_aer_equals_exact_on_every_node(model):
     nodes = np.arange(model.graph.num_nodes)
     rows = model.rows(nodes, GAMMA, BETA)
-    aer = get_backend("aer", no_disk_cache=True)
+    aer = get_backend("aer", disk_cache=False)
     z = aer.expectation_values(model.template, rows, model.observables).values
     assert aer.usage.jobs == 1
     np.testing.assert_allclose(z, model.exact_z(rows), atol=1e-8)
     probs = aer.probabilities(model.template, rows).values
-    np.testing.assert_allclose(probs, model.exact_probabilities(rows), atol=1e-8)
+    np.testing.assert_allclose(probs, model.reference_probabilities(rows), atol=1e-8)
 
 
 def test_aer_shots_within_five_standard_errors(model):
@@ -99,44 +109,81 @@ def test_costs_scaled_with_empty_slots_at_one(model):
 
 @pytest.mark.parametrize("name", sorted(SCENARIOS))
 def test_path_within_the_bound_on_six_scenarios(name, tmp_path):
-    r = plan(
-        generate_scenario(name, seed=0),
-        planner="qaoa",
-        options={"backend": "exact", "cache_dir": str(tmp_path), "alpha": 0.5},
-    )
+    env = generate_scenario(name, seed=0)
+    r = plan(env, planner="qaoa", backend="exact", cache_dir=str(tmp_path), config={"alpha": 0.5})
     assert r.length <= (1 + 0.5 * 8) * r.optimal_length + 1e-9
-    assert r.optimal_length <= r.length and r.extra["bound"] == 5.0
+    G = build_graph(env).to_networkx()
+    g = build_graph(env)
+    dijkstra = nx.dijkstra_path_length(G, g.start, g.goal)
+    assert r.optimal_length == pytest.approx(dijkstra) and r.length >= dijkstra - 1e-9
+    clipped = plan(
+        env, planner="qaoa", backend="exact", cache_dir=str(tmp_path), config={"alpha": 0.5}, bound=1
+    )
+    assert clipped.length == pytest.approx(dijkstra)  # bounded(h, 1) is admissible
 
 
 def test_second_plan_hits_the_cache(tmp_path):
     env = generate_scenario("20-17", seed=2)
     opts = {"backend": "aer", "cache_dir": str(tmp_path)}
-    first = plan(env, planner="qaoa", options=opts)
-    second = plan(env, planner="qaoa", options=opts)
+    first = plan(env, planner="qaoa", **opts)
+    second = plan(env, planner="qaoa", **opts)
     assert first.extra["cache"] == "miss" and first.extra["optimizer_evaluations"] > 0
     assert second.extra["cache"] == "hit" and second.extra["optimizer_evaluations"] == 0
     assert second.path == first.path
-    other = plan(env, planner="qaoa", options={**opts, "p": 2})
+    other = plan(env, planner="qaoa", config={"p": 2}, **opts)
     assert other.extra["cache"] == "miss"
-    off = plan(env, planner="qaoa", options={**opts, "cache": False})
+    off = plan(env, planner="qaoa", use_cache=False, **opts)
     assert off.extra["cache"] == "off"
 
 
 def test_corrupt_parameter_cache_is_recomputed(tmp_path):
     g = build_graph(generate_scenario("20-17", seed=3))
-    QAOAHeuristic(g, backend="exact", cache_dir=str(tmp_path))
+    _heuristic(g, tmp_path)
     (entry,) = (tmp_path / "qaoa").glob("*.json")
     entry.write_text('{"gamma": [0.1')
     with pytest.warns(RuntimeWarning, match="ignoring corrupt QAOA parameter cache entry"):
-        h = QAOAHeuristic(g, backend="exact", cache_dir=str(tmp_path))
-    assert h.cache_status == "miss"
-    assert json.loads(entry.read_text())["evaluations"] == h.optimizer_evaluations
-    assert QAOAHeuristic(g, backend="exact", cache_dir=str(tmp_path)).cache_status == "hit"
+        h = _heuristic(g, tmp_path)
+    assert h.stats().cache == "miss"
+    assert json.loads(entry.read_text())["evaluations"] == h.stats().optimizer_evaluations
+    assert _heuristic(g, tmp_path).stats().cache == "hit"
+
+
+@pytest.mark.parametrize(
+    ("damage", "why"),
+    [
+        (lambda d: {**d, "gamma": [0.1, 0.2]}, "holds 2 \\+ 1 angles"),
+        (lambda d: {**d, "beta": [float("nan")]}, "non-finite"),
+        (lambda d: {**d, "key_fields": {**d["key_fields"], "start": [9, 9]}}, "another problem"),
+        (lambda d: [d], "not a JSON object"),
+    ],
+)
+def test_parameter_cache_entry_that_does_not_match_is_recomputed(tmp_path, damage, why):
+    g = build_graph(generate_scenario("20-17", seed=3))
+    first = _heuristic(g, tmp_path)
+    (entry,) = (tmp_path / "qaoa").glob("*.json")
+    entry.write_text(json.dumps(damage(json.loads(entry.read_text()))))
+    with pytest.warns(RuntimeWarning, match=why):
+        again = _heuristic(g, tmp_path)
+    assert again.stats().cache == "miss" and again.parameters == first.parameters
+
+
+def test_entry_of_another_scene_copied_over_a_key_is_not_a_hit(tmp_path):
+    """Issue 14, item 4: a valid entry of 20-30 under 20-17's key planned 23.799 instead of 22.627."""
+    a = build_graph(generate_scenario("20-17", seed=0))
+    b = build_graph(generate_scenario("20-30", seed=0))
+    _heuristic(a, tmp_path / "a")
+    _heuristic(b, tmp_path / "b")
+    (ea,) = (tmp_path / "a" / "qaoa").glob("*.json")
+    (eb,) = (tmp_path / "b" / "qaoa").glob("*.json")
+    ea.write_text(eb.read_text())
+    with pytest.warns(RuntimeWarning, match="another problem"):
+        h = _heuristic(a, tmp_path / "a")
+    assert h.stats().cache == "miss"
 
 
 def test_heuristic_is_zero_at_goal_and_within_bound(tmp_path):
     g = build_graph(generate_scenario("20-35", seed=1))
-    h = QAOAHeuristic(g, backend="exact", alpha=0.3, cache_dir=str(tmp_path))
+    h = _heuristic(g, tmp_path, alpha=0.3)
     values = h.evaluate(range(g.num_nodes))
     d = g.distances_to_goal()
     assert values[g.goal] == 0
@@ -146,7 +193,8 @@ def test_heuristic_is_zero_at_goal_and_within_bound(tmp_path):
 @pytest.mark.parametrize(
     ("kwargs", "match"),
     [
-        ({"p": 0}, r"QAOAConfig.p must be an integer >= 1, got 0"),
+        ({"p": 0}, r"QAOAConfig.p must be an integer in \[1, 16\], got 0"),
+        ({"p": 17}, r"QAOAConfig.p must be an integer in \[1, 16\], got 17"),
         ({"alpha": 10.5}, r"QAOAConfig.alpha must be in \[0, 10\], got 10.5"),
         ({"alpha": -1}, r"QAOAConfig.alpha must be in \[0, 10\], got -1"),
     ],
@@ -166,3 +214,10 @@ def test_too_many_neighbours_for_the_register():
 def test_one_template_for_any_slot_count():
     a, b = qaoa_template(2, 8), qaoa_template(2, 20)
     assert a.num_parameters == b.num_parameters == 8 + 2 * 255 + 2
+
+
+def test_vertices_graph_is_refused_with_a_message():
+    """Issue 14, item 7: obstacle corners have infinite influence; before, rows were NaN."""
+    g = build_graph(generate_scenario("20-17", seed=0), GraphConfig(kind="vertices"))
+    with pytest.raises(GraphError, match="QAOA-A\\* uses the obstacle influence of eq 12"):
+        QAOAModel(g, QAOAConfig())

@@ -6,19 +6,17 @@ import networkx as nx
 import numpy as np
 import pytest
 import shapely
-from _contract import PLAN_JSON_KEYS
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 from shapely.geometry import box
 
-from qiskit_astar import Environment, NoPathError, astar, build_graph, generate_scenario, plan
+from qiskit_astar import Environment, NoPathError, astar, build_graph, generate_scenario
 from qiskit_astar.graph import GraphConfig
 from qiskit_astar.heuristics import (
     EuclideanHeuristic,
-    InfluenceHeuristic,
+    HeuristicStats,
     OctileHeuristic,
     ZeroHeuristic,
-    bounded,
 )
 
 
@@ -57,8 +55,7 @@ def _dijkstra(g):
 @settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(env=scenes(), kind=st.sampled_from(["knn", "grid8"]), eager=st.booleans())
 def test_admissible_astar_equals_networkx_dijkstra(env, kind, eager):
-    if env is None:
-        return
+    assume(env is not None)
     g = build_graph(env, GraphConfig(kind=kind))
     expected = _dijkstra(g)
     heuristics = [ZeroHeuristic(g), EuclideanHeuristic(g)]
@@ -92,6 +89,7 @@ def test_lazy_batches_are_the_new_neighbours():
 
 class _Counting:
     name = "counting"
+    eager_default = False
 
     def __init__(self, g):
         self.g, self.seen = g, []
@@ -101,7 +99,7 @@ class _Counting:
         return self.g.distances_to_goal(nodes)
 
     def stats(self):
-        return {}
+        return HeuristicStats()
 
 
 def test_memoised_each_node_once():
@@ -115,6 +113,7 @@ class _Inconsistent:
     """Admissible but inconsistent: the true distance on even nodes, 0 on odd ones."""
 
     name = "inconsistent"
+    eager_default = False
 
     def __init__(self, g):
         d = g.shortest_lengths(g.goal)
@@ -124,7 +123,7 @@ class _Inconsistent:
         return self.values[list(nodes)]
 
     def stats(self):
-        return {}
+        return HeuristicStats()
 
 
 @pytest.mark.parametrize("seed", range(5))
@@ -132,53 +131,3 @@ def test_reopening_keeps_admissible_inconsistent_optimal(seed):
     g = build_graph(generate_scenario("20-35", seed=seed))
     r = astar(g, _Inconsistent(g))
     assert r.cost == pytest.approx(g.optimal_length())
-
-
-def test_influence_is_inadmissible_on_a_concrete_case():
-    env = generate_scenario("30-35", seed=0)
-    g = build_graph(env)
-    true = g.shortest_lengths(g.goal)
-    h = InfluenceHeuristic(g).evaluate(range(g.num_nodes))
-    over = np.flatnonzero(h > true + 1e-9)
-    assert len(over) > 0  # somewhere it claims more than the true remaining cost
-    r = plan(env, planner="influence", graph=g)
-    assert r.length > r.optimal_length + 1  # and A* pays for it: 46.63 against 40.57 here
-
-
-@pytest.mark.parametrize("w", [1.0, 1.1, 1.5, 3.0])
-@pytest.mark.parametrize("seed", range(3))
-def test_bounded_stays_within_w_times_optimal(w, seed):
-    env = generate_scenario("30-35", seed=seed)
-    r = plan(env, planner="influence", bound=w)
-    assert r.length <= w * r.optimal_length + 1e-9
-    if w == 1.0:
-        assert r.length == pytest.approx(r.optimal_length)
-
-
-@pytest.mark.parametrize("name", ["20-17", "20-30", "30-35"])
-def test_plan_reports_optima(name):
-    env = generate_scenario(name, seed=1)
-    r = plan(env, planner="euclidean")
-    assert r.length == pytest.approx(r.optimal_length)
-    assert r.exact_length <= r.optimal_length + 1e-9
-    assert r.exact_length >= math.dist(env.start, env.goal) - 1e-9
-    d = r.to_dict()
-    assert set(PLAN_JSON_KEYS) <= set(d)
-    assert set(d["seconds"]) >= {"graph", "heuristic", "search", "total"}
-
-
-def test_octile_needs_grid8():
-    g = build_graph(generate_scenario("20-17", seed=0))
-    with pytest.raises(ValueError, match="octile heuristic is admissible on grid8 graphs only"):
-        OctileHeuristic(g)
-
-
-def test_bad_bound():
-    g = build_graph(generate_scenario("20-17", seed=0))
-    with pytest.raises(ValueError, match="the bound w must be a number >= 1, got 0.5"):
-        bounded(EuclideanHeuristic(g), 0.5)
-
-
-def test_unknown_planner():
-    with pytest.raises(ValueError, match="unknown planner 'dfs'; choose one of zero, euclidean"):
-        plan(generate_scenario("20-17", seed=0), planner="dfs")

@@ -13,16 +13,10 @@ from qiskit_aer import AerSimulator
 from qiskit_aer.primitives import EstimatorV2 as AerEstimator
 from qiskit_aer.primitives import SamplerV2 as AerSampler
 
+from .._validate import check_int
 from ..exceptions import BackendError
-from .base import (
-    Backend,
-    Estimate,
-    ExactFn,
-    SampledExpectations,
-    bind_columns,
-    sampled_estimate,
-)
-from .cache import TranspileCache
+from .base import Backend, Estimate, bind_columns
+from .sampling import MAX_SHOTS, SampledExpectations, sampled_estimate
 
 __all__ = ["AerBackend", "AerShotsBackend"]
 
@@ -31,9 +25,11 @@ _OPTIONS = {"runtime_parameter_bind_enable": True, "fusion_enable": False}
 
 
 class _AerBase(Backend):
-    def __init__(self, *, device: str = "CPU", cache: TranspileCache | None = None) -> None:
-        super().__init__(cache=cache)
-        self.simulator_device = device  # "CPU" or "GPU"
+    def __init__(self, *, device: str = "CPU", **kwargs: Any) -> None:
+        super().__init__(**kwargs)
+        if device not in ("CPU", "GPU"):
+            raise ValueError(f"Aer device must be one of CPU, GPU, got {device!r}.")
+        self.simulator_device = device
         self._sim = AerSimulator(method="statevector", device=device, **_OPTIONS)
 
     def _target_key(self) -> dict[str, Any]:
@@ -56,11 +52,11 @@ class AerBackend(_AerBase):
 
     name = "aer"
 
-    def __init__(self, *, device: str = "CPU", cache: TranspileCache | None = None) -> None:
-        super().__init__(device=device, cache=cache)
+    def __init__(self, *, device: str = "CPU", **kwargs: Any) -> None:
+        super().__init__(device=device, **kwargs)
         self._estimator = AerEstimator(options={"backend_options": {"device": device, **_OPTIONS}})
 
-    def _probabilities(self, template: QuantumCircuit, rows: np.ndarray, exact: ExactFn | None) -> Estimate:
+    def _probabilities(self, template: QuantumCircuit, rows: np.ndarray) -> Estimate:
         circuit = self._prepare(template, "probabilities", lambda: self._with_probabilities(template))
         values = bind_columns(template, circuit, rows)
         binds = [{p: values[:, j] for j, p in enumerate(circuit.parameters)}] if values.shape[1] else None
@@ -79,11 +75,7 @@ class AerBackend(_AerBase):
         return circuit
 
     def _expectation_values(
-        self,
-        template: QuantumCircuit,
-        rows: np.ndarray,
-        observables: list[SparsePauliOp],
-        exact: ExactFn | None,
+        self, template: QuantumCircuit, rows: np.ndarray, observables: list[SparsePauliOp]
     ) -> Estimate:
         circuit = self.transpiled(template)
         values = bind_columns(template, circuit, rows)
@@ -113,12 +105,10 @@ class AerShotsBackend(SampledExpectations, _AerBase):
         shots: int = 1024,
         seed: int | None = 0,
         device: str = "CPU",
-        cache: TranspileCache | None = None,
+        **kwargs: Any,
     ) -> None:
-        if isinstance(shots, bool) or not isinstance(shots, int) or shots < 1:
-            raise ValueError(f"shots must be an integer >= 1, got {shots!r}.")
-        super().__init__(device=device, cache=cache)
-        self.shots = shots
+        super().__init__(device=device, **kwargs)
+        self.shots = check_int(shots, "shots", low=1, high=MAX_SHOTS)
         self.seed = seed
         self._sampler = AerSampler(
             default_shots=shots,
@@ -126,7 +116,7 @@ class AerShotsBackend(SampledExpectations, _AerBase):
             options={"backend_options": {"device": device, **_OPTIONS}},
         )
 
-    def _probabilities(self, template: QuantumCircuit, rows: np.ndarray, exact: ExactFn | None) -> Estimate:
+    def _probabilities(self, template: QuantumCircuit, rows: np.ndarray) -> Estimate:
         circuit = self.transpiled(template, measured=True)
         values = bind_columns(template, circuit, rows)
         t = time.perf_counter()
@@ -134,8 +124,9 @@ class AerShotsBackend(SampledExpectations, _AerBase):
             bits = self._sampler.run([(circuit, values)]).result()[0].data.meas
         except Exception as exc:
             raise BackendError(f"Aer sampler job failed: {exc}") from exc
-        self._account(rows, time.perf_counter() - t)
-        return sampled_estimate(bits, len(rows), self.shots, template.num_qubits)
+        est = sampled_estimate(bits, len(rows), template.num_qubits)
+        self._account(rows, time.perf_counter() - t, est.shots)
+        return est
 
     def describe(self) -> dict[str, Any]:
         return {**super().describe(), "seed": self.seed}

@@ -15,47 +15,23 @@ target (see :mod:`.cache`) and every row is bound to the same transpiled circuit
 from __future__ import annotations
 
 import abc
-import hashlib
-import io
-import json
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass
-from pathlib import Path
+from types import TracebackType
 from typing import Any
 
 import numpy as np
 from qiskit import QuantumCircuit
 from qiskit.quantum_info import SparsePauliOp
 
-from .._io import atomic_write_bytes
+from .._validate import check_int
 from ..exceptions import BackendError
 from .cache import TranspileCache, template_structure
+from .checkpoint import JobCheckpoints
+from .estimate import Estimate
 
-__all__ = [
-    "Backend",
-    "Estimate",
-    "SampledExpectations",
-    "ExactFn",
-    "Usage",
-    "bind_columns",
-    "diagonal_expectations",
-    "probabilities_from_bits",
-    "sampled_estimate",
-]
-
-ExactFn = Callable[[np.ndarray], np.ndarray]
-"""A model's own numpy formulation: rows ``(N, P)`` -> values (used by the exact backend)."""
-
-
-@dataclass(frozen=True)
-class Estimate:
-    """Values from a backend and, when they come from shots, their standard errors."""
-
-    values: np.ndarray
-    """``(N, 2**n)`` probabilities or ``(N, K)`` expectation values."""
-    stderr: np.ndarray | None = None
-    """Standard errors of ``values`` (same shape); ``None`` for exact values."""
+__all__ = ["Backend", "Estimate", "Usage", "bind_columns"]
 
 
 @dataclass
@@ -111,54 +87,6 @@ def _check_rows(template: QuantumCircuit, rows: np.ndarray) -> np.ndarray:
     return rows
 
 
-def probabilities_from_bits(array: np.ndarray, num_bits: int) -> np.ndarray:
-    """Turn a BitArray's packed ``(N, shots, bytes)`` uint8 array into ``(N, 2**bits)`` frequencies."""
-    n_rows, shots, nbytes = array.shape
-    weights = (256 ** np.arange(nbytes - 1, -1, -1)).astype(np.int64)  # big-endian bytes
-    ints = (array.astype(np.int64) * weights).sum(axis=2) & ((1 << num_bits) - 1)
-    dim = 1 << num_bits
-    flat = (ints + dim * np.arange(n_rows)[:, None]).ravel()
-    return np.bincount(flat, minlength=n_rows * dim).reshape(n_rows, dim) / shots
-
-
-def sampled_estimate(bits: Any, rows: int, shots: int | None, num_qubits: int) -> Estimate:
-    """Probabilities ``(rows, 2**n)`` and binomial standard errors from a sampler's BitArray."""
-    if not shots:
-        raise BackendError("a sampling backend needs shots >= 1.")
-    probs = probabilities_from_bits(bits.array.reshape(rows, shots, -1), num_qubits)
-    return Estimate(probs, np.sqrt(probs * (1 - probs) / shots))
-
-
-def _diagonals(observables: Sequence[SparsePauliOp], num_qubits: int) -> np.ndarray:
-    """``(K, 2**n)`` diagonals of I/Z observables; BackendError for any X or Y."""
-    states = np.arange(1 << num_qubits)
-    out = np.zeros((len(observables), len(states)))
-    for k, obs in enumerate(observables):
-        if np.any(obs.paulis.x):
-            raise BackendError(
-                f"observable {k} ({obs.paulis[np.flatnonzero(obs.paulis.x.any(axis=1))[0]]}) is "
-                "not diagonal: sampling backends estimate only I/Z observables."
-            )
-        for z, c in zip(obs.paulis.z, obs.coeffs, strict=True):
-            mask = int(np.dot(z, 1 << np.arange(num_qubits)))
-            parity = (np.bitwise_count(states & mask) & 1).astype(np.int64)
-            out[k] += np.real(c) * (1 - 2 * parity)
-    return out
-
-
-def diagonal_expectations(
-    probs: np.ndarray, observables: Sequence[SparsePauliOp], shots: int | None
-) -> Estimate:
-    """Expectation values of I/Z observables from probabilities, with shot standard errors."""
-    num_qubits = int(np.log2(probs.shape[1]))
-    diag = _diagonals(observables, num_qubits)
-    mean = probs @ diag.T
-    if shots is None:
-        return Estimate(mean)
-    var = np.clip(probs @ (diag**2).T - mean**2, 0, None)
-    return Estimate(mean, np.sqrt(var / shots))
-
-
 def _as_observables(observables: Sequence[Any], num_qubits: int) -> list[SparsePauliOp]:
     out = []
     for k, obs in enumerate(observables):
@@ -170,49 +98,73 @@ def _as_observables(observables: Sequence[Any], num_qubits: int) -> list[SparseP
 
 
 class Backend(abc.ABC):
-    """Runs parametric templates for many parameter rows; the only code that executes circuits."""
+    """Runs parametric templates for many parameter rows; the only code that executes circuits.
+
+    A backend is a context manager: whoever creates one closes it (an IBM Batch or Session is
+    released; nothing is held locally). Construction runs nothing.
+
+    Args:
+        cache: the transpile cache (default: in memory and in the user cache folder).
+        checkpoints: when given, each finished job's results are kept there, and a job whose
+            results are already there (same backend, settings, template, observables, rows) is
+            not submitted again.
+        max_rows: rows per job; larger batches are split into several jobs (None: no limit).
+
+    """
 
     name: str = ""
-    """The name :func:`get_backend` knows it by."""
+    """The name :func:`~qiskit_astar.backends.get_backend` knows it by."""
     shots: int | None = None
-    """Shots per row; ``None`` for exact (statevector or numpy) values."""
-    max_rows: int | None = None
-    """Rows per job; larger batches are split into several jobs (None: no limit)."""
+    """Shots per row requested; ``None`` for exact (statevector or numpy) values."""
 
-    def __init__(self, *, cache: TranspileCache | None = None) -> None:
+    def __init__(
+        self,
+        *,
+        cache: TranspileCache | None = None,
+        checkpoints: JobCheckpoints | None = None,
+        max_rows: int | None = None,
+    ) -> None:
         self.cache = cache if cache is not None else TranspileCache()
+        self.checkpoints = checkpoints
+        self.max_rows = None if max_rows is None else check_int(max_rows, "max_rows", low=1)
         self.usage = Usage()
         # per template object: (template kept alive so its id stays unique, prepared circuit)
         self._prepared: dict[tuple[int, str], tuple[QuantumCircuit, QuantumCircuit]] = {}
 
+    def __enter__(self) -> Backend:
+        return self
+
+    def __exit__(
+        self,
+        exc_type: type[BaseException] | None,
+        exc: BaseException | None,
+        tb: TracebackType | None,
+    ) -> None:
+        self.close()
+
     # ------------------------------------------------------------------ public API
-    def probabilities(
-        self, template: QuantumCircuit, rows: np.ndarray, *, exact: ExactFn | None = None
-    ) -> Estimate:
+    def probabilities(self, template: QuantumCircuit, rows: np.ndarray) -> Estimate:
         """Basis-state probabilities ``(N, 2**n)`` of ``template`` bound to each row."""
         rows = _check_rows(template, rows)
         if template.num_qubits > 20:
             raise ValueError(f"probabilities of {template.num_qubits} qubits would not fit in memory.")
         return self._chunked(
-            lambda r: self._probabilities(template, r, exact),
+            lambda r: self._probabilities(template, r),
             rows,
+            width=1 << template.num_qubits,
             key=lambda: ["probabilities", template_structure(template)],
         )
 
     def expectation_values(
-        self,
-        template: QuantumCircuit,
-        rows: np.ndarray,
-        observables: Sequence[SparsePauliOp | str],
-        *,
-        exact: ExactFn | None = None,
+        self, template: QuantumCircuit, rows: np.ndarray, observables: Sequence[SparsePauliOp | str]
     ) -> Estimate:
         """Values ``(N, K)`` of ``K`` observables on ``template`` bound to each row."""
         rows = _check_rows(template, rows)
         obs = _as_observables(observables, template.num_qubits)
         return self._chunked(
-            lambda r: self._expectation_values(template, r, obs, exact),
+            lambda r: self._expectation_values(template, r, obs),
             rows,
+            width=len(obs),
             key=lambda: ["expectation_values", template_structure(template), [str(o) for o in obs]],
         )
 
@@ -223,6 +175,34 @@ class Backend(abc.ABC):
             "measured" if measured else "plain",
             lambda: self._transpiled(template, measured),
         )
+
+    def describe(self) -> dict[str, Any]:
+        """Name, kind and settings for reports (what produced a result)."""
+        return {"name": self.name, "shots": self.shots}
+
+    def close(self) -> None:  # noqa: B027 - a no-op unless the backend holds a connection
+        """Release what the backend holds open (an IBM Batch or Session); nothing locally."""
+
+    # ------------------------------------------------------------------ for subclasses
+    @abc.abstractmethod
+    def _probabilities(self, template: QuantumCircuit, rows: np.ndarray) -> Estimate:
+        """One job for a chunk of rows."""
+
+    @abc.abstractmethod
+    def _expectation_values(
+        self, template: QuantumCircuit, rows: np.ndarray, observables: list[SparsePauliOp]
+    ) -> Estimate:
+        """One job for a chunk of rows."""
+
+    def _target_key(self) -> dict[str, Any]:
+        """What the transpiled circuit depends on besides the template."""
+        raise BackendError(f"backend {self.name!r} does not transpile circuits.")
+
+    def _transpile(self, circuit: QuantumCircuit) -> QuantumCircuit:
+        raise BackendError(f"backend {self.name!r} does not transpile circuits.")
+
+    def _check_width(self, template: QuantumCircuit) -> None:  # noqa: B027 - optional hook
+        """Raise when the template is wider than the target (devices override this)."""
 
     def _prepare(
         self, template: QuantumCircuit, variant: str, build: Callable[[], QuantumCircuit]
@@ -247,109 +227,49 @@ class Backend(abc.ABC):
             self.usage.transpiles += 1
         return isa
 
-    def describe(self) -> dict[str, Any]:
-        """Name, kind and settings for reports."""
-        return {"name": self.name, "shots": self.shots}
-
-    def close(self) -> None:  # noqa: B027 - a no-op unless the backend holds a connection
-        """Release what the backend holds open (an IBM Batch or Session); nothing locally."""
-
-    # ------------------------------------------------------------------ for subclasses
-    @abc.abstractmethod
-    def _probabilities(self, template: QuantumCircuit, rows: np.ndarray, exact: ExactFn | None) -> Estimate:
-        """One job for a chunk of rows."""
-
-    @abc.abstractmethod
-    def _expectation_values(
-        self,
-        template: QuantumCircuit,
-        rows: np.ndarray,
-        observables: list[SparsePauliOp],
-        exact: ExactFn | None,
-    ) -> Estimate:
-        """One job for a chunk of rows."""
-
-    def _target_key(self) -> dict[str, Any]:
-        """What the transpiled circuit depends on besides the template."""
-        raise BackendError(f"backend {self.name!r} does not transpile circuits.")
-
-    def _transpile(self, circuit: QuantumCircuit) -> QuantumCircuit:
-        raise BackendError(f"backend {self.name!r} does not transpile circuits.")
-
-    def _check_width(self, template: QuantumCircuit) -> None:  # noqa: B027 - optional hook
-        """Raise when the template is wider than the target (devices override this)."""
-
-    checkpoint_dir: Path | None = None
-    """When set, each finished job's results are written here, and a job whose results are
-    already there (same backend, template, observables, rows) is not submitted again."""
-
-    def _checkpointed(
-        self, run: Callable[[np.ndarray], Estimate], rows: np.ndarray, key: list[Any]
-    ) -> Estimate:
-        if self.checkpoint_dir is None:
-            return run(rows)
-        digest = hashlib.sha256(
-            json.dumps([self.name, self.shots, key], default=str).encode() + rows.tobytes()
-        ).hexdigest()[:32]
-        path = Path(self.checkpoint_dir) / f"job-{digest}.npz"
-        if path.exists():
-            try:
-                with np.load(path) as data:
-                    est = Estimate(data["values"], data["stderr"] if "stderr" in data else None)
-                self.usage.resumed_jobs += 1
-                return est
-            except (OSError, ValueError, KeyError):
-                pass  # a damaged checkpoint is recomputed
-        est = run(rows)
-        buf = io.BytesIO()
-        arrays: dict[str, Any] = {"values": est.values}
-        if est.stderr is not None:
-            arrays["stderr"] = est.stderr
-        np.savez(buf, **arrays)
-        atomic_write_bytes(path, buf.getvalue())
-        return est
-
-    def _account(self, rows: np.ndarray, seconds: float) -> None:
+    def _account(self, rows: np.ndarray, seconds: float, shots: int | None = None) -> None:
+        """Count one job of ``rows`` that took ``seconds`` with ``shots`` per row (as returned)."""
         self.usage.jobs += 1
         self.usage.pubs += 1
         self.usage.rows += len(rows)
         self.usage.circuits += len(rows)
-        self.usage.shots += len(rows) * (self.shots or 0)
+        self.usage.shots += len(rows) * (shots or 0)
         self.usage.run_seconds += seconds
 
     def _chunked(
         self,
         run: Callable[[np.ndarray], Estimate],
         rows: np.ndarray,
+        *,
+        width: int,
         key: Callable[[], list[Any]],
     ) -> Estimate:
-        """Run ``rows`` in jobs of at most ``max_rows``; ``key()`` (the template's structure, a
-        walk over every instruction) is only computed when checkpoints are kept.
+        """Run ``rows`` in jobs of at most ``max_rows``, through the checkpoints if any.
+
+        ``key()`` (the template's structure, a walk over every instruction) is only computed
+        when checkpoints are kept.
         """
         size = self.max_rows or len(rows)
-        stable = key() if self.checkpoint_dir is not None else []
-        parts = [self._checkpointed(run, rows[i : i + size], stable) for i in range(0, len(rows), size)]
+        chunks = [rows[i : i + size] for i in range(0, len(rows), size)]
+        if self.checkpoints is None:
+            parts = [run(c) for c in chunks]
+        else:
+            description = [self.describe(), key()]
+            parts = []
+            for c in chunks:
+                job = self.checkpoints.key(description, c)
+                est = self.checkpoints.load(job, (len(c), width))
+                if est is None:
+                    est = run(c)
+                    self.checkpoints.store(job, est)
+                else:
+                    self.usage.resumed_jobs += 1
+                parts.append(est)
         if len(parts) == 1:
             return parts[0]
         values = np.concatenate([p.values for p in parts])
         errs = None if parts[0].stderr is None else np.concatenate([p.stderr for p in parts])  # type: ignore[misc]
-        return Estimate(values, errs)
-
-
-class SampledExpectations:
-    """Mixin for sampling backends: I/Z expectation values from one sampler job's bitstrings."""
-
-    shots: int | None
-
-    def _expectation_values(
-        self,
-        template: QuantumCircuit,
-        rows: np.ndarray,
-        observables: list[SparsePauliOp],
-        exact: ExactFn | None,
-    ) -> Estimate:
-        probs = self._probabilities(template, rows, exact).values  # type: ignore[attr-defined]
-        return diagonal_expectations(probs, observables, self.shots)
+        return Estimate(values, errs, parts[0].shots)
 
 
 def bind_columns(template: QuantumCircuit, circuit: QuantumCircuit, rows: np.ndarray) -> np.ndarray:

@@ -1,48 +1,76 @@
-"""The ``exact`` backend: a model's own numpy/scipy formulation, no circuits at all."""
+"""The ``exact`` backend: a model's own numpy/scipy reference, no circuits at all."""
 
 from __future__ import annotations
 
 import time
+from typing import Any, Protocol
 
 import numpy as np
 from qiskit import QuantumCircuit
 from qiskit.quantum_info import SparsePauliOp
 
 from ..exceptions import BackendError
-from .base import Backend, Estimate, ExactFn
+from .base import Backend
+from .estimate import Estimate
+from .sampling import diagonal_expectations
 
-__all__ = ["ExactBackend"]
+__all__ = ["ExactBackend", "Reference"]
+
+
+class Reference(Protocol):
+    """A model with a numpy formulation of its template (QAOAModel, CQRWModel)."""
+
+    @property
+    def template(self) -> QuantumCircuit:
+        """The parametric circuit the reference stands for."""
+        ...
+
+    def reference_probabilities(self, rows: np.ndarray) -> np.ndarray:
+        """``(N, 2**n)`` basis-state probabilities of the template's rows."""
+        ...
 
 
 class ExactBackend(Backend):
-    """Evaluates the ``exact`` function that a model passes along with its template.
+    """Evaluates a model's numpy reference instead of running its template.
 
-    It is the reference every circuit backend is tested against. It counts no jobs and no
-    circuits, since it runs none.
+    It is the reference every circuit backend is tested against; expectation values of I/Z
+    observables come from the reference's probabilities. It counts no jobs and no circuits,
+    since it runs none, and it refuses any circuit but its model's template (or an equal build).
+
+    Example:
+        >>> from qiskit_astar.graph import build_graph
+        >>> from qiskit_astar.models import CQRWConfig, CQRWModel
+        >>> from qiskit_astar.scenarios import generate_scenario
+        >>> model = CQRWModel(build_graph(generate_scenario("20-17")), CQRWConfig(qubits=2))
+        >>> probs = ExactBackend(model).probabilities(model.template, model.rows([0])).values
+        >>> probs.shape, bool(np.isclose(probs.sum(), 1.0))
+        ((1, 4), True)
+
     """
 
     name = "exact"
 
-    def _call(self, exact: ExactFn | None, rows: np.ndarray) -> Estimate:
-        if exact is None:
+    def __init__(self, reference: Reference, **kwargs: Any) -> None:
+        super().__init__(**kwargs)
+        self.reference = reference
+
+    def _call(self, template: QuantumCircuit, rows: np.ndarray) -> np.ndarray:
+        own = self.reference.template  # the reference is a function of the rows: same template, same values
+        if template is not own and (template.name, template.num_parameters) != (own.name, own.num_parameters):
             raise BackendError(
-                "the exact backend needs the model's own formulation (exact=...); a bare "
-                "circuit can only run on a circuit backend such as 'aer'."
+                f"the exact backend computes the numpy reference of {type(self.reference).__name__}; "
+                f"it cannot run the circuit {template.name!r}: use a circuit backend such as 'aer'."
             )
         t = time.perf_counter()
-        values = np.asarray(exact(rows), dtype=float)
+        values = np.asarray(self.reference.reference_probabilities(rows), dtype=float)
         self.usage.rows += len(rows)
         self.usage.run_seconds += time.perf_counter() - t
-        return Estimate(values)
+        return values
 
-    def _probabilities(self, template: QuantumCircuit, rows: np.ndarray, exact: ExactFn | None) -> Estimate:
-        return self._call(exact, rows)
+    def _probabilities(self, template: QuantumCircuit, rows: np.ndarray) -> Estimate:
+        return Estimate(self._call(template, rows))
 
     def _expectation_values(
-        self,
-        template: QuantumCircuit,
-        rows: np.ndarray,
-        observables: list[SparsePauliOp],
-        exact: ExactFn | None,
+        self, template: QuantumCircuit, rows: np.ndarray, observables: list[SparsePauliOp]
     ) -> Estimate:
-        return self._call(exact, rows)
+        return diagonal_expectations(self._call(template, rows), observables, None)

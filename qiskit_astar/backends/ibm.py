@@ -20,16 +20,10 @@ from qiskit import QuantumCircuit
 from qiskit.quantum_info import SparsePauliOp
 from qiskit.transpiler import generate_preset_pass_manager
 
+from .._validate import check_int
 from ..exceptions import BackendError
-from .base import (
-    Backend,
-    Estimate,
-    ExactFn,
-    SampledExpectations,
-    bind_columns,
-    sampled_estimate,
-)
-from .cache import TranspileCache
+from .base import Backend, Estimate, bind_columns
+from .sampling import MAX_SHOTS, SampledExpectations, sampled_estimate
 
 __all__ = [
     "FakeDeviceBackend",
@@ -97,21 +91,10 @@ def fake_device(name: str) -> Any:
 class _RuntimeBackend(Backend):
     """ISA transpilation and runtime primitives on a ``BackendV2`` device."""
 
-    def __init__(
-        self,
-        *,
-        shots: int,
-        optimization_level: int,
-        seed: int | None,
-        cache: TranspileCache | None,
-    ) -> None:
-        if isinstance(shots, bool) or not isinstance(shots, int) or shots < 1:
-            raise ValueError(f"shots must be an integer >= 1, got {shots!r}.")
-        if optimization_level not in (0, 1, 2, 3):
-            raise ValueError(f"optimization_level must be 0, 1, 2 or 3, got {optimization_level!r}.")
-        super().__init__(cache=cache)
-        self.shots = shots
-        self.optimization_level = optimization_level
+    def __init__(self, *, shots: int, optimization_level: int, seed: int | None, **kwargs: Any) -> None:
+        super().__init__(**kwargs)
+        self.shots = check_int(shots, "shots", low=1, high=MAX_SHOTS)
+        self.optimization_level = check_int(optimization_level, "optimization_level", low=0, high=3)
         self.seed = seed
 
     @property
@@ -168,13 +151,14 @@ class _RuntimeBackend(Backend):
             pass
         return result
 
-    def _probabilities(self, template: QuantumCircuit, rows: np.ndarray, exact: ExactFn | None) -> Estimate:
+    def _probabilities(self, template: QuantumCircuit, rows: np.ndarray) -> Estimate:
         isa = self.transpiled(template, measured=True)
         values = bind_columns(template, isa, rows)
         t = time.perf_counter()
         bits = self._run(self._sampler(), [(isa, values)])[0].data.meas
-        self._account(rows, time.perf_counter() - t)
-        return sampled_estimate(bits, len(rows), self.shots, template.num_qubits)
+        est = sampled_estimate(bits, len(rows), template.num_qubits)
+        self._account(rows, time.perf_counter() - t, est.shots)
+        return est
 
 
 class FakeDeviceBackend(SampledExpectations, _RuntimeBackend):
@@ -192,9 +176,9 @@ class FakeDeviceBackend(SampledExpectations, _RuntimeBackend):
         optimization_level: int = 2,
         seed: int | None = 0,
         mitigation: dict[str, Any] | None = None,
-        cache: TranspileCache | None = None,
+        **kwargs: Any,
     ) -> None:
-        super().__init__(shots=shots, optimization_level=optimization_level, seed=seed, cache=cache)
+        super().__init__(shots=shots, optimization_level=optimization_level, seed=seed, **kwargs)
         self._device = fake_device(device) if isinstance(device, str) else device
         self.name = f"fake:{type(self._device).__name__}"
         self.mitigation = {k: v for k, v in (mitigation or {}).items() if v not in (None, False)}
@@ -241,9 +225,9 @@ class IBMBackend(_RuntimeBackend):
         session: bool = False,
         device: Any = None,
         min_qubits: int = 8,
-        cache: TranspileCache | None = None,
+        **kwargs: Any,
     ) -> None:
-        super().__init__(shots=shots, optimization_level=optimization_level, seed=seed, cache=cache)
+        super().__init__(shots=shots, optimization_level=optimization_level, seed=seed, **kwargs)
         if resilience_level not in (None, 0, 1, 2):
             raise ValueError(f"resilience_level must be 0, 1 or 2, got {resilience_level!r}.")
         if device is None and credentials_source() is None:
@@ -314,11 +298,7 @@ class IBMBackend(_RuntimeBackend):
         return self._options(super()._sampler())
 
     def _expectation_values(
-        self,
-        template: QuantumCircuit,
-        rows: np.ndarray,
-        observables: list[SparsePauliOp],
-        exact: ExactFn | None,
+        self, template: QuantumCircuit, rows: np.ndarray, observables: list[SparsePauliOp]
     ) -> Estimate:
         from qiskit_ibm_runtime import EstimatorV2
 
@@ -331,9 +311,9 @@ class IBMBackend(_RuntimeBackend):
             estimator.options.resilience_level = self.resilience_level
         t = time.perf_counter()
         data = self._run(estimator, [(isa, mapped, values[:, None, :])])[0].data
-        self._account(rows, time.perf_counter() - t)
+        self._account(rows, time.perf_counter() - t, self.shots)
         n, k = len(rows), len(observables)
-        return Estimate(np.asarray(data.evs).reshape(n, k), np.asarray(data.stds).reshape(n, k))
+        return Estimate(np.asarray(data.evs).reshape(n, k), np.asarray(data.stds).reshape(n, k), self.shots)
 
     def describe(self) -> dict[str, Any]:
         return {

@@ -1,14 +1,17 @@
-"""Resource counts of templates and their transpiled (ISA) versions."""
+"""Resource counts of templates and their transpiled (ISA) versions, estimated success on a
+device, and the job plan (QPU-time estimate) of a run before it is submitted.
+"""
 
 from __future__ import annotations
 
+from dataclasses import asdict, dataclass
 from typing import Any
 
 from qiskit import QuantumCircuit
 
 from .base import Backend
 
-__all__ = ["device_report", "estimated_success", "resource_counts", "template_report"]
+__all__ = ["JobPlan", "device_report", "estimated_success", "job_plan", "resource_counts", "template_report"]
 
 
 def resource_counts(circuit: QuantumCircuit) -> dict[str, Any]:
@@ -81,3 +84,77 @@ def device_report(template: QuantumCircuit, backend: Backend) -> dict[str, Any]:
         "estimated_success": estimated_success(isa, target),
         "shot_seconds": duration + rep_delay,
     }
+
+
+@dataclass(frozen=True, kw_only=True)
+class JobPlan:
+    """What a plan will submit to a device, and an estimate of its QPU time, before it runs."""
+
+    backend: str
+    """Backend name."""
+    device: str
+    """Device name."""
+    setup_jobs: int
+    """Jobs before the heuristic's (QAOA's optimisation through the backend; 0 otherwise)."""
+    setup: str
+    """What the set-up jobs are for ("" when there are none)."""
+    heuristic_jobs: int | str
+    """Heuristic jobs: a number, or why it is not known in advance."""
+    pubs_per_job: int
+    """PUBs in each job."""
+    rows: int
+    """Parameter rows in all jobs (an upper bound when the schedule depends on the search)."""
+    shots_per_row: int
+    """Shots per row."""
+    shot_seconds: float
+    """Duration of one shot: the ISA circuit's schedule plus the repetition delay."""
+    estimated_qpu_seconds: float
+    """rows x shots x shot_seconds; the service's overheads come on top."""
+    estimated_success: float
+    """Estimated probability that a shot runs without error."""
+    two_qubit_gates: int
+    """Two-qubit gates of the ISA circuit."""
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready form."""
+        return asdict(self)
+
+
+def job_plan(
+    template: QuantumCircuit,
+    backend: Backend,
+    *,
+    rows: int,
+    heuristic_jobs: int | str,
+    setup_jobs: int = 0,
+    setup: str = "",
+) -> JobPlan:
+    """The :class:`JobPlan` of running ``template`` for ``rows`` heuristic rows plus
+    ``setup_jobs`` one-row set-up jobs on a device backend.
+
+    QPU seconds = rows x shots x (the ISA circuit's duration + the device's repetition delay),
+    from the device's own timing data.
+
+    Raises:
+        ValueError: ``backend`` is not a device backend (fake:NAME or ibm[:NAME]).
+
+    """
+    if not hasattr(backend, "device"):
+        raise ValueError("job_plan needs a device backend object (fake:NAME or ibm[:NAME]).")
+    report = device_report(template, backend)
+    total = setup_jobs + rows
+    shots = int(backend.shots or 0)
+    return JobPlan(
+        backend=backend.name,
+        device=report["device"],
+        setup_jobs=setup_jobs,
+        setup=setup,
+        heuristic_jobs=heuristic_jobs,
+        pubs_per_job=1,
+        rows=total,
+        shots_per_row=shots,
+        shot_seconds=report["shot_seconds"],
+        estimated_qpu_seconds=total * shots * report["shot_seconds"],
+        estimated_success=report["estimated_success"],
+        two_qubit_gates=report["two_qubit_gates"],
+    )

@@ -1,18 +1,10 @@
-"""Pure circuit builders: parametric templates and their numpy references. Nothing here runs
-a circuit; :mod:`qiskit_astar.backends` does.
+"""Pure circuit builders: parametric templates and operators. Nothing here runs a circuit;
+:mod:`qiskit_astar.backends` does, and :mod:`qiskit_astar.models` computes the rows.
 """
 
 from __future__ import annotations
 
-from .cqrw import CQRWConfig, CQRWModel, Formula, cqrw_template
-from .qaoa import QAOAConfig, QAOAModel, qaoa_template
+from .cqrw import Formula, cqrw_template, even_y_paulis
+from .qaoa import NUM_QUBITS, qaoa_template, z_observables
 
-__all__ = [
-    "CQRWConfig",
-    "CQRWModel",
-    "Formula",
-    "QAOAConfig",
-    "QAOAModel",
-    "cqrw_template",
-    "qaoa_template",
-]
+__all__ = ["NUM_QUBITS", "Formula", "cqrw_template", "even_y_paulis", "qaoa_template", "z_observables"]

@@ -1,78 +1,31 @@
-"""The QAOA model of QAOA-A* (paper 3.5, SPEC 5), as one parametric template. Pure: no execution.
+"""The QAOA circuit of QAOA-A* (paper 3.5, SPEC 5) as one parametric template. Pure: it
+builds circuits and operators and never runs them.
 
-For a node ``c`` of the graph, eight qubits are prepared with the state encoding of eq 18-21
-(position on q0-q3, direction to the goal on q4-q5, distance to the goal on q6-q7), then ``p``
-layers of the problem unitary ``exp(-i gamma H_P)`` and the X mixer ``exp(-i beta sum X_j)``
-are applied (eq 14, 17). ``H_P`` (eq 15-16) is diagonal: basis state ``i`` (Qiskit bit order)
-stands for the ``i``-th neighbour of ``c`` and carries its cost, scaled to [0, 1] over the
-neighbours; states that are no neighbour cost 1.
-
-Everything that changes from node to node is a circuit parameter: the eight encoding angles
-``enc[j]`` and the cost phases. ``H_P`` is expanded exactly in Z-strings,
-``H_P = sum_S h_S Z_S`` (a Walsh-Hadamard transform of its diagonal), and ``exp(-i gamma H_P)``
-is the product of the 255 parity rotations ``exp(-i gamma h_S Z_S)`` whose angles
-``2 gamma h_S`` are the parameters ``phase[...]``, computed per node in numpy. A whole batch of
-nodes is therefore one PUB of parameter rows for ONE template per ``p`` (and per graph's
-``slots``, the largest number of neighbours a node has, which only bounds the cost data).
-
-:class:`QAOAModel` also holds the model's own numpy formulation (a 256-amplitude statevector
-per node, vectorised over nodes), the oracle of the ``exact`` backend.
+Eight qubits are prepared with the state encoding of eq 18-21 (position on q0-q3, direction to
+the goal on q4-q5, distance to the goal on q6-q7), then ``p`` layers of the problem unitary
+``exp(-i gamma H_P)`` and the X mixer ``exp(-i beta sum X_j)`` are applied (eq 14, 17). ``H_P``
+is diagonal and expanded exactly in Z-strings, ``H_P = sum_S h_S Z_S``; ``exp(-i gamma H_P)``
+is the product of the 255 parity rotations whose angles ``2 gamma h_S`` are the parameters
+``phase[...]``. Everything that changes from node to node is a parameter, so a batch of nodes
+is one PUB of rows for ONE template per ``p``. :mod:`qiskit_astar.models.qaoa` computes the
+rows from a graph.
 """
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
-from dataclasses import dataclass
-from functools import cached_property
 
-import numpy as np
 from qiskit import QuantumCircuit
 from qiskit.circuit import ParameterVector
 from qiskit.quantum_info import SparsePauliOp
 
-from ..graph import Graph
-
-__all__ = ["NUM_QUBITS", "QAOAConfig", "QAOAModel", "qaoa_template"]
+__all__ = ["NUM_QUBITS", "TERMS", "qaoa_template", "z_observables"]
 
 NUM_QUBITS = 8
 """Register size of SPEC 5 (eq 18)."""
 
-
-@dataclass(frozen=True, kw_only=True)
-class QAOAConfig:
-    """Settings of the QAOA heuristic (SPEC 5)."""
-
-    p: int = 1
-    """Number of QAOA layers (eq 14); >= 1."""
-    alpha: float = 0.1
-    """Weight of the quantum term in eq 25; in [0, 10]. h <= (1 + 8 alpha) d(n, g)."""
-    weights: tuple[float, float, float] = (1.0, 1.0, 1.0)
-    """``(w1, w2, w3)`` of eq 16: goal distance, obstacle influence, step length; >= 0."""
-
-    def __post_init__(self) -> None:
-        if isinstance(self.p, bool) or not isinstance(self.p, int | np.integer) or self.p < 1:
-            raise ValueError(f"QAOAConfig.p must be an integer >= 1, got {self.p!r}.")
-        if not (isinstance(self.alpha, int | float) and 0 <= self.alpha <= 10):
-            raise ValueError(f"QAOAConfig.alpha must be in [0, 10], got {self.alpha!r}.")
-        w = tuple(float(x) for x in self.weights)
-        if len(w) != 3 or any(not (math.isfinite(x) and x >= 0) for x in w) or sum(w) == 0:
-            raise ValueError(
-                f"QAOAConfig.weights must be three numbers >= 0, not all 0, got {self.weights!r}."
-            )
-        object.__setattr__(self, "weights", w)
-
-    @property
-    def bound(self) -> float:
-        """The factor ``1 + alpha * n`` that bounds both h / d(n, g) and the path's ratio to optimum."""
-        return 1 + self.alpha * NUM_QUBITS
-
-    def to_dict(self) -> dict[str, object]:
-        """Settings for reports and cache keys."""
-        return {"p": int(self.p), "alpha": float(self.alpha), "weights": list(self.weights)}
-
-
-_TERMS = (1 << NUM_QUBITS) - 1  # non-identity Z-strings of the diagonal
+TERMS = (1 << NUM_QUBITS) - 1
+"""Non-identity Z-strings of the 8-qubit diagonal: phase parameters per layer."""
 
 
 def _diagonal_phases(qc: QuantumCircuit, phase: Sequence) -> None:
@@ -99,8 +52,8 @@ def qaoa_template(p: int, slots: int) -> QuantumCircuit:
 
     Parameters: ``enc[0..7]`` (encoding angles of eq 19-21), ``phase[l*255 + S-1]`` (the
     angle of ``Z_S`` in layer ``l``: ``2 gamma_l h_S``, computed per node by
-    :meth:`QAOAModel.rows`) and ``beta[0..p-1]``. The circuit is the same for every slot count;
-    ``slots`` is checked and recorded in its name.
+    :meth:`qiskit_astar.models.qaoa.QAOAModel.rows`) and ``beta[0..p-1]``. The circuit is the
+    same for every slot count; ``slots`` is checked and recorded in its name.
 
     Example:
         >>> qc = qaoa_template(1, 8)
@@ -111,14 +64,14 @@ def qaoa_template(p: int, slots: int) -> QuantumCircuit:
     if not 1 <= slots <= 1 << NUM_QUBITS:
         raise ValueError(f"slots must be in [1, {1 << NUM_QUBITS}], got {slots}.")
     enc = ParameterVector("enc", NUM_QUBITS)
-    phase = ParameterVector("phase", p * _TERMS)
+    phase = ParameterVector("phase", p * TERMS)
     beta = ParameterVector("beta", p)
     qc = QuantumCircuit(NUM_QUBITS, name=f"qaoa_p{p}_k{slots}")
     # eq 19-21: q0 RY, q1 RX (x); q2 RY, q3 RX (y); q4 RY, q5 RZ (direction); q6 RY, q7 RZ (distance)
     for q, gate in enumerate((qc.ry, qc.rx, qc.ry, qc.rx, qc.ry, qc.rz, qc.ry, qc.rz)):
         gate(enc[q], q)
     for layer in range(p):
-        _diagonal_phases(qc, phase[layer * _TERMS : (layer + 1) * _TERMS])  # exp(-i gamma H_P)
+        _diagonal_phases(qc, phase[layer * TERMS : (layer + 1) * TERMS])  # exp(-i gamma H_P)
         for q in range(NUM_QUBITS):
             qc.rx(2 * beta[layer], q)  # exp(-i beta X_q)
     return qc
@@ -127,152 +80,3 @@ def qaoa_template(p: int, slots: int) -> QuantumCircuit:
 def z_observables() -> list[SparsePauliOp]:
     """``Z_j`` on each of the eight qubits (eq 24)."""
     return [SparsePauliOp.from_sparse_list([("Z", [j], 1.0)], NUM_QUBITS) for j in range(NUM_QUBITS)]
-
-
-class QAOAModel:
-    """The QAOA model of one graph: node data, template, rows, and the numpy formulation.
-
-    Raises:
-        ValueError: a node has more neighbours than the 8-qubit register can index (256).
-
-    """
-
-    def __init__(self, graph: Graph, config: QAOAConfig) -> None:
-        self.graph = graph
-        self.config = config
-        degrees = np.diff(graph.adjacency.indptr)
-        self.slots = max(int(degrees.max(initial=1)), 1)
-        if self.slots > 1 << NUM_QUBITS:
-            worst = int(np.argmax(degrees))
-            raise ValueError(
-                f"node {worst} has {self.slots} neighbours, more than the {1 << NUM_QUBITS} basis "
-                f"states of the {NUM_QUBITS}-qubit register can index; use a smaller k."
-            )
-
-    @cached_property
-    def template(self) -> QuantumCircuit:
-        """The one parametric circuit for this graph."""
-        return qaoa_template(self.config.p, self.slots)
-
-    @cached_property
-    def observables(self) -> list[SparsePauliOp]:
-        """The eight ``Z_j``."""
-        return z_observables()
-
-    # ---------------------------------------------------------------- per-node data
-    def encoding_angles(self, nodes: np.ndarray) -> np.ndarray:
-        """``(N, 8)`` rotation angles of eq 19-21, from values normalised to [0, 1]."""
-        g = self.graph
-        xmin, ymin, xmax, ymax = g.env.bounds
-        pts = g.points[nodes]
-        goal = g.points[g.goal]
-        xt = (pts[:, 0] - xmin) / (xmax - xmin)
-        yt = (pts[:, 1] - ymin) / (ymax - ymin)
-        v = goal - pts
-        theta = np.mod(np.arctan2(v[:, 1], v[:, 0]) / (2 * np.pi), 1.0)
-        dist = np.hypot(v[:, 0], v[:, 1]) / math.hypot(xmax - xmin, ymax - ymin)
-        return np.pi * np.column_stack((xt, xt, yt, yt, theta, theta, dist, dist))
-
-    def costs(self, nodes: np.ndarray) -> np.ndarray:
-        """``(N, slots)`` neighbour costs of eq 16, min-max scaled to [0, 1] per node; 1 for empty slots."""
-        g = self.graph
-        w1, w2, w3 = self.config.weights
-        out = np.ones((len(nodes), self.slots))
-        indptr, indices = g.adjacency.indptr, g.adjacency.indices
-        dgoal = g.distances_to_goal()
-        for r, c in enumerate(nodes):
-            nb = indices[indptr[c] : indptr[c + 1]]
-            if len(nb) == 0:
-                continue
-            step = np.hypot(*(g.points[nb] - g.points[c]).T)
-            cost = w1 * dgoal[nb] + w2 * self.graph.influence[nb] + w3 * step
-            span = cost.max() - cost.min()
-            out[r, : len(nb)] = (cost - cost.min()) / span if span > 0 else 0.0
-        return out
-
-    def cost_diagonals(self, nodes: np.ndarray) -> np.ndarray:
-        """``(N, 256)`` diagonals of H_P: scaled neighbour costs, 1 on the other states."""
-        diag = np.ones((len(nodes), 1 << NUM_QUBITS))
-        diag[:, : self.slots] = self.costs(np.asarray(nodes, dtype=np.intp))
-        return diag
-
-    def rows(
-        self,
-        nodes: Sequence[int] | np.ndarray,
-        gamma: Sequence[float] | np.ndarray,
-        beta: Sequence[float] | np.ndarray,
-    ) -> np.ndarray:
-        """Parameter rows ``(N, P)`` in the order of ``template.parameters``.
-
-        The phase of ``Z_S`` in layer l is ``2 gamma_l h_S`` with ``h = W diag / 256`` the
-        Walsh-Hadamard transform of the cost diagonal (``h_0``, a global phase, is dropped).
-        """
-        nodes = np.asarray(nodes, dtype=np.intp)
-        gamma = np.asarray(gamma, dtype=float).reshape(self.config.p)
-        beta = np.asarray(beta, dtype=float).reshape(self.config.p)
-        h = self.cost_diagonals(nodes) @ _walsh() / (1 << NUM_QUBITS)
-        phases = np.concatenate([2 * gl * h[:, 1:] for gl in gamma], axis=1)
-        columns = {
-            "enc": self.encoding_angles(nodes),
-            "phase": phases,
-            "beta": np.broadcast_to(beta, (len(nodes), self.config.p)),
-        }
-        return np.column_stack([columns[p.vector.name][:, p.index] for p in self.template.parameters])
-
-    # ---------------------------------------------------------------- numpy formulation
-    def _split(self, rows: np.ndarray) -> dict[str, np.ndarray]:
-        names = {(p.vector.name, p.index): k for k, p in enumerate(self.template.parameters)}
-        sizes = {"enc": NUM_QUBITS, "phase": self.config.p * _TERMS, "beta": self.config.p}
-        return {key: rows[:, [names[(key, i)] for i in range(n)]] for key, n in sizes.items()}
-
-    def statevectors(self, rows: np.ndarray) -> np.ndarray:
-        """``(N, 256)`` final states of the template's rows, computed directly in numpy."""
-        parts = self._split(np.asarray(rows, dtype=float))
-        enc, phase, beta = parts["enc"], parts["phase"], parts["beta"]
-        n = len(rows)
-        half = enc / 2
-        c, s = np.cos(half), np.sin(half)
-        single = np.empty((n, NUM_QUBITS, 2), dtype=complex)
-        for q in range(NUM_QUBITS):
-            if q in (0, 2, 4, 6):  # RY|0> = (cos, sin)
-                single[:, q] = np.column_stack((c[:, q], s[:, q]))
-            elif q in (1, 3):  # RX|0> = (cos, -i sin)
-                single[:, q] = np.column_stack((c[:, q], -1j * s[:, q]))
-            else:  # RZ|0> = exp(-i a/2) |0>
-                single[:, q] = np.column_stack((np.exp(-1j * half[:, q]), np.zeros(n)))
-        psi = single[:, NUM_QUBITS - 1]
-        for q in range(NUM_QUBITS - 2, -1, -1):  # qubit 0 is the least significant index bit
-            psi = (psi[:, :, None] * single[:, q, None, :]).reshape(n, -1)
-        walsh = _walsh()[:, 1:]
-        for layer in range(self.config.p):
-            angles = phase[:, layer * _TERMS : (layer + 1) * _TERMS]
-            psi = psi * np.exp(-0.5j * angles @ walsh.T)  # prod_S exp(-i angle_S / 2 Z_S)
-            cb, sb = np.cos(beta[:, layer]), np.sin(beta[:, layer])
-            t = psi.reshape((n,) + (2,) * NUM_QUBITS)
-            shape = (n,) + (1,) * (NUM_QUBITS - 1)
-            cbs, sbs = cb.reshape(shape), sb.reshape(shape)
-            for axis in range(1, NUM_QUBITS + 1):  # RX(2 beta) on every qubit
-                a0, a1 = np.take(t, 0, axis=axis), np.take(t, 1, axis=axis)
-                t = np.stack((cbs * a0 - 1j * sbs * a1, cbs * a1 - 1j * sbs * a0), axis=axis)
-            psi = t.reshape(n, -1)
-        return psi
-
-    def exact_probabilities(self, rows: np.ndarray) -> np.ndarray:
-        """``(N, 256)`` basis-state probabilities (the exact backend's oracle)."""
-        return np.abs(self.statevectors(rows)) ** 2
-
-    def exact_z(self, rows: np.ndarray) -> np.ndarray:
-        """``(N, 8)`` values ``<Z_j>`` (the exact backend's oracle)."""
-        probs = self.exact_probabilities(rows)
-        signs = 1 - 2 * ((np.arange(1 << NUM_QUBITS)[:, None] >> np.arange(NUM_QUBITS)) & 1)
-        return probs @ signs
-
-    def energy(self, probs: np.ndarray, nodes: np.ndarray) -> np.ndarray:
-        """``<H_P>`` per node from basis-state probabilities (eq 22)."""
-        return np.sum(probs * self.cost_diagonals(np.asarray(nodes, dtype=np.intp)), axis=1)
-
-
-def _walsh() -> np.ndarray:
-    """``W[i, S] = (-1)^popcount(i & S)``: the eigenvalue of ``Z_S`` on basis state i."""
-    idx = np.arange(1 << NUM_QUBITS)
-    return 1 - 2 * (np.bitwise_count(idx[:, None] & idx[None, :]) & 1).astype(float)

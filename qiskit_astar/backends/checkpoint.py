@@ -1,0 +1,80 @@
+"""Job checkpoints: each finished job's results on disk, so that a resumed run submits only
+the jobs that did not finish (``plan --run-dir DIR --resume``).
+
+A checkpoint is a content-addressed ``.npz`` file: its name hashes the backend, its settings,
+the template's structure, the observables and the parameter rows, and the file records that
+key again. A file that does not parse, records another key, or holds arrays of the wrong
+shape or non-finite values is reported once and the job runs again; it is never fatal.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import io
+import json
+import warnings
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .._io import atomic_write_bytes
+from .estimate import Estimate
+
+__all__ = ["JobCheckpoints"]
+
+
+class JobCheckpoints:
+    """Finished jobs' estimates in ``directory``, one file per job."""
+
+    def __init__(self, directory: str | Path) -> None:
+        self.directory = Path(directory)
+        self._reported: set[str] = set()
+
+    @staticmethod
+    def key(description: list[Any], rows: np.ndarray) -> str:
+        """The job's key: a hash of what produced it and of its rows."""
+        text = json.dumps(description, default=str, sort_keys=True).encode()
+        return hashlib.sha256(text + np.ascontiguousarray(rows, dtype=float).tobytes()).hexdigest()[:32]
+
+    def _path(self, key: str) -> Path:
+        return self.directory / f"job-{key}.npz"
+
+    def load(self, key: str, shape: tuple[int, ...]) -> Estimate | None:
+        """The stored estimate of job ``key`` if it is whole and has ``shape``; else None."""
+        path = self._path(key)
+        if not path.exists():
+            return None
+        try:
+            with np.load(path, allow_pickle=False) as data:
+                if str(data["key"]) != key:
+                    raise ValueError("the file records another job")
+                values = np.array(data["values"], dtype=float)
+                stderr = np.array(data["stderr"], dtype=float) if "stderr" in data else None
+                shots = int(data["shots"]) if "shots" in data else None
+            if values.shape != shape or (stderr is not None and stderr.shape != shape):
+                raise ValueError(f"arrays of shape {values.shape}, expected {shape}")
+            if not np.isfinite(values).all() or (stderr is not None and not np.isfinite(stderr).all()):
+                raise ValueError("non-finite values")
+        except Exception as exc:  # truncated zip, EOF, foreign file: recompute, never fail
+            if key not in self._reported:
+                self._reported.add(key)
+                warnings.warn(
+                    f"ignoring damaged job checkpoint {path} ({type(exc).__name__}: {exc}); "
+                    "running the job again",
+                    RuntimeWarning,
+                    stacklevel=4,
+                )
+            return None
+        return Estimate(values, stderr, shots)
+
+    def store(self, key: str, estimate: Estimate) -> None:
+        """Write the estimate of job ``key`` atomically."""
+        arrays: dict[str, Any] = {"key": np.array(key), "values": estimate.values}
+        if estimate.stderr is not None:
+            arrays["stderr"] = estimate.stderr
+        if estimate.shots is not None:
+            arrays["shots"] = np.array(estimate.shots)
+        buf = io.BytesIO()
+        np.savez(buf, **arrays)
+        atomic_write_bytes(self._path(key), buf.getvalue())

@@ -1,0 +1,319 @@
+"""The subcommands of ``qiskit-astar``: each reads its parsed arguments and returns an exit code."""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import json
+import sys
+from pathlib import Path
+from typing import Any
+
+from ..backends import BackendConfig, available_backends, get_backend
+from ..backends.resources import JobPlan, template_report
+from ..environment import Environment
+from ..experiments import (
+    ReproductionSettings,
+    check_scen,
+    markdown_report,
+    reproduce,
+    summarize,
+    write_outputs,
+)
+from ..graph import GraphConfig, GraphKind, build_graph
+from ..io import load_geojson, load_movingai_map, save_geojson
+from ..planner import PLANNERS, Planner, get_planner, plan
+from ..result import format_table, references
+from ..scenarios import SCENARIOS, generate_scenario
+
+__all__ = ["COMMANDS"]
+
+ALL_FAKES = (
+    "FakeFez",
+    "FakeTorino",
+    "FakeMarrakesh",
+    "FakeKingston",
+    "FakeSherbrooke",
+    "FakeBrisbane",
+    "FakeKyiv",
+)
+"""Current Heron (first four) and Eagle devices for ``circuits --all-fakes``."""
+
+
+def _dumps(obj: Any, **kwargs: Any) -> str:
+    """Strict JSON (no NaN or Infinity)."""
+    return json.dumps(obj, allow_nan=False, **kwargs)
+
+
+def _names(text: str, what: str) -> list[str]:
+    names = [n.strip() for n in text.split(",")]
+    if not all(names):
+        raise ValueError(f"--{what} has an empty name in {text!r}.")
+    if len(set(names)) != len(names):
+        raise ValueError(f"--{what} names one twice: {text!r}.")
+    return names
+
+
+def _planner_configs(specs: list[Planner], args: argparse.Namespace) -> dict[str, Any]:
+    """Each planner's config from the preset and the settings given on the command line; a
+    setting that none of the planners takes is refused.
+    """
+    given = {opt.field: getattr(args, opt.field) for s in PLANNERS.values() for opt in s.options}
+    given = {k: v for k, v in given.items() if v is not None}
+    used: set[str] = set()
+    configs = {}
+    for spec in specs:
+        mine = {o.field for o in spec.options}
+        used |= mine & set(given)
+        configs[spec.name] = (
+            spec.make_config(args.preset, **{k: v for k, v in given.items() if k in mine})
+            if spec.quantum
+            else None
+        )
+    unused = sorted(set(given) - used)
+    if unused:
+        names = ", ".join(s.name for s in specs)
+        raise ValueError(f"--{', --'.join(unused)} applies to none of the planners chosen ({names}).")
+    return configs
+
+
+def _backend_config(args: argparse.Namespace, **extra: Any) -> BackendConfig:
+    return BackendConfig(
+        name=args.backend,
+        shots=getattr(args, "shots", None),
+        optimization_level=args.optimization_level,
+        resilience_level=getattr(args, "resilience_level", None),
+        twirling=getattr(args, "twirling", False),
+        dd=getattr(args, "dd", None),
+        session=getattr(args, "session", False),
+        cache_dir=args.cache_dir,
+        **extra,
+    )
+
+
+def _environment(args: argparse.Namespace) -> Environment:
+    if args.env:
+        return load_geojson(args.env, start=args.start, goal=args.goal)
+    if args.map:
+        return load_movingai_map(args.map, start=args.start, goal=args.goal)
+    env = generate_scenario(args.scenario or "30-35", seed=args.seed)
+    if args.start or args.goal:
+        env = env.replace(start=args.start or env.start, goal=args.goal or env.goal)
+    return env
+
+
+def _confirm_submission(plans: list[JobPlan], args: argparse.Namespace, *, repeat: int = 1) -> None:
+    """Print the job plan of IBM submissions; go on only with --yes or a yes on a terminal."""
+    for jp in plans:
+        times = f"{repeat} plans, each: " if repeat > 1 else ""
+        print(
+            f"job plan on {jp.backend} ({jp.device}): {times}{jp.setup_jobs} set-up jobs "
+            f"({jp.setup or 'none'}), heuristic jobs: {jp.heuristic_jobs}, 1 PUB each, "
+            f"{jp.rows} rows x {jp.shots_per_row} shots; estimated QPU time "
+            f"{jp.estimated_qpu_seconds:.1f} s (estimated success per shot "
+            f"{jp.estimated_success:.3g})",
+            file=sys.stderr,
+        )
+    if args.yes:
+        return
+    if sys.stdin.isatty():
+        answer = input("submit these jobs to IBM Quantum? [y/N] ").strip().lower()
+        if answer in ("y", "yes"):
+            return
+    raise ValueError("nothing submitted: pass --yes to submit the jobs above.")
+
+
+def _cmd_plan(args: argparse.Namespace) -> int:
+    env = _environment(args)
+    if args.save_env:
+        save_geojson(env, args.save_env)
+    jobs_dir = Path(args.run_dir, "jobs") if args.run_dir else None
+    if jobs_dir is not None and not args.resume and jobs_dir.exists() and any(jobs_dir.iterdir()):
+        raise ValueError(
+            f"run folder {args.run_dir} holds an earlier run's jobs; pass --resume "
+            "to continue it, or choose another folder."
+        )
+    if args.resume and not args.run_dir:
+        raise ValueError("--resume needs --run-dir DIR (the folder of the run to continue).")
+    specs = [get_planner(n) for n in _names(args.planner, "planner")]
+    configs = _planner_configs(specs, args)
+    backend_config = _backend_config(args, checkpoint_dir=None if jobs_dir is None else str(jobs_dir))
+    graph_config = GraphConfig(
+        kind=GraphKind.parse(args.graph, "--graph"), k=args.k, resolution=args.resolution
+    )
+    graph = build_graph(env, graph_config)
+    refs = references(graph)
+    on_ibm = args.backend.startswith("ibm")
+    with contextlib.ExitStack() as stack:  # the CLI made these backends: it closes them
+        backends = {
+            s.name: stack.enter_context(
+                get_backend(backend_config, reference=s.model(graph, configs[s.name]))  # type: ignore[misc]
+            )
+            for s in specs
+            if s.quantum
+        }
+        if on_ibm and backends:
+            eager = args.eager is not False
+            _confirm_submission(
+                [get_planner(n).job_plan(graph, configs[n], b, eager=eager) for n, b in backends.items()],
+                args,
+            )
+        results = [
+            plan(
+                env,
+                planner=s.name,
+                graph=graph,
+                config=configs[s.name],
+                backend=backends.get(s.name, backend_config),
+                bound=args.bound,
+                eager=args.eager,
+                refs=refs,
+                cache_dir=args.cache_dir,
+                use_cache=not args.no_cache,
+            )
+            for s in specs
+        ]
+    if on_ibm:
+        for r in results:
+            if r.backend:
+                print(
+                    f"{r.planner}: QPU time used {r.extra['qpu_seconds']:.1f} s (the service's "
+                    "job.usage()), against the estimate above",
+                    file=sys.stderr,
+                )
+    if args.plot:
+        from ..plotting import plot_plan, save_figure  # matplotlib only when a figure is asked for
+
+        save_figure(plot_plan(env, results, graph=graph if args.show_graph else None), args.plot)
+    if args.json:
+        dicts = [r.to_dict() for r in results]
+        print(_dumps(dicts[0] if len(dicts) == 1 else dicts, indent=1))
+    else:
+        print(
+            f"{env.name or 'environment'}: {len(env.obstacles)} obstacles, density "
+            f"{env.density:.1%}, {graph_config.kind.value} graph with {graph.num_nodes} nodes, "
+            f"{len(graph.edges)} edges"
+        )
+        print(format_table(results))
+        if args.plot:
+            print(f"figure written to {args.plot}")
+    return 0
+
+
+def _cmd_scen(args: argparse.Namespace) -> int:
+    report = check_scen(args.map, args.scen, graph=args.graph, limit=args.limit)
+    if args.json:
+        print(_dumps(report.to_dict(), indent=1))
+    else:
+        print(
+            f"{report.map}: {report.matched}/{report.problems} problems match the published "
+            f"optimal length within {report.tolerance:g} (worst difference "
+            f"{report.worst_difference:.2e}) with the {report.graph} graph, "
+            f"{report.seconds:.1f} s"
+        )
+    return 0 if report.matched == report.problems else 1
+
+
+def _cmd_circuits(args: argparse.Namespace) -> int:
+    spec = get_planner(args.planner)
+    if not spec.quantum:
+        raise ValueError(f"circuits is for the quantum planners, got {args.planner!r}.")
+    config = _planner_configs([spec], args)[spec.name]
+    graph = build_graph(generate_scenario(args.scenario, seed=0))
+    model = spec.model(graph, config)  # type: ignore[misc]
+    template = model.template
+    extra = model.circuit_diagnostics()
+    names = [f"fake:{n}" for n in ALL_FAKES] if args.all_fakes else [args.backend]
+    reports = []
+    for name in names:
+        if name is None:  # the logical template alone
+            report = template_report(template)
+        else:
+            settings = {"optimization_level": args.optimization_level, "cache_dir": args.cache_dir}
+            with get_backend(name, reference=model, **settings) as backend:
+                report = template_report(template, backend)
+        reports.append({**report, **extra, "settings": config.to_dict()})
+    if args.draw:
+        fig = template.draw(output="mpl", fold=60)
+        fig.savefig(args.draw, dpi=80, bbox_inches="tight")
+    if args.json:
+        print(_dumps(reports if args.all_fakes else reports[0], indent=1))
+        return 0
+    trotter = f", Trotter error {extra['trotter_error']:.4f} (max TVD on {args.scenario})" if extra else ""
+    print(f"{args.planner} {config.to_dict()}{trotter}")
+    for i, report in enumerate(reports):
+        parts = ["logical"] if i == 0 else []
+        parts += ["transpiled"] if "transpiled" in report else []
+        for part in parts:
+            c = report[part]
+            where = c.get("device", "") if part == "transpiled" else ""
+            success = f"  est. success {c['estimated_success']:.3g}" if "estimated_success" in c else ""
+            print(
+                f"{part:<10} {where:<16} qubits {c['qubits']:>3}  depth {c['depth']:>5}  "
+                f"2q gates {c['two_qubit_gates']:>5}  2q depth {c['two_qubit_depth']:>5}  "
+                f"parameters {c['parameters']}{success}"
+            )
+    return 0
+
+
+def _cmd_reproduce(args: argparse.Namespace) -> int:
+    scenarios = tuple(_names(args.scenarios, "scenarios"))
+    for name in scenarios:
+        if name not in SCENARIOS:
+            raise ValueError(f"unknown scenario {name!r}; choose one of {', '.join(SCENARIOS)}.")
+    if args.resume and not args.out:
+        raise ValueError("--resume needs --out DIR (the folder of an earlier run).")
+    settings = ReproductionSettings(
+        scenarios=scenarios,
+        seeds=tuple(range(args.seeds)),
+        planners=tuple(_names(args.planners, "planners")),
+        backend=_backend_config(args),
+        cache_dir=args.cache_dir,
+    )
+    quantum = [get_planner(p) for p in settings.planners if get_planner(p).quantum]
+    if args.backend.startswith("ibm") and quantum:
+        graph = build_graph(generate_scenario(scenarios[-1], seed=0))
+        with get_backend(settings.backend) as backend:
+            plans = [s.job_plan(graph, s.make_config(), backend) for s in quantum]
+        _confirm_submission(plans, args, repeat=len(settings.cells()))
+    cells = reproduce(
+        settings,
+        out=args.out,
+        jobs=args.jobs,
+        resume=args.resume,
+        progress=sys.stderr.isatty(),
+        report=lambda line: print(line, file=sys.stderr),
+    )
+    rows = summarize(cells, settings.planners)
+    if args.out:
+        from ..plotting import write_figures  # matplotlib (0.5 s to import) only when files are written
+
+        write_outputs(cells, settings, args.out)
+        write_figures(cells, settings, args.out)
+    if args.json:
+        print(_dumps([r.to_dict() for r in rows], indent=1))
+    else:
+        print(markdown_report(rows, settings), end="")
+        if args.out:
+            print(f"\nCSV, JSON, Markdown and figures written to {args.out}")
+    return 0
+
+
+def _cmd_backends(args: argparse.Namespace) -> int:
+    rows = available_backends()
+    if args.json:
+        print(_dumps(rows, indent=1))
+    else:
+        for b in rows:
+            print(f"{b['name']:<12} {'yes' if b['available'] else 'no ':<4} {b['detail']}")
+    return 0
+
+
+COMMANDS = {
+    "plan": _cmd_plan,
+    "scen": _cmd_scen,
+    "backends": _cmd_backends,
+    "reproduce": _cmd_reproduce,
+    "circuits": _cmd_circuits,
+}
+"""Subcommand name -> function(args) -> exit code."""

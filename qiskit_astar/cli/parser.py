@@ -1,0 +1,190 @@
+"""The argument parser of ``qiskit-astar``, built from the planner registry.
+
+Every numeric option has a checked range; a bad value ends the command with one line naming
+the option (exit 2), not a usage block.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Callable
+from typing import NoReturn
+
+from ..backends import BACKEND_NAMES
+from ..planner import PLANNERS
+from ..scenarios import SCENARIOS
+
+__all__ = ["EXIT_ERROR", "build_parser"]
+
+EXIT_ERROR = 2
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with one-line errors: ``qiskit-astar plan: error: ... (see --help)``."""
+
+    def error(self, message: str) -> NoReturn:
+        print(f"{self.prog}: error: {message} (see {self.prog} --help)", file=sys.stderr)
+        raise SystemExit(EXIT_ERROR)
+
+
+def _pair(text: str) -> tuple[float, float]:
+    try:
+        x, y = (float(v) for v in text.split(","))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected X,Y (two numbers), got {text!r}") from None
+    return (x, y)
+
+
+def _int(low: int, high: int | None = None) -> Callable[[str], int]:
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
+        if value < low or (high is not None and value > high):
+            rule = f"in [{low}, {high}]" if high is not None else f">= {low}"
+            raise argparse.ArgumentTypeError(f"must be {rule}, got {value}")
+        return value
+
+    parse.__name__ = "integer"
+    return parse
+
+
+def _real(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if value != value or value in (float("inf"), float("-inf")):
+        raise argparse.ArgumentTypeError(f"expected a finite number, got {text!r}")
+    return value
+
+
+_TYPES: dict[type, Callable[[str], object]] = {int: _int(1), float: _real, str: str}
+
+
+def _add_planner_options(parser: argparse.ArgumentParser) -> None:
+    """The quantum planners' settings, each flag once (shared flags such as --alpha merged)."""
+    group = parser.add_argument_group("quantum planner settings (default: the preset's)")
+    seen: set[str] = set()
+    for spec in PLANNERS.values():
+        for opt in spec.options:
+            if opt.flag not in seen:
+                seen.add(opt.flag)
+                group.add_argument(
+                    opt.flag, dest=opt.field, type=_TYPES[opt.kind], default=None, help=opt.help
+                )
+    presets = sorted({name for spec in PLANNERS.values() for name in spec.presets})
+    group.add_argument(
+        "--preset",
+        choices=presets,
+        default="default",
+        help="hardware: small circuits for current devices (qiskit_astar.planner.PLANNERS presets)",
+    )
+
+
+def _add_backend_options(
+    parser: argparse.ArgumentParser, *, default: str | None = "aer", shots: bool = True, ibm: bool = True
+) -> None:
+    group = parser.add_argument_group("backend")
+    group.add_argument("--backend", default=default, help=f"{BACKEND_NAMES} (default {default})")
+    if shots:
+        group.add_argument(
+            "--shots", type=_int(1, 1_000_000), help="shots per circuit on sampling backends (1024)"
+        )
+    group.add_argument(
+        "--optimization-level", type=_int(0, 3), default=2, help="transpiler level for devices"
+    )
+    if ibm:
+        group.add_argument("--resilience-level", type=_int(0, 2), help="ibm: Estimator resilience level 0-2")
+        group.add_argument("--twirling", action="store_true", help="ibm: gate and measurement twirling")
+        group.add_argument("--dd", metavar="SEQUENCE", help="ibm: dynamical decoupling (XX, XpXm, XY4)")
+        group.add_argument("--session", action="store_true", help="ibm: one Session instead of a Batch")
+        group.add_argument("--yes", action="store_true", help="ibm: submit without asking")
+    group.add_argument("--cache-dir", help="cache folder (default $QISKIT_ASTAR_CACHE_DIR or the user cache)")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The ``qiskit-astar`` parser with its subcommands."""
+    p = _Parser(prog="qiskit-astar", description="Quantum-heuristic A* path planning (QAOA-A*, CQRW-A*).")
+    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    pl = sub.add_parser("plan", help="plan a path and report it next to the optima")
+    src = pl.add_mutually_exclusive_group()
+    src.add_argument(
+        "--scenario", choices=list(SCENARIOS), help="one of the paper's scenarios (default 30-35)"
+    )
+    src.add_argument("--env", metavar="FILE.geojson", help="a GeoJSON environment")
+    src.add_argument("--map", metavar="FILE.map", help="a Moving AI map")
+    pl.add_argument("--seed", type=_int(0), default=0, help="scenario seed (default 0)")
+    pl.add_argument("--start", type=_pair, metavar="X,Y")
+    pl.add_argument("--goal", type=_pair, metavar="X,Y")
+    pl.add_argument("--graph", default="knn", help="knn (default), grid8 or vertices")
+    pl.add_argument("--k", type=_int(1, 256), default=8, help="neighbours for knn (default 8)")
+    pl.add_argument("--resolution", type=_real, default=1.0, help="lattice spacing (default 1)")
+    pl.add_argument(
+        "--planner",
+        default="euclidean",
+        help=f"heuristic, or several separated by commas: {', '.join(PLANNERS)}",
+    )
+    pl.add_argument("--bound", type=_real, metavar="W", help="clip h to W * d(n, g), W >= 1")
+    mode = pl.add_mutually_exclusive_group()
+    mode.add_argument(
+        "--eager",
+        dest="eager",
+        action="store_true",
+        default=None,
+        help="evaluate the heuristic for every reachable node in one batch",
+    )
+    mode.add_argument(
+        "--lazy",
+        dest="eager",
+        action="store_false",
+        help="evaluate the new neighbours of each expanded node in one batch",
+    )
+    _add_planner_options(pl)
+    _add_backend_options(pl)
+    pl.add_argument("--run-dir", metavar="DIR", help="write each finished job's results here")
+    pl.add_argument("--resume", action="store_true", help="continue the run in --run-dir")
+    pl.add_argument("--no-cache", action="store_true", help="do not read or write cached QAOA parameters")
+    pl.add_argument("--json", action="store_true", help="print JSON (a list for several planners)")
+    pl.add_argument("--plot", metavar="FILE.png", help="write a figure of the paths")
+    pl.add_argument("--show-graph", action="store_true", help="draw the graph's edges in --plot")
+    pl.add_argument("--save-env", metavar="FILE.geojson", help="write the environment as GeoJSON")
+
+    ci = sub.add_parser("circuits", help="resource counts of a planner's template (logical and ISA)")
+    ci.add_argument("--planner", default="qaoa", help="a quantum planner: qaoa or cqrw")
+    ci.add_argument(
+        "--scenario", choices=list(SCENARIOS), default="30-35", help="scenario whose graph sizes it"
+    )
+    _add_planner_options(ci)
+    _add_backend_options(ci, default=None, shots=False, ibm=False)
+    ci.add_argument(
+        "--all-fakes",
+        action="store_true",
+        help="report for a set of current fake devices (Heron and Eagle)",
+    )
+    ci.add_argument("--json", action="store_true")
+    ci.add_argument("--draw", metavar="FILE.png", help="draw the logical template (matplotlib)")
+
+    rp = sub.add_parser("reproduce", help="the paper's experiment: six scenarios x planners x seeds")
+    rp.add_argument("--seeds", type=_int(1, 10_000), default=1, help="seeds per scenario (default 1)")
+    rp.add_argument("--scenarios", default=",".join(SCENARIOS), help="comma-separated names")
+    rp.add_argument("--planners", default="influence,euclidean,qaoa,cqrw")
+    _add_backend_options(rp)
+    rp.add_argument("--jobs", type=_int(1, 256), default=1, help="parallel processes (default 1)")
+    rp.add_argument("--out", metavar="DIR", help="write cells, CSV, JSON, Markdown and figures")
+    rp.add_argument("--resume", action="store_true", help="reuse the cells in --out that match this run")
+    rp.add_argument("--json", action="store_true", help="print the summary rows as JSON")
+
+    bk = sub.add_parser("backends", help="list the backends usable here and why others are not")
+    bk.add_argument("--json", action="store_true")
+
+    sc = sub.add_parser("scen", help="check our optimal lengths against a Moving AI .scen file")
+    sc.add_argument("map", metavar="FILE.map")
+    sc.add_argument("scen", metavar="FILE.scen")
+    sc.add_argument("--graph", default="grid8", help="grid8 (default) or knn")
+    sc.add_argument("--limit", type=_int(1), help="check N problems spread over the file")
+    sc.add_argument("--json", action="store_true")
+    return p

@@ -1,0 +1,238 @@
+"""The reproduction's report: the paper's numbers beside ours (SPEC 8), the computed audit,
+and the CSV, JSON, Markdown and figures written to ``--out``.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+from collections.abc import Sequence
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .._io import atomic_write_text
+from ..planner import get_planner
+from .reproduction import Cell, ReproductionSettings
+
+__all__ = ["PAPER_RESULTS", "PLANNER_LABELS", "SummaryRow", "markdown_report", "summarize", "write_outputs"]
+
+PLANNER_LABELS = {
+    "influence": "Classical-A* (influence)",
+    "euclidean": "A* euclidean (optimal)",
+    "qaoa": "QAOA-A*",
+    "cqrw": "CQRW-A*",
+}
+
+PAPER_RESULTS: dict[tuple[str, str], tuple[float, float]] = {
+    ("20-17", "influence"): (32.57, 0.073),
+    ("20-17", "qaoa"): (28.67, 121.66),
+    ("20-17", "cqrw"): (26.09, 65.74),
+    ("20-30", "influence"): (27.73, 0.64),
+    ("20-30", "qaoa"): (21.71, 90.09),
+    ("20-30", "cqrw"): (26.37, 66.26),
+    ("20-35", "influence"): (34.30, 0.24),
+    ("20-35", "qaoa"): (27.45, 96.89),
+    ("20-35", "cqrw"): (28.72, 83.69),
+    ("30-17", "influence"): (43.66, 0.28),
+    ("30-17", "qaoa"): (41.78, 178.02),
+    ("30-17", "cqrw"): (40.70, 197.60),
+    ("30-30", "influence"): (50.00, 1.91),
+    ("30-30", "qaoa"): (48.17, 186.86),
+    ("30-30", "cqrw"): (46.29, 211.80),
+    ("30-35", "influence"): (48.18, 0.92),
+    ("30-35", "qaoa"): (42.10, 169.69),
+    ("30-35", "cqrw"): (39.30, 515.52),
+}
+"""The paper's tables 1-6 (SPEC 8): (path length, seconds) per scenario and planner."""
+
+PAPER_QUANTUM_SECONDS = 1983.8
+"""Sum of the paper's QAOA-A* and CQRW-A* times over the six scenarios."""
+
+
+@dataclass(frozen=True, kw_only=True)
+class SummaryRow:
+    """One (scenario, planner) of the report: statistics over seeds (means unless said)."""
+
+    scenario: str
+    """Scenario name."""
+    planner: str
+    """Planner name."""
+    seeds: int
+    """Seeds (cells) summarised."""
+    density: float
+    """Obstacle density reached."""
+    length_mean: float
+    """Mean path length."""
+    length_std: float
+    """Sample standard deviation of the length (0 for one seed)."""
+    length_min: float
+    """Shortest path length."""
+    length_max: float
+    """Longest path length."""
+    optimal_length: float
+    """Optimum on the graph."""
+    exact_length: float
+    """Exact continuous optimum."""
+    ratio: float
+    """length / optimum."""
+    expansions: float
+    """A* expansions."""
+    heuristic_evaluations: float
+    """Nodes evaluated."""
+    jobs: float
+    """Primitive jobs."""
+    circuits: float
+    """Circuit executions."""
+    shots: float
+    """Shots."""
+    seconds: float
+    """Seconds per plan."""
+    perfect_expansions: float
+    """Expansions of a perfect heuristic."""
+    straight_line: float
+    """Start-goal distance."""
+    paper_length: float | None
+    """The paper's length for this scenario and planner."""
+    paper_seconds: float | None
+    """The paper's time."""
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready form (a row of reproduction.csv)."""
+        return asdict(self)
+
+
+_MEANS = (
+    "optimal_length",
+    "exact_length",
+    "ratio",
+    "expansions",
+    "heuristic_evaluations",
+    "jobs",
+    "circuits",
+    "shots",
+    "seconds",
+)
+
+
+def summarize(cells: Sequence[Cell], planners: tuple[str, ...]) -> list[SummaryRow]:
+    """One row per (scenario, planner): statistics over seeds."""
+    rows = []
+    for scenario in dict.fromkeys(c.scenario for c in cells):
+        group = [c for c in cells if c.scenario == scenario]
+        for name in planners:
+            rs = [c.planners[name] for c in group]
+            lengths = np.array([r.length for r in rs])
+            paper = PAPER_RESULTS.get((scenario, name))
+            rows.append(
+                SummaryRow(
+                    scenario=scenario,
+                    planner=name,
+                    seeds=len(rs),
+                    density=float(np.mean([c.density for c in group])),
+                    length_mean=float(lengths.mean()),
+                    length_std=float(lengths.std(ddof=1)) if len(rs) > 1 else 0.0,
+                    length_min=float(lengths.min()),
+                    length_max=float(lengths.max()),
+                    **{key: float(np.mean([getattr(r, key) for r in rs])) for key in _MEANS},
+                    perfect_expansions=float(np.mean([c.perfect_expansions for c in group])),
+                    straight_line=float(np.mean([c.straight_line for c in group])),
+                    paper_length=paper[0] if paper else None,
+                    paper_seconds=paper[1] if paper else None,
+                )
+            )
+    return rows
+
+
+def markdown_report(rows: Sequence[SummaryRow], settings: ReproductionSettings) -> str:
+    """The results table with the paper's numbers beside ours, then the audit."""
+    seeds = len(settings.seeds)
+    lines = [
+        f"## Reproduction: {len(settings.scenarios)} scenarios x {seeds} seed(s), "
+        f"backend `{settings.backend.name}`"
+        + (f", {settings.backend.sampled_shots} shots" if settings.backend.sampled_shots else ""),
+        "",
+        "| scenario | density | planner | length mean ± sd [min, max] | optimum (graph) | exact "
+        "optimum | ratio | expanded | h evals | jobs | circuits | shots | time s | paper length "
+        "/ s |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        paper = "" if r.paper_length is None else f"{r.paper_length:.2f} / {r.paper_seconds:g}"
+        lines.append(
+            f"| {r.scenario} | {r.density:.1%} | {PLANNER_LABELS.get(r.planner, r.planner)} "
+            f"| {r.length_mean:.2f} ± {r.length_std:.2f} [{r.length_min:.2f}, "
+            f"{r.length_max:.2f}] | {r.optimal_length:.2f} | {r.exact_length:.2f} | "
+            f"{r.ratio:.3f} | {r.expansions:.0f} | {r.heuristic_evaluations:.0f} | "
+            f"{r.jobs:.0f} | {r.circuits:.0f} | {r.shots:.0f} | {r.seconds:.3f} | {paper} |"
+        )
+    lines += [
+        "",
+        "### Audit (computed from the runs above)",
+        "",
+        "The paper's obstacles are not published, so its numbers are set against our "
+        "optima on scenes generated by the same protocol (means over seeds); a paper "
+        "length below the straight line from start to goal is impossible on any scene.",
+        "",
+    ]
+    lines += [
+        "| scenario | straight line | paper planner | paper length | below straight line? | "
+        "paper / our optimum | paper / our exact optimum |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    by = {(r.scenario, r.planner): r for r in rows}
+    for (scenario, name), (length, _) in PAPER_RESULTS.items():
+        ref = by.get((scenario, "euclidean")) or by.get((scenario, name))
+        if ref is None:
+            continue
+        straight = ref.straight_line
+        lines.append(
+            f"| {scenario} | {straight:.2f} | {PLANNER_LABELS[name]} | {length:.2f} | "
+            f"{'**yes: no path is that short**' if length < straight - 1e-9 else 'no'} | "
+            f"{length / ref.optimal_length:.3f} | {length / ref.exact_length:.3f} |"
+        )
+    lines += [
+        "",
+        "| scenario | planner | expanded | / euclidean | / perfect heuristic |",
+        "|---|---|---|---|---|",
+    ]
+    for r in rows:
+        base = by.get((r.scenario, "euclidean"))
+        vs_e = f"{r.expansions / base.expansions:.2f}" if base else "-"
+        lines.append(
+            f"| {r.scenario} | {PLANNER_LABELS.get(r.planner, r.planner)} | "
+            f"{r.expansions:.0f} | {vs_e} | "
+            f"{r.expansions / r.perfect_expansions:.2f} |"
+        )
+    quantum = sum(r.seconds for r in rows if get_planner(r.planner).quantum)
+    lines += [
+        "",
+        f"Quantum planners' total time, averaged over seeds: {quantum:.1f} s against "
+        f"the paper's {PAPER_QUANTUM_SECONDS} s ({PAPER_QUANTUM_SECONDS / max(quantum, 1e-9):.0f}x).",
+    ]
+    return "\n".join(lines) + "\n"
+
+
+def write_outputs(cells: Sequence[Cell], settings: ReproductionSettings, out: str | Path) -> list[Path]:
+    """The summary as CSV and JSON (with every cell but its scene) and the Markdown report.
+
+    The figures are :func:`qiskit_astar.plotting.write_figures`'s.
+    """
+    out = Path(out)
+    rows = summarize(cells, settings.planners)
+    summary = {
+        "settings": asdict(settings),
+        "rows": [r.to_dict() for r in rows],
+        "cells": [{k: v for k, v in c.to_dict().items() if k != "environment"} for c in cells],
+    }
+    atomic_write_text(out / "reproduction.json", json.dumps(summary, indent=1, allow_nan=False))
+    buf = io.StringIO()
+    w = csv.DictWriter(buf, fieldnames=list(rows[0].to_dict()))
+    w.writeheader()
+    w.writerows(r.to_dict() for r in rows)
+    atomic_write_text(out / "reproduction.csv", buf.getvalue())
+    atomic_write_text(out / "reproduction.md", markdown_report(rows, settings))
+    return [out / "reproduction.json", out / "reproduction.csv", out / "reproduction.md"]

@@ -1,0 +1,94 @@
+"""The heuristic protocol A* asks (SPEC 4) and the typed statistics a heuristic reports."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import asdict, dataclass
+from typing import Any, Protocol, runtime_checkable
+
+import numpy as np
+
+from ..backends import Backend
+
+__all__ = ["Heuristic", "HeuristicStats", "QuantumStats"]
+
+
+@dataclass(frozen=True, kw_only=True)
+class HeuristicStats:
+    """Counts of what a heuristic did; all zero for a closed-form one."""
+
+    backend: str | None = None
+    """Backend name (quantum heuristics)."""
+    jobs: int = 0
+    """Primitive jobs submitted."""
+    circuits: int = 0
+    """Circuit executions (parameter rows run)."""
+    shots: int = 0
+    """Shots taken in all, as the primitives returned them."""
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready form."""
+        return asdict(self)
+
+    def extra(self) -> dict[str, Any]:
+        """The planner-specific numbers (everything but the four common counts)."""
+        d = self.to_dict()
+        for key in ("backend", "jobs", "circuits", "shots"):
+            d.pop(key)
+        return d
+
+
+@dataclass(frozen=True, kw_only=True)
+class QuantumStats(HeuristicStats):
+    """What a heuristic's backend did, beside the common counts."""
+
+    transpiles: int = 0
+    """Templates transpiled (cache misses)."""
+    transpile_cache_hits: int = 0
+    """Templates found in the transpile cache."""
+    transpile_seconds: float = 0.0
+    """Time spent transpiling or loading transpiled templates."""
+    run_seconds: float = 0.0
+    """Time spent in jobs."""
+    resumed_jobs: int = 0
+    """Jobs read back from checkpoints instead of being submitted."""
+    qpu_seconds: float = 0.0
+    """Quantum time the service reported (0 locally)."""
+    backend_settings: dict[str, Any]
+    """The backend's own description (what produced the numbers)."""
+
+    @staticmethod
+    def backend_fields(backend: Backend) -> dict[str, Any]:
+        """The fields of this class, read from ``backend``'s usage."""
+        u = backend.usage
+        return {
+            "backend": backend.name,
+            "jobs": u.jobs,
+            "circuits": u.circuits,
+            "shots": u.shots,
+            "transpiles": u.transpiles,
+            "transpile_cache_hits": u.cache_hits,
+            "transpile_seconds": u.transpile_seconds,
+            "run_seconds": u.run_seconds,
+            "resumed_jobs": u.resumed_jobs,
+            "qpu_seconds": u.qpu_seconds,
+            "backend_settings": backend.describe(),
+        }
+
+
+@runtime_checkable
+class Heuristic(Protocol):
+    """What A* needs from a heuristic: batched values towards the graph's goal."""
+
+    name: str
+    """Short name used in reports."""
+    eager_default: bool
+    """Whether A* should evaluate every reachable node in one batch when not told otherwise."""
+
+    def evaluate(self, nodes: Sequence[int] | np.ndarray) -> np.ndarray:
+        """Heuristic values of ``nodes`` (indices into the graph), shape ``(len(nodes),)``."""
+        ...
+
+    def stats(self) -> HeuristicStats:
+        """Counts of what the heuristic did (jobs, circuits, shots, ...)."""
+        ...

@@ -1,0 +1,150 @@
+"""The closed-form heuristics (SPEC 4), each built as ``cls(graph)``, and :func:`bounded`.
+
+================  ============================================  =============================
+name              value                                         admissible
+================  ============================================  =============================
+``zero``          0 (A* becomes Dijkstra)                        yes
+``euclidean``     d(n, g) (eq 11)                               yes, and consistent
+``octile``        max(dx, dy) + (sqrt 2 - 1) min(dx, dy)        yes on ``grid8``, consistent
+``influence``     d(n, g) (1 + sum_i 1 / d(n, O_i)^2) (eq 13)   no
+================  ============================================  =============================
+
+:func:`bounded` clips any heuristic to ``w * d(n, g)``: with ``w = 1`` the result is
+admissible whatever the base, and A* then returns an optimal path.
+"""
+
+from __future__ import annotations
+
+import abc
+import math
+from collections.abc import Sequence
+
+import numpy as np
+
+from ..graph import Graph, GraphKind, check_influence_defined
+from .base import Heuristic, HeuristicStats
+
+__all__ = [
+    "BoundedHeuristic",
+    "EuclideanHeuristic",
+    "InfluenceHeuristic",
+    "OctileHeuristic",
+    "ZeroHeuristic",
+    "bounded",
+]
+
+
+class _GraphHeuristic(abc.ABC):
+    """Shared base: holds the graph and turns node lists into index arrays."""
+
+    name = ""
+    eager_default = True  # closed form: one vectorised call over all nodes is cheapest
+
+    def __init__(self, graph: Graph) -> None:
+        if not isinstance(graph, Graph):
+            raise TypeError(f"{type(self).__name__}() graph must be a Graph, got {type(graph).__name__}.")
+        self.graph = graph
+
+    def evaluate(self, nodes: Sequence[int] | np.ndarray) -> np.ndarray:
+        return self._values(np.asarray(nodes, dtype=np.intp))
+
+    @abc.abstractmethod
+    def _values(self, nodes: np.ndarray) -> np.ndarray:
+        """Values for an index array."""
+
+    def stats(self) -> HeuristicStats:
+        return HeuristicStats()
+
+
+class ZeroHeuristic(_GraphHeuristic):
+    """h = 0: A* expands nodes in Dijkstra order."""
+
+    name = "zero"
+
+    def _values(self, nodes: np.ndarray) -> np.ndarray:
+        return np.zeros(len(nodes))
+
+
+class EuclideanHeuristic(_GraphHeuristic):
+    """Straight-line distance to the goal (eq 11): admissible and consistent on every graph."""
+
+    name = "euclidean"
+
+    def _values(self, nodes: np.ndarray) -> np.ndarray:
+        return self.graph.distances_to_goal(nodes)
+
+
+class OctileHeuristic(_GraphHeuristic):
+    """Octile distance: the exact free-space cost of 8-connected moves; for ``grid8`` only."""
+
+    name = "octile"
+
+    def __init__(self, graph: Graph) -> None:
+        super().__init__(graph)
+        if graph.kind is not GraphKind.GRID8:
+            raise ValueError(
+                f"the octile heuristic is admissible on grid8 graphs only, got {graph.kind.value}; "
+                "use euclidean."
+            )
+
+    def _values(self, nodes: np.ndarray) -> np.ndarray:
+        d = np.abs(self.graph.points[nodes] - self.graph.points[self.graph.goal])
+        lo, hi = d.min(axis=1), d.max(axis=1)
+        return hi + (math.sqrt(2) - 1) * lo
+
+
+class InfluenceHeuristic(_GraphHeuristic):
+    """The paper's "Classical-A*" heuristic (eq 12-13): d(n, g) * (1 + sum_i 1/d(n, O_i)^2).
+
+    Not admissible: near an obstacle it can exceed the true remaining cost many times over,
+    so A* with it returns longer paths than the optimum on the same graph.
+    """
+
+    name = "influence"
+
+    def __init__(self, graph: Graph) -> None:
+        super().__init__(graph)
+        check_influence_defined(graph, "the influence heuristic")
+
+    def _values(self, nodes: np.ndarray) -> np.ndarray:
+        return self.graph.distances_to_goal(nodes) * (1.0 + self.graph.influence[nodes])
+
+
+class BoundedHeuristic:
+    """``min(h(n), w * d(n, g))``: a weighted-A* bound on any heuristic (SPEC 4).
+
+    With ``w >= 1`` the search returns a path of cost at most ``w`` times the optimum on the
+    same graph (Pohl 1970; Likhachev et al. 2003); with ``w = 1`` it is optimal.
+    """
+
+    def __init__(self, base: Heuristic, w: float, graph: Graph) -> None:
+        if isinstance(w, bool) or not (isinstance(w, int | float) and math.isfinite(w) and w >= 1):
+            raise ValueError(f"the bound w must be a number >= 1, got {w!r}.")
+        self.base, self.w, self.graph = base, float(w), graph
+        self.name = f"bounded({base.name}, {w:g})"
+        self.eager_default = base.eager_default
+
+    def evaluate(self, nodes: Sequence[int] | np.ndarray) -> np.ndarray:
+        cap = self.w * self.graph.distances_to_goal(nodes)
+        return np.minimum(np.asarray(self.base.evaluate(nodes), dtype=float), cap)
+
+    def stats(self) -> HeuristicStats:
+        return self.base.stats()
+
+
+def bounded(h: Heuristic, w: float, graph: Graph | None = None) -> BoundedHeuristic:
+    """Clip ``h`` to ``w * d(n, g)`` (SPEC 4).
+
+    Example:
+        >>> from qiskit_astar.graph import build_graph
+        >>> from qiskit_astar.scenarios import generate_scenario
+        >>> g = build_graph(generate_scenario("20-30", seed=0))
+        >>> h = bounded(InfluenceHeuristic(g), 1.0)
+        >>> bool(np.all(h.evaluate(range(g.num_nodes)) <= g.distances_to_goal() + 1e-12))
+        True
+
+    """
+    graph = graph if graph is not None else getattr(h, "graph", None)
+    if graph is None:
+        raise TypeError("bounded() needs the graph: pass graph= for a heuristic without .graph.")
+    return BoundedHeuristic(h, w, graph)

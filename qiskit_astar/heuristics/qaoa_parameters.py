@@ -1,0 +1,189 @@
+"""QAOA parameter optimisation (Alg. 1 lines 5, 33-36) and the on-disk parameter cache.
+
+``(gamma, beta)`` are optimised once per search by minimising ``<H_P>`` of the start node
+with COBYLA from a seeded ``U(0, 2 pi)^(2p)`` point, through the chosen backend (one job per
+objective evaluation, with shots on a sampling backend), and then reused for every node.
+:func:`find_parameters` is the explicit step a planner calls before it builds the heuristic:
+it reads the cache, or optimises and writes it.
+
+The cache holds one JSON file per key, written atomically, with the fields it was keyed by.
+An entry is used only if it records exactly those fields and parses into ``p`` finite angles
+of each kind; anything else is reported once and recomputed, never used and never fatal.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+import warnings
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from scipy.optimize import minimize
+
+from .._io import atomic_write_text
+from .._version import __version__
+from ..backends import Backend, default_cache_dir
+from ..models.qaoa import QAOAModel
+
+__all__ = [
+    "DEFAULT_MAXITER",
+    "OptimizedParameters",
+    "ParameterCache",
+    "find_parameters",
+    "optimize_qaoa",
+]
+
+DEFAULT_MAXITER = 60
+"""COBYLA's iteration limit: one job each on a circuit backend."""
+
+
+@dataclass(frozen=True, kw_only=True)
+class OptimizedParameters:
+    """The outcome of one QAOA optimisation."""
+
+    gamma: tuple[float, ...]
+    """Problem-unitary angles, one per layer."""
+    beta: tuple[float, ...]
+    """Mixer angles, one per layer."""
+    energy: float
+    """``<H_P>`` of the start node at the optimum."""
+    evaluations: int
+    """Objective evaluations COBYLA made."""
+
+
+def optimize_qaoa(
+    model: QAOAModel, backend: Backend, *, seed: int = 0, maxiter: int = DEFAULT_MAXITER
+) -> OptimizedParameters:
+    """Minimise ``<H_P>`` of the start node over ``(gamma, beta)`` with COBYLA.
+
+    ``maxiter = 60`` and ``tol = 1e-3`` by default: on the 30-35 and 20-30 scenarios (seed 0)
+    150 iterations (tol 1e-4) lower the energy by 0.04 and 0.05 %, at 2.5 times the jobs.
+    """
+    p = model.config.p
+    start = np.array([model.graph.start])
+    x0 = np.random.default_rng(seed).uniform(0, 2 * np.pi, 2 * p)
+    count = 0
+
+    def objective(x: np.ndarray) -> float:
+        nonlocal count
+        count += 1
+        rows = model.rows(start, x[:p], x[p:])
+        probs = backend.probabilities(model.template, rows).values
+        return float(model.energy(probs, start)[0])
+
+    res = minimize(objective, x0, method="COBYLA", tol=1e-3, options={"maxiter": maxiter, "rhobeg": 0.5})
+    return OptimizedParameters(
+        gamma=tuple(float(v) for v in res.x[:p]),
+        beta=tuple(float(v) for v in res.x[p:]),
+        energy=float(res.fun),
+        evaluations=count,
+    )
+
+
+def _key_fields(model: QAOAModel, backend: Backend, seed: int) -> dict[str, Any]:
+    """Everything the optimum depends on."""
+    g = model.graph
+    return {
+        "model": {"p": model.config.p, "weights": list(model.config.weights)},
+        "environment": g.env.fingerprint(),
+        "start": list(g.env.start),
+        "goal": list(g.env.goal),
+        "graph": g.config.to_dict(),
+        "backend": backend.name,
+        "shots": backend.shots,
+        "seed": seed,
+        "version": __version__,
+    }
+
+
+class ParameterCache:
+    """Optimised QAOA parameters on disk, one JSON file per key, under ``directory/qaoa``."""
+
+    def __init__(self, directory: str | Path | None = None) -> None:
+        base = Path(directory) if directory is not None else default_cache_dir()
+        self.directory = base / "qaoa"
+        self._reported: set[str] = set()
+
+    @staticmethod
+    def key(fields: dict[str, Any]) -> str:
+        """SHA-256 of the canonical JSON of ``fields``."""
+        return hashlib.sha256(json.dumps(fields, sort_keys=True, default=str).encode()).hexdigest()
+
+    def _canonical(self, fields: dict[str, Any]) -> Any:
+        return json.loads(json.dumps(fields, sort_keys=True, default=str))
+
+    def load(self, fields: dict[str, Any], p: int) -> OptimizedParameters | None:
+        """The cached optimum for ``fields`` (``p`` layers), or None; a damaged or foreign entry
+        is reported once and ignored.
+        """
+        key = self.key(fields)
+        path = self.directory / f"{key}.json"
+        if not path.exists():
+            return None
+        try:
+            data = json.loads(path.read_text(encoding="utf-8"))
+            if not isinstance(data, dict):
+                raise TypeError("not a JSON object")
+            if data.get("key_fields") != self._canonical(fields):
+                raise ValueError("it was written for another problem")
+            params = OptimizedParameters(
+                gamma=tuple(float(v) for v in data["gamma"]),
+                beta=tuple(float(v) for v in data["beta"]),
+                energy=float(data["energy"]),
+                evaluations=int(data["evaluations"]),
+            )
+            values = (*params.gamma, *params.beta, params.energy)
+            if len(params.gamma) != p or len(params.beta) != p:
+                raise ValueError(
+                    f"it holds {len(params.gamma)} + {len(params.beta)} angles, expected {p} + {p}"
+                )
+            if not all(math.isfinite(v) for v in values):
+                raise ValueError("it holds non-finite numbers")
+            return params
+        except (OSError, ValueError, KeyError, TypeError, RecursionError) as exc:
+            if key not in self._reported:
+                self._reported.add(key)
+                warnings.warn(
+                    f"ignoring corrupt QAOA parameter cache entry {path.name} "
+                    f"({type(exc).__name__}: {exc}); optimising again",
+                    RuntimeWarning,
+                    stacklevel=3,
+                )
+            return None
+
+    def store(self, fields: dict[str, Any], params: OptimizedParameters) -> None:
+        """Write the optimum atomically, with the fields it was keyed by."""
+        payload = {**asdict(params), "key_fields": self._canonical(fields)}
+        try:
+            atomic_write_text(self.directory / f"{self.key(fields)}.json", json.dumps(payload, indent=1))
+        except OSError as exc:
+            warnings.warn(f"cannot write QAOA parameter cache: {exc}", RuntimeWarning, stacklevel=3)
+
+
+def find_parameters(
+    model: QAOAModel,
+    backend: Backend,
+    *,
+    seed: int = 0,
+    cache: ParameterCache | None = None,
+    maxiter: int = DEFAULT_MAXITER,
+) -> tuple[OptimizedParameters, str]:
+    """The QAOA parameters of ``model``'s start node and where they came from.
+
+    Returns ``(parameters, status)``: status ``"hit"`` (read from ``cache``), ``"miss"``
+    (optimised through ``backend`` and written to ``cache``) or ``"off"`` (no cache).
+    """
+    fields = _key_fields(model, backend, seed)
+    if cache is not None:
+        found = cache.load(fields, model.config.p)
+        if found is not None:
+            return found, "hit"
+    params = optimize_qaoa(model, backend, seed=seed, maxiter=maxiter)
+    if cache is None:
+        return params, "off"
+    cache.store(fields, params)
+    return params, "miss"

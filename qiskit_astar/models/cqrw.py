@@ -1,0 +1,233 @@
+"""The CQRW model of CQRW-A* (paper 3.6, SPEC 6): settings, local subgraphs, walk
+Hamiltonians, parameter rows, and two numpy references.
+
+For a node ``n`` the walk runs on its local subgraph: the ``m = 2**q`` nodes nearest to ``n``
+by hop count (ties by Euclidean distance), local node ``j`` on basis state ``|j>`` and ``n``
+itself on ``|0>``. The weighted adjacency (eq 29) is symmetric, so ``H = -gamma L`` is
+Hermitian::
+
+    A_ij = 1/|vi - vj| * (1 + beta |d(vi,g) - d(vj,g)| / |vi - vj|)
+                       / (1 + lambda (I(vi) + I(vj)) / 2)          for edges (vi, vj) of G
+
+with I the obstacle influence of eq 12, and L = D - A.
+
+:meth:`CQRWModel.reference_probabilities` is the ideal walk by exact diagonalisation (the
+paper says "sparse matrix exponentiation"; the tests check it against scipy's
+``expm_multiply``): the ``exact`` backend's values.
+:meth:`CQRWModel.product_formula_probabilities` is what the template
+(:func:`qiskit_astar.circuits.cqrw.cqrw_template`) computes. Circuit error and Trotter error are
+thus told apart.
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from collections.abc import Sequence
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+from qiskit import QuantumCircuit
+from qiskit.quantum_info import Pauli
+
+from .._validate import check_int, check_real
+from ..circuits.cqrw import Formula, cqrw_template, even_y_paulis, product_formula_schedule
+from ..graph import Graph, check_influence_defined
+
+__all__ = ["MAX_STEPS", "CQRWConfig", "CQRWModel"]
+
+MAX_STEPS = 64
+"""Largest number of product-formula steps (64 steps of the q = 4 walk: 17,000 rotations)."""
+
+
+@dataclass(frozen=True, kw_only=True)
+class CQRWConfig:
+    """Settings of the CQRW heuristic (SPEC 6). The defaults keep the Trotter error (total
+    variation distance between the circuit's and the ideal walk's distribution) below 0.01 on
+    the paper's six scenarios (tests/test_cqrw.py measures it).
+    """
+
+    qubits: int = 4
+    """q: the local subgraph has 2**q nodes; in [1, 8]."""
+    gamma: float = 0.25
+    """Coupling constant of H = -gamma L (eq 30); > 0."""
+    time: float = 1.0
+    """Total evolution time T; > 0."""
+    steps: int = 3
+    """Product-formula steps N (eq 31); in [1, 64]."""
+    formula: Formula = Formula.SUZUKI2
+    """Product formula."""
+    beta: float = 1.0
+    """Goal-bias weight in the adjacency; >= 0."""
+    lam: float = 1.0
+    """Obstacle-penalty weight lambda in the adjacency; >= 0."""
+    alpha: float = 0.2
+    """Weight of ``1/p_goal`` in ``h = alpha/p_goal + (1 - alpha) d(n, g)``; in [0, 1]."""
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "formula", Formula.parse(self.formula, "CQRWConfig.formula"))
+        object.__setattr__(self, "qubits", check_int(self.qubits, "CQRWConfig.qubits", low=1, high=8))
+        object.__setattr__(self, "steps", check_int(self.steps, "CQRWConfig.steps", low=1, high=MAX_STEPS))
+        for name in ("gamma", "time"):
+            object.__setattr__(
+                self, name, check_real(getattr(self, name), f"CQRWConfig.{name}", low=0, low_open=True)
+            )
+        for name in ("beta", "lam"):
+            object.__setattr__(self, name, check_real(getattr(self, name), f"CQRWConfig.{name}", low=0))
+        object.__setattr__(self, "alpha", check_real(self.alpha, "CQRWConfig.alpha", low=0, high=1))
+
+    def to_dict(self) -> dict[str, object]:
+        """Settings for reports."""
+        return {
+            "qubits": int(self.qubits),
+            "gamma": float(self.gamma),
+            "time": float(self.time),
+            "steps": int(self.steps),
+            "formula": self.formula.value,
+            "beta": float(self.beta),
+            "lam": float(self.lam),
+            "alpha": float(self.alpha),
+        }
+
+
+class CQRWModel:
+    """The CQRW model of one graph: local subgraphs, Hamiltonians, rows and numpy references."""
+
+    def __init__(self, graph: Graph, config: CQRWConfig) -> None:
+        check_influence_defined(graph, "CQRW-A*")
+        self.graph = graph
+        self.config = config
+        self.size = 1 << config.qubits
+        self._dgoal = graph.distances_to_goal()
+        self._local: dict[int, np.ndarray] = {}
+
+    @cached_property
+    def template(self) -> QuantumCircuit:
+        """The one parametric circuit for these settings."""
+        return cqrw_template(self.config.qubits, self.config.steps, self.config.formula)
+
+    @cached_property
+    def paulis(self) -> list[Pauli]:
+        """The Pauli terms, in the order of ``theta``."""
+        return even_y_paulis(self.config.qubits)
+
+    @cached_property
+    def _pauli_matrices(self) -> np.ndarray:
+        return np.array([p.to_matrix().real for p in self.paulis])  # even Y count: real
+
+    # ---------------------------------------------------------------- local subgraph
+    def local_nodes(self, node: int) -> np.ndarray:
+        """The ``2**q`` nodes nearest to ``node`` by hops (ties by distance); ``node`` first.
+
+        Fewer when the component is smaller; the remaining basis states are isolated.
+        """
+        if node not in self._local:
+            self._local[node] = self._nearest_by_hops(node)
+        return self._local[node]
+
+    def _nearest_by_hops(self, node: int) -> np.ndarray:
+        a = self.graph.adjacency
+        hops = {node: 0}
+        queue = deque([node])
+        limit = None  # the hop level past which no candidate can be among the m nearest
+        while queue:
+            u = queue.popleft()
+            if limit is not None and hops[u] >= limit:
+                break
+            for v in a.indices[a.indptr[u] : a.indptr[u + 1]].tolist():
+                if v not in hops:
+                    hops[v] = hops[u] + 1
+                    queue.append(v)
+            if limit is None and len(hops) >= self.size:
+                limit = hops[u] + 1
+        cand = np.fromiter(hops, dtype=np.intp)
+        h = np.array([hops[c] for c in cand])
+        d = np.hypot(*(self.graph.points[cand] - self.graph.points[node]).T)
+        order = np.lexsort((d, h))
+        return cand[order][: self.size]
+
+    def hamiltonians(self, nodes: Sequence[int] | np.ndarray) -> tuple[np.ndarray, list[np.ndarray]]:
+        """``(N, m, m)`` matrices ``H = -gamma L`` (eq 29-30) and each node's local nodes."""
+        cfg, g = self.config, self.graph
+        indptr, indices, weights = g.adjacency.indptr, g.adjacency.indices, g.adjacency.data
+        infl = g.influence
+        pos = np.full(g.num_nodes, -1)
+        out = np.zeros((len(nodes), self.size, self.size))
+        locals_ = []
+        for r, n in enumerate(nodes):
+            loc = self.local_nodes(int(n))
+            locals_.append(loc)
+            pos[loc] = np.arange(len(loc))
+            spans = [np.arange(indptr[u], indptr[u + 1]) for u in loc]
+            at = np.concatenate(spans)
+            i = np.repeat(np.arange(len(loc)), [len(sp) for sp in spans])
+            j = pos[indices[at]]
+            keep = j >= 0  # edges of G inside the subgraph
+            i, j, dist = i[keep], j[keep], weights[at][keep]  # dist = |vi - vj|
+            bias = 1 + cfg.beta * np.abs(self._dgoal[loc[i]] - self._dgoal[loc[j]]) / dist
+            penalty = 1 / (1 + cfg.lam * (infl[loc[i]] + infl[loc[j]]) / 2)
+            adj = np.zeros((self.size, self.size))
+            adj[i, j] = bias * penalty / dist
+            out[r] = -cfg.gamma * (np.diag(adj.sum(axis=1)) - adj)  # H = -gamma (D - A)
+            pos[loc] = -1
+        return out, locals_
+
+    def rows(self, nodes: Sequence[int] | np.ndarray) -> np.ndarray:
+        """Parameter rows ``(N, P)``: ``theta[k] = c_k T / N`` with ``c_k = Tr(P_k H) / m``."""
+        hams, _ = self.hamiltonians(nodes)
+        coeffs = np.einsum("kij,nji->nk", self._pauli_matrices, hams) / self.size
+        # the template's parameters are theta[0..K-1], which qiskit orders by index: the rows'
+        # columns are the Pauli terms in order, and the exact path never builds the circuit
+        return coeffs * (self.config.time / self.config.steps)
+
+    # ---------------------------------------------------------------- numpy references
+    def reference_probabilities(self, rows: np.ndarray) -> np.ndarray:
+        """``(N, m)`` probabilities of the ideal walk ``exp(-i H T)|0>``, H rebuilt from the rows
+        (the exact backend's values).
+
+        H is real symmetric, so ``exp(-i H T) = V exp(-i Lambda T) V^T`` from numpy's batched
+        ``eigh``: equal to scipy's ``expm`` within 5e-15 on 30-35, and steadier than it when
+        another process holds a core. The tests check it against ``expm_multiply``.
+        """
+        coeffs = rows * (self.config.steps / self.config.time)
+        hams = np.einsum("nk,kij->nij", coeffs, self._pauli_matrices)
+        w, v = np.linalg.eigh(hams)
+        phases = np.exp(-1j * self.config.time * w)
+        amp = np.einsum("nij,nj,nj->ni", v, phases, v[:, 0, :])  # V e^{-i w T} V^T |0>
+        return np.abs(amp) ** 2
+
+    def circuit_diagnostics(self) -> dict[str, float]:
+        """What the template's numbers leave out: the Trotter error (max TVD over all nodes)."""
+        rows = self.rows(np.arange(self.graph.num_nodes))
+        return {"trotter_error": float(self.trotter_errors(rows).max())}
+
+    def trotter_errors(self, rows: np.ndarray, ideal: np.ndarray | None = None) -> np.ndarray:
+        """Per row, the total variation distance between the product formula's distribution
+        (what the circuit computes) and the ideal walk's (``ideal``, computed when None).
+        """
+        ideal = self.reference_probabilities(rows) if ideal is None else ideal
+        return 0.5 * np.abs(self.product_formula_probabilities(rows) - ideal).sum(axis=1)
+
+    def product_formula_probabilities(self, rows: np.ndarray) -> np.ndarray:
+        """``(N, m)`` probabilities of the template's product formula, computed in numpy."""
+        theta = rows
+        n = len(rows)
+        psi = np.zeros((n, self.size), dtype=complex)
+        psi[:, 0] = 1
+        idx = np.arange(self.size)
+        perms, phases = [], []
+        for p in self.paulis:  # P|i> = phase(i) |i ^ xmask>
+            xmask = int(np.dot(p.x, 1 << np.arange(p.num_qubits)))
+            zmask = int(np.dot(p.z, 1 << np.arange(p.num_qubits)))
+            ny = int(np.sum(p.x & p.z))
+            sign = (-1.0) ** (np.bitwise_count(idx & zmask) & 1).astype(float)
+            perms.append(idx ^ xmask)
+            phases.append(sign * 1j**ny)  # P = i^{n_Y} X^x Z^z
+        schedule = product_formula_schedule(len(self.paulis), self.config.formula)
+        for _ in range(self.config.steps):
+            for k, frac in schedule:
+                a = frac * theta[:, k : k + 1]
+                ppsi = np.empty_like(psi)
+                ppsi[:, perms[k]] = psi * phases[k]  # (P psi)[i ^ x] = phase(i) psi[i]
+                psi = np.cos(a) * psi - 1j * np.sin(a) * ppsi
+        return np.abs(psi) ** 2

@@ -1,0 +1,216 @@
+"""The QAOA model of QAOA-A* (paper 3.5, SPEC 5): settings, graph -> parameter rows, and the
+model's own numpy formulation (a 256-amplitude statevector per node, vectorised over nodes),
+the reference of the ``exact`` backend.
+
+For a node ``c``, basis state ``i`` (Qiskit bit order) of ``H_P`` (eq 15-16) stands for the
+``i``-th neighbour of ``c`` and carries its cost, scaled to [0, 1] over the neighbours; states
+that are no neighbour cost 1. The template is :func:`qiskit_astar.circuits.qaoa.qaoa_template`.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+from qiskit import QuantumCircuit
+from qiskit.quantum_info import SparsePauliOp
+
+from .._validate import check_int, check_real
+from ..circuits.qaoa import NUM_QUBITS, TERMS, qaoa_template, z_observables
+from ..graph import Graph, check_influence_defined
+
+__all__ = ["MAX_LAYERS", "QAOAConfig", "QAOAModel"]
+
+MAX_LAYERS = 16
+"""Largest ``p``: 16 layers are already a 4,000-gate template per node."""
+
+
+@dataclass(frozen=True, kw_only=True)
+class QAOAConfig:
+    """Settings of the QAOA heuristic (SPEC 5)."""
+
+    p: int = 1
+    """Number of QAOA layers (eq 14); in [1, 16]."""
+    alpha: float = 0.1
+    """Weight of the quantum term in eq 25; in [0, 10]. h <= (1 + 8 alpha) d(n, g)."""
+    weights: tuple[float, float, float] = (1.0, 1.0, 1.0)
+    """``(w1, w2, w3)`` of eq 16: goal distance, obstacle influence, step length; >= 0."""
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "p", check_int(self.p, "QAOAConfig.p", low=1, high=MAX_LAYERS))
+        object.__setattr__(self, "alpha", check_real(self.alpha, "QAOAConfig.alpha", low=0, high=10))
+        try:
+            w = tuple(float(x) for x in self.weights)
+        except (TypeError, ValueError):
+            w = ()
+        if len(w) != 3 or any(not (math.isfinite(x) and x >= 0) for x in w) or sum(w) == 0:
+            raise ValueError(
+                f"QAOAConfig.weights must be three numbers >= 0, not all 0, got {self.weights!r}."
+            )
+        object.__setattr__(self, "weights", w)
+
+    @property
+    def bound(self) -> float:
+        """The factor ``1 + alpha * n`` that bounds both h / d(n, g) and the path's ratio to optimum."""
+        return 1 + self.alpha * NUM_QUBITS
+
+    def to_dict(self) -> dict[str, object]:
+        """Settings for reports and cache keys."""
+        return {"p": int(self.p), "alpha": float(self.alpha), "weights": list(self.weights)}
+
+
+class QAOAModel:
+    """The QAOA model of one graph: node data, template, rows, and the numpy formulation.
+
+    Raises:
+        ValueError: a node has more neighbours than the 8-qubit register can index (256).
+
+    """
+
+    def __init__(self, graph: Graph, config: QAOAConfig) -> None:
+        check_influence_defined(graph, "QAOA-A*")
+        self.graph = graph
+        self.config = config
+        degrees = np.diff(graph.adjacency.indptr)
+        self.slots = max(int(degrees.max(initial=1)), 1)
+        if self.slots > 1 << NUM_QUBITS:
+            worst = int(np.argmax(degrees))
+            raise ValueError(
+                f"node {worst} has {self.slots} neighbours, more than the {1 << NUM_QUBITS} basis "
+                f"states of the {NUM_QUBITS}-qubit register can index; use a smaller k."
+            )
+
+    @cached_property
+    def template(self) -> QuantumCircuit:
+        """The one parametric circuit for this graph."""
+        return qaoa_template(self.config.p, self.slots)
+
+    @cached_property
+    def observables(self) -> list[SparsePauliOp]:
+        """The eight ``Z_j``."""
+        return z_observables()
+
+    def circuit_diagnostics(self) -> dict[str, float]:
+        """What the template's numbers leave out: nothing (the QAOA circuit is exact)."""
+        return {}
+
+    # ---------------------------------------------------------------- per-node data
+    def encoding_angles(self, nodes: np.ndarray) -> np.ndarray:
+        """``(N, 8)`` rotation angles of eq 19-21, from values normalised to [0, 1]."""
+        g = self.graph
+        xmin, ymin, xmax, ymax = g.env.bounds
+        pts = g.points[nodes]
+        goal = g.points[g.goal]
+        xt = (pts[:, 0] - xmin) / (xmax - xmin)
+        yt = (pts[:, 1] - ymin) / (ymax - ymin)
+        v = goal - pts
+        theta = np.mod(np.arctan2(v[:, 1], v[:, 0]) / (2 * np.pi), 1.0)
+        dist = np.hypot(v[:, 0], v[:, 1]) / math.hypot(xmax - xmin, ymax - ymin)
+        return np.pi * np.column_stack((xt, xt, yt, yt, theta, theta, dist, dist))
+
+    def costs(self, nodes: np.ndarray) -> np.ndarray:
+        """``(N, slots)`` neighbour costs of eq 16, min-max scaled to [0, 1] per node; 1 for empty slots."""
+        g = self.graph
+        w1, w2, w3 = self.config.weights
+        out = np.ones((len(nodes), self.slots))
+        indptr, indices = g.adjacency.indptr, g.adjacency.indices
+        dgoal = g.distances_to_goal()
+        for r, c in enumerate(nodes):
+            nb = indices[indptr[c] : indptr[c + 1]]
+            if len(nb) == 0:
+                continue
+            step = np.hypot(*(g.points[nb] - g.points[c]).T)
+            cost = w1 * dgoal[nb] + w2 * self.graph.influence[nb] + w3 * step
+            span = cost.max() - cost.min()
+            out[r, : len(nb)] = (cost - cost.min()) / span if span > 0 else 0.0
+        return out
+
+    def cost_diagonals(self, nodes: np.ndarray) -> np.ndarray:
+        """``(N, 256)`` diagonals of H_P: scaled neighbour costs, 1 on the other states."""
+        diag = np.ones((len(nodes), 1 << NUM_QUBITS))
+        diag[:, : self.slots] = self.costs(np.asarray(nodes, dtype=np.intp))
+        return diag
+
+    def rows(
+        self,
+        nodes: Sequence[int] | np.ndarray,
+        gamma: Sequence[float] | np.ndarray,
+        beta: Sequence[float] | np.ndarray,
+    ) -> np.ndarray:
+        """Parameter rows ``(N, P)`` in the order of ``template.parameters``.
+
+        The phase of ``Z_S`` in layer l is ``2 gamma_l h_S`` with ``h = W diag / 256`` the
+        Walsh-Hadamard transform of the cost diagonal (``h_0``, a global phase, is dropped).
+        """
+        nodes = np.asarray(nodes, dtype=np.intp)
+        gamma = np.asarray(gamma, dtype=float).reshape(self.config.p)
+        beta = np.asarray(beta, dtype=float).reshape(self.config.p)
+        h = self.cost_diagonals(nodes) @ _walsh() / (1 << NUM_QUBITS)
+        phases = np.concatenate([2 * gl * h[:, 1:] for gl in gamma], axis=1)
+        columns = {
+            "enc": self.encoding_angles(nodes),
+            "phase": phases,
+            "beta": np.broadcast_to(beta, (len(nodes), self.config.p)),
+        }
+        return np.column_stack([columns[p.vector.name][:, p.index] for p in self.template.parameters])
+
+    # ---------------------------------------------------------------- numpy formulation
+    def _split(self, rows: np.ndarray) -> dict[str, np.ndarray]:
+        names = {(p.vector.name, p.index): k for k, p in enumerate(self.template.parameters)}
+        sizes = {"enc": NUM_QUBITS, "phase": self.config.p * TERMS, "beta": self.config.p}
+        return {key: rows[:, [names[(key, i)] for i in range(n)]] for key, n in sizes.items()}
+
+    def statevectors(self, rows: np.ndarray) -> np.ndarray:
+        """``(N, 256)`` final states of the template's rows, computed directly in numpy."""
+        parts = self._split(np.asarray(rows, dtype=float))
+        enc, phase, beta = parts["enc"], parts["phase"], parts["beta"]
+        n = len(rows)
+        half = enc / 2
+        c, s = np.cos(half), np.sin(half)
+        single = np.empty((n, NUM_QUBITS, 2), dtype=complex)
+        for q in range(NUM_QUBITS):
+            if q in (0, 2, 4, 6):  # RY|0> = (cos, sin)
+                single[:, q] = np.column_stack((c[:, q], s[:, q]))
+            elif q in (1, 3):  # RX|0> = (cos, -i sin)
+                single[:, q] = np.column_stack((c[:, q], -1j * s[:, q]))
+            else:  # RZ|0> = exp(-i a/2) |0>
+                single[:, q] = np.column_stack((np.exp(-1j * half[:, q]), np.zeros(n)))
+        psi = single[:, NUM_QUBITS - 1]
+        for q in range(NUM_QUBITS - 2, -1, -1):  # qubit 0 is the least significant index bit
+            psi = (psi[:, :, None] * single[:, q, None, :]).reshape(n, -1)
+        walsh = _walsh()[:, 1:]
+        for layer in range(self.config.p):
+            angles = phase[:, layer * TERMS : (layer + 1) * TERMS]
+            psi = psi * np.exp(-0.5j * angles @ walsh.T)  # prod_S exp(-i angle_S / 2 Z_S)
+            cb, sb = np.cos(beta[:, layer]), np.sin(beta[:, layer])
+            t = psi.reshape((n,) + (2,) * NUM_QUBITS)
+            shape = (n,) + (1,) * (NUM_QUBITS - 1)
+            cbs, sbs = cb.reshape(shape), sb.reshape(shape)
+            for axis in range(1, NUM_QUBITS + 1):  # RX(2 beta) on every qubit
+                a0, a1 = np.take(t, 0, axis=axis), np.take(t, 1, axis=axis)
+                t = np.stack((cbs * a0 - 1j * sbs * a1, cbs * a1 - 1j * sbs * a0), axis=axis)
+            psi = t.reshape(n, -1)
+        return psi
+
+    def reference_probabilities(self, rows: np.ndarray) -> np.ndarray:
+        """``(N, 256)`` basis-state probabilities of the template's rows (the exact backend)."""
+        return np.abs(self.statevectors(rows)) ** 2
+
+    def exact_z(self, rows: np.ndarray) -> np.ndarray:
+        """``(N, 8)`` values ``<Z_j>``, computed in numpy."""
+        probs = self.reference_probabilities(rows)
+        signs = 1 - 2 * ((np.arange(1 << NUM_QUBITS)[:, None] >> np.arange(NUM_QUBITS)) & 1)
+        return probs @ signs
+
+    def energy(self, probs: np.ndarray, nodes: np.ndarray) -> np.ndarray:
+        """``<H_P>`` per node from basis-state probabilities (eq 22)."""
+        return np.sum(probs * self.cost_diagonals(np.asarray(nodes, dtype=np.intp)), axis=1)
+
+
+def _walsh() -> np.ndarray:
+    """``W[i, S] = (-1)^popcount(i & S)``: the eigenvalue of ``Z_S`` on basis state i."""
+    idx = np.arange(1 << NUM_QUBITS)
+    return 1 - 2 * (np.bitwise_count(idx[:, None] & idx[None, :]) & 1).astype(float)

@@ -1,0 +1,40 @@
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from qiskit_astar import build_graph, generate_scenario, plan
+from qiskit_astar.heuristics import EuclideanHeuristic, InfluenceHeuristic, OctileHeuristic, bounded
+
+
+def test_influence_is_inadmissible_on_a_concrete_case():
+    env = generate_scenario("30-35", seed=0)
+    g = build_graph(env)
+    true = g.shortest_lengths(g.goal)
+    h = InfluenceHeuristic(g).evaluate(range(g.num_nodes))
+    over = np.flatnonzero(h > true + 1e-9)
+    assert len(over) > 0  # somewhere it claims more than the true remaining cost
+    r = plan(env, planner="influence", graph=g)
+    assert r.length > r.optimal_length + 1  # and A* pays for it: 46.63 against 40.57 here
+
+
+@pytest.mark.parametrize("w", [1.0, 1.1, 1.5, 3.0])
+@pytest.mark.parametrize("seed", range(3))
+def test_bounded_stays_within_w_times_optimal(w, seed):
+    env = generate_scenario("30-35", seed=seed)
+    r = plan(env, planner="influence", bound=w)
+    assert r.length <= w * r.optimal_length + 1e-9
+    if w == 1.0:
+        assert r.length == pytest.approx(r.optimal_length)
+
+
+def test_octile_needs_grid8():
+    g = build_graph(generate_scenario("20-17", seed=0))
+    with pytest.raises(ValueError, match="octile heuristic is admissible on grid8 graphs only"):
+        OctileHeuristic(g)
+
+
+def test_bad_bound():
+    g = build_graph(generate_scenario("20-17", seed=0))
+    with pytest.raises(ValueError, match="the bound w must be a number >= 1, got 0.5"):
+        bounded(EuclideanHeuristic(g), 0.5)

@@ -1,0 +1,166 @@
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+import shapely
+from shapely.geometry import box
+
+from qiskit_astar import Environment, EnvironmentError_, generate_scenario
+from qiskit_astar.io import (
+    environment_from_geojson,
+    environment_to_geojson,
+    load_geojson,
+    load_movingai_map,
+    load_movingai_scen,
+    save_geojson,
+)
+
+
+def _env(**kw):
+    base = dict(bounds=(0, 0, 10, 10), obstacles=[box(4, 0, 6, 8)], start=(1, 1), goal=(9, 1))
+    base.update(kw)
+    return Environment(**base)
+
+
+def _env(**kw):
+    base = dict(bounds=(0, 0, 10, 10), obstacles=[box(4, 0, 6, 8)], start=(1, 1), goal=(9, 1))
+    base.update(kw)
+    return Environment(**base)
+
+
+def test_geojson_round_trip(tmp_path):
+    env = generate_scenario("20-35", seed=3)
+    path = tmp_path / "env.geojson"
+    save_geojson(env, path)
+    back = load_geojson(path)
+    assert back.fingerprint() == env.fingerprint()
+    assert back.bounds == env.bounds and back.start == env.start and back.goal == env.goal
+    assert all(a.equals_exact(b, 0) for a, b in zip(env.obstacles, back.obstacles, strict=True))
+    assert back.density == pytest.approx(env.density)
+
+
+def test_geojson_multipolygon_and_overrides():
+    data = environment_to_geojson(_env())
+    data["features"][0]["geometry"] = shapely.geometry.mapping(
+        shapely.MultiPolygon([box(4, 0, 6, 8), box(7, 7, 8, 8)])
+    )
+    env = environment_from_geojson(json.loads(json.dumps(data)), start=(2, 2))
+    assert env.start == (2.0, 2.0) and env.obstacles[0].geom_type == "MultiPolygon"
+
+
+@pytest.mark.parametrize(
+    ("mutate", "match"),
+    [
+        (lambda d: d.update(type="Feature"), "must be a FeatureCollection, got 'Feature'"),
+        (lambda d: d.pop("bbox"), "needs a top-level 'bbox'"),
+        (
+            lambda d: d["features"].append(
+                {
+                    "type": "Feature",
+                    "properties": {},
+                    "geometry": {"type": "LineString", "coordinates": [[0, 0], [1, 1]]},
+                }
+            ),
+            "feature 3 has geometry 'LineString'",
+        ),
+        (
+            lambda d: d["features"].append(
+                {
+                    "type": "Feature",
+                    "properties": {},
+                    "geometry": {
+                        "type": "Polygon",
+                        "coordinates": [[[0, 0], [2, 2], [2, 0], [0, 2], [0, 0]]],
+                    },
+                }
+            ),
+            "feature 3 is not a valid polygon: Self-intersection",
+        ),
+        (
+            lambda d: d["features"].append(
+                {
+                    "type": "Feature",
+                    "properties": {},
+                    "geometry": {"type": "Polygon", "coordinates": "x"},
+                }
+            ),
+            "feature 3 \\(Polygon\\) is malformed",
+        ),
+        (lambda d: d["features"].pop(), "no goal"),
+    ],
+)
+def test_bad_geojson(mutate, match):
+    data = environment_to_geojson(_env())
+    mutate(data)
+    with pytest.raises(EnvironmentError_, match=match):
+        environment_from_geojson(data)
+
+
+def test_geojson_file_errors(tmp_path):
+    bad = tmp_path / "bad.geojson"
+    bad.write_text("{not json")
+    with pytest.raises(EnvironmentError_, match="is not JSON"):
+        load_geojson(bad)
+    with pytest.raises(EnvironmentError_, match="cannot read"):
+        load_geojson(tmp_path / "missing.geojson")
+
+
+def test_movingai_map_cells(movingai):
+    env = load_movingai_map(movingai / "arena.map")
+    rows = (movingai / "arena.map").read_text().splitlines()[4:]
+    blocked = np.array([[c in "@OTW" for c in r[:49]] for r in rows[:49]])
+    # the area of the obstacles is the number of blocked cells (unit squares, merged runs)
+    assert env.union.area == pytest.approx(blocked.sum())
+    assert env.bounds == (-0.5, -0.5, 48.5, 48.5) and env.lattice_origin == (0.0, 0.0)
+    y, x = np.argwhere(blocked)[0]
+    assert not env.is_free((float(x), float(y)))
+    problems = load_movingai_scen(movingai / "arena.map.scen")
+    assert len(problems) == 160 and problems[0].optimal_length > 0
+
+
+def test_movingai_bad_file(tmp_path):
+    f = tmp_path / "x.map"
+    f.write_text("type octile\nheight 2\nwidth 2\nmap\n..\n.?\n")
+    with pytest.raises(EnvironmentError_, match=r"unknown map characters \['\?'\]"):
+        load_movingai_map(f)
+    f.write_text("hello\n")
+    with pytest.raises(EnvironmentError_, match="is not a Moving AI map"):
+        load_movingai_map(f)
+
+
+def test_deeply_nested_json_is_one_clean_error(tmp_path):
+    """Issue 14, item 5: a RecursionError traceback before."""
+    deep = tmp_path / "deep.geojson"
+    deep.write_text("[" * 100_000 + "]" * 100_000)
+    with pytest.raises(EnvironmentError_, match="deep.geojson nests JSON too deeply"):
+        load_geojson(deep)
+    text = json.dumps(environment_to_geojson(_env()))
+    nested = '{"type": "Feature", "properties": {}, "geometry": {"type": "Polygon", "coordinates": '
+    nested += "[" * 5000 + "]" * 5000 + "}}, "
+    inner = tmp_path / "inner.geojson"
+    inner.write_text(text.replace('"features": [', '"features": [' + nested, 1))
+    with pytest.raises(EnvironmentError_, match="inner.geojson"):
+        load_geojson(inner)
+
+
+def test_file_errors_name_the_file(tmp_path):
+    latin = tmp_path / "latin.geojson"
+    latin.write_bytes(b'{"name": "caf\xe9"}')
+    with pytest.raises(EnvironmentError_, match="latin.geojson is not UTF-8 text"):
+        load_geojson(latin)
+    m = tmp_path / "latin.map"
+    m.write_bytes(b"type octile\nheight 1\nwidth 1\nmap\n\xe9\n")
+    with pytest.raises(EnvironmentError_, match="latin.map is not UTF-8 text"):
+        load_movingai_map(m)
+    (tmp_path / "a-file").write_text("")
+    with pytest.raises(EnvironmentError_, match="cannot write .*a-file/env.geojson"):
+        save_geojson(_env(), tmp_path / "a-file" / "env.geojson")
+
+
+def test_two_start_points_are_refused_with_file_and_feature():
+    doc = environment_to_geojson(_env())
+    doc["features"].append(dict(doc["features"][-2]))  # a second start
+    with pytest.raises(EnvironmentError_, match="x.geojson: feature 3 is a second Point with role 'start'"):
+        environment_from_geojson(doc, source="x.geojson")

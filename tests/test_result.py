@@ -1,0 +1,43 @@
+from __future__ import annotations
+
+import json
+import math
+
+import pytest
+from shapely.geometry import box
+
+from qiskit_astar import Environment, build_graph, plan
+from qiskit_astar.result import format_table, references
+
+# One box in the way: the shortest path bends over its two top corners (4, 8) and (6, 8).
+ENV = Environment(bounds=(0, 0, 10, 10), obstacles=[box(4, 0, 6, 8)], start=(1, 1), goal=(9, 1))
+EXACT = 2 * math.hypot(3, 7) + 2
+
+
+def test_exact_optimum_is_the_analytic_one():
+    refs = references(build_graph(ENV))
+    assert refs.exact_length == pytest.approx(EXACT)
+    assert refs.optimal_length >= EXACT
+
+
+def test_ratio_and_strict_json_when_start_is_goal():
+    r = plan(ENV.replace(goal=(1, 1)), planner="euclidean")
+    assert r.length == 0 and r.optimal_length == 0 and r.ratio == 1.0
+    json.dumps(r.to_dict(), allow_nan=False)  # no NaN anywhere
+
+
+def test_to_dict_flattens_the_planner_numbers():
+    r = plan(ENV, planner="cqrw", backend="exact", preset="hardware")
+    d = r.to_dict()
+    assert d["trotter_error"] == r.extra["trotter_error"] and "extra" not in d
+    assert d["ratio"] == pytest.approx(r.length / r.optimal_length)
+    assert d["path"][0] == [1.0, 1.0] and d["path"][-1] == [9.0, 1.0]
+
+
+def test_table_shows_the_numbers():
+    r = plan(ENV, planner="euclidean")
+    lines = format_table([r]).splitlines()
+    row = lines[2].split()
+    assert lines[0].split()[:5] == ["planner", "length", "optimal", "exact", "ratio"]
+    assert row[0] == "euclidean" and float(row[1]) == pytest.approx(r.length, abs=1e-3)
+    assert float(row[3]) == pytest.approx(EXACT, abs=1e-3) and row[4] == "1.000"
