@@ -25,6 +25,7 @@ lint: $(STAMP)
 	$(PY) -m pip install --quiet ruff mypy
 	$(VENV)/bin/ruff check qiskit_astar tests benchmarks
 	$(VENV)/bin/mypy qiskit_astar
+	$(VENV)/bin/lint-imports
 
 bench: $(STAMP)
 	$(PY) benchmarks/bench_search.py
