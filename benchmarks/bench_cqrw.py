@@ -32,7 +32,7 @@ class NaiveCQRW(CQRWHeuristic):
     """The same heuristic, one circuit built, transpiled and run per node and call."""
 
     name = "cqrw-naive"
-    eager_default = False
+    default_schedule = "lazy"
 
     def __init__(self, graph):
         model = CQRWModel(graph, CQRWConfig())
@@ -81,14 +81,14 @@ def main():
         ("aer, eager", "aer", True),
         ("aer-shots 1024, eager", "aer-shots", True),
     ):
-        r = plan(env, planner="cqrw", graph=graph, eager=eager, backend=backend)
+        r = plan(env, planner="cqrw", graph=graph, schedule="eager" if eager else "lazy", backend=backend)
         runs.append((label, r, r.seconds.heuristic + r.seconds.search))
     naive = NaiveCQRW(graph)
-    lazy = plan(env, planner="cqrw", graph=graph, eager=False, backend="exact")
+    lazy = plan(env, planner="cqrw", graph=graph, schedule="lazy", backend="exact")
     calls = lazy.heuristic_evaluations
     if args.naive_full:
         t = time.perf_counter()
-        res_cost = astar(graph, naive, eager=False).cost
+        res_cost = astar(graph, naive, schedule="lazy").cost
         naive_s = time.perf_counter() - t
         naive_label = "naive, 1 circuit per call"
     else:

@@ -42,7 +42,7 @@ def timed_plan(env, graph, planner, backend, shots=None):
 
 
 def naive_seconds(env, graph, planner, calls_sample):
-    lazy = plan(env, planner=planner, graph=graph, eager=False, backend="exact", use_cache=False)
+    lazy = plan(env, planner=planner, graph=graph, schedule="lazy", backend="exact", use_cache=False)
     if planner == "qaoa":
         model = QAOAModel(graph, QAOAConfig())
         params, _ = find_parameters(model, ExactBackend(model))

@@ -26,7 +26,7 @@ class NaiveQAOA:
     """The same heuristic values, one freshly bound, transpiled and run circuit per node."""
 
     name = "qaoa-naive"
-    eager_default = False
+    default_schedule = "lazy"
 
     def __init__(self, graph, params, config):
         self.graph, self.params = graph, params
@@ -70,17 +70,19 @@ def main():
         ("warm cache, lazy", False),
         ("warm cache, eager", True),
     ):
-        r = plan(env, planner="qaoa", graph=graph, eager=eager, **opts)
+        r = plan(env, planner="qaoa", graph=graph, schedule="eager" if eager else "lazy", **opts)
         rows.append((label, r))
     with tempfile.TemporaryDirectory() as cold:
-        cold_eager = plan(env, planner="qaoa", graph=graph, eager=True, backend=args.backend, cache_dir=cold)
+        cold_eager = plan(
+            env, planner="qaoa", graph=graph, schedule="eager", backend=args.backend, cache_dir=cold
+        )
     rows.insert(1, ("cold cache, eager", cold_eager))
     model = QAOAModel(graph, QAOAConfig())
     with get_backend(args.backend, reference=model, cache_dir=cache.name) as backend:
         params, _ = find_parameters(model, backend)
     naive = NaiveQAOA(graph, params, model.config)
     t = time.perf_counter()
-    res = astar(graph, naive, eager=False)
+    res = astar(graph, naive, schedule="lazy")
     naive_s = time.perf_counter() - t
     ref = rows[2][1]
     assert abs(res.cost - ref.length) < 1e-9, (res.cost, ref.length)

@@ -65,7 +65,7 @@ def compare(label, env, config, heuristic_cls, rounds):
     ours_s, lazy_s, nx_s = side_by_side(
         [
             lambda: astar(g, heuristic_cls(g)),
-            lambda: astar(g, heuristic_cls(g), eager=False),
+            lambda: astar(g, heuristic_cls(g), schedule="lazy"),
             lambda: nx.astar_path(G, g.start, g.goal, heuristic=h, weight="weight"),
         ],
         rounds=rounds,

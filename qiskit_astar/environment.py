@@ -81,7 +81,13 @@ class Environment:
                 f"Environment.bounds must have xmin < xmax and ymin < ymax, got {self.bounds!r}."
             )
         object.__setattr__(self, "bounds", (xmin, ymin, xmax, ymax))
-        obstacles = tuple(self.obstacles)
+        try:
+            obstacles = tuple(self.obstacles)
+        except TypeError:
+            raise TypeError(
+                "Environment.obstacles must be a sequence of shapely Polygons, got "
+                f"{type(self.obstacles).__name__}."
+            ) from None
         for i, ob in enumerate(obstacles):
             if not isinstance(ob, Polygon | MultiPolygon):
                 raise EnvironmentError_(
@@ -146,12 +152,51 @@ class Environment:
         return not self.blocked(np.array([Point(point)], dtype=object))[0]
 
     def obstacle_distances(self, points: np.ndarray) -> np.ndarray:
-        """Distances ``d(p, O_i)`` of each point to each obstacle, shape ``(len(points), m)``."""
-        pts = shapely.points(np.asarray(points, dtype=float).reshape(-1, 2))
-        obs = np.asarray(self.obstacles, dtype=object)
-        if obs.size == 0:
-            return np.zeros((len(pts), 0))
-        return shapely.distance(pts[:, None], obs[None, :])
+        """Distances ``d(p, O_i)`` of each point to each obstacle, shape ``(len(points), m)``.
+
+        Axis-aligned rectangles (every obstacle of a Moving AI map) are measured in numpy, the
+        other polygons by shapely; both are exact.
+        """
+        xy = np.asarray(points, dtype=float).reshape(-1, 2)
+        out = np.empty((len(xy), len(self.obstacles)))
+        rect, boxes = self._rectangles
+        if rect.any():
+            x, y = xy[:, :1], xy[:, 1:]
+            dx = np.maximum(np.maximum(boxes[:, 0] - x, x - boxes[:, 2]), 0.0)
+            dy = np.maximum(np.maximum(boxes[:, 1] - y, y - boxes[:, 3]), 0.0)
+            out[:, rect] = np.hypot(dx, dy)
+        if not rect.all():
+            obs = np.asarray(self.obstacles, dtype=object)[~rect]
+            out[:, ~rect] = shapely.distance(shapely.points(xy)[:, None], obs[None, :])
+        return out
+
+    @cached_property
+    def _rectangles(self) -> tuple[np.ndarray, np.ndarray]:
+        """Which obstacles are axis-aligned rectangles, and their bounds ``(xmin, ymin, xmax, ymax)``."""
+        bounds = np.array([ob.bounds for ob in self.obstacles]).reshape(-1, 4)
+        area = (bounds[:, 2] - bounds[:, 0]) * (bounds[:, 3] - bounds[:, 1])
+        is_rect = np.array(
+            [
+                isinstance(ob, Polygon) and not ob.interiors and ob.area == a
+                for ob, a in zip(self.obstacles, area, strict=True)
+            ],
+            dtype=bool,
+        )
+        return is_rect, bounds[is_rect]
+
+    def influence(self, points: np.ndarray) -> np.ndarray:
+        """Obstacle influence ``I(p) = sum_i 1 / d(p, O_i)^2`` (eq 12) of each point; inf on an
+        obstacle, 0 without obstacles. Computed in chunks, so memory stays bounded.
+        """
+        xy = np.asarray(points, dtype=float).reshape(-1, 2)
+        out = np.zeros(len(xy))
+        if not self.obstacles:
+            return out
+        step = max(1, 4_000_000 // len(self.obstacles))
+        with np.errstate(divide="ignore"):
+            for i in range(0, len(xy), step):
+                out[i : i + step] = np.sum(1.0 / self.obstacle_distances(xy[i : i + step]) ** 2, axis=1)
+        return out
 
     def fingerprint(self) -> str:
         """A SHA-256 of the geometry, start, goal and lattice origin (label excluded): equal

@@ -152,7 +152,7 @@ class Graph:
             start=ends[0],
             goal=ends[1],
         )
-        for cached in ("weights", "adjacency", "adjacency_lists", "influence"):  # same vertices
+        for cached in ("weights", "adjacency", "adjacency_lists", "_influence_memo"):  # same vertices
             if cached in self.__dict__:
                 new.__dict__[cached] = self.__dict__[cached]
         return new
@@ -168,15 +168,26 @@ class Graph:
         return np.hypot(d[:, 0], d[:, 1])
 
     @cached_property
-    def influence(self) -> np.ndarray:
-        """Obstacle influence I(p) = sum_i 1 / d(p, O_i)^2 (eq 12) of every vertex; inf on an
-        obstacle. Shared by the influence heuristic and both quantum models.
+    def _influence_memo(self) -> np.ndarray:
+        return np.full(self.num_nodes, np.nan)
+
+    def influence_of(self, nodes: Sequence[int] | np.ndarray) -> np.ndarray:
+        """Obstacle influence I(p) = sum_i 1 / d(p, O_i)^2 (eq 12) of ``nodes``; inf on an
+        obstacle. Computed once per vertex, when first asked for: a search that evaluates a
+        fraction of a large map pays for that fraction only. Shared by the influence heuristic
+        and both quantum models.
         """
-        d = self.env.obstacle_distances(self.points)
-        if d.shape[1] == 0:
-            return np.zeros(self.num_nodes)
-        with np.errstate(divide="ignore"):
-            return np.sum(1.0 / d**2, axis=1)
+        nodes = np.asarray(nodes, dtype=np.intp)
+        memo = self._influence_memo
+        todo = np.unique(nodes[np.isnan(memo[nodes])])
+        if len(todo):
+            memo[todo] = self.env.influence(self.points[todo])
+        return memo[nodes]
+
+    @property
+    def influence(self) -> np.ndarray:
+        """:meth:`influence_of` every vertex."""
+        return self.influence_of(np.arange(self.num_nodes))
 
     def distances_to_goal(self, nodes: Sequence[int] | np.ndarray | None = None) -> np.ndarray:
         """Euclidean distance d(n, g) of each node (all nodes when ``nodes`` is None)."""

@@ -15,7 +15,7 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
-from .backends import Backend, BackendConfig, get_backend
+from .backends import Backend, BackendConfig, ExactBackend, get_backend
 from .backends.resources import JobPlan, job_plan
 from .environment import Environment
 from .graph import Graph, GraphConfig, build_graph
@@ -34,7 +34,7 @@ from .heuristics import (
 from .heuristics.qaoa_parameters import DEFAULT_MAXITER
 from .models import CQRWConfig, CQRWModel, QAOAConfig, QAOAModel
 from .result import PlanResult, References, Timings, references
-from .search import astar
+from .search import DEFAULT_BATCH_ROWS, Schedule, astar
 
 __all__ = ["PLANNERS", "Option", "Planner", "get_planner", "plan"]
 
@@ -64,6 +64,8 @@ class Planner:
     """The name ``plan(planner=...)`` and ``--planner`` take."""
     summary: str
     """One line for listings."""
+    heuristic: type
+    """The heuristic's class."""
     build: Build
     """Classical: ``build(graph)``. Quantum: ``build(model, backend, *, seed, cache)``; it may run
     set-up jobs (QAOA's parameter optimisation) before returning the heuristic."""
@@ -79,6 +81,11 @@ class Planner:
     """Jobs the build step may submit before the heuristic's first (at most)."""
     setup: str = ""
     """What those jobs are for."""
+
+    @property
+    def default_schedule(self) -> str:
+        """When A* asks this planner's heuristic for values unless told otherwise."""
+        return str(self.heuristic.default_schedule)  # type: ignore[attr-defined]
 
     @property
     def quantum(self) -> bool:
@@ -109,18 +116,47 @@ class Planner:
             )
         return self.config(**{**self.presets[preset], **settings})
 
-    def job_plan(self, graph: Graph, config: Any, backend: Backend, *, eager: bool = True) -> JobPlan:
-        """What a plan with this planner will submit to ``backend`` (a device), before it runs."""
+    def job_plan(
+        self,
+        graph: Graph,
+        config: Any,
+        backend: Backend,
+        *,
+        schedule: str = "eager",
+        batch_rows: int = DEFAULT_BATCH_ROWS,
+    ) -> JobPlan:
+        """What a plan with this planner will submit to ``backend`` (a device), before it runs.
+
+        ``eager`` submits every reachable node: its rows and jobs are exact. For ``lazy`` and
+        ``frontier`` the search decides, so the plan runs the same search on the exact model
+        first (numpy, no circuits) and reports its batches and rows: exact when the device's
+        values order the nodes as the ideal ones do. The upper bound is every reachable node.
+        """
         if self.model is None:
             raise ValueError(f"job_plan is for quantum planners, got {self.name!r}.")
-        template = self.model(graph, config).template
-        rows = max(len(graph.reachable) - 1, 0) if eager else 0
-        if eager:
-            jobs: int | str = -(-rows // backend.max_rows) if backend.max_rows else 1
+        model = self.model(graph, config)
+        reachable = max(len(graph.reachable) - 1, 0)
+        mode = Schedule.parse(schedule, "schedule")
+        if mode is Schedule.EAGER:
+            rows = reachable
+            jobs: int = -(-rows // backend.max_rows) if backend.max_rows else 1
         else:
-            jobs = "one per expansion (not known in advance)"
+            dry = astar(
+                graph,
+                self.build(model, ExactBackend(model), seed=0, cache=None),
+                schedule=mode,
+                batch_rows=batch_rows,
+            )
+            rows, jobs = dry.stats.heuristic_evaluations, dry.stats.heuristic_batches
         return job_plan(
-            template, backend, rows=rows, heuristic_jobs=jobs, setup_jobs=self.setup_jobs, setup=self.setup
+            model.template,
+            backend,
+            rows=rows,
+            max_rows=reachable,
+            heuristic_jobs=jobs,
+            schedule=mode.value,
+            setup_jobs=self.setup_jobs,
+            setup=self.setup,
         )
 
 
@@ -138,19 +174,29 @@ _ALPHA = Option("alpha", "--alpha", float, "weight of the quantum term (qaoa 0.1
 PLANNERS: dict[str, Planner] = {
     p.name: p
     for p in (
-        Planner(name="zero", summary="h = 0: Dijkstra", build=ZeroHeuristic),
+        Planner(name="zero", summary="h = 0: Dijkstra", heuristic=ZeroHeuristic, build=ZeroHeuristic),
         Planner(
-            name="euclidean", summary="straight-line distance (eq 11): optimal", build=EuclideanHeuristic
+            name="euclidean",
+            summary="straight-line distance (eq 11): optimal",
+            heuristic=EuclideanHeuristic,
+            build=EuclideanHeuristic,
         ),
-        Planner(name="octile", summary="octile distance, grid8 only: optimal", build=OctileHeuristic),
+        Planner(
+            name="octile",
+            summary="octile distance, grid8 only: optimal",
+            heuristic=OctileHeuristic,
+            build=OctileHeuristic,
+        ),
         Planner(
             name="influence",
             summary="the paper's Classical-A* (eq 12-13): not admissible",
+            heuristic=InfluenceHeuristic,
             build=InfluenceHeuristic,
         ),
         Planner(
             name="qaoa",
             summary="QAOA-A* (eq 25): 8-qubit QAOA state per node",
+            heuristic=QAOAHeuristic,
             build=_build_qaoa,
             config=QAOAConfig,
             model=QAOAModel,
@@ -164,6 +210,7 @@ PLANNERS: dict[str, Planner] = {
         Planner(
             name="cqrw",
             summary="CQRW-A* (Alg. 2): Trotterised walk on the 2^q-node local subgraph",
+            heuristic=CQRWHeuristic,
             build=_build_cqrw,
             config=CQRWConfig,
             model=CQRWModel,
@@ -218,7 +265,8 @@ def plan(
     preset: str = "default",
     backend: str | BackendConfig | Backend = "aer",
     bound: float | None = None,
-    eager: bool | None = None,
+    schedule: str | None = None,
+    batch_rows: int = DEFAULT_BATCH_ROWS,
     refs: References | None = None,
     seed: int = 0,
     cache_dir: str | None = None,
@@ -237,7 +285,11 @@ def plan(
         backend: where a quantum planner's circuits run: a name, a :class:`BackendConfig`
             (both made and closed here) or a backend object (left open for its creator).
         bound: if given, clip the heuristic to ``bound * d(n, g)`` (path cost <= bound * optimum).
-        eager: evaluate every reachable node in one batch first (None: the heuristic's default).
+        schedule: when A* asks for heuristic values: ``lazy`` (one batch per expansion,
+            Algorithm 1), ``eager`` (every reachable node in one batch) or ``frontier`` (missing
+            values plus the next best open nodes' neighbours, up to ``batch_rows``); None: the
+            heuristic's default (eager for the closed-form ones, frontier for the quantum ones).
+        batch_rows: the most nodes in one frontier batch.
         refs: precomputed :class:`References` for this graph (computed when None).
         seed: seed of QAOA's optimiser start (and of a backend made from a name).
         cache_dir: cache folder (QAOA parameters; transpiled templates of a backend made from
@@ -278,12 +330,12 @@ def plan(
         cache = ParameterCache(cache_dir) if use_cache else None
         with _backend_context(backend, model, cache_dir) as be:
             h = _maybe_bounded(spec.build(model, be, seed=seed, cache=cache), bound, g)
-            result = astar(g, h, eager=eager)
+            result = astar(g, h, schedule=schedule, batch_rows=batch_rows)
     else:
         if config is not None:
             raise ValueError(f"planner {planner!r} takes no config, got {config!r}.")
         h = _maybe_bounded(spec.build(g), bound, g)
-        result = astar(g, h, eager=eager)
+        result = astar(g, h, schedule=schedule, batch_rows=batch_rows)
     stats = h.stats()
     ref = refs if refs is not None else references(g)
     s = result.stats
@@ -304,7 +356,7 @@ def plan(
         reopenings=s.reopenings,
         heuristic_evaluations=s.heuristic_evaluations,
         heuristic_batches=s.heuristic_batches,
-        eager=bool(h.eager_default if eager is None else eager),
+        schedule=Schedule.parse(h.default_schedule if schedule is None else schedule, "schedule").value,
         density=env.density,
         seconds=Timings(
             graph=graph_seconds,

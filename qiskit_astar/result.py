@@ -97,8 +97,8 @@ class PlanResult:
     """Nodes whose heuristic was computed."""
     heuristic_batches: int
     """Calls of the heuristic (one job each for a quantum heuristic)."""
-    eager: bool
-    """Whether every reachable node was evaluated in one batch before the search."""
+    schedule: str
+    """When A* asked for heuristic values: ``eager``, ``lazy`` or ``frontier``."""
     density: float
     """Fraction of the domain covered by obstacles."""
     seconds: Timings
@@ -128,6 +128,7 @@ class PlanResult:
         d["path_nodes"] = list(self.path_nodes)
         d["start"], d["goal"] = list(self.start), list(self.goal)
         d["ratio"] = self.ratio
+        d["eager"] = self.schedule == "eager"  # the key plan --json had before schedules
         d.update(d.pop("extra"))  # planner-specific numbers sit at the top level
         return d
 

@@ -1,15 +1,23 @@
 """The A* engine (SPEC 2): batched heuristic calls, re-opening, statistics.
 
 networkx's ``astar_path`` calls its heuristic one node at a time; a quantum heuristic needs
-batches (one job per batch), so this engine asks for the values of all not-yet-known
-neighbours of an expanded node in one :meth:`Heuristic.evaluate` call, or, in eager mode,
-for every node reachable from the start in a single call before the search begins.
+batches (one job per batch), so this engine asks for heuristic values in batches, on one of
+three schedules (:class:`Schedule`, SPEC 4):
+
+- ``lazy`` (Algorithm 1): the not-yet-known neighbours of each expanded node, one batch each.
+- ``eager``: every node reachable from the start, in one batch before the search begins.
+- ``frontier``: when an expanded node has neighbours without values, one batch holding them,
+  the not-yet-evaluated neighbours of the next best open nodes and, while there is room,
+  their neighbours, up to ``batch_rows`` nodes.
 
 Semantics, as in networkx: with an admissible heuristic (never above the true remaining
-cost) the path is optimal; h = 0 makes A* Dijkstra's algorithm. Closed nodes are re-opened
-when a cheaper path to them turns up, so an admissible but inconsistent heuristic still
-gives the optimum. Heuristic values are memoised for one search: each node is evaluated at
-most once.
+cost) the path is optimal; h = 0 makes A* Dijkstra's algorithm; an inadmissible heuristic
+(the paper's, QAOA-A*'s, CQRW-A*'s) gives a path that may be longer than the optimum.
+Closed nodes are re-opened when a cheaper path to them turns up, so an admissible but
+inconsistent heuristic still gives the optimum. Heuristic values are memoised for one
+search: each node is evaluated at most once, and its first value is the one used. So with
+the same values every schedule expands the same nodes in the same order and returns the
+same path; they differ only in batches (jobs) and evaluated nodes (rows).
 """
 
 from __future__ import annotations
@@ -22,11 +30,28 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ._choices import Choice
+from ._validate import check_int
 from .exceptions import NoPathError
 from .graph import Graph
 from .heuristics.base import Heuristic
 
-__all__ = ["SearchResult", "SearchStats", "astar"]
+__all__ = ["DEFAULT_BATCH_ROWS", "Schedule", "SearchResult", "SearchStats", "astar"]
+
+DEFAULT_BATCH_ROWS = 48
+"""Rows of a ``frontier`` batch (benchmarks/bench_schedules.py measures the choice)."""
+
+
+class Schedule(Choice):
+    """When A* asks for heuristic values (SPEC 4)."""
+
+    LAZY = "lazy"
+    """The new neighbours of each expanded node: one batch per expansion (Algorithm 1)."""
+    EAGER = "eager"
+    """Every reachable node in one batch before searching."""
+    FRONTIER = "frontier"
+    """Missing values plus the next best open nodes' neighbours, up to ``batch_rows``."""
+
 
 _REOPEN_TOL = 1e-12
 
@@ -66,13 +91,15 @@ class SearchResult:
 class _Memo:
     """Memoised, counted and timed heuristic values for one search."""
 
-    def __init__(self, heuristic: Heuristic, n: int, *, eager: bool) -> None:
+    def __init__(self, heuristic: Heuristic, n: int, *, eager: bool) -> None:  # noqa: D107
         self.heuristic = heuristic
         self.n = n
         self.values: list[float | None] = [] if eager else [None] * n
         self.seconds = 0.0
         self.batches = 0
         self.evaluations = 0
+        self.ratio = 1.0  # mean h / d(n, g) of the evaluated nodes: the frontier's proxy scale
+        self._sums = [0.0, 0.0]
 
     def _evaluate(self, nodes: Sequence[int] | np.ndarray) -> np.ndarray:
         t = time.perf_counter()
@@ -88,10 +115,16 @@ class _Memo:
         self.evaluations += len(nodes)
         return out
 
-    def fill(self, nodes: list[int]) -> None:
-        """Evaluate a (small) batch of nodes."""
-        for v, hv in zip(nodes, self._evaluate(nodes).tolist(), strict=True):
+    def fill(self, nodes: list[int], dgoal: list[float] | None = None) -> None:
+        """Evaluate a (small) batch of nodes; with ``dgoal``, keep the mean h / d up to date."""
+        values = self._evaluate(nodes).tolist()
+        for v, hv in zip(nodes, values, strict=True):
             self.values[v] = hv
+        if dgoal is not None:
+            self._sums[0] += sum(values)
+            self._sums[1] += sum(dgoal[v] for v in nodes)
+            if self._sums[1] > 0 and self._sums[0] > 0:
+                self.ratio = self._sums[0] / self._sums[1]
 
     def fill_all(self, nodes: np.ndarray) -> None:
         """Evaluate a whole array of nodes in one call (eager mode)."""
@@ -100,15 +133,24 @@ class _Memo:
         self.values = full.tolist()  # type: ignore[assignment]  # NaN only where unreachable
 
 
-def astar(graph: Graph, heuristic: Heuristic, *, eager: bool | None = None) -> SearchResult:
+def astar(
+    graph: Graph,
+    heuristic: Heuristic,
+    *,
+    schedule: Schedule | str | None = None,
+    batch_rows: int = DEFAULT_BATCH_ROWS,
+) -> SearchResult:
     """Find a start-goal path in ``graph`` with A*.
 
     Args:
         graph: the graph; its ``start`` and ``goal`` are the search's.
         heuristic: batched heuristic towards ``graph.goal``.
-        eager: evaluate the heuristic for every node reachable from the start in one call
-            before searching (one job for a whole plan on a quantum backend). ``None`` takes
-            the heuristic's own ``eager_default``.
+        schedule: when to ask for heuristic values (:class:`Schedule`): ``lazy``, ``eager``
+            or ``frontier``; None takes the heuristic's ``default_schedule``. Values are
+            memoised, so with the same values all three expand the same nodes and return the
+            same path.
+        batch_rows: the most nodes in one ``frontier`` batch (a batch always holds at least
+            the expanded node's missing neighbours).
 
     Returns:
         The path, its cost and the search statistics.
@@ -124,24 +166,32 @@ def astar(graph: Graph, heuristic: Heuristic, *, eager: bool | None = None) -> S
         >>> r = astar(g, EuclideanHeuristic(g))
         >>> math.isclose(r.cost, g.optimal_length())
         True
+        >>> f = astar(g, EuclideanHeuristic(g), schedule="frontier", batch_rows=32)
+        >>> f.path == astar(g, EuclideanHeuristic(g), schedule="lazy").path
+        True
 
     """
     t0 = time.perf_counter()
     n = graph.num_nodes
     indptr, indices, data = graph.adjacency_lists
     start, goal = graph.start, graph.goal
-    if eager is None:
-        eager = bool(heuristic.eager_default)
+    mode = Schedule.parse(heuristic.default_schedule if schedule is None else schedule, "schedule")
+    budget = check_int(batch_rows, "batch_rows", low=1)
+    eager, frontier = mode is Schedule.EAGER, mode is Schedule.FRONTIER
     memo = _Memo(heuristic, n, eager=eager)
-    if eager:
-        memo.fill_all(graph.reachable)
-    else:
-        memo.fill([start])
-    h = memo.values
     inf = math.inf
     g = [inf] * n
     parent = [-1] * n
     closed = bytearray(n)
+    if eager:
+        memo.fill_all(graph.reachable)
+    elif frontier:
+        dgoal = graph.distances_to_goal().tolist()
+        look = _Lookahead(indptr, indices, data, dgoal, budget)
+        memo.fill(look.batch([start], [(0.0, 0, start, 0.0)], memo.values, closed, g, memo.ratio), dgoal)
+    else:
+        memo.fill([start])
+    h = memo.values
     g[start] = 0.0
     heap: list[tuple[float, int, int, float]] = [(h[start], 0, start, 0.0)]  # type: ignore[list-item]
     counter = 1
@@ -162,7 +212,10 @@ def astar(graph: Graph, heuristic: Heuristic, *, eager: bool | None = None) -> S
         if not eager:
             todo = [v for v in nbrs if h[v] is None]
             if todo:
-                memo.fill(todo)
+                if frontier:
+                    memo.fill(look.batch(todo, heap, h, closed, g, memo.ratio), dgoal)
+                else:
+                    memo.fill(todo)
         for v, w in zip(nbrs, data[lo:hi]):  # noqa: B905 - equal CSR slices; hot loop
             ng = gu + w
             if ng < g[v]:
@@ -195,3 +248,68 @@ def astar(graph: Graph, heuristic: Heuristic, *, eager: bool | None = None) -> S
         search_seconds=elapsed - memo.seconds,
     )
     return SearchResult(path=tuple(path), cost=g[goal], stats=stats)
+
+
+class _Lookahead:
+    """The ``frontier`` schedule's batch: the nodes A* is about to need.
+
+    A small best-first search runs ahead of A* from its open list: it pops nodes in order of
+    ``g + h`` (``h`` known, or ``ratio * d(n, g)`` for a node not evaluated yet, ``ratio`` the
+    mean h / d so far) and collects the unevaluated nodes it reaches, until ``budget``. With
+    the true values it would name exactly the next nodes lazy A* evaluates.
+    """
+
+    def __init__(
+        self, indptr: list[int], indices: list[int], weights: list[float], dgoal: list[float], budget: int
+    ) -> None:
+        self.indptr, self.indices, self.weights, self.dgoal, self.budget = (
+            indptr,
+            indices,
+            weights,
+            dgoal,
+            budget,
+        )
+
+    def batch(
+        self,
+        missing: list[int],
+        heap: list[tuple[float, int, int, float]],
+        h: list[float | None],
+        closed: bytearray,
+        g: list[float],
+        ratio: float,
+    ) -> list[int]:
+        """``missing`` first, then what the lookahead reaches, at most ``budget`` nodes in all."""
+        batch = dict.fromkeys(missing)
+        if len(batch) >= self.budget:
+            return list(batch)
+        indptr, indices, weights, dgoal = self.indptr, self.indices, self.weights, self.dgoal
+        best: dict[int, float] = {}
+        local = []
+        for f, _, v, gv in heapq.nsmallest(self.budget, heap):
+            if not closed[v] and gv <= g[v] and gv < best.get(v, math.inf):
+                best[v] = gv
+                hv = h[v]
+                scale = hv / dgoal[v] if hv is not None and dgoal[v] > 0 else ratio
+                local.append((f, v, gv, scale))
+        heapq.heapify(local)
+        while local:
+            _, u, gu, scale = heapq.heappop(local)
+            if gu > best.get(u, math.inf):
+                continue
+            for k in range(indptr[u], indptr[u + 1]):
+                w, gw = indices[k], gu + weights[k]
+                if closed[w] or gw >= best.get(w, math.inf) or gw >= g[w]:
+                    continue
+                hw = h[w]
+                if hw is None:
+                    if w not in batch:
+                        batch[w] = None
+                        if len(batch) >= self.budget:
+                            return list(batch)
+                    hw, sw = scale * dgoal[w], scale  # the parent's h / d, carried forward
+                else:
+                    sw = hw / dgoal[w] if dgoal[w] > 0 else scale
+                best[w] = gw
+                heapq.heappush(local, (gw + hw, w, gw, sw))
+        return list(batch)

@@ -98,12 +98,14 @@ def test_defaults_keep_trotter_error_below_one_percent(name):
 
 
 def test_cqrw_plan_on_aer_counts_jobs():
-    r = plan(generate_scenario("20-17", seed=1), planner="cqrw", backend="aer")
+    r = plan(generate_scenario("20-17", seed=1), planner="cqrw", backend="aer", schedule="eager")
     assert r.jobs == 1 and r.circuits == r.heuristic_evaluations - 1  # the goal needs no circuit
+    f = plan(generate_scenario("20-17", seed=1), planner="cqrw", backend="aer")  # frontier: one job a batch
+    assert f.schedule == "frontier" and f.jobs == f.heuristic_batches and f.path == r.path
     lazy = plan(
         generate_scenario("20-17", seed=1),
         planner="cqrw",
-        eager=False,
+        schedule="lazy",
         backend="exact",
     )
     assert lazy.heuristic_batches > 1 and lazy.length == pytest.approx(r.length)
@@ -120,8 +122,8 @@ def test_shot_floor_keeps_h_finite():
 @pytest.mark.parametrize(
     ("kwargs", "match"),
     [
-        ({"qubits": 0}, r"CQRWConfig.qubits must be an integer in \[1, 8\], got 0"),
-        ({"qubits": 9}, r"CQRWConfig.qubits must be an integer in \[1, 8\], got 9"),
+        ({"qubits": 0}, r"CQRWConfig.qubits must be an integer in \[1, 6\], got 0"),
+        ({"qubits": 7}, r"CQRWConfig.qubits must be an integer in \[1, 6\], got 7"),
         ({"time": 0}, r"CQRWConfig.time must be > 0, got 0"),
         ({"time": -1.0}, r"CQRWConfig.time must be > 0, got -1.0"),
         ({"steps": 0}, r"CQRWConfig.steps must be an integer in \[1, 64\], got 0"),

@@ -5,7 +5,7 @@ import pytest
 import shapely
 from shapely.geometry import LineString, Polygon, box
 
-from qiskit_astar import Environment, EnvironmentError_
+from qiskit_astar import Environment, EnvironmentError_, generate_scenario
 
 
 def _env(**kw):
@@ -54,3 +54,27 @@ def test_fingerprint_ignores_the_label_only():
 def test_replace_validates_again():
     with pytest.raises(EnvironmentError_, match=r"start \(5.0, 5.0\) is inside or on an obstacle"):
         _env().replace(start=(5, 5))
+
+
+def test_rectangle_distances_equal_shapely_and_influence_is_eq_12(movingai):
+    from qiskit_astar import load_movingai_map
+
+    env = load_movingai_map(movingai / "arena.map")
+    mixed = env.replace(obstacles=(*env.obstacles[:20], shapely.Point(30, 30).buffer(2)))
+    pts = np.random.default_rng(1).uniform(-0.5, 48.5, size=(50, 2))
+    obs = np.asarray(mixed.obstacles, dtype=object)
+    expected = shapely.distance(shapely.points(pts)[:, None], obs[None, :])
+    np.testing.assert_allclose(mixed.obstacle_distances(pts), expected, rtol=1e-12, atol=1e-12)
+    with np.errstate(divide="ignore"):  # a point inside an obstacle has infinite influence
+        np.testing.assert_allclose(mixed.influence(pts), np.sum(1 / expected**2, axis=1), rtol=1e-12)
+
+
+def test_wrong_types_in_the_python_api_name_the_argument():
+    with pytest.raises(
+        TypeError, match="Environment.obstacles must be a sequence of shapely Polygons, got int"
+    ):
+        _env(obstacles=5)
+    with pytest.raises(TypeError, match="generate_scenario\\(\\) name must be a str, got int"):
+        generate_scenario(2017)
+    with pytest.raises(TypeError, match="generate_scenario\\(\\) seed must be an integer >= 0, got str"):
+        generate_scenario("20-17", seed="0")

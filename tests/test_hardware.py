@@ -32,7 +32,7 @@ def tiny():
 
 def test_eager_plan_on_fake_fez_is_one_isa_job(tiny):
     backend = get_backend("fake:FakeFez", shots=400, disk_cache=False)
-    r = plan(tiny, planner="cqrw", eager=True, preset="hardware", backend=backend)
+    r = plan(tiny, planner="cqrw", schedule="eager", preset="hardware", backend=backend)
     assert r.jobs == 1 and r.circuits == r.heuristic_evaluations - 1 and r.shots == 400 * r.circuits
     model = CQRWModel(build_graph(tiny), CQRWConfig(**HARDWARE))
     isa = backend.transpiled(model.template, measured=True)
@@ -139,7 +139,8 @@ def test_ibm_plan_prints_the_job_plan_and_needs_yes(fake_account, capsys, tmp_pa
     code = main([*argv, "--yes", "--run-dir", str(tmp_path)])
     out, err = capsys.readouterr()
     d = json.loads(out)
-    assert code == 0 and d["jobs"] == 1 and d["backend"] == "ibm:fake_manila"
+    assert code == 0 and d["jobs"] == d["heuristic_batches"] and d["backend"] == "ibm:fake_manila"
+    assert d["schedule"] == "frontier" and "frontier schedule:" in err
     assert TOKEN not in out + err
     assert all(TOKEN.encode() not in p.read_bytes() for p in tmp_path.rglob("*") if p.is_file())
 

@@ -53,8 +53,12 @@ def _dijkstra(g):
 
 
 @settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(env=scenes(), kind=st.sampled_from(["knn", "grid8"]), eager=st.booleans())
-def test_admissible_astar_equals_networkx_dijkstra(env, kind, eager):
+@given(
+    env=scenes(),
+    kind=st.sampled_from(["knn", "grid8"]),
+    schedule=st.sampled_from(["lazy", "eager", "frontier"]),
+)
+def test_admissible_astar_equals_networkx_dijkstra(env, kind, schedule):
     assume(env is not None)
     g = build_graph(env, GraphConfig(kind=kind))
     expected = _dijkstra(g)
@@ -64,9 +68,9 @@ def test_admissible_astar_equals_networkx_dijkstra(env, kind, eager):
     for h in heuristics:
         if math.isinf(expected):
             with pytest.raises(NoPathError, match="no path from start"):
-                astar(g, h, eager=eager)
+                astar(g, h, schedule=schedule, batch_rows=7)
             continue
-        r = astar(g, h, eager=eager)
+        r = astar(g, h, schedule=schedule, batch_rows=7)
         assert r.cost == pytest.approx(expected, abs=1e-9), h.name
         assert r.path[0] == g.start and r.path[-1] == g.goal
         assert g.path_length(r.path) == pytest.approx(r.cost)
@@ -79,17 +83,17 @@ def test_admissible_astar_equals_networkx_dijkstra(env, kind, eager):
 
 def test_lazy_batches_are_the_new_neighbours():
     g = build_graph(generate_scenario("20-30", seed=0))
-    r = astar(g, EuclideanHeuristic(g), eager=False)
+    r = astar(g, EuclideanHeuristic(g), schedule="lazy")
     # one batch for the start, then at most one per expansion; every node evaluated once
     assert r.stats.heuristic_batches <= r.stats.expansions + 1
     assert r.stats.heuristic_evaluations <= g.num_nodes
-    e = astar(g, EuclideanHeuristic(g), eager=True)
+    e = astar(g, EuclideanHeuristic(g), schedule="eager")
     assert e.stats.heuristic_batches == 1 and e.cost == pytest.approx(r.cost)
 
 
 class _Counting:
     name = "counting"
-    eager_default = False
+    default_schedule = "lazy"
 
     def __init__(self, g):
         self.g, self.seen = g, []
@@ -105,7 +109,7 @@ class _Counting:
 def test_memoised_each_node_once():
     g = build_graph(generate_scenario("30-35", seed=0))
     h = _Counting(g)
-    astar(g, h, eager=False)
+    astar(g, h, schedule="lazy")
     assert len(h.seen) == len(set(h.seen))
 
 
@@ -113,7 +117,7 @@ class _Inconsistent:
     """Admissible but inconsistent: the true distance on even nodes, 0 on odd ones."""
 
     name = "inconsistent"
-    eager_default = False
+    default_schedule = "lazy"
 
     def __init__(self, g):
         d = g.shortest_lengths(g.goal)

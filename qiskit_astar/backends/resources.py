@@ -98,18 +98,24 @@ class JobPlan:
     """Jobs before the heuristic's (QAOA's optimisation through the backend; 0 otherwise)."""
     setup: str
     """What the set-up jobs are for ("" when there are none)."""
-    heuristic_jobs: int | str
-    """Heuristic jobs: a number, or why it is not known in advance."""
+    schedule: str
+    """The search's schedule: eager (all rows known), lazy or frontier (the search decides)."""
+    heuristic_jobs: int
+    """Heuristic jobs (lazy and frontier: those of the same search on exact values)."""
     pubs_per_job: int
     """PUBs in each job."""
     rows: int
-    """Parameter rows in all jobs (an upper bound when the schedule depends on the search)."""
+    """Parameter rows in all jobs, set-up included (lazy, frontier: as in the exact search)."""
+    max_rows: int
+    """Upper bound of ``rows``: every reachable node, set-up included."""
     shots_per_row: int
     """Shots per row."""
     shot_seconds: float
     """Duration of one shot: the ISA circuit's schedule plus the repetition delay."""
     estimated_qpu_seconds: float
     """rows x shots x shot_seconds; the service's overheads come on top."""
+    max_qpu_seconds: float
+    """The same for ``max_rows``."""
     estimated_success: float
     """Estimated probability that a shot runs without error."""
     two_qubit_gates: int
@@ -125,7 +131,9 @@ def job_plan(
     backend: Backend,
     *,
     rows: int,
-    heuristic_jobs: int | str,
+    heuristic_jobs: int,
+    max_rows: int | None = None,
+    schedule: str = "eager",
     setup_jobs: int = 0,
     setup: str = "",
 ) -> JobPlan:
@@ -143,18 +151,22 @@ def job_plan(
         raise ValueError("job_plan needs a device backend object (fake:NAME or ibm[:NAME]).")
     report = device_report(template, backend)
     total = setup_jobs + rows
+    bound = setup_jobs + (rows if max_rows is None else max_rows)
     shots = int(backend.shots or 0)
     return JobPlan(
         backend=backend.name,
         device=report["device"],
         setup_jobs=setup_jobs,
         setup=setup,
+        schedule=schedule,
         heuristic_jobs=heuristic_jobs,
         pubs_per_job=1,
         rows=total,
+        max_rows=bound,
         shots_per_row=shots,
         shot_seconds=report["shot_seconds"],
         estimated_qpu_seconds=total * shots * report["shot_seconds"],
+        max_qpu_seconds=bound * shots * report["shot_seconds"],
         estimated_success=report["estimated_success"],
         two_qubit_gates=report["two_qubit_gates"],
     )

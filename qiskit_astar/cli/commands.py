@@ -108,10 +108,10 @@ def _confirm_submission(plans: list[JobPlan], args: argparse.Namespace, *, repea
         times = f"{repeat} plans, each: " if repeat > 1 else ""
         print(
             f"job plan on {jp.backend} ({jp.device}): {times}{jp.setup_jobs} set-up jobs "
-            f"({jp.setup or 'none'}), heuristic jobs: {jp.heuristic_jobs}, 1 PUB each, "
-            f"{jp.rows} rows x {jp.shots_per_row} shots; estimated QPU time "
-            f"{jp.estimated_qpu_seconds:.1f} s (estimated success per shot "
-            f"{jp.estimated_success:.3g})",
+            f"({jp.setup or 'none'}), {jp.schedule} schedule: {jp.heuristic_jobs} heuristic jobs, "
+            f"1 PUB each, {jp.rows} rows (at most {jp.max_rows}) x {jp.shots_per_row} shots; "
+            f"estimated QPU time {jp.estimated_qpu_seconds:.1f} s (at most {jp.max_qpu_seconds:.1f} s; "
+            f"estimated success per shot {jp.estimated_success:.3g})",
             file=sys.stderr,
         )
     if args.yes:
@@ -153,11 +153,17 @@ def _cmd_plan(args: argparse.Namespace) -> int:
             if s.quantum
         }
         if on_ibm and backends:
-            eager = args.eager is not False
-            _confirm_submission(
-                [get_planner(n).job_plan(graph, configs[n], b, eager=eager) for n, b in backends.items()],
-                args,
-            )
+            plans = [
+                get_planner(n).job_plan(
+                    graph,
+                    configs[n],
+                    b,
+                    schedule=args.schedule or get_planner(n).default_schedule,
+                    batch_rows=args.batch_rows,
+                )
+                for n, b in backends.items()
+            ]
+            _confirm_submission(plans, args)
         results = [
             plan(
                 env,
@@ -166,7 +172,8 @@ def _cmd_plan(args: argparse.Namespace) -> int:
                 config=configs[s.name],
                 backend=backends.get(s.name, backend_config),
                 bound=args.bound,
-                eager=args.eager,
+                schedule=args.schedule,
+                batch_rows=args.batch_rows,
                 refs=refs,
                 cache_dir=args.cache_dir,
                 use_cache=not args.no_cache,
@@ -201,16 +208,33 @@ def _cmd_plan(args: argparse.Namespace) -> int:
 
 
 def _cmd_scen(args: argparse.Namespace) -> int:
-    report = check_scen(args.map, args.scen, graph=args.graph, limit=args.limit)
+    report = check_scen(
+        args.map,
+        args.scen,
+        graph=args.graph,
+        limit=args.limit,
+        planner=args.planner,
+        backend=_backend_config(args),
+        schedule=args.schedule,
+    )
     if args.json:
         print(_dumps(report.to_dict(), indent=1))
-    else:
+    elif args.planner is None:
         print(
             f"{report.map}: {report.matched}/{report.problems} problems match the published "
             f"optimal length within {report.tolerance:g} (worst difference "
             f"{report.worst_difference:.2e}) with the {report.graph} graph, "
             f"{report.seconds:.1f} s"
         )
+    else:
+        print(
+            f"{report.map}, {report.planner} on {args.backend}: length / published optimum "
+            f"mean {report.mean_ratio:.4f}, worst {report.worst_ratio:.4f} over {report.problems} "
+            f"problems ({report.matched} optimal); {report.heuristic_evaluations} nodes evaluated "
+            f"in {report.jobs} jobs, {report.seconds:.1f} s"
+        )
+    if args.planner is not None:  # an inadmissible heuristic is not expected to match
+        return 0
     return 0 if report.matched == report.problems else 1
 
 

@@ -14,6 +14,7 @@ from typing import NoReturn
 from ..backends import BACKEND_NAMES
 from ..planner import PLANNERS
 from ..scenarios import SCENARIOS
+from ..search import DEFAULT_BATCH_ROWS
 
 __all__ = ["EXIT_ERROR", "build_parser"]
 
@@ -84,6 +85,29 @@ def _add_planner_options(parser: argparse.ArgumentParser) -> None:
     )
 
 
+def _add_schedule_options(parser: argparse.ArgumentParser) -> None:
+    group = parser.add_argument_group("schedule: when A* asks for heuristic values")
+    mode = group.add_mutually_exclusive_group()
+    mode.add_argument(
+        "--schedule",
+        choices=("lazy", "eager", "frontier"),
+        default=None,
+        help="lazy: one batch per expansion (Algorithm 1); eager: every reachable node in one batch; "
+        "frontier: missing values plus the next best open nodes' neighbours (default: eager for "
+        "classical planners, frontier for quantum ones)",
+    )
+    mode.add_argument(
+        "--eager", dest="schedule", action="store_const", const="eager", help="--schedule eager"
+    )
+    mode.add_argument("--lazy", dest="schedule", action="store_const", const="lazy", help="--schedule lazy")
+    group.add_argument(
+        "--batch-rows",
+        type=_int(1, 1_000_000),
+        default=DEFAULT_BATCH_ROWS,
+        help=f"most nodes in one frontier batch (default {DEFAULT_BATCH_ROWS})",
+    )
+
+
 def _add_backend_options(
     parser: argparse.ArgumentParser, *, default: str | None = "aer", shots: bool = True, ibm: bool = True
 ) -> None:
@@ -129,20 +153,7 @@ def build_parser() -> argparse.ArgumentParser:
         help=f"heuristic, or several separated by commas: {', '.join(PLANNERS)}",
     )
     pl.add_argument("--bound", type=_real, metavar="W", help="clip h to W * d(n, g), W >= 1")
-    mode = pl.add_mutually_exclusive_group()
-    mode.add_argument(
-        "--eager",
-        dest="eager",
-        action="store_true",
-        default=None,
-        help="evaluate the heuristic for every reachable node in one batch",
-    )
-    mode.add_argument(
-        "--lazy",
-        dest="eager",
-        action="store_false",
-        help="evaluate the new neighbours of each expanded node in one batch",
-    )
+    _add_schedule_options(pl)
     _add_planner_options(pl)
     _add_backend_options(pl)
     pl.add_argument("--run-dir", metavar="DIR", help="write each finished job's results here")
@@ -186,5 +197,8 @@ def build_parser() -> argparse.ArgumentParser:
     sc.add_argument("scen", metavar="FILE.scen")
     sc.add_argument("--graph", default="grid8", help="grid8 (default) or knn")
     sc.add_argument("--limit", type=_int(1), help="check N problems spread over the file")
+    sc.add_argument("--planner", help="plan each problem with this planner (default: octile A*, admissible)")
+    _add_schedule_options(sc)
+    _add_backend_options(sc, default="exact", ibm=False)
     sc.add_argument("--json", action="store_true")
     return p

@@ -9,10 +9,11 @@ from pathlib import Path
 import numpy as np
 
 from .._validate import check_int
+from ..backends import BackendConfig
 from ..graph import GraphConfig, GraphKind, build_graph
-from ..heuristics import EuclideanHeuristic, OctileHeuristic
 from ..io.movingai import load_movingai_map, load_movingai_scen
-from ..search import astar
+from ..planner import get_planner, plan
+from ..result import References
 
 __all__ = ["ScenReport", "check_scen"]
 
@@ -25,16 +26,26 @@ class ScenReport:
     """Map file name."""
     graph: str
     """Graph kind used."""
+    planner: str
+    """The planner (octile or euclidean A* by default: admissible, so it must match)."""
     problems: int
     """Problems checked."""
     matched: int
     """Problems whose length is within ``tolerance`` of the published optimum."""
     worst_difference: float
     """Largest absolute difference between our length and the published one."""
+    mean_ratio: float
+    """Mean of length / published optimum (1 for an admissible planner)."""
+    worst_ratio: float
+    """Largest length / published optimum: an inadmissible planner's worst case."""
     tolerance: float
     """Agreement tolerance."""
     expansions: int
     """A* expansions over all problems."""
+    heuristic_evaluations: int
+    """Nodes evaluated over all problems (the rows of a quantum planner)."""
+    jobs: int
+    """Primitive jobs over all problems."""
     seconds: float
     """Wall time, graph build included."""
 
@@ -50,17 +61,24 @@ def check_scen(
     graph: str = "grid8",
     limit: int | None = None,
     tolerance: float = 1e-3,
+    planner: str | None = None,
+    backend: str | BackendConfig = "exact",
+    schedule: str | None = None,
 ) -> ScenReport:
     """Solve the problems of a ``.scen`` file with A* and compare with the published optima.
 
     The graph is built once; each problem searches it between its own cells. ``limit`` takes
-    that many problems evenly spread over the file (all buckets), not the first ones.
+    that many problems evenly spread over the file (all buckets), not the first ones. With
+    ``planner`` (e.g. ``qaoa``, on ``backend``) each problem is planned with it: an
+    inadmissible heuristic need not match, so read ``mean_ratio`` and ``worst_ratio``.
     """
     t0 = time.perf_counter()
     kind = GraphKind.parse(graph, "--graph")
     if kind is GraphKind.VERTICES:
         raise ValueError("scen compares grid paths; use --graph grid8 or knn.")
     problems = load_movingai_scen(scen_path)
+    if not problems:
+        raise ValueError(f"{scen_path} holds no problems.")
     if limit is not None:
         limit = check_int(limit, "--limit", low=1)
         if limit < len(problems):
@@ -68,22 +86,33 @@ def check_scen(
             problems = [problems[i] for i in pick]
     env = load_movingai_map(map_path)
     base = build_graph(env, GraphConfig(kind=kind))
-    worst, matched, expansions = 0.0, 0, 0
+    name = planner if planner is not None else ("octile" if kind is GraphKind.GRID8 else "euclidean")
+    get_planner(name)
+    worst, matched, expansions, evaluations, jobs = 0.0, 0, 0, 0, 0
+    ratios = []
     for prob in problems:
         g = base.with_endpoints(prob.start, prob.goal)
-        h = OctileHeuristic(g) if kind is GraphKind.GRID8 else EuclideanHeuristic(g)
-        res = astar(g, h)
-        diff = abs(res.cost - prob.optimal_length)
+        published = References(optimal_length=prob.optimal_length, exact_length=None, seconds=0.0)
+        r = plan(g.env, planner=name, graph=g, refs=published, backend=backend, schedule=schedule)
+        diff = abs(r.length - prob.optimal_length)
         worst = max(worst, diff)
         matched += diff <= tolerance
-        expansions += res.stats.expansions
+        ratios.append(r.ratio)
+        expansions += r.expansions
+        evaluations += r.heuristic_evaluations
+        jobs += r.jobs
     return ScenReport(
         map=Path(map_path).name,
         graph=kind.value,
+        planner=name,
         problems=len(problems),
         matched=matched,
         worst_difference=worst,
+        mean_ratio=float(np.mean(ratios)),
+        worst_ratio=float(np.max(ratios)),
         tolerance=tolerance,
         expansions=expansions,
+        heuristic_evaluations=evaluations,
+        jobs=jobs,
         seconds=time.perf_counter() - t0,
     )

@@ -82,8 +82,8 @@ class Heuristic(Protocol):
 
     name: str
     """Short name used in reports."""
-    eager_default: bool
-    """Whether A* should evaluate every reachable node in one batch when not told otherwise."""
+    default_schedule: str
+    """When A* asks for values unless told otherwise: ``eager``, ``lazy`` or ``frontier``."""
 
     def evaluate(self, nodes: Sequence[int] | np.ndarray) -> np.ndarray:
         """Heuristic values of ``nodes`` (indices into the graph), shape ``(len(nodes),)``."""

@@ -38,7 +38,7 @@ class _GraphHeuristic(abc.ABC):
     """Shared base: holds the graph and turns node lists into index arrays."""
 
     name = ""
-    eager_default = True  # closed form: one vectorised call over all nodes is cheapest
+    default_schedule = "eager"  # closed form: one vectorised call over all nodes is cheapest
 
     def __init__(self, graph: Graph) -> None:
         if not isinstance(graph, Graph):
@@ -107,7 +107,7 @@ class InfluenceHeuristic(_GraphHeuristic):
         check_influence_defined(graph, "the influence heuristic")
 
     def _values(self, nodes: np.ndarray) -> np.ndarray:
-        return self.graph.distances_to_goal(nodes) * (1.0 + self.graph.influence[nodes])
+        return self.graph.distances_to_goal(nodes) * (1.0 + self.graph.influence_of(nodes))
 
 
 class BoundedHeuristic:
@@ -122,7 +122,7 @@ class BoundedHeuristic:
             raise ValueError(f"the bound w must be a number >= 1, got {w!r}.")
         self.base, self.w, self.graph = base, float(w), graph
         self.name = f"bounded({base.name}, {w:g})"
-        self.eager_default = base.eager_default
+        self.default_schedule = base.default_schedule
 
     def evaluate(self, nodes: Sequence[int] | np.ndarray) -> np.ndarray:
         cap = self.w * self.graph.distances_to_goal(nodes)

@@ -42,7 +42,7 @@ class CQRWHeuristic:
     """
 
     name = "cqrw"
-    eager_default = True  # one job per plan; Aer assembles the ~5,000-gate template per job
+    default_schedule = "frontier"  # few jobs, rows close to lazy's (benchmarks/bench_schedules.py)
 
     def __init__(self, model: CQRWModel, backend: Backend) -> None:
         if not isinstance(model, CQRWModel):

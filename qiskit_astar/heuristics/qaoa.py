@@ -39,9 +39,9 @@ class QAOAHeuristic:
     ``<Z_j>`` come from the 8-qubit QAOA state of the node (:mod:`qiskit_astar.models.qaoa`)
     at ``parameters``, optimised once for the start node
     (:func:`~qiskit_astar.heuristics.qaoa_parameters.find_parameters`) and reused. Each
-    ``evaluate`` call is one job on ``backend`` for the whole batch. By default A* evaluates
-    every reachable node in one job before searching (eager): the same values and path as
-    Algorithm 1's per-expansion schedule, at one job instead of one per expansion.
+    ``evaluate`` call is one job on ``backend`` for the whole batch. By default A* asks on the
+    ``frontier`` schedule: the same values and path as Algorithm 1's per-expansion schedule,
+    at a few jobs instead of one per expansion.
 
     Not admissible for ``alpha > 0``, whatever the paper says: ``|<Z_j>| <= 1``, so
     ``d(n, g) <= h(n) <= (1 + 8 alpha) d(n, g)``, and A* returns a path of cost at most
@@ -52,7 +52,7 @@ class QAOAHeuristic:
     """
 
     name = "qaoa"
-    eager_default = True  # one job for the whole plan; Aer assembles the template per job
+    default_schedule = "frontier"  # few jobs, rows close to lazy's (benchmarks/bench_schedules.py)
 
     def __init__(
         self,

@@ -123,7 +123,7 @@ class QAOAModel:
             if len(nb) == 0:
                 continue
             step = np.hypot(*(g.points[nb] - g.points[c]).T)
-            cost = w1 * dgoal[nb] + w2 * self.graph.influence[nb] + w3 * step
+            cost = w1 * dgoal[nb] + w2 * g.influence_of(nb) + w3 * step
             span = cost.max() - cost.min()
             out[r, : len(nb)] = (cost - cost.min()) / span if span > 0 else 0.0
         return out
