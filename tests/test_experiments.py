@@ -201,3 +201,41 @@ def test_empty_or_bad_reproduction_is_an_error(capsys, argv, message):
     code = main(["reproduce", *argv])
     err = capsys.readouterr().err
     assert code == 2 and message in err and err.count("\n") == 1
+
+
+def test_workers_die_with_a_killed_parent(tmp_path):
+    """Issue 14, item 9: after SIGKILL of reproduce --jobs 2 the workers lived on, reparented to init."""
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+    from pathlib import Path
+
+    argv = ["reproduce", "--seeds", "3", "--jobs", "2", "--backend", "exact", "--planners", "euclidean,cqrw"]
+    cmd = [sys.executable, "-m", "qiskit_astar.cli", *argv, "--cache-dir", str(tmp_path)]
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    children: list[int] = []
+    deadline = time.monotonic() + 60
+    while len(children) < 2 and time.monotonic() < deadline:
+        time.sleep(0.2)
+        task = Path(f"/proc/{proc.pid}/task/{proc.pid}/children")
+        children = [int(c) for c in task.read_text().split()] if task.exists() else []
+    assert len(children) >= 2, "the workers did not start"
+    os.kill(proc.pid, signal.SIGKILL)
+    proc.wait()
+    deadline = time.monotonic() + 10
+    alive = children
+    while alive and time.monotonic() < deadline:
+        time.sleep(0.2)
+        alive = [c for c in children if Path(f"/proc/{c}").exists() and "Z" not in _state(c)]
+    assert alive == [], f"workers {alive} outlived their parent"
+
+
+def _state(pid):
+    from pathlib import Path
+
+    try:
+        return Path(f"/proc/{pid}/stat").read_text().split(")")[-1].split()[0]
+    except OSError:
+        return "Z"

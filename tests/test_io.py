@@ -164,3 +164,13 @@ def test_two_start_points_are_refused_with_file_and_feature():
     doc["features"].append(dict(doc["features"][-2]))  # a second start
     with pytest.raises(EnvironmentError_, match="x.geojson: feature 3 is a second Point with role 'start'"):
         environment_from_geojson(doc, source="x.geojson")
+
+
+def test_contradictory_map_header_is_refused_with_file_and_line(tmp_path):
+    f = tmp_path / "twice.map"
+    f.write_text("type octile\nheight 2\nwidth 2\nheight 3\nmap\n..\n..\n")
+    with pytest.raises(EnvironmentError_, match=r"twice.map:4: 'height' is given twice \(2 and 3\)"):
+        load_movingai_map(f)
+    f.write_text("type octile\nheight -2\nwidth 2\nmap\n")
+    with pytest.raises(EnvironmentError_, match=r"height and width must be in \[1, 8192\], got -2 x 2"):
+        load_movingai_map(f)

@@ -263,9 +263,13 @@ class IBMBackend(_RuntimeBackend):
                 else:
                     self._device = service.backend(self.device_name)
             except Exception as exc:
+                reason = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+                token = os.environ.get("QISKIT_IBM_TOKEN")
+                if token:
+                    reason = reason.replace(token, "***")  # the service's reason, never the token
                 raise BackendError(
-                    f"{self.name}: cannot reach IBM Quantum ({type(exc).__name__}); check the "
-                    "account and the network."
+                    f"{self.name}: cannot reach IBM Quantum ({type(exc).__name__}: {reason}); check "
+                    "the account and the network."
                 ) from None
         return self._device
 

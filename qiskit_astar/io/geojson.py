@@ -111,6 +111,8 @@ def environment_from_geojson(
         if geom_type == "Point" and role in ("start", "goal"):
             if role in points:
                 raise EnvironmentError_(f"{source}: feature {i} is a second Point with role {role!r}.")
+            if geom.is_empty:
+                raise EnvironmentError_(f"{source}: feature {i} ({role}) is an empty Point.")
             points[role] = as_point((geom.x, geom.y), f"{source}: feature {i} ({role})")
         elif geom_type in ("Polygon", "MultiPolygon"):
             if geom.is_empty or not geom.is_valid:

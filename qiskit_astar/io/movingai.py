@@ -28,6 +28,9 @@ def _read_lines(path: Path) -> list[str]:
         raise EnvironmentError_(f"{path} is not UTF-8 text (byte {exc.start}).") from exc
 
 
+MAX_SIDE = 8192
+"""Largest map side accepted: larger grids exceed the graph's lattice limit anyway."""
+
 _PASSABLE = frozenset(".GS")
 _BLOCKED = frozenset("@OTW")
 
@@ -39,6 +42,10 @@ def _read_movingai_grid(path: Path) -> list[str]:
     while i < len(lines) and lines[i].strip() != "map":
         parts = lines[i].split()
         if len(parts) == 2:
+            if parts[0] in header and header[parts[0]] != parts[1]:
+                raise EnvironmentError_(
+                    f"{path}:{i + 1}: '{parts[0]}' is given twice ({header[parts[0]]} and {parts[1]})."
+                )
             header[parts[0]] = parts[1]
         i += 1
     try:
@@ -47,6 +54,10 @@ def _read_movingai_grid(path: Path) -> list[str]:
         raise EnvironmentError_(
             f"{path} is not a Moving AI map: it needs 'height H', 'width W' and 'map' lines."
         ) from exc
+    if not (1 <= height <= MAX_SIDE and 1 <= width <= MAX_SIDE):
+        raise EnvironmentError_(
+            f"{path}: height and width must be in [1, {MAX_SIDE}], got {height} x {width}."
+        )
     rows = [r.rstrip("\r\n") for r in lines[i + 1 : i + 1 + height]]
     if len(rows) != height or any(len(r) < width for r in rows):
         raise EnvironmentError_(f"{path}: expected {height} rows of {width} cells after 'map'.")

@@ -34,7 +34,10 @@ from .._validate import check_int, check_real
 from ..circuits.cqrw import Formula, cqrw_template, even_y_paulis, product_formula_schedule
 from ..graph import Graph, check_influence_defined
 
-__all__ = ["MAX_STEPS", "CQRWConfig", "CQRWModel"]
+__all__ = ["MAX_QUBITS", "MAX_STEPS", "CQRWConfig", "CQRWModel"]
+
+MAX_QUBITS = 6
+"""Largest q: 64 local nodes, 2,080 Pauli terms (q = 8 would hold 17 GB of Pauli matrices)."""
 
 MAX_STEPS = 64
 """Largest number of product-formula steps (64 steps of the q = 4 walk: 17,000 rotations)."""
@@ -48,7 +51,7 @@ class CQRWConfig:
     """
 
     qubits: int = 4
-    """q: the local subgraph has 2**q nodes; in [1, 8]."""
+    """q: the local subgraph has 2**q nodes; in [1, 6]."""
     gamma: float = 0.25
     """Coupling constant of H = -gamma L (eq 30); > 0."""
     time: float = 1.0
@@ -66,7 +69,9 @@ class CQRWConfig:
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "formula", Formula.parse(self.formula, "CQRWConfig.formula"))
-        object.__setattr__(self, "qubits", check_int(self.qubits, "CQRWConfig.qubits", low=1, high=8))
+        object.__setattr__(
+            self, "qubits", check_int(self.qubits, "CQRWConfig.qubits", low=1, high=MAX_QUBITS)
+        )
         object.__setattr__(self, "steps", check_int(self.steps, "CQRWConfig.steps", low=1, high=MAX_STEPS))
         for name in ("gamma", "time"):
             object.__setattr__(
@@ -150,13 +155,12 @@ class CQRWModel:
         """``(N, m, m)`` matrices ``H = -gamma L`` (eq 29-30) and each node's local nodes."""
         cfg, g = self.config, self.graph
         indptr, indices, weights = g.adjacency.indptr, g.adjacency.indices, g.adjacency.data
-        infl = g.influence
+        locals_ = [self.local_nodes(int(n)) for n in nodes]
+        if locals_:
+            g.influence_of(np.concatenate(locals_))  # one computation for the whole batch
         pos = np.full(g.num_nodes, -1)
         out = np.zeros((len(nodes), self.size, self.size))
-        locals_ = []
-        for r, n in enumerate(nodes):
-            loc = self.local_nodes(int(n))
-            locals_.append(loc)
+        for r, loc in enumerate(locals_):
             pos[loc] = np.arange(len(loc))
             spans = [np.arange(indptr[u], indptr[u + 1]) for u in loc]
             at = np.concatenate(spans)
@@ -165,7 +169,8 @@ class CQRWModel:
             keep = j >= 0  # edges of G inside the subgraph
             i, j, dist = i[keep], j[keep], weights[at][keep]  # dist = |vi - vj|
             bias = 1 + cfg.beta * np.abs(self._dgoal[loc[i]] - self._dgoal[loc[j]]) / dist
-            penalty = 1 / (1 + cfg.lam * (infl[loc[i]] + infl[loc[j]]) / 2)
+            near = g.influence_of(loc)  # from the memo
+            penalty = 1 / (1 + cfg.lam * (near[i] + near[j]) / 2)
             adj = np.zeros((self.size, self.size))
             adj[i, j] = bias * penalty / dist
             out[r] = -cfg.gamma * (np.diag(adj.sum(axis=1)) - adj)  # H = -gamma (D - A)
