@@ -33,6 +33,7 @@ from .heuristics import (
 )
 from .heuristics.qaoa_parameters import DEFAULT_MAXITER
 from .models import CQRWConfig, CQRWModel, QAOAConfig, QAOAModel
+from .models.qaoa import OptimizeOn
 from .result import PlanResult, References, Timings, references
 from .search import DEFAULT_BATCH_ROWS, Schedule, astar
 
@@ -77,10 +78,9 @@ class Planner:
     """Settings the CLI offers."""
     presets: Mapping[str, Mapping[str, Any]] = field(default_factory=lambda: {"default": {}})
     """Named settings; ``hardware`` keeps ISA circuits small."""
-    setup_jobs: int = 0
-    """Jobs the build step may submit before the heuristic's first (at most)."""
-    setup: str = ""
-    """What those jobs are for."""
+    setup: Callable[[Any], tuple[int, str]] = lambda config: (0, "")
+    """``setup(config)``: the jobs the build step may submit before the heuristic's first (at
+    most), and what they are for."""
 
     @property
     def default_schedule(self) -> str:
@@ -155,9 +155,15 @@ class Planner:
             max_rows=reachable,
             heuristic_jobs=jobs,
             schedule=mode.value,
-            setup_jobs=self.setup_jobs,
-            setup=self.setup,
+            setup_jobs=self.setup(config)[0],
+            setup=self.setup(config)[1],
         )
+
+
+def _qaoa_setup(config: QAOAConfig) -> tuple[int, str]:
+    if config.optimize_on is OptimizeOn.BACKEND:
+        return DEFAULT_MAXITER, "COBYLA on the start node through the backend (at most)"
+    return 0, ""
 
 
 def _build_qaoa(model: QAOAModel, backend: Backend, *, seed: int, cache: ParameterCache | None) -> Heuristic:
@@ -200,12 +206,20 @@ PLANNERS: dict[str, Planner] = {
             build=_build_qaoa,
             config=QAOAConfig,
             model=QAOAModel,
-            options=(Option("p", "--p", int, "QAOA layers (default 1)"), _ALPHA),
+            options=(
+                Option("p", "--p", int, "QAOA layers (default 1)"),
+                _ALPHA,
+                Option(
+                    "optimize_on",
+                    "--optimize-on",
+                    str,
+                    "qaoa: optimise (gamma, beta) on exact (default) or backend",
+                ),
+            ),
             # The 8-qubit model needs 254 CX for its diagonal at any p: p = 1 is all that can be
             # cut. Its estimated success on current devices stays low (qiskit-astar circuits).
             presets={"default": {}, "hardware": {"p": 1}},
-            setup_jobs=DEFAULT_MAXITER,
-            setup="COBYLA on the start node (at most)",
+            setup=_qaoa_setup,
         ),
         Planner(
             name="cqrw",

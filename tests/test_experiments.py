@@ -74,6 +74,7 @@ def test_audit_flags_the_impossible_paper_length():
                 "ratio": 1.0,
                 "heuristic_evaluations": 1,
                 "seeds": 1,
+                "device_error": None,
                 "jobs": 0,
                 "circuits": 0,
                 "shots": 0,

@@ -159,7 +159,9 @@ def test_job_plan_estimate_from_device_timing(tiny):
     assert jp.shot_seconds == pytest.approx(isa.estimate_duration(backend.device.target, unit="s") + delay)
     fez = get_backend("fake:FakeFez", shots=1000, disk_cache=False)
     qaoa = PLANNERS["qaoa"].job_plan(graph, PLANNERS["qaoa"].make_config(), fez)
-    assert qaoa.setup_jobs == 60 and qaoa.rows == 60 + rows
+    assert qaoa.setup_jobs == 0 and qaoa.rows == rows  # optimised on the exact model
+    on_device = PLANNERS["qaoa"].job_plan(graph, PLANNERS["qaoa"].make_config(optimize_on="backend"), fez)
+    assert on_device.setup_jobs == 60 and on_device.rows == 60 + rows
     with pytest.raises(ValueError, match="needs a device backend"):
         cqrw.job_plan(graph, cqrw.make_config(), get_backend("aer"))
 

@@ -8,7 +8,15 @@ import pytest
 from qiskit.circuit.library import DiagonalGate
 from qiskit.quantum_info import Statevector, partial_trace
 
-from qiskit_astar import SCENARIOS, Environment, GraphError, build_graph, generate_scenario, plan
+from qiskit_astar import (
+    SCENARIOS,
+    BackendConfig,
+    Environment,
+    GraphError,
+    build_graph,
+    generate_scenario,
+    plan,
+)
 from qiskit_astar.backends import ExactBackend, get_backend
 from qiskit_astar.circuits.qaoa import NUM_QUBITS, qaoa_template
 from qiskit_astar.graph import GraphConfig
@@ -221,3 +229,46 @@ def test_vertices_graph_is_refused_with_a_message():
     g = build_graph(generate_scenario("20-17", seed=0), GraphConfig(kind="vertices"))
     with pytest.raises(GraphError, match="QAOA-A\\* uses the obstacle influence of eq 12"):
         QAOAModel(g, QAOAConfig())
+
+
+def test_optimised_on_the_exact_model_by_default(tmp_path):
+    """Issue 12, item 2: no set-up jobs on the backend; the optimum serves every backend."""
+    env = generate_scenario("20-17", seed=2)
+    shots = BackendConfig(name="aer-shots", shots=256, disk_cache=False)
+    r = plan(env, planner="qaoa", backend=shots, cache_dir=str(tmp_path))
+    assert r.extra["optimized_on"] == "exact" and r.extra["cache"] == "miss"
+    assert r.jobs == r.heuristic_batches  # every job is a heuristic batch
+    exact = plan(env, planner="qaoa", backend="exact", cache_dir=str(tmp_path))
+    assert exact.extra["cache"] == "hit" and exact.extra["qaoa_gamma"] == r.extra["qaoa_gamma"]
+    through = plan(env, planner="qaoa", backend=shots, config={"optimize_on": "backend"}, use_cache=False)
+    assert through.extra["optimized_on"] == "backend"
+    assert through.jobs == through.heuristic_batches + through.extra["optimizer_evaluations"]
+
+
+@pytest.mark.parametrize("planner", ["qaoa", "cqrw"])
+def test_device_error_against_the_exact_backend(planner):
+    """Issue 12, item 3: |h_backend - h_exact| / d(n, g), CQRW against its exact product formula."""
+    from qiskit_astar.heuristics import CQRWHeuristic, OptimizedParameters
+    from qiskit_astar.models import CQRWConfig, CQRWModel
+
+    g = build_graph(generate_scenario("20-17", seed=0))
+    nodes = np.arange(0, g.num_nodes, 5)
+    if planner == "qaoa":
+        model = QAOAModel(g, QAOAConfig())
+        params = OptimizedParameters(gamma=(0.7,), beta=(0.3,), energy=0.0, evaluations=0)
+        make = lambda backend: QAOAHeuristic(model, backend, params)  # noqa: E731
+        exact = make(ExactBackend(model)).evaluate(nodes)
+    else:
+        model = CQRWModel(g, CQRWConfig(qubits=2, steps=1, formula="lie"))
+        make = lambda backend: CQRWHeuristic(model, backend)  # noqa: E731
+        exact = make(get_backend("aer", disk_cache=False)).evaluate(nodes)  # = the product formula
+    assert make(ExactBackend(model)).stats().device_error is None
+    aer = make(get_backend("aer", disk_cache=False))
+    aer.evaluate(nodes)
+    assert aer.stats().device_error["max"] < 1e-9  # a statevector: the exact values
+    noisy = make(get_backend("aer-shots", shots=200, seed=1, disk_cache=False))
+    values = noisy.evaluate(nodes)
+    d = g.distances_to_goal(nodes)
+    err = np.abs(values - exact)[d > 0] / d[d > 0]
+    assert noisy.stats().device_error == pytest.approx({"max": err.max(), "mean": err.mean()})
+    assert err.max() > 0

@@ -116,6 +116,8 @@ class Backend(abc.ABC):
     """The name :func:`~qiskit_astar.backends.get_backend` knows it by."""
     shots: int | None = None
     """Shots per row requested; ``None`` for exact (statevector or numpy) values."""
+    runs_circuits: bool = True
+    """Whether values come from circuits (False for the exact backend's numpy reference)."""
 
     def __init__(
         self,

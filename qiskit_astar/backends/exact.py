@@ -49,6 +49,7 @@ class ExactBackend(Backend):
     """
 
     name = "exact"
+    runs_circuits = False
 
     def __init__(self, reference: Reference, **kwargs: Any) -> None:
         super().__init__(**kwargs)

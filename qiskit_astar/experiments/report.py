@@ -95,6 +95,8 @@ class SummaryRow:
     """Expansions of a perfect heuristic."""
     straight_line: float
     """Start-goal distance."""
+    device_error: float | None
+    """Mean over seeds of the largest |h_backend - h_exact| / d (None: exact or classical)."""
     paper_length: float | None
     """The paper's length for this scenario and planner."""
     paper_seconds: float | None
@@ -116,6 +118,11 @@ _MEANS = (
     "shots",
     "seconds",
 )
+
+
+def _mean_or_none(values: list[float | None]) -> float | None:
+    known = [v for v in values if v is not None]
+    return float(np.mean(known)) if known else None
 
 
 def summarize(cells: Sequence[Cell], planners: tuple[str, ...]) -> list[SummaryRow]:
@@ -140,6 +147,7 @@ def summarize(cells: Sequence[Cell], planners: tuple[str, ...]) -> list[SummaryR
                     **{key: float(np.mean([getattr(r, key) for r in rs])) for key in _MEANS},
                     perfect_expansions=float(np.mean([c.perfect_expansions for c in group])),
                     straight_line=float(np.mean([c.straight_line for c in group])),
+                    device_error=_mean_or_none([r.device_error for r in rs]),
                     paper_length=paper[0] if paper else None,
                     paper_seconds=paper[1] if paper else None,
                 )
@@ -156,9 +164,9 @@ def markdown_report(rows: Sequence[SummaryRow], settings: ReproductionSettings) 
         + (f", {settings.backend.sampled_shots} shots" if settings.backend.sampled_shots else ""),
         "",
         "| scenario | density | planner | length mean ± sd [min, max] | optimum (graph) | exact "
-        "optimum | ratio | expanded | h evals | jobs | circuits | shots | time s | paper length "
-        "/ s |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+        "optimum | ratio | expanded | h evals | jobs | circuits | shots | device error | time s | "
+        "paper length / s |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         paper = "" if r.paper_length is None else f"{r.paper_length:.2f} / {r.paper_seconds:g}"
@@ -167,7 +175,8 @@ def markdown_report(rows: Sequence[SummaryRow], settings: ReproductionSettings) 
             f"| {r.length_mean:.2f} ± {r.length_std:.2f} [{r.length_min:.2f}, "
             f"{r.length_max:.2f}] | {r.optimal_length:.2f} | {r.exact_length:.2f} | "
             f"{r.ratio:.3f} | {r.expansions:.0f} | {r.heuristic_evaluations:.0f} | "
-            f"{r.jobs:.0f} | {r.circuits:.0f} | {r.shots:.0f} | {r.seconds:.3f} | {paper} |"
+            f"{r.jobs:.0f} | {r.circuits:.0f} | {r.shots:.0f} | "
+            f"{'-' if r.device_error is None else f'{r.device_error:.3g}'} | {r.seconds:.3f} | {paper} |"
         )
     lines += [
         "",

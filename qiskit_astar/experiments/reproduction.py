@@ -134,6 +134,8 @@ class PlannerCell:
     """The path's vertices."""
     trotter_error: float | None = None
     """CQRW's Trotter error (None for other planners)."""
+    device_error: float | None = None
+    """Largest |h_backend - h_exact| / d(n, g) of a quantum planner on a circuit backend."""
     cache: str | None = None
     """QAOA: where the parameters came from (a cached optimum skips the optimisation time)."""
 
@@ -259,6 +261,7 @@ def run_cell(scenario: str, seed: int, settings: ReproductionSettings) -> Cell:
             seconds=r.seconds.total,
             path=[list(p) for p in r.path],
             trotter_error=r.extra.get("trotter_error"),
+            device_error=(r.extra.get("device_error") or {}).get("max"),
             cache=r.extra.get("cache"),
         )
     return Cell(

@@ -10,7 +10,31 @@ import numpy as np
 
 from ..backends import Backend
 
-__all__ = ["Heuristic", "HeuristicStats", "QuantumStats"]
+__all__ = ["DeviceError", "Heuristic", "HeuristicStats", "QuantumStats"]
+
+
+@dataclass(frozen=True, kw_only=True)
+class DeviceError:
+    """How far a backend's heuristic values are from the exact ones (SPEC 7), in units of the
+    distance to the goal: ``|h_backend - h_exact| / d(n, g)`` over the evaluated nodes.
+    """
+
+    max: float
+    """Largest over the nodes."""
+    mean: float
+    """Mean over the nodes."""
+
+    @classmethod
+    def between(cls, values: np.ndarray, exact: np.ndarray, graph: Any, nodes: np.ndarray) -> DeviceError:
+        """The error of ``values`` against ``exact`` at ``nodes`` (the goal excluded)."""
+        d = graph.distances_to_goal(nodes)
+        keep = d > 0
+        err = np.abs(np.asarray(values) - np.asarray(exact))[keep] / d[keep]
+        return cls(max=float(err.max(initial=0.0)), mean=float(err.mean()) if err.size else 0.0)
+
+    def to_dict(self) -> dict[str, float]:
+        """JSON-ready form."""
+        return {"max": self.max, "mean": self.mean}
 
 
 @dataclass(frozen=True, kw_only=True)

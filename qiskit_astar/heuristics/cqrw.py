@@ -10,7 +10,7 @@ import numpy as np
 
 from ..backends import Backend
 from ..models.cqrw import CQRWModel
-from .base import QuantumStats
+from .base import DeviceError, QuantumStats
 
 __all__ = ["CQRWHeuristic", "CQRWStats"]
 
@@ -22,6 +22,9 @@ class CQRWStats(QuantumStats):
     trotter_error: float
     """Largest total variation distance, over the evaluated nodes, between the product
     formula's and the ideal walk's distributions (numpy, exact)."""
+    device_error: dict[str, float] | None
+    """``{max, mean}`` of |h_backend - h_exact| / d(n, g) over the evaluated nodes, h_exact from
+    the exact product formula; None on the exact backend."""
     cqrw: dict[str, Any]
     """The walk's settings."""
 
@@ -37,8 +40,8 @@ class CQRWHeuristic:
     gives the ideal walk. Not admissible: ``alpha / p_goal`` has no bound; ``bounded(h, w)``
     gives one.
 
-    The Trotter error of ``stats()`` is computed once, when asked, over the nodes evaluated
-    so far; never per batch.
+    The Trotter and device errors of ``stats()`` are computed once, when asked, over the
+    nodes evaluated so far; never per batch.
     """
 
     name = "cqrw"
@@ -51,11 +54,11 @@ class CQRWHeuristic:
             raise TypeError(f"CQRWHeuristic() backend must be a Backend, got {type(backend).__name__}.")
         self.model, self.backend = model, backend
         self.graph, self.config = model.graph, model.config
-        self._rows: list[np.ndarray] = []
-        self._trotter: tuple[int, float] = (0, 0.0)  # (rows covered, max TVD)
+        self._batches: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []  # (nodes, rows, h)
+        self._diagnosed: tuple[int, float, DeviceError | None] = (0, 0.0, None)
 
     def evaluate(self, nodes: Sequence[int] | np.ndarray) -> np.ndarray:
-        g, cfg, model = self.graph, self.config, self.model
+        g, model = self.graph, self.model
         nodes_arr = np.asarray(nodes, dtype=np.intp)
         out = np.zeros(len(nodes_arr))
         todo = np.flatnonzero(nodes_arr != g.goal)
@@ -64,29 +67,51 @@ class CQRWHeuristic:
         batch = nodes_arr[todo]
         rows = model.rows(batch)
         est = self.backend.probabilities(model.template, rows)
-        self._rows.append(rows)
+        out[todo] = self._values(batch, est.values, est.shots)
+        self._batches.append((batch, rows, out[todo]))
+        return out
+
+    def _values(self, batch: np.ndarray, probs: np.ndarray, shots: int | None) -> np.ndarray:
+        """Alg. 2 line 28 for each node of ``batch`` from its walk's probabilities."""
+        g, cfg = self.graph, self.config
         dgoal = g.distances_to_goal()
-        floor = 1 / (2 * est.shots) if est.shots else 1e-12
+        floor = 1 / (2 * shots) if shots else 1e-12
+        out = np.empty(len(batch))
         for r, n in enumerate(batch):
-            loc = model.local_nodes(int(n))
-            p = est.values[r, : len(loc)]
+            loc = self.model.local_nodes(int(n))
+            p = probs[r, : len(loc)]
             hit = np.flatnonzero(loc == g.goal)
             p_goal = p[hit[0]] if len(hit) else float(np.sum(p / (1 + dgoal[loc])))
-            out[todo[r]] = cfg.alpha / max(p_goal, floor) + (1 - cfg.alpha) * dgoal[n]
+            out[r] = cfg.alpha / max(p_goal, floor) + (1 - cfg.alpha) * dgoal[n]
         return out
+
+    def diagnostics(self) -> tuple[float, DeviceError | None]:
+        """Over the nodes evaluated so far: the Trotter error (max TVD between the product
+        formula and the ideal walk) and, for a circuit backend, the device error against the
+        exact product formula (so that the two never mix). Computed once, in numpy.
+        """
+        if self._diagnosed[0] < len(self._batches):
+            nodes = np.concatenate([b[0] for b in self._batches])
+            rows = np.concatenate([b[1] for b in self._batches])
+            values = np.concatenate([b[2] for b in self._batches])
+            product = self.model.product_formula_probabilities(rows)
+            ideal = self.model.reference_probabilities(rows)
+            trotter = float((0.5 * np.abs(product - ideal).sum(axis=1)).max())
+            device = None
+            if self.backend.runs_circuits:
+                device = DeviceError.between(values, self._values(nodes, product, None), self.graph, nodes)
+            self._diagnosed = (len(self._batches), trotter, device)
+        return self._diagnosed[1], self._diagnosed[2]
 
     def trotter_error(self) -> float:
         """Max TVD between product formula and ideal walk over the nodes evaluated so far."""
-        done, worst = self._trotter
-        if done < len(self._rows):
-            fresh = np.concatenate(self._rows[done:])
-            worst = max(worst, float(self.model.trotter_errors(fresh).max()))
-            self._trotter = (len(self._rows), worst)
-        return worst
+        return self.diagnostics()[0]
 
     def stats(self) -> CQRWStats:
+        trotter, device = self.diagnostics()
         return CQRWStats(
             **QuantumStats.backend_fields(self.backend),
-            trotter_error=self.trotter_error(),
+            trotter_error=trotter,
+            device_error=None if device is None else device.to_dict(),
             cqrw=self.config.to_dict(),
         )

@@ -9,7 +9,7 @@ import numpy as np
 
 from ..backends import Backend
 from ..models.qaoa import QAOAModel
-from .base import QuantumStats
+from .base import DeviceError, QuantumStats
 from .qaoa_parameters import OptimizedParameters
 
 __all__ = ["QAOAHeuristic", "QAOAStats"]
@@ -21,6 +21,8 @@ class QAOAStats(QuantumStats):
 
     cache: str
     """Where the parameters came from: ``hit``, ``miss``, ``off`` (no cache) or ``given``."""
+    optimized_on: str
+    """Where they were optimised: ``exact`` (the numpy model) or ``backend``."""
     optimizer_evaluations: int
     """Objective evaluations made for this plan (0 when the parameters were not optimised here)."""
     qaoa_energy: float
@@ -31,6 +33,8 @@ class QAOAStats(QuantumStats):
     """Mixer angles."""
     bound: float
     """``1 + 8 alpha``: h / d(n, g) and the path's ratio to the optimum are at most this."""
+    device_error: dict[str, float] | None
+    """``{max, mean}`` of |h_backend - h_exact| / d(n, g) over the evaluated nodes; None on exact."""
 
 
 class QAOAHeuristic:
@@ -72,6 +76,8 @@ class QAOAHeuristic:
         self.model, self.backend, self.parameters = model, backend, parameters
         self.graph, self.config = model.graph, model.config
         self.provenance = provenance
+        self._batches: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []  # (nodes, rows, h)
+        self._diagnosed: tuple[int, DeviceError | None] = (0, None)
 
     def evaluate(self, nodes: Sequence[int] | np.ndarray) -> np.ndarray:
         nodes_arr = np.asarray(nodes, dtype=np.intp)
@@ -82,16 +88,34 @@ class QAOAHeuristic:
             rows = self.model.rows(nodes_arr[todo], self.parameters.gamma, self.parameters.beta)
             z = self.backend.expectation_values(self.model.template, rows, self.model.observables).values
             out[todo] = (1 + self.config.alpha * np.abs(z).sum(axis=1)) * d[todo]
+            self._batches.append((nodes_arr[todo], rows, out[todo]))
         return out
+
+    def device_error(self) -> DeviceError | None:
+        """For a circuit backend, |h_backend - h_exact| / d(n, g) over the nodes evaluated so
+        far, h_exact from the model's numpy statevectors (microseconds a node); computed once.
+        """
+        if not self.backend.runs_circuits or not self._batches:
+            return None
+        if self._diagnosed[0] < len(self._batches):
+            nodes = np.concatenate([b[0] for b in self._batches])
+            rows = np.concatenate([b[1] for b in self._batches])
+            values = np.concatenate([b[2] for b in self._batches])
+            z = self.model.exact_z(rows)
+            exact = (1 + self.config.alpha * np.abs(z).sum(axis=1)) * self.graph.distances_to_goal(nodes)
+            self._diagnosed = (len(self._batches), DeviceError.between(values, exact, self.graph, nodes))
+        return self._diagnosed[1]
 
     def stats(self) -> QAOAStats:
         made_here = self.provenance in ("miss", "off")
         return QAOAStats(
             **QuantumStats.backend_fields(self.backend),
             cache=self.provenance,
+            optimized_on=self.config.optimize_on.value,
             optimizer_evaluations=self.parameters.evaluations if made_here else 0,
             qaoa_energy=self.parameters.energy,
             qaoa_gamma=list(self.parameters.gamma),
             qaoa_beta=list(self.parameters.beta),
             bound=self.config.bound,
+            device_error=None if (e := self.device_error()) is None else e.to_dict(),
         )

@@ -1,8 +1,10 @@
 """QAOA parameter optimisation (Alg. 1 lines 5, 33-36) and the on-disk parameter cache.
 
 ``(gamma, beta)`` are optimised once per search by minimising ``<H_P>`` of the start node
-with COBYLA from a seeded ``U(0, 2 pi)^(2p)`` point, through the chosen backend (one job per
-objective evaluation, with shots on a sampling backend), and then reused for every node.
+with COBYLA from a seeded ``U(0, 2 pi)^(2p)`` point, and then reused for every node. By
+default (``QAOAConfig.optimize_on = "exact"``) the energy is the model's numpy one
+(microseconds), so no set-up job reaches any backend; ``"backend"`` is Algorithm 1's way:
+one job per objective evaluation through the plan's backend, with its shots.
 :func:`find_parameters` is the explicit step a planner calls before it builds the heuristic:
 it reads the cache, or optimises and writes it.
 
@@ -26,8 +28,8 @@ from scipy.optimize import minimize
 
 from .._io import atomic_write_text
 from .._version import __version__
-from ..backends import Backend, default_cache_dir
-from ..models.qaoa import QAOAModel
+from ..backends import Backend, ExactBackend, default_cache_dir
+from ..models.qaoa import OptimizeOn, QAOAModel
 
 __all__ = [
     "DEFAULT_MAXITER",
@@ -85,7 +87,7 @@ def optimize_qaoa(
 
 
 def _key_fields(model: QAOAModel, backend: Backend, seed: int) -> dict[str, Any]:
-    """Everything the optimum depends on."""
+    """Everything the optimum depends on (``backend``: the one it is optimised on)."""
     g = model.graph
     return {
         "model": {"p": model.config.p, "weights": list(model.config.weights)},
@@ -175,8 +177,11 @@ def find_parameters(
     """The QAOA parameters of ``model``'s start node and where they came from.
 
     Returns ``(parameters, status)``: status ``"hit"`` (read from ``cache``), ``"miss"``
-    (optimised through ``backend`` and written to ``cache``) or ``"off"`` (no cache).
+    (optimised and written to ``cache``) or ``"off"`` (no cache). ``backend`` is used only
+    when the model's config says ``optimize_on="backend"``; else the exact model is.
     """
+    if model.config.optimize_on is OptimizeOn.EXACT:
+        backend = ExactBackend(model)
     fields = _key_fields(model, backend, seed)
     if cache is not None:
         found = cache.load(fields, model.config.p)

@@ -18,11 +18,22 @@ import numpy as np
 from qiskit import QuantumCircuit
 from qiskit.quantum_info import SparsePauliOp
 
+from .._choices import Choice
 from .._validate import check_int, check_real
 from ..circuits.qaoa import NUM_QUBITS, TERMS, qaoa_template, z_observables
 from ..graph import Graph, check_influence_defined
 
-__all__ = ["MAX_LAYERS", "QAOAConfig", "QAOAModel"]
+__all__ = ["MAX_LAYERS", "OptimizeOn", "QAOAConfig", "QAOAModel"]
+
+
+class OptimizeOn(Choice):
+    """Where the QAOA parameters are optimised (SPEC 5)."""
+
+    EXACT = "exact"
+    """COBYLA on the model's numpy energy (microseconds each): no set-up job on any backend."""
+    BACKEND = "backend"
+    """Algorithm 1's way: one job per COBYLA step through the plan's backend, with its shots."""
+
 
 MAX_LAYERS = 16
 """Largest ``p``: 16 layers are already a 4,000-gate template per node."""
@@ -38,8 +49,11 @@ class QAOAConfig:
     """Weight of the quantum term in eq 25; in [0, 10]. h <= (1 + 8 alpha) d(n, g)."""
     weights: tuple[float, float, float] = (1.0, 1.0, 1.0)
     """``(w1, w2, w3)`` of eq 16: goal distance, obstacle influence, step length; >= 0."""
+    optimize_on: OptimizeOn = OptimizeOn.EXACT
+    """Where ``(gamma, beta)`` are optimised: ``exact`` (default) or ``backend``."""
 
     def __post_init__(self) -> None:
+        object.__setattr__(self, "optimize_on", OptimizeOn.parse(self.optimize_on, "QAOAConfig.optimize_on"))
         object.__setattr__(self, "p", check_int(self.p, "QAOAConfig.p", low=1, high=MAX_LAYERS))
         object.__setattr__(self, "alpha", check_real(self.alpha, "QAOAConfig.alpha", low=0, high=10))
         try:
@@ -59,7 +73,12 @@ class QAOAConfig:
 
     def to_dict(self) -> dict[str, object]:
         """Settings for reports and cache keys."""
-        return {"p": int(self.p), "alpha": float(self.alpha), "weights": list(self.weights)}
+        return {
+            "p": int(self.p),
+            "alpha": float(self.alpha),
+            "weights": list(self.weights),
+            "optimize_on": self.optimize_on.value,
+        }
 
 
 class QAOAModel:
