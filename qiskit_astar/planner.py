@@ -215,10 +215,11 @@ PLANNERS: dict[str, Planner] = {
                     str,
                     "qaoa: optimise (gamma, beta) on exact (default) or backend",
                 ),
+                Option("synthesis", "--synthesis", str, "qaoa: exp(-i gamma H_P) as flag (default) or gray"),
             ),
-            # The 8-qubit model needs 254 CX for its diagonal at any p: p = 1 is all that can be
-            # cut. Its estimated success on current devices stays low (qiskit-astar circuits).
-            presets={"default": {}, "hardware": {"p": 1}},
+            # p = 1 and the flag synthesis of eq 15: 162 two-qubit gates on FakeFez (30-35, m = 5)
+            # against 608 for the gray synthesis; estimated success 0.53 (qiskit-astar circuits).
+            presets={"default": {}, "hardware": {"p": 1, "synthesis": "flag"}},
             setup=_qaoa_setup,
         ),
         Planner(

@@ -260,12 +260,14 @@ def test_circuits_report(capsys, tmp_path, monkeypatch):
         "qaoa",
         "--backend",
         "fake:FakeFez",
+        "--synthesis",
+        "gray",
         "--json",
         "--draw",
         str(png),
     )
     d = json.loads(out)
-    assert code == 0 and d["logical"]["qubits"] == 8 and d["logical"]["two_qubit_gates"] == 254
+    assert code == 0 and d["logical"]["qubits"] == 8 and d["logical"]["two_qubit_gates"] == 2**8 - 2
     assert d["transpiled"]["two_qubit_gates"] > 0 and d["transpiled"]["qubits"] == 8
     assert png.stat().st_size > 0
 

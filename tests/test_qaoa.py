@@ -6,7 +6,7 @@ import networkx as nx
 import numpy as np
 import pytest
 from qiskit.circuit.library import DiagonalGate
-from qiskit.quantum_info import Statevector, partial_trace
+from qiskit.quantum_info import Operator, Statevector, partial_trace
 
 from qiskit_astar import (
     SCENARIOS,
@@ -34,7 +34,7 @@ def _heuristic(graph, cache_dir, **config):
 
 @pytest.fixture(scope="module")
 def model():
-    return QAOAModel(build_graph(generate_scenario("20-30", seed=0)), QAOAConfig(p=2))
+    return QAOAModel(build_graph(generate_scenario("20-30", seed=0)), QAOAConfig(p=2, synthesis="gray"))
 
 
 GAMMA, BETA = np.array([0.8, 1.9]), np.array([0.4, 2.2])
@@ -96,7 +96,7 @@ def test_encoding_layer_gives_the_single_qubit_states_of_eq_19_21(model):
 def test_phase_layer_is_exp_minus_i_gamma_hp(model):
     """Against qiskit's DiagonalGate built straight from the cost diagonal (eq 15)."""
     node = np.array([23])
-    cfg = QAOAModel(model.graph, QAOAConfig(p=1))
+    cfg = QAOAModel(model.graph, QAOAConfig(p=1, synthesis="gray"))
     rows = cfg.rows(node, [0.9], [0.0])
     ours = Statevector(cfg.template.assign_parameters(rows[0]))
     enc = cfg.template.copy_empty_like()
@@ -272,3 +272,35 @@ def test_device_error_against_the_exact_backend(planner):
     err = np.abs(values - exact)[d > 0] / d[d > 0]
     assert noisy.stats().device_error == pytest.approx({"max": err.max(), "mean": err.mean()})
     assert err.max() > 0
+
+
+@pytest.mark.parametrize("graph", [GraphConfig(), GraphConfig(kind="grid8")], ids=["knn-m5", "grid8-m3"])
+def test_flag_and_gray_syntheses_are_one_unitary(graph):
+    """Issue 12, item 1: the same 8-qubit unitary (up to a global phase), ancillas back to |0>."""
+    g = build_graph(generate_scenario("30-35", seed=0), graph)
+    gray = QAOAModel(g, QAOAConfig(p=2, synthesis="gray"))
+    flag = QAOAModel(g, QAOAConfig(p=2, synthesis="flag"))
+    m = (gray.slots - 1).bit_length()
+    assert flag.template.num_qubits == 8 + 7 - m and gray.template.num_qubits == 8
+    for node in (g.start, 11):
+        ug = Operator(gray.template.assign_parameters(gray.rows([node], GAMMA, BETA)[0])).data
+        uf = Operator(flag.template.assign_parameters(flag.rows([node], GAMMA, BETA)[0])).data
+        assert np.abs(uf[256:, :256]).max() < 1e-12  # an input with |0> ancillas leaves them |0>
+        block = uf[:256, :256]
+        phase = np.vdot(block.ravel(), ug.ravel()) / 256
+        assert abs(abs(phase) - 1) < 1e-10
+        np.testing.assert_allclose(ug, phase * block, atol=1e-10)
+
+
+@pytest.mark.parametrize("name", sorted(SCENARIOS))
+def test_flag_and_gray_plan_alike_on_aer(name, tmp_path):
+    env = generate_scenario(name, seed=0)
+    graph = build_graph(env)
+    runs = [
+        plan(
+            env, planner="qaoa", graph=graph, backend="aer", config={"synthesis": s}, cache_dir=str(tmp_path)
+        )
+        for s in ("gray", "flag")
+    ]
+    assert runs[0].path == runs[1].path and runs[0].expansions == runs[1].expansions
+    assert runs[1].extra["device_error"]["max"] < 1e-9

@@ -69,9 +69,21 @@ class ExactBackend(Backend):
         return values
 
     def _probabilities(self, template: QuantumCircuit, rows: np.ndarray) -> Estimate:
-        return Estimate(self._call(template, rows))
+        probs = self._call(template, rows)
+        full = np.zeros((len(probs), 1 << template.num_qubits))
+        full[:, : probs.shape[1]] = probs  # ancillas past the reference's qubits are |0>
+        return Estimate(full)
 
     def _expectation_values(
         self, template: QuantumCircuit, rows: np.ndarray, observables: list[SparsePauliOp]
     ) -> Estimate:
-        return diagonal_expectations(self._call(template, rows), observables, None)
+        probs = self._call(template, rows)
+        n = int(np.log2(probs.shape[1]))
+        mine = []
+        for k, obs in enumerate(observables):  # drop the ancilla qubits, where each term is I
+            if (obs.paulis.x[:, n:] | obs.paulis.z[:, n:]).any():
+                raise BackendError(f"observable {k} acts on a qubit the model's reference does not hold.")
+            mine.append(
+                SparsePauliOp(obs.paulis.delete(list(range(n, obs.num_qubits)), qubit=True), obs.coeffs)
+            )
+        return diagonal_expectations(probs, mine, None)

@@ -17,66 +17,135 @@ from collections.abc import Sequence
 
 from qiskit import QuantumCircuit
 from qiskit.circuit import ParameterVector
+from qiskit.circuit.library import RCCXGate
 from qiskit.quantum_info import SparsePauliOp
 
-__all__ = ["NUM_QUBITS", "TERMS", "qaoa_template", "z_observables"]
+from .._choices import Choice
+
+__all__ = [
+    "NUM_QUBITS",
+    "TERMS",
+    "Synthesis",
+    "index_qubits",
+    "phase_terms",
+    "qaoa_template",
+    "uses_flag",
+    "z_observables",
+]
 
 NUM_QUBITS = 8
 """Register size of SPEC 5 (eq 18)."""
 
 TERMS = (1 << NUM_QUBITS) - 1
-"""Non-identity Z-strings of the 8-qubit diagonal: phase parameters per layer."""
+"""Non-identity Z-strings of the 8-qubit diagonal: phase parameters per layer (gray)."""
 
 
-def _diagonal_phases(qc: QuantumCircuit, phase: Sequence) -> None:
-    """Apply ``prod_S exp(-i phase[S-1]/2 Z_S)`` over all 255 masks S, Gray-code style.
+class Synthesis(Choice):
+    """Two exact syntheses of ``exp(-i gamma H_P)`` (SPEC 5)."""
+
+    GRAY = "gray"
+    """All 255 Z-strings of the 8-qubit diagonal in Gray-code order: 254 CX per layer."""
+    FLAG = "flag"
+    """``H_P = 1 - F (x) D'``: the projector F of the unused index bits onto |0...0> computed
+    into an ancilla flag, the m-qubit diagonal D' on the index qubits plus the flag, uncomputed
+    (74 CX per layer for m = 5; 8 + 7 - m qubits)."""
+
+
+def index_qubits(slots: int) -> int:
+    """M = ceil(log2(slots)): the qubits that hold a neighbour's slot."""
+    return max(0, (int(slots) - 1).bit_length())
+
+
+def uses_flag(synthesis: Synthesis | str, slots: int) -> bool:
+    """Whether the flag synthesis applies: it needs at least two unused index bits (m <= 6);
+    with more neighbours the template falls back to the gray synthesis.
+    """
+    return Synthesis.parse(synthesis, "synthesis") is Synthesis.FLAG and index_qubits(slots) <= NUM_QUBITS - 2
+
+
+def phase_terms(synthesis: Synthesis | str, slots: int) -> int:
+    """Phase parameters per layer: 255 for gray, ``2**(m + 1) - 1`` for flag."""
+    return (1 << (index_qubits(slots) + 1)) - 1 if uses_flag(synthesis, slots) else TERMS
+
+
+def _diagonal_phases(qc: QuantumCircuit, phase: Sequence, qubits: Sequence[int]) -> None:
+    """Apply ``prod_S exp(-i phase[S-1]/2 Z_S)`` over all masks S of ``qubits``, Gray-code style.
 
     Masks are grouped by their highest qubit t; walking the lower bits in Gray-code order
     keeps the parity of ``{t} u T`` on qubit t with one CX per step, so the whole diagonal
     costs 2**n - 2 CX gates instead of a CX ladder per term.
     """
-    for t in range(NUM_QUBITS):
-        qc.rz(phase[(1 << t) - 1], t)
+    for t in range(len(qubits)):
+        qc.rz(phase[(1 << t) - 1], qubits[t])
         if t == 0:
             continue
         for i in range(1, 1 << t):
             flip = (i & -i).bit_length() - 1  # the bit that changes between Gray codes i-1, i
-            qc.cx(flip, t)
+            qc.cx(qubits[flip], qubits[t])
             mask = (i ^ (i >> 1)) | (1 << t)
-            qc.rz(phase[mask - 1], t)
-        qc.cx(t - 1, t)  # the last Gray code is 1 << (t-1): undo it
+            qc.rz(phase[mask - 1], qubits[t])
+        qc.cx(qubits[t - 1], qubits[t])  # the last Gray code is 1 << (t-1): undo it
 
 
-def qaoa_template(p: int, slots: int) -> QuantumCircuit:
+def _flag_layer(qc: QuantumCircuit, phase: Sequence, m: int) -> None:
+    """``exp(i gamma F (x) D')`` (= ``exp(-i gamma H_P)`` up to a global phase): the AND of the
+    negated unused index bits q_m..q7 into the last ancilla by an RCCX chain, the diagonal on
+    q0..q_{m-1} plus that flag, and the chain undone, so every ancilla returns to |0>.
+    """
+    high = list(range(m, NUM_QUBITS))
+    anc = list(range(NUM_QUBITS, NUM_QUBITS + len(high) - 1))
+    chain = [(high[0], high[1], anc[0])] + [(anc[i - 1], high[i + 1], anc[i]) for i in range(1, len(anc))]
+    qc.x(high)
+    for a, b, t in chain:
+        qc.rccx(a, b, t)
+    _diagonal_phases(qc, phase, [*range(m), anc[-1]])
+    for a, b, t in reversed(chain):
+        qc.append(RCCXGate().inverse(), [a, b, t])
+    qc.x(high)
+
+
+def qaoa_template(p: int, slots: int, synthesis: Synthesis | str = Synthesis.GRAY) -> QuantumCircuit:
     """The parametric QAOA circuit for ``p`` layers (no measurement).
 
-    Parameters: ``enc[0..7]`` (encoding angles of eq 19-21), ``phase[l*255 + S-1]`` (the
-    angle of ``Z_S`` in layer ``l``: ``2 gamma_l h_S``, computed per node by
-    :meth:`qiskit_astar.models.qaoa.QAOAModel.rows`) and ``beta[0..p-1]``. The circuit is the
-    same for every slot count; ``slots`` is checked and recorded in its name.
+    Parameters: ``enc[0..7]`` (encoding angles of eq 19-21), ``phase[l*T + S-1]`` (the angle of
+    the Z-string ``S`` in layer ``l``, computed per node by
+    :meth:`qiskit_astar.models.qaoa.QAOAModel.rows`; ``T`` = :func:`phase_terms`) and
+    ``beta[0..p-1]``. The gray circuit is the same for every slot count; the flag circuit
+    has ``7 - m`` ancillas after the eight model qubits, all returned to |0>.
 
     Example:
         >>> qc = qaoa_template(1, 8)
         >>> qc.num_qubits, qc.num_parameters, qc.count_ops()["cx"]
         (8, 264, 254)
+        >>> flag = qaoa_template(1, 32, "flag")  # m = 5: 2 ancillas
+        >>> flag.num_qubits, flag.num_parameters, flag.count_ops()["cx"]
+        (10, 72, 62)
 
     """
     if not 1 <= slots <= 1 << NUM_QUBITS:
         raise ValueError(f"slots must be in [1, {1 << NUM_QUBITS}], got {slots}.")
+    flag = uses_flag(synthesis, slots)
+    m = index_qubits(slots)
+    terms = phase_terms(synthesis, slots)
     enc = ParameterVector("enc", NUM_QUBITS)
-    phase = ParameterVector("phase", p * TERMS)
+    phase = ParameterVector("phase", p * terms)
     beta = ParameterVector("beta", p)
-    qc = QuantumCircuit(NUM_QUBITS, name=f"qaoa_p{p}_k{slots}")
+    ancillas = NUM_QUBITS - m - 1 if flag else 0
+    qc = QuantumCircuit(NUM_QUBITS + ancillas, name=f"qaoa_p{p}_k{slots}" + ("_flag" if flag else ""))
     # eq 19-21: q0 RY, q1 RX (x); q2 RY, q3 RX (y); q4 RY, q5 RZ (direction); q6 RY, q7 RZ (distance)
     for q, gate in enumerate((qc.ry, qc.rx, qc.ry, qc.rx, qc.ry, qc.rz, qc.ry, qc.rz)):
         gate(enc[q], q)
     for layer in range(p):
-        _diagonal_phases(qc, phase[layer * TERMS : (layer + 1) * TERMS])  # exp(-i gamma H_P)
+        angles = phase[layer * terms : (layer + 1) * terms]
+        if flag:
+            _flag_layer(qc, angles, m)
+        else:
+            _diagonal_phases(qc, angles, range(NUM_QUBITS))  # exp(-i gamma H_P)
         for q in range(NUM_QUBITS):
             qc.rx(2 * beta[layer], q)  # exp(-i beta X_q)
     return qc
 
 
-def z_observables() -> list[SparsePauliOp]:
-    """``Z_j`` on each of the eight qubits (eq 24)."""
-    return [SparsePauliOp.from_sparse_list([("Z", [j], 1.0)], NUM_QUBITS) for j in range(NUM_QUBITS)]
+def z_observables(num_qubits: int = NUM_QUBITS) -> list[SparsePauliOp]:
+    """``Z_j`` on each of the eight model qubits (eq 24), in a register of ``num_qubits``."""
+    return [SparsePauliOp.from_sparse_list([("Z", [j], 1.0)], num_qubits) for j in range(NUM_QUBITS)]

@@ -20,7 +20,15 @@ from qiskit.quantum_info import SparsePauliOp
 
 from .._choices import Choice
 from .._validate import check_int, check_real
-from ..circuits.qaoa import NUM_QUBITS, TERMS, qaoa_template, z_observables
+from ..circuits.qaoa import (
+    NUM_QUBITS,
+    Synthesis,
+    index_qubits,
+    phase_terms,
+    qaoa_template,
+    uses_flag,
+    z_observables,
+)
 from ..graph import Graph, check_influence_defined
 
 __all__ = ["MAX_LAYERS", "OptimizeOn", "QAOAConfig", "QAOAModel"]
@@ -51,8 +59,13 @@ class QAOAConfig:
     """``(w1, w2, w3)`` of eq 16: goal distance, obstacle influence, step length; >= 0."""
     optimize_on: OptimizeOn = OptimizeOn.EXACT
     """Where ``(gamma, beta)`` are optimised: ``exact`` (default) or ``backend``."""
+    synthesis: Synthesis = Synthesis.FLAG
+    """How ``exp(-i gamma H_P)`` is built: ``flag`` (default: fewer gates, 7 - m ancillas; 1.3-1.6x
+    faster on Aer on 30-35) or ``gray`` (8 qubits); the same unitary on the model qubits, so the
+    same heuristic values."""
 
     def __post_init__(self) -> None:
+        object.__setattr__(self, "synthesis", Synthesis.parse(self.synthesis, "QAOAConfig.synthesis"))
         object.__setattr__(self, "optimize_on", OptimizeOn.parse(self.optimize_on, "QAOAConfig.optimize_on"))
         object.__setattr__(self, "p", check_int(self.p, "QAOAConfig.p", low=1, high=MAX_LAYERS))
         object.__setattr__(self, "alpha", check_real(self.alpha, "QAOAConfig.alpha", low=0, high=10))
@@ -78,6 +91,7 @@ class QAOAConfig:
             "alpha": float(self.alpha),
             "weights": list(self.weights),
             "optimize_on": self.optimize_on.value,
+            "synthesis": self.synthesis.value,
         }
 
 
@@ -105,12 +119,20 @@ class QAOAModel:
     @cached_property
     def template(self) -> QuantumCircuit:
         """The one parametric circuit for this graph."""
-        return qaoa_template(self.config.p, self.slots)
+        return qaoa_template(self.config.p, self.slots, self.config.synthesis)
 
     @cached_property
     def observables(self) -> list[SparsePauliOp]:
-        """The eight ``Z_j``."""
-        return z_observables()
+        """The eight ``Z_j`` of the model qubits (identity on the flag synthesis' ancillas)."""
+        return z_observables(self.template.num_qubits)
+
+    @property
+    def _flag(self) -> bool:
+        return uses_flag(self.config.synthesis, self.slots)
+
+    @property
+    def _terms(self) -> int:
+        return phase_terms(self.config.synthesis, self.slots)
 
     def circuit_diagnostics(self) -> dict[str, float]:
         """What the template's numbers leave out: nothing (the QAOA circuit is exact)."""
@@ -161,14 +183,23 @@ class QAOAModel:
     ) -> np.ndarray:
         """Parameter rows ``(N, P)`` in the order of ``template.parameters``.
 
-        The phase of ``Z_S`` in layer l is ``2 gamma_l h_S`` with ``h = W diag / 256`` the
-        Walsh-Hadamard transform of the cost diagonal (``h_0``, a global phase, is dropped).
+        Gray: the phase of ``Z_S`` in layer l is ``2 gamma_l h_S`` with ``h = W diag / 256``
+        the Walsh-Hadamard transform of the cost diagonal (``h_0``, a global phase, is
+        dropped). Flag: with ``d'_A`` the Walsh coefficients of ``D' = 1 - c`` on the m index
+        qubits, ``Z_A`` gets ``-gamma_l d'_A`` and ``Z_A Z_flag`` gets ``+gamma_l d'_A``.
         """
         nodes = np.asarray(nodes, dtype=np.intp)
         gamma = np.asarray(gamma, dtype=float).reshape(self.config.p)
         beta = np.asarray(beta, dtype=float).reshape(self.config.p)
-        h = self.cost_diagonals(nodes) @ _walsh() / (1 << NUM_QUBITS)
-        phases = np.concatenate([2 * gl * h[:, 1:] for gl in gamma], axis=1)
+        if self._flag:
+            m = index_qubits(self.slots)
+            dprime = 1 - self.cost_diagonals(nodes)[:, : 1 << m]
+            coeff = dprime @ _walsh(m) / (1 << m)  # d'_A, A over the index qubits
+            per_layer = np.concatenate((-coeff[:, 1:], coeff), axis=1)  # masks A (A != 0), then A | flag
+            phases = np.concatenate([gl * per_layer for gl in gamma], axis=1)
+        else:
+            h = self.cost_diagonals(nodes) @ _walsh() / (1 << NUM_QUBITS)
+            phases = np.concatenate([2 * gl * h[:, 1:] for gl in gamma], axis=1)
         columns = {
             "enc": self.encoding_angles(nodes),
             "phase": phases,
@@ -179,7 +210,7 @@ class QAOAModel:
     # ---------------------------------------------------------------- numpy formulation
     def _split(self, rows: np.ndarray) -> dict[str, np.ndarray]:
         names = {(p.vector.name, p.index): k for k, p in enumerate(self.template.parameters)}
-        sizes = {"enc": NUM_QUBITS, "phase": self.config.p * TERMS, "beta": self.config.p}
+        sizes = {"enc": NUM_QUBITS, "phase": self.config.p * self._terms, "beta": self.config.p}
         return {key: rows[:, [names[(key, i)] for i in range(n)]] for key, n in sizes.items()}
 
     def statevectors(self, rows: np.ndarray) -> np.ndarray:
@@ -200,10 +231,11 @@ class QAOAModel:
         psi = single[:, NUM_QUBITS - 1]
         for q in range(NUM_QUBITS - 2, -1, -1):  # qubit 0 is the least significant index bit
             psi = (psi[:, :, None] * single[:, q, None, :]).reshape(n, -1)
-        walsh = _walsh()[:, 1:]
+        walsh, states = self._phase_basis()
+        terms = self._terms
         for layer in range(self.config.p):
-            angles = phase[:, layer * TERMS : (layer + 1) * TERMS]
-            psi = psi * np.exp(-0.5j * angles @ walsh.T)  # prod_S exp(-i angle_S / 2 Z_S)
+            angles = phase[:, layer * terms : (layer + 1) * terms]
+            psi = psi * np.exp(-0.5j * (angles @ walsh.T)[:, states])  # prod_S exp(-i angle_S / 2 Z_S)
             cb, sb = np.cos(beta[:, layer]), np.sin(beta[:, layer])
             t = psi.reshape((n,) + (2,) * NUM_QUBITS)
             shape = (n,) + (1,) * (NUM_QUBITS - 1)
@@ -213,6 +245,18 @@ class QAOAModel:
                 t = np.stack((cbs * a0 - 1j * sbs * a1, cbs * a1 - 1j * sbs * a0), axis=axis)
             psi = t.reshape(n, -1)
         return psi
+
+    def _phase_basis(self) -> tuple[np.ndarray, np.ndarray]:
+        """The Z-string eigenvalues the phases multiply, and for each of the 256 model states
+        the basis state of the register they act on (gray: itself; flag: its m index bits and
+        the flag, set when q_m..q7 are all 0).
+        """
+        x = np.arange(1 << NUM_QUBITS)
+        if not self._flag:
+            return _walsh()[:, 1:], x
+        m = index_qubits(self.slots)
+        flag = (x >> m) == 0
+        return _walsh(m + 1)[:, 1:], (x & ((1 << m) - 1)) | (flag.astype(int) << m)
 
     def reference_probabilities(self, rows: np.ndarray) -> np.ndarray:
         """``(N, 256)`` basis-state probabilities of the template's rows (the exact backend)."""
@@ -225,11 +269,14 @@ class QAOAModel:
         return probs @ signs
 
     def energy(self, probs: np.ndarray, nodes: np.ndarray) -> np.ndarray:
-        """``<H_P>`` per node from basis-state probabilities (eq 22)."""
+        """``<H_P>`` per node from basis-state probabilities (eq 22); the flag synthesis'
+        ancillas (the high bits) are |0>, so the first 256 states hold all the weight.
+        """
+        probs = np.asarray(probs)[:, : 1 << NUM_QUBITS]
         return np.sum(probs * self.cost_diagonals(np.asarray(nodes, dtype=np.intp)), axis=1)
 
 
-def _walsh() -> np.ndarray:
+def _walsh(bits: int = NUM_QUBITS) -> np.ndarray:
     """``W[i, S] = (-1)^popcount(i & S)``: the eigenvalue of ``Z_S`` on basis state i."""
-    idx = np.arange(1 << NUM_QUBITS)
+    idx = np.arange(1 << bits)
     return 1 - 2 * (np.bitwise_count(idx[:, None] & idx[None, :]) & 1).astype(float)
