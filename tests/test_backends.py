@@ -260,7 +260,8 @@ def test_backends_without_credentials(tmp_path):
     proc = _cli(tmp_path, "backends", "--json")
     assert proc.returncode == 0
     ibm = [b for b in json.loads(proc.stdout) if b["name"].startswith("ibm")][0]
-    assert ibm["available"] is False and ibm["detail"] == "no credentials found"
+    assert ibm["available"] is False and ibm["detail"].startswith("no credentials found; qiskit-ibm-runtime ")
+    assert "(supported: 0.50-0.51)" in ibm["detail"]
     env = {k: v for k, v in os.environ.items() if not k.startswith("QISKIT_IBM")}
     env["HOME"] = str(tmp_path)
     code = (
@@ -301,6 +302,7 @@ def test_token_never_appears(tmp_path):
         assert TOKEN.encode() not in path.read_bytes()
 
 
+@pytest.mark.filterwarnings("error::DeprecationWarning:qiskit_astar")
 def test_ibm_code_path_through_local_testing_mode():
     from qiskit_ibm_runtime.fake_provider import FakeManilaV2
 

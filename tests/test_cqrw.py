@@ -148,9 +148,11 @@ def test_template_shape():
 
 def test_trotter_error_is_computed_once_per_plan_not_per_batch(model, monkeypatch):
     calls = []
-    real = CQRWModel.trotter_errors
+    real = CQRWModel.product_formula_probabilities
     monkeypatch.setattr(
-        CQRWModel, "trotter_errors", lambda self, rows: calls.append(len(rows)) or real(self, rows)
+        CQRWModel,
+        "product_formula_probabilities",
+        lambda self, rows: calls.append(len(rows)) or real(self, rows),
     )
     h = CQRWHeuristic(model, ExactBackend(model))
     for chunk in np.array_split(np.arange(60), 6):  # six batches, as lazy A* makes them

@@ -44,7 +44,7 @@ def test_eager_plan_on_fake_fez_is_one_isa_job(tiny):
         qubits = tuple(isa.find_bit(q).index for q in inst.qubits)
         assert target.instruction_supported(inst.operation.name, qubits)
     assert r.length >= r.optimal_length - 1e-9
-    assert r.extra["backend_settings"]["mitigation_applied"] is False
+    assert r.extra["backend_settings"]["mitigation_applied"] is False  # none was asked for
 
 
 def test_failed_second_of_three_jobs_then_resume(tiny, tmp_path):
@@ -166,30 +166,32 @@ def test_job_plan_estimate_from_device_timing(tiny):
         cqrw.job_plan(graph, cqrw.make_config(), get_backend("aer"))
 
 
-def test_mitigation_reported_not_applied_on_fake(capsys):
-    code = main(
-        [
-            "plan",
-            "--scenario",
-            "20-17",
-            "--planner",
-            "cqrw",
-            "--preset",
-            "hardware",
-            "--backend",
-            "fake:FakeManilaV2",
-            "--shots",
-            "100",
-            "--twirling",
-            "--dd",
-            "XY4",
-            "--json",
-        ]
-    )
-    d = json.loads(capsys.readouterr().out)
-    assert code == 0
+@pytest.mark.filterwarnings("error::DeprecationWarning:qiskit_astar")
+def test_twirled_plan_on_a_fake_device_takes_the_shots_it_returns(capsys):
+    """Issue 12, item 4: with twirling the service returns randomizations x shots per
+    randomization (1024 for 1000); the old code reshaped with the requested count and failed."""
+    argv = [
+        "plan",
+        "--scenario",
+        "20-17",
+        "--planner",
+        "cqrw",
+        "--preset",
+        "hardware",
+        "--backend",
+        "fake:FakeManilaV2",
+    ]
+    code = main([*argv, "--shots", "1000", "--twirling", "--dd", "XY4", "--schedule", "eager", "--json"])
+    out, err = capsys.readouterr()
+    d = json.loads(out)
+    assert code == 0, err
     assert d["backend_settings"]["mitigation"] == {"twirling": True, "dd": "XY4"}
-    assert d["backend_settings"]["mitigation_applied"] is False
+    assert d["backend_settings"]["mitigation_applied"] is True
+    per_row = d["shots"] / d["circuits"]
+    assert per_row >= 1000 and per_row == int(per_row)  # what came back, not what was asked
+    assert d["device_error"]["mean"] < 0.5
+    code = main([*argv, "--resilience-level", "1"])
+    assert code == 2 and "--resilience-level is an Estimator option" in capsys.readouterr().err
 
 
 def test_run_dir_needs_resume(tmp_path, capsys):

@@ -1,11 +1,14 @@
 """IBM targets: ``fake:NAME`` (qiskit-ibm-runtime local testing mode) and ``ibm[:NAME]``.
 
 Both transpile the template to the device's ISA once (``generate_preset_pass_manager``),
-map observables with ``apply_layout``, and run through qiskit-ibm-runtime's ``SamplerV2`` /
-``EstimatorV2``. A fake device runs locally on Aer with the device's noise model (slow: keep
-sizes tiny); mitigation options are reported as not applied there, since local testing mode
-ignores them. ``ibm`` runs on IBM Quantum in Batch mode (or a Session) and needs credentials:
-``QISKIT_IBM_TOKEN`` in the environment or a saved account. They are checked offline and the
+map observables with ``apply_layout``, and run through qiskit-ibm-runtime's client-side
+primitives (``executor_sampler.Sampler``, ``executor_estimator.Estimator``, since 0.50; the
+older ``SamplerV2`` / ``EstimatorV2`` are deprecated). Shot counts are read from the returned
+bits: with twirling the service returns randomizations x shots per randomization. A fake
+device runs locally on Aer with the device's noise model (keep sizes small); twirling and
+dynamical decoupling apply there as on hardware. ``ibm`` runs on IBM Quantum in Batch mode
+(or a Session) and needs credentials: ``QISKIT_IBM_TOKEN`` in the environment or a saved
+account. They are checked offline and the
 token is never printed, logged, cached or stored in results.
 """
 
@@ -26,12 +29,16 @@ from .base import Backend, Estimate, bind_columns
 from .sampling import MAX_SHOTS, SampledExpectations, sampled_estimate
 
 __all__ = [
+    "DD_SEQUENCES",
     "FakeDeviceBackend",
     "IBMBackend",
     "credentials_source",
     "fake_device",
     "fake_device_names",
 ]
+
+DD_SEQUENCES = ("XX", "XpXm", "XY4")
+"""Dynamical-decoupling sequences of qiskit-ibm-runtime."""
 
 HOW_TO_CONFIGURE = (
     "set QISKIT_IBM_TOKEN (and QISKIT_IBM_INSTANCE) in the environment, or save an account once "
@@ -91,10 +98,22 @@ def fake_device(name: str) -> Any:
 class _RuntimeBackend(Backend):
     """ISA transpilation and runtime primitives on a ``BackendV2`` device."""
 
-    def __init__(self, *, shots: int, optimization_level: int, seed: int | None, **kwargs: Any) -> None:
+    def __init__(
+        self,
+        *,
+        shots: int,
+        optimization_level: int,
+        seed: int | None,
+        twirling: bool = False,
+        dd: str | None = None,
+        **kwargs: Any,
+    ) -> None:
         super().__init__(**kwargs)
         self.shots = check_int(shots, "shots", low=1, high=MAX_SHOTS)
         self.optimization_level = check_int(optimization_level, "optimization_level", low=0, high=3)
+        if dd is not None and dd not in DD_SEQUENCES:
+            raise ValueError(f"dd must be one of {', '.join(DD_SEQUENCES)}, got {dd!r}.")
+        self.twirling, self.dd = twirling, dd
         self.seed = seed
 
     @property
@@ -132,10 +151,23 @@ class _RuntimeBackend(Backend):
     def _mode(self) -> Any:
         return self.device
 
-    def _sampler(self) -> Any:
-        from qiskit_ibm_runtime import SamplerV2
+    def _options(self, primitive: Any) -> Any:
+        """Twirling, dynamical decoupling and the simulator seed on a primitive's options."""
+        opts = primitive.options
+        if self.twirling:
+            opts.twirling.enable_gates = True
+            opts.twirling.enable_measure = True
+        if self.dd:
+            opts.dynamical_decoupling.enable = True
+            opts.dynamical_decoupling.sequence_type = self.dd
+        if self.seed is not None:
+            opts.simulator.seed_simulator = self.seed
+        return primitive
 
-        sampler = SamplerV2(mode=self._mode())
+    def _sampler(self) -> Any:
+        from qiskit_ibm_runtime.executor_sampler import Sampler
+
+        sampler = self._options(Sampler(mode=self._mode()))
         sampler.options.default_shots = self.shots
         return sampler
 
@@ -175,23 +207,26 @@ class FakeDeviceBackend(SampledExpectations, _RuntimeBackend):
         shots: int = 1024,
         optimization_level: int = 2,
         seed: int | None = 0,
-        mitigation: dict[str, Any] | None = None,
+        twirling: bool = False,
+        dd: str | None = None,
+        resilience_level: int | None = None,
         **kwargs: Any,
     ) -> None:
-        super().__init__(shots=shots, optimization_level=optimization_level, seed=seed, **kwargs)
+        if resilience_level is not None:
+            raise ValueError(
+                "--resilience-level is an Estimator option, and fake:NAME estimates from sampler "
+                "bitstrings (the client-side Estimator simulates every qubit of the device); use "
+                "--twirling / --dd here, or ibm[:NAME] for resilience."
+            )
+        super().__init__(
+            shots=shots, optimization_level=optimization_level, seed=seed, twirling=twirling, dd=dd, **kwargs
+        )
         self._device = fake_device(device) if isinstance(device, str) else device
         self.name = f"fake:{type(self._device).__name__}"
-        self.mitigation = {k: v for k, v in (mitigation or {}).items() if v not in (None, False)}
 
     @property
     def device(self) -> Any:
         return self._device
-
-    def _sampler(self) -> Any:
-        sampler = super()._sampler()
-        if self.seed is not None:
-            sampler.options.simulator.seed_simulator = self.seed
-        return sampler
 
     def describe(self) -> dict[str, Any]:
         return {
@@ -199,8 +234,8 @@ class FakeDeviceBackend(SampledExpectations, _RuntimeBackend):
             "device": self._device.name,
             "num_qubits": self._device.num_qubits,
             "optimization_level": self.optimization_level,
-            "mitigation": self.mitigation,
-            "mitigation_applied": False,
+            "mitigation": {k: v for k, v in {"twirling": self.twirling, "dd": self.dd}.items() if v},
+            "mitigation_applied": bool(self.twirling or self.dd),
         }
 
 
@@ -227,15 +262,15 @@ class IBMBackend(_RuntimeBackend):
         min_qubits: int = 8,
         **kwargs: Any,
     ) -> None:
-        super().__init__(shots=shots, optimization_level=optimization_level, seed=seed, **kwargs)
+        super().__init__(
+            shots=shots, optimization_level=optimization_level, seed=seed, twirling=twirling, dd=dd, **kwargs
+        )
         if resilience_level not in (None, 0, 1, 2):
             raise ValueError(f"resilience_level must be 0, 1 or 2, got {resilience_level!r}.")
         if device is None and credentials_source() is None:
             raise BackendError(f"ibm: no IBM Quantum credentials found; {HOW_TO_CONFIGURE}.")
         self.device_name = device_name
         self.resilience_level = resilience_level
-        self.twirling = twirling
-        self.dd = dd
         self.session = session
         self.min_qubits = min_qubits
         self._device = device
@@ -286,30 +321,15 @@ class IBMBackend(_RuntimeBackend):
             self._batch.close()
             self._batch = None
 
-    def _options(self, primitive: Any) -> Any:
-        opts = primitive.options
-        if self.twirling:
-            opts.twirling.enable_gates = True
-            opts.twirling.enable_measure = True
-        if self.dd:
-            opts.dynamical_decoupling.enable = True
-            opts.dynamical_decoupling.sequence_type = self.dd
-        if self.seed is not None and hasattr(opts, "simulator"):
-            opts.simulator.seed_simulator = self.seed
-        return primitive
-
-    def _sampler(self) -> Any:
-        return self._options(super()._sampler())
-
     def _expectation_values(
         self, template: QuantumCircuit, rows: np.ndarray, observables: list[SparsePauliOp]
     ) -> Estimate:
-        from qiskit_ibm_runtime import EstimatorV2
+        from qiskit_ibm_runtime.executor_estimator import Estimator
 
         isa = self.transpiled(template)
         values = bind_columns(template, isa, rows)
         mapped = [obs.apply_layout(isa.layout) for obs in observables]
-        estimator = self._options(EstimatorV2(mode=self._mode()))
+        estimator = self._options(Estimator(mode=self._mode()))
         estimator.options.default_shots = self.shots
         if self.resilience_level is not None:
             estimator.options.resilience_level = self.resilience_level

@@ -26,9 +26,12 @@ from .checkpoint import JobCheckpoints
 from .exact import ExactBackend, Reference
 from .sampling import MAX_SHOTS
 
-__all__ = ["BACKEND_NAMES", "BackendConfig", "available_backends", "get_backend"]
+__all__ = ["BACKEND_NAMES", "RUNTIME_SUPPORTED", "BackendConfig", "available_backends", "get_backend"]
 
 BACKEND_NAMES = "exact, aer, aer-shots, fake:NAME (e.g. fake:FakeFez), ibm or ibm:NAME"
+
+RUNTIME_SUPPORTED = "0.50-0.51"
+"""qiskit-ibm-runtime versions the fake and ibm backends are tested with (client-side primitives)."""
 
 DEFAULT_SHOTS = 1024
 """Shots per row on a sampling backend when none are given."""
@@ -164,7 +167,9 @@ def get_backend(
             shots=shots or DEFAULT_SHOTS,
             seed=c.seed,
             optimization_level=c.optimization_level,
-            mitigation={"resilience_level": c.resilience_level, "twirling": c.twirling, "dd": c.dd},
+            resilience_level=c.resilience_level,
+            twirling=c.twirling,
+            dd=c.dd,
             **common,
         )
     return IBMBackend(
@@ -182,6 +187,8 @@ def get_backend(
 
 def available_backends() -> list[dict[str, Any]]:
     """Each backend kind with whether it can run here and, if not, why (no network calls)."""
+    from importlib.metadata import version
+
     from qiskit_aer import AerSimulator
 
     from .ibm import credentials_source, fake_device_names  # qiskit-ibm-runtime, as above
@@ -189,6 +196,7 @@ def available_backends() -> list[dict[str, Any]]:
     devices = AerSimulator().available_devices()
     fakes = [n for n in fake_device_names() if "V2" not in n]
     creds = credentials_source()
+    runtime = f"qiskit-ibm-runtime {version('qiskit-ibm-runtime')} (supported: {RUNTIME_SUPPORTED})"
     return [
         {"name": "exact", "available": True, "detail": "numpy/scipy reference, no circuits"},
         {"name": "aer", "available": True, "detail": f"Aer statevector on {', '.join(devices)}"},
@@ -196,11 +204,11 @@ def available_backends() -> list[dict[str, Any]]:
         {
             "name": "fake:NAME",
             "available": True,
-            "detail": f"{len(fakes)} fake devices, e.g. {', '.join(fakes[:4])}",
+            "detail": f"{len(fakes)} fake devices, e.g. {', '.join(fakes[:4])}; {runtime}",
         },
         {
             "name": "ibm[:NAME]",
             "available": creds is not None,
-            "detail": f"credentials from {creds}" if creds else "no credentials found",
+            "detail": (f"credentials from {creds}" if creds else "no credentials found") + f"; {runtime}",
         },
     ]

@@ -293,12 +293,20 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
         planners=tuple(_names(args.planners, "planners")),
         backend=_backend_config(args),
         cache_dir=args.cache_dir,
+        preset=args.preset,
+        schedule=args.schedule,
+        batch_rows=args.batch_rows,
     )
     quantum = [get_planner(p) for p in settings.planners if get_planner(p).quantum]
     if args.backend.startswith("ibm") and quantum:
         graph = build_graph(generate_scenario(scenarios[-1], seed=0))
         with get_backend(settings.backend) as backend:
-            plans = [s.job_plan(graph, s.make_config(), backend) for s in quantum]
+            plans = [
+                s.job_plan(
+                    graph, s.make_config(args.preset), backend, schedule=args.schedule or s.default_schedule
+                )
+                for s in quantum
+            ]
         _confirm_submission(plans, args, repeat=len(settings.cells()))
     cells = reproduce(
         settings,

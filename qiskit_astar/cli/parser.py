@@ -183,6 +183,13 @@ def build_parser() -> argparse.ArgumentParser:
     rp.add_argument("--seeds", type=_int(1, 10_000), default=1, help="seeds per scenario (default 1)")
     rp.add_argument("--scenarios", default=",".join(SCENARIOS), help="comma-separated names")
     rp.add_argument("--planners", default="influence,euclidean,qaoa,cqrw")
+    rp.add_argument(
+        "--preset",
+        choices=sorted({name for spec in PLANNERS.values() for name in spec.presets}),
+        default="default",
+        help="settings of the quantum planners (hardware: small ISA circuits)",
+    )
+    _add_schedule_options(rp)
     _add_backend_options(rp)
     rp.add_argument("--jobs", type=_int(1, 256), default=1, help="parallel processes (default 1)")
     rp.add_argument("--out", metavar="DIR", help="write cells, CSV, JSON, Markdown and figures")

@@ -32,7 +32,7 @@ from ..io.geojson import environment_to_geojson
 from ..planner import get_planner, plan
 from ..result import references
 from ..scenarios import SCENARIOS, generate_scenario
-from ..search import astar
+from ..search import DEFAULT_BATCH_ROWS, Schedule, astar
 
 __all__ = [
     "PAPER_PLANNERS",
@@ -62,6 +62,12 @@ class ReproductionSettings:
     """Backend of the quantum planners (a name is turned into a BackendConfig)."""
     cache_dir: str | None = None
     """Cache folder (transpiled templates, QAOA parameters)."""
+    preset: str = "default"
+    """Settings of the quantum planners (``hardware``: small ISA circuits)."""
+    schedule: str | None = None
+    """The search's schedule (None: each planner's default)."""
+    batch_rows: int = DEFAULT_BATCH_ROWS
+    """Rows of a frontier batch."""
 
     def __post_init__(self) -> None:
         if isinstance(self.backend, str):
@@ -79,7 +85,9 @@ class ReproductionSettings:
             if name not in SCENARIOS:
                 raise ValueError(f"unknown scenario {name!r}; choose one of {', '.join(SCENARIOS)}.")
         for name in self.planners:
-            get_planner(name)
+            get_planner(name).make_config(self.preset) if get_planner(name).quantum else None
+        if self.schedule is not None:
+            Schedule.parse(self.schedule, "ReproductionSettings.schedule")
 
     def cells(self) -> list[tuple[str, int]]:
         """(scenario, seed) pairs, in the order of the report."""
@@ -89,8 +97,8 @@ class ReproductionSettings:
         """What a cell of this run records about how it was made (compared on resume)."""
         planners = {}
         for name in self.planners:
-            config = get_planner(name).make_config()
-            planners[name] = None if config is None else config.to_dict()
+            spec = get_planner(name)
+            planners[name] = spec.make_config(self.preset).to_dict() if spec.quantum else None
         backend = {
             k: v for k, v in self.backend.to_dict().items() if k not in ("cache_dir", "checkpoint_dir")
         }
@@ -98,6 +106,8 @@ class ReproductionSettings:
         return {
             "scenario": scenario,
             "seed": seed,
+            "schedule": self.schedule,
+            "batch_rows": self.batch_rows,
             "planners": planners,
             "backend": backend if uses_backend else None,
             "version": __version__,
