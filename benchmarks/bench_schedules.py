@@ -53,9 +53,9 @@ def main() -> None:
                     for schedule in ("lazy", "eager", "frontier"):
                         slow = maze and (schedule == "eager" or (schedule == "lazy" and label != "maze 95"))
                         if slow and not args.full:
-                            rows = len(g.reachable) - 1 if schedule == "eager" else "one job per expansion"
+                            rows = f"{len(g.reachable) - 1} rows" if schedule == "eager" else "one job per expansion"
                             where = f"{label:<9} {planner:<5} {backend:<6} {schedule:<9}"
-                            print(f"{where} skipped ({rows} rows; --full)")
+                            print(f"{where} skipped ({rows}; --full)")
                             continue
                         r = plan(
                             env, planner=planner, graph=g, refs=refs, backend=backend, schedule=schedule,
