@@ -240,3 +240,25 @@ def _state(pid):
         return Path(f"/proc/{pid}/stat").read_text().split(")")[-1].split()[0]
     except OSError:
         return "Z"
+
+
+def test_preset_and_schedule_reach_every_cell():
+    small = ReproductionSettings(
+        scenarios=("20-17",),
+        seeds=(0,),
+        planners=("cqrw",),
+        backend="exact",
+        preset="hardware",
+        schedule="lazy",
+    )
+    (cell,) = reproduce(small)
+    r = cell.planners["cqrw"]
+    lazy = experiments.run_cell("20-17", 0, small).planners["cqrw"]
+    assert cell.produced_by["planners"]["cqrw"]["qubits"] == 2 and cell.produced_by["schedule"] == "lazy"
+    assert r.heuristic_batches == lazy.heuristic_batches > 1
+    from qiskit_astar import generate_scenario, plan
+
+    direct = plan(
+        generate_scenario("20-17"), planner="cqrw", backend="exact", preset="hardware", schedule="lazy"
+    )
+    assert (r.path, r.heuristic_batches) == ([list(p) for p in direct.path], direct.heuristic_batches)

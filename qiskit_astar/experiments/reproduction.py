@@ -255,7 +255,15 @@ def run_cell(scenario: str, seed: int, settings: ReproductionSettings) -> Cell:
     results = {}
     for name in settings.planners:
         r = plan(
-            env, planner=name, graph=graph, refs=refs, backend=settings.backend, cache_dir=settings.cache_dir
+            env,
+            planner=name,
+            graph=graph,
+            refs=refs,
+            backend=settings.backend,
+            cache_dir=settings.cache_dir,
+            preset=settings.preset,
+            schedule=settings.schedule,
+            batch_rows=settings.batch_rows,
         )
         results[name] = PlannerCell(
             length=r.length,
