@@ -22,7 +22,7 @@ test: $(STAMP)
 	$(PY) -m pytest
 
 lint: $(STAMP)
-	$(PY) -m pip install --quiet ruff mypy
+	$(PY) -m pip install --quiet -e '.[dev]'
 	$(VENV)/bin/ruff check qiskit_astar tests benchmarks
 	$(VENV)/bin/mypy qiskit_astar
 	$(VENV)/bin/lint-imports

@@ -305,3 +305,13 @@ def test_circuits_cqrw(capsys):
     code, out, _ = run(capsys, "circuits", "--planner", "cqrw", "--steps", "1", "--json")
     d = json.loads(out)
     assert code == 0 and d["logical"]["qubits"] == 4 and d["logical"]["parameters"] == 135
+
+
+def test_version_is_the_pyproject_version(capsys):
+    import re
+    from pathlib import Path
+
+    text = (Path(__file__).resolve().parents[1] / "pyproject.toml").read_text()
+    expected = re.search(r'^version = "([^"]+)"', text, re.M).group(1)
+    assert main(["--version"]) == 0
+    assert capsys.readouterr().out.strip() == f"qiskit-astar {expected}"

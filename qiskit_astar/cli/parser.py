@@ -11,6 +11,7 @@ import sys
 from collections.abc import Callable
 from typing import NoReturn
 
+from .._version import __version__
 from ..backends import BACKEND_NAMES
 from ..planner import PLANNERS
 from ..scenarios import SCENARIOS
@@ -132,6 +133,7 @@ def _add_backend_options(
 def build_parser() -> argparse.ArgumentParser:
     """The ``qiskit-astar`` parser with its subcommands."""
     p = _Parser(prog="qiskit-astar", description="Quantum-heuristic A* path planning (QAOA-A*, CQRW-A*).")
+    p.add_argument("--version", action="version", version=f"qiskit-astar {__version__}")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
     pl = sub.add_parser("plan", help="plan a path and report it next to the optima")
