@@ -273,3 +273,20 @@ def test_plan_closes_the_batch_it_opened(fake_account, monkeypatch):
     env = Environment(bounds=(0, 0, 4, 4), start=(0, 0), goal=(3, 2))
     plan(env, planner="cqrw", preset="hardware", backend=BackendConfig(name="ibm:fake_manila", shots=50))
     assert closed == [True]  # the Batch plan() opened through its own backend was closed
+
+
+def test_ibm_connection_error_keeps_the_service_reason_not_the_token(monkeypatch):
+    """Issue 14, item 11: the message hid the service's reason."""
+    import qiskit_ibm_runtime
+
+    class _Refusing:
+        def __init__(self, **kwargs):
+            raise RuntimeError(f"403 Client Error: Forbidden: bad instance for token {kwargs['token']}")
+
+    monkeypatch.setenv("QISKIT_IBM_TOKEN", TOKEN)
+    monkeypatch.setattr(qiskit_ibm_runtime, "QiskitRuntimeService", _Refusing)
+    with pytest.raises(
+        BackendError, match="403 Client Error: Forbidden: bad instance for token \\*\\*\\*"
+    ) as info:
+        _ = get_backend("ibm:ibm_fez").device
+    assert TOKEN not in str(info.value)
