@@ -234,11 +234,16 @@ PLANNERS: dict[str, Planner] = {
                 Option("time", "--time", float, "cqrw: walk time T (default 1)"),
                 Option("steps", "--steps", int, "cqrw: Trotter steps N (default 3)"),
                 Option("formula", "--formula", str, "cqrw: lie or suzuki2 (default)"),
+                Option("rotations", "--rotations", str, "cqrw: Pauli rotations as ppr (default) or ladder"),
                 _ALPHA,
             ),
             # Four local nodes, one Lie-Trotter step: 7 two-qubit gates on FakeFez, estimated
             # success about 0.97, at a Trotter error (max TVD) of 0.014 on 30-35 seed 0.
-            presets={"default": {}, "hardware": {"qubits": 2, "steps": 1, "formula": "lie"}},
+            # Ladders beat PauliProductRotationGate there (7 against 8); ppr wins for the default.
+            presets={
+                "default": {},
+                "hardware": {"qubits": 2, "steps": 1, "formula": "lie", "rotations": "ladder"},
+            },
         ),
     )
 }

@@ -178,3 +178,34 @@ def test_vertices_graph_is_refused_with_a_message():
 def test_exact_backend_refuses_another_circuit(model):
     with pytest.raises(BackendError, match="cannot run the circuit 'other'"):
         ExactBackend(model).probabilities(QuantumCircuit(4, name="other"), np.zeros((1, 0)))
+
+
+@pytest.mark.parametrize(("qubits", "formula"), [(2, "lie"), (3, "suzuki2")])
+def test_pauli_product_rotations_are_the_ladders_unitary(qubits, formula):
+    """Issue 12, item 5: the same unitary whichever way each rotation is written."""
+    from qiskit.quantum_info import Operator
+
+    ladder = cqrw_template(qubits, 2, formula, "ladder")
+    ppr = cqrw_template(qubits, 2, formula, "ppr")
+    values = np.random.default_rng(qubits).uniform(-1, 1, ladder.num_parameters)
+    u = Operator(ladder.assign_parameters(values)).data
+    np.testing.assert_allclose(Operator(ppr.assign_parameters(values)).data, u, atol=1e-12)
+
+
+@pytest.mark.parametrize("preset", ["default", "hardware"])
+def test_each_preset_uses_the_smaller_rotations_on_fake_fez(preset):
+    from qiskit.transpiler import generate_preset_pass_manager
+    from qiskit_ibm_runtime.fake_provider import FakeFez
+
+    from qiskit_astar.planner import get_planner
+
+    config = get_planner("cqrw").make_config(preset)
+    pm = generate_preset_pass_manager(optimization_level=2, backend=FakeFez(), seed_transpiler=0)
+
+    def two_qubit_gates(rotations):
+        qc = cqrw_template(config.qubits, config.steps, config.formula, rotations).copy()
+        qc.measure_all()
+        return sum(1 for i in pm.run(qc).data if len(i.qubits) == 2 and i.operation.name != "barrier")
+
+    other = "ladder" if config.rotations.value == "ppr" else "ppr"
+    assert two_qubit_gates(config.rotations) < two_qubit_gates(other)

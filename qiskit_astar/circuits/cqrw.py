@@ -15,11 +15,12 @@ import itertools
 
 from qiskit import QuantumCircuit
 from qiskit.circuit import ParameterVector
+from qiskit.circuit.library import PauliProductRotationGate
 from qiskit.quantum_info import Pauli
 
 from .._choices import Choice
 
-__all__ = ["Formula", "cqrw_template", "even_y_paulis", "product_formula_schedule"]
+__all__ = ["Formula", "Rotations", "cqrw_template", "even_y_paulis", "product_formula_schedule"]
 
 
 class Formula(Choice):
@@ -73,7 +74,19 @@ def product_formula_schedule(terms: int, formula: Formula) -> list[tuple[int, fl
     return forward + [(terms - 1, 1.0)] + forward[::-1]
 
 
-def cqrw_template(qubits: int, steps: int, formula: Formula | str) -> QuantumCircuit:
+class Rotations(Choice):
+    """How each Pauli rotation ``exp(-i c dt P)`` of the product formula is written."""
+
+    LADDER = "ladder"
+    """Basis change, a CX parity ladder, RZ, undone: smallest for the 2-qubit hardware walk."""
+    PPR = "ppr"
+    """qiskit's ``PauliProductRotationGate`` over the term's support, synthesised by the
+    transpiler: 1,774 instead of 3,258 two-qubit gates for the default walk on FakeFez."""
+
+
+def cqrw_template(
+    qubits: int, steps: int, formula: Formula | str, rotations: Rotations | str = Rotations.LADDER
+) -> QuantumCircuit:
     """The parametric walk circuit: ``steps`` product-formula steps from ``|0>`` (no measurement).
 
     Parameters ``theta[k] = c_k * T / N`` for the Pauli terms of :func:`even_y_paulis`, where
@@ -86,10 +99,15 @@ def cqrw_template(qubits: int, steps: int, formula: Formula | str) -> QuantumCir
 
     """
     formula = Formula.parse(formula, "formula")
+    rotations = Rotations.parse(rotations, "rotations")
     paulis = even_y_paulis(qubits)
     theta = ParameterVector("theta", len(paulis))
-    qc = QuantumCircuit(qubits, name=f"cqrw_q{qubits}_n{steps}_{formula.value}")
+    qc = QuantumCircuit(qubits, name=f"cqrw_q{qubits}_n{steps}_{formula.value}_{rotations.value}")
     for _ in range(steps):
         for k, frac in product_formula_schedule(len(paulis), formula):
-            _pauli_rotation(qc, paulis[k], 2 * frac * theta[k])
+            if rotations is Rotations.PPR:
+                support = [q for q in range(qubits) if paulis[k].x[q] or paulis[k].z[q]]
+                qc.append(PauliProductRotationGate(paulis[k][support], 2 * frac * theta[k]), support)
+            else:
+                _pauli_rotation(qc, paulis[k], 2 * frac * theta[k])
     return qc

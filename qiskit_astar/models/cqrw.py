@@ -31,7 +31,7 @@ from qiskit import QuantumCircuit
 from qiskit.quantum_info import Pauli
 
 from .._validate import check_int, check_real
-from ..circuits.cqrw import Formula, cqrw_template, even_y_paulis, product_formula_schedule
+from ..circuits.cqrw import Formula, Rotations, cqrw_template, even_y_paulis, product_formula_schedule
 from ..graph import Graph, check_influence_defined
 
 __all__ = ["MAX_QUBITS", "MAX_STEPS", "CQRWConfig", "CQRWModel"]
@@ -66,9 +66,14 @@ class CQRWConfig:
     """Obstacle-penalty weight lambda in the adjacency; >= 0."""
     alpha: float = 0.2
     """Weight of ``1/p_goal`` in ``h = alpha/p_goal + (1 - alpha) d(n, g)``; in [0, 1]."""
+    rotations: Rotations = Rotations.PPR
+    """How each Pauli rotation is written: ``ppr`` (default: 1,774 instead of 3,258 two-qubit
+    gates on FakeFez for the default walk) or ``ladder`` (smaller for the hardware preset: 7
+    instead of 8); the same unitary either way."""
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "formula", Formula.parse(self.formula, "CQRWConfig.formula"))
+        object.__setattr__(self, "rotations", Rotations.parse(self.rotations, "CQRWConfig.rotations"))
         object.__setattr__(
             self, "qubits", check_int(self.qubits, "CQRWConfig.qubits", low=1, high=MAX_QUBITS)
         )
@@ -92,6 +97,7 @@ class CQRWConfig:
             "beta": float(self.beta),
             "lam": float(self.lam),
             "alpha": float(self.alpha),
+            "rotations": self.rotations.value,
         }
 
 
@@ -109,7 +115,9 @@ class CQRWModel:
     @cached_property
     def template(self) -> QuantumCircuit:
         """The one parametric circuit for these settings."""
-        return cqrw_template(self.config.qubits, self.config.steps, self.config.formula)
+        return cqrw_template(
+            self.config.qubits, self.config.steps, self.config.formula, self.config.rotations
+        )
 
     @cached_property
     def paulis(self) -> list[Pauli]:
