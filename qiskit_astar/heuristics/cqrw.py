@@ -103,10 +103,6 @@ class CQRWHeuristic:
             self._diagnosed = (len(self._batches), trotter, device)
         return self._diagnosed[1], self._diagnosed[2]
 
-    def trotter_error(self) -> float:
-        """Max TVD between product formula and ideal walk over the nodes evaluated so far."""
-        return self.diagnostics()[0]
-
     def stats(self) -> CQRWStats:
         trotter, device = self.diagnostics()
         return CQRWStats(

@@ -214,11 +214,11 @@ class CQRWModel:
         rows = self.rows(np.arange(self.graph.num_nodes))
         return {"trotter_error": float(self.trotter_errors(rows).max())}
 
-    def trotter_errors(self, rows: np.ndarray, ideal: np.ndarray | None = None) -> np.ndarray:
+    def trotter_errors(self, rows: np.ndarray) -> np.ndarray:
         """Per row, the total variation distance between the product formula's distribution
-        (what the circuit computes) and the ideal walk's (``ideal``, computed when None).
+        (what the circuit computes) and the ideal walk's.
         """
-        ideal = self.reference_probabilities(rows) if ideal is None else ideal
+        ideal = self.reference_probabilities(rows)
         return 0.5 * np.abs(self.product_formula_probabilities(rows) - ideal).sum(axis=1)
 
     def product_formula_probabilities(self, rows: np.ndarray) -> np.ndarray:
