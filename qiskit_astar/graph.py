@@ -54,8 +54,9 @@ class GraphConfig:
     """Nearest neighbours per vertex for ``knn`` (the paper's "moving direction 8"); >= 1."""
     resolution: float = 1.0
     """Lattice spacing delta (eq 4; the paper's "step size 1"); > 0."""
-    max_points: int = 4_000_000
-    """Largest number of lattice points allowed before building (memory guard)."""
+    max_points: int = 1_000_000
+    """Largest number of lattice points allowed before building (a 1M-point knn graph already
+    takes minutes; maze512 has 262,144)."""
     max_corners: int = 3000
     """Largest number of corners for ``vertices`` (all corner pairs are tested)."""
 
