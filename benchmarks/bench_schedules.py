@@ -53,7 +53,8 @@ def main() -> None:
                     for schedule in ("lazy", "eager", "frontier"):
                         slow = maze and (schedule == "eager" or (schedule == "lazy" and label != "maze 95"))
                         if slow and not args.full:
-                            rows = f"{len(g.reachable) - 1} rows" if schedule == "eager" else "one job per expansion"
+                            eager_rows = f"{len(g.reachable) - 1} rows"
+                            rows = eager_rows if schedule == "eager" else "one job per expansion"
                             where = f"{label:<9} {planner:<5} {backend:<6} {schedule:<9}"
                             print(f"{where} skipped ({rows}; --full)")
                             continue
