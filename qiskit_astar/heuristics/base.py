@@ -2,15 +2,41 @@
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass
-from typing import Any, Protocol, runtime_checkable
+from typing import Any, Protocol, TypeVar, runtime_checkable
 
 import numpy as np
 
 from ..backends import Backend
 
-__all__ = ["DeviceError", "Heuristic", "HeuristicStats", "QuantumStats"]
+__all__ = ["DeviceError", "Evaluations", "Heuristic", "HeuristicStats", "QuantumStats"]
+
+_T = TypeVar("_T")
+
+
+class Evaluations:
+    """What a quantum heuristic evaluated, batch by batch: nodes, parameter rows and values;
+    and a diagnostic over all of them, recomputed only when new batches came in (never per
+    batch, never twice for the same nodes).
+    """
+
+    def __init__(self) -> None:
+        self._batches: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
+        self._memo: tuple[int, Any] = (0, None)
+
+    def add(self, nodes: np.ndarray, rows: np.ndarray, values: np.ndarray) -> None:
+        """Record one batch."""
+        self._batches.append((nodes, rows, values))
+
+    def summarise(self, compute: Callable[[np.ndarray, np.ndarray, np.ndarray], _T], empty: _T) -> _T:
+        """``compute(nodes, rows, values)`` over every batch so far (``empty`` before the first)."""
+        if not self._batches:
+            return empty
+        if self._memo[0] < len(self._batches):
+            arrays = (np.concatenate([b[i] for b in self._batches]) for i in range(3))
+            self._memo = (len(self._batches), compute(*arrays))
+        return self._memo[1]
 
 
 @dataclass(frozen=True, kw_only=True)

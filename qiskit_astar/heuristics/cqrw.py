@@ -10,7 +10,7 @@ import numpy as np
 
 from ..backends import Backend
 from ..models.cqrw import CQRWModel
-from .base import DeviceError, QuantumStats
+from .base import DeviceError, Evaluations, QuantumStats
 
 __all__ = ["CQRWHeuristic", "CQRWStats"]
 
@@ -54,8 +54,7 @@ class CQRWHeuristic:
             raise TypeError(f"CQRWHeuristic() backend must be a Backend, got {type(backend).__name__}.")
         self.model, self.backend = model, backend
         self.graph, self.config = model.graph, model.config
-        self._batches: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []  # (nodes, rows, h)
-        self._diagnosed: tuple[int, float, DeviceError | None] = (0, 0.0, None)
+        self._evaluated = Evaluations()
 
     def evaluate(self, nodes: Sequence[int] | np.ndarray) -> np.ndarray:
         g, model = self.graph, self.model
@@ -68,7 +67,7 @@ class CQRWHeuristic:
         rows = model.rows(batch)
         est = self.backend.probabilities(model.template, rows)
         out[todo] = self._values(batch, est.values, est.shots)
-        self._batches.append((batch, rows, out[todo]))
+        self._evaluated.add(batch, rows, out[todo])
         return out
 
     def _values(self, batch: np.ndarray, probs: np.ndarray, shots: int | None) -> np.ndarray:
@@ -90,18 +89,19 @@ class CQRWHeuristic:
         formula and the ideal walk) and, for a circuit backend, the device error against the
         exact product formula (so that the two never mix). Computed once, in numpy.
         """
-        if self._diagnosed[0] < len(self._batches):
-            nodes = np.concatenate([b[0] for b in self._batches])
-            rows = np.concatenate([b[1] for b in self._batches])
-            values = np.concatenate([b[2] for b in self._batches])
+
+        def errors(
+            nodes: np.ndarray, rows: np.ndarray, values: np.ndarray
+        ) -> tuple[float, DeviceError | None]:
             product = self.model.product_formula_probabilities(rows)
             ideal = self.model.reference_probabilities(rows)
             trotter = float((0.5 * np.abs(product - ideal).sum(axis=1)).max())
-            device = None
-            if self.backend.runs_circuits:
-                device = DeviceError.between(values, self._values(nodes, product, None), self.graph, nodes)
-            self._diagnosed = (len(self._batches), trotter, device)
-        return self._diagnosed[1], self._diagnosed[2]
+            if not self.backend.runs_circuits:
+                return trotter, None
+            return trotter, DeviceError.between(values, self._values(nodes, product, None), self.graph, nodes)
+
+        nothing_yet: tuple[float, DeviceError | None] = (0.0, None)
+        return self._evaluated.summarise(errors, nothing_yet)
 
     def stats(self) -> CQRWStats:
         trotter, device = self.diagnostics()

@@ -9,7 +9,7 @@ import numpy as np
 
 from ..backends import Backend
 from ..models.qaoa import QAOAModel
-from .base import DeviceError, QuantumStats
+from .base import DeviceError, Evaluations, QuantumStats
 from .qaoa_parameters import OptimizedParameters
 
 __all__ = ["QAOAHeuristic", "QAOAStats"]
@@ -76,8 +76,7 @@ class QAOAHeuristic:
         self.model, self.backend, self.parameters = model, backend, parameters
         self.graph, self.config = model.graph, model.config
         self.provenance = provenance
-        self._batches: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []  # (nodes, rows, h)
-        self._diagnosed: tuple[int, DeviceError | None] = (0, None)
+        self._evaluated = Evaluations()
 
     def evaluate(self, nodes: Sequence[int] | np.ndarray) -> np.ndarray:
         nodes_arr = np.asarray(nodes, dtype=np.intp)
@@ -88,23 +87,22 @@ class QAOAHeuristic:
             rows = self.model.rows(nodes_arr[todo], self.parameters.gamma, self.parameters.beta)
             z = self.backend.expectation_values(self.model.template, rows, self.model.observables).values
             out[todo] = (1 + self.config.alpha * np.abs(z).sum(axis=1)) * d[todo]
-            self._batches.append((nodes_arr[todo], rows, out[todo]))
+            self._evaluated.add(nodes_arr[todo], rows, out[todo])
         return out
 
     def device_error(self) -> DeviceError | None:
         """For a circuit backend, |h_backend - h_exact| / d(n, g) over the nodes evaluated so
         far, h_exact from the model's numpy statevectors (microseconds a node); computed once.
         """
-        if not self.backend.runs_circuits or not self._batches:
+        if not self.backend.runs_circuits:
             return None
-        if self._diagnosed[0] < len(self._batches):
-            nodes = np.concatenate([b[0] for b in self._batches])
-            rows = np.concatenate([b[1] for b in self._batches])
-            values = np.concatenate([b[2] for b in self._batches])
+
+        def against_exact(nodes: np.ndarray, rows: np.ndarray, values: np.ndarray) -> DeviceError:
             z = self.model.exact_z(rows)
             exact = (1 + self.config.alpha * np.abs(z).sum(axis=1)) * self.graph.distances_to_goal(nodes)
-            self._diagnosed = (len(self._batches), DeviceError.between(values, exact, self.graph, nodes))
-        return self._diagnosed[1]
+            return DeviceError.between(values, exact, self.graph, nodes)
+
+        return self._evaluated.summarise(against_exact, None)
 
     def stats(self) -> QAOAStats:
         made_here = self.provenance in ("miss", "off")

@@ -60,9 +60,9 @@ class QAOAConfig:
     optimize_on: OptimizeOn = OptimizeOn.EXACT
     """Where ``(gamma, beta)`` are optimised: ``exact`` (default) or ``backend``."""
     synthesis: Synthesis = Synthesis.FLAG
-    """How ``exp(-i gamma H_P)`` is built: ``flag`` (default: fewer gates, 7 - m ancillas; 1.3-1.6x
-    faster on Aer on 30-35) or ``gray`` (8 qubits); the same unitary on the model qubits, so the
-    same heuristic values."""
+    """How ``exp(-i gamma H_P)`` is built: ``flag`` (default: fewer gates, 7 - m ancillas; a whole
+    30-35 plan on Aer 1.1-1.5x faster, benchmarks/bench_synthesis.py) or ``gray`` (8 qubits); the
+    same unitary on the model qubits, so the same heuristic values."""
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "synthesis", Synthesis.parse(self.synthesis, "QAOAConfig.synthesis"))
