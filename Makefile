@@ -4,7 +4,7 @@ PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed-stamp
 OUT    ?= demo-out
 
-.PHONY: demo test lint bench clean
+.PHONY: demo test lint docs dist-check bench clean
 
 $(STAMP): pyproject.toml
 	test -x $(PY) || python3 -m venv $(VENV)
@@ -27,8 +27,28 @@ lint: $(STAMP)
 	$(VENV)/bin/mypy qiskit_astar
 	$(VENV)/bin/lint-imports
 
+# The documentation site, warnings as errors (.ci/run builds it, so a broken reference fails CI).
+docs: $(STAMP)
+	$(PY) -m pip install --quiet -e '.[docs]'
+	rm -rf docs/_build docs/apidocs
+	$(PY) -m sphinx -W --keep-going -q -b html docs docs/_build/html
+	@echo "docs/_build/html/index.html"
+
+# The wheel and the sdist install into a fresh venv (no .venv, no clone on the path) and plan.
+DIST_VENV ?= $(or $(TMPDIR),/tmp)/qiskit-astar-dist-check
+dist-check: $(STAMP)
+	$(PY) -m pip install --quiet build
+	rm -rf dist $(DIST_VENV)
+	$(PY) -m build --outdir dist .
+	python3 -m venv $(DIST_VENV)
+	$(DIST_VENV)/bin/python -m pip install --quiet dist/*.whl
+	cd $(DIST_VENV) && bin/qiskit-astar --version && bin/qiskit-astar plan --scenario 20-17
+	$(DIST_VENV)/bin/python -m pip install --quiet --force-reinstall --no-deps dist/*.tar.gz
+	cd $(DIST_VENV) && bin/qiskit-astar plan --scenario 20-17 --planner euclidean,qaoa --backend aer --no-cache
+	rm -rf $(DIST_VENV)
+
 bench: $(STAMP)
 	$(PY) benchmarks/bench_search.py
 
 clean:
-	rm -rf $(OUT) .pytest_cache
+	rm -rf $(OUT) .pytest_cache docs/_build docs/apidocs dist

@@ -28,7 +28,9 @@ Obstacle: TypeAlias = Polygon | MultiPolygon
 
 
 def as_point(value: Iterable[float], what: str) -> tuple[float, float]:
-    """``value`` as a finite ``(x, y)``; EnvironmentError_ naming ``what`` otherwise."""
+    """``value`` as a finite ``(x, y)``, else
+    :class:`~qiskit_astar.exceptions.EnvironmentError_` naming ``what``.
+    """
     try:
         x, y = (float(v) for v in value)
     except (TypeError, ValueError) as exc:

@@ -46,7 +46,7 @@ class Synthesis(Choice):
     GRAY = "gray"
     """All 255 Z-strings of the 8-qubit diagonal in Gray-code order: 254 CX per layer."""
     FLAG = "flag"
-    """``H_P = 1 - F (x) D'``: the projector F of the unused index bits onto |0...0> computed
+    """``H_P = 1 - F (x) D'``: the projector F of the unused index bits onto ``|0...0>`` computed
     into an ancilla flag, the m-qubit diagonal D' on the index qubits plus the flag, uncomputed
     (74 CX per layer for m = 5; 8 + 7 - m qubits)."""
 
@@ -90,7 +90,7 @@ def _diagonal_phases(qc: QuantumCircuit, phase: Sequence, qubits: Sequence[int])
 def _flag_layer(qc: QuantumCircuit, phase: Sequence, m: int) -> None:
     """``exp(i gamma F (x) D')`` (= ``exp(-i gamma H_P)`` up to a global phase): the AND of the
     negated unused index bits q_m..q7 into the last ancilla by an RCCX chain, the diagonal on
-    q0..q_{m-1} plus that flag, and the chain undone, so every ancilla returns to |0>.
+    q0..q_{m-1} plus that flag, and the chain undone, so every ancilla returns to ``|0>``.
     """
     high = list(range(m, NUM_QUBITS))
     anc = list(range(NUM_QUBITS, NUM_QUBITS + len(high) - 1))
@@ -111,7 +111,7 @@ def qaoa_template(p: int, slots: int, synthesis: Synthesis | str = Synthesis.GRA
     the Z-string ``S`` in layer ``l``, computed per node by
     :meth:`qiskit_astar.models.qaoa.QAOAModel.rows`; ``T`` = :func:`phase_terms`) and
     ``beta[0..p-1]``. The gray circuit is the same for every slot count; the flag circuit
-    has ``7 - m`` ancillas after the eight model qubits, all returned to |0>.
+    has ``7 - m`` ancillas after the eight model qubits, all returned to ``|0>``.
 
     Example:
         >>> qc = qaoa_template(1, 8)

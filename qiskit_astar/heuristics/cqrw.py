@@ -23,7 +23,7 @@ class CQRWStats(QuantumStats):
     """Largest total variation distance, over the evaluated nodes, between the product
     formula's and the ideal walk's distributions (numpy, exact)."""
     device_error: dict[str, float] | None
-    """``{max, mean}`` of |h_backend - h_exact| / d(n, g) over the evaluated nodes, h_exact from
+    """``{max, mean}`` of ``|h_backend - h_exact| / d(n, g)`` over the evaluated nodes, h_exact from
     the exact product formula; None on the exact backend."""
     cqrw: dict[str, Any]
     """The walk's settings."""

@@ -34,7 +34,7 @@ class QAOAStats(QuantumStats):
     bound: float
     """``1 + 8 alpha``: h / d(n, g) and the path's ratio to the optimum are at most this."""
     device_error: dict[str, float] | None
-    """``{max, mean}`` of |h_backend - h_exact| / d(n, g) over the evaluated nodes; None on exact."""
+    """``{max, mean}`` of ``|h_backend - h_exact| / d(n, g)`` over the evaluated nodes; None on exact."""
 
 
 class QAOAHeuristic:
@@ -91,7 +91,7 @@ class QAOAHeuristic:
         return out
 
     def device_error(self) -> DeviceError | None:
-        """For a circuit backend, |h_backend - h_exact| / d(n, g) over the nodes evaluated so
+        """For a circuit backend, ``|h_backend - h_exact| / d(n, g)`` over the nodes evaluated so
         far, h_exact from the model's numpy statevectors (microseconds a node); computed once.
         """
         if not self.backend.runs_circuits:

@@ -270,7 +270,7 @@ class QAOAModel:
 
     def energy(self, probs: np.ndarray, nodes: np.ndarray) -> np.ndarray:
         """``<H_P>`` per node from basis-state probabilities (eq 22); the flag synthesis'
-        ancillas (the high bits) are |0>, so the first 256 states hold all the weight.
+        ancillas (the high bits) are ``|0>``, so the first 256 states hold all the weight.
         """
         probs = np.asarray(probs)[:, : 1 << NUM_QUBITS]
         return np.sum(probs * self.cost_diagonals(np.asarray(nodes, dtype=np.intp)), axis=1)

@@ -1,0 +1,42 @@
+"""Sphinx configuration of the qiskit_astar documentation (``make docs``)."""
+
+from __future__ import annotations
+
+from qiskit_astar import __version__
+
+project = "qiskit_astar"
+author = "The qiskit_astar developers"
+copyright = "2026, The qiskit_astar developers"  # noqa: A001 - Sphinx's name
+release = __version__
+version = ".".join(__version__.split(".")[:2])
+
+extensions = [
+    "sphinx.ext.autodoc",
+    "sphinx.ext.autosummary",
+    "sphinx.ext.napoleon",
+    "sphinx.ext.mathjax",
+    "myst_nb",
+    "sphinxarg.ext",
+    "reno.sphinxext",
+]
+
+html_theme = "qiskit-ecosystem"
+html_title = f"{project} {release}"
+
+# Results stay in docs/results (written by `qiskit-astar reproduce --out docs/results`) and are
+# included by reproducing.md, not rendered as pages of their own.
+exclude_patterns = ["_build", "results/*.md", "tutorials/.ipynb_checkpoints"]
+source_suffix = {".rst": "restructuredtext", ".md": "myst-nb", ".ipynb": "myst-nb"}
+
+# The notebooks are executed by `make test` (nbmake) and stored with their outputs; the docs
+# build renders those outputs and never runs a cell.
+nb_execution_mode = "off"
+myst_enable_extensions = ["dollarmath"]
+myst_heading_anchors = 3
+
+autosummary_generate = True
+templates_path = ["_templates"]
+autodoc_typehints = "description"
+autodoc_member_order = "bysource"
+napoleon_google_docstring = True
+napoleon_numpy_docstring = False
