@@ -201,6 +201,18 @@ class Graph:
         src = self.start if source is None else source
         return csgraph.dijkstra(self.adjacency, directed=False, indices=src)
 
+    def shortest_path(self) -> list[int]:
+        """Node indices of one shortest start-goal path (Dijkstra); GraphError when there is none."""
+        dist, pred = csgraph.dijkstra(
+            self.adjacency, directed=False, indices=self.start, return_predecessors=True
+        )
+        if not np.isfinite(dist[self.goal]):
+            raise GraphError("the goal is not reachable from the start.")
+        path = [self.goal]
+        while path[-1] != self.start:
+            path.append(int(pred[path[-1]]))
+        return path[::-1]
+
     def optimal_length(self) -> float:
         """Length of the shortest start-goal path (inf when there is none)."""
         return float(self.shortest_lengths()[self.goal])

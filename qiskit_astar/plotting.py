@@ -9,8 +9,10 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from .environment import Environment
+from .exceptions import GraphError
 from .experiments import Cell, SummaryRow, summarize
 from .experiments.reproduction import ReproductionSettings
+from .graph import GraphConfig, GraphKind, build_graph
 from .io.geojson import environment_from_geojson
 from .result import PlanResult
 
@@ -20,9 +22,19 @@ if TYPE_CHECKING:
 
     from .graph import Graph
 
-__all__ = ["plot_plan", "plot_reproduction_scene", "plot_summary", "save_figure", "write_figures"]
+__all__ = [
+    "exact_optimum_path",
+    "plot_plan",
+    "plot_reproduction_scene",
+    "plot_summary",
+    "save_figure",
+    "write_figures",
+]
 
 _COLOURS = ("tab:blue", "tab:orange", "tab:green", "tab:purple", "tab:brown", "tab:pink")
+# Coinciding paths stay visible: each later path is drawn narrower, in its own dash pattern,
+# over the earlier ones.
+_STYLES = ("-", (0, (5, 2)), (0, (1, 1.5)), (0, (6, 2, 1, 2)), (0, (3, 1)), (0, (1, 3)))
 
 
 def _polygons(geom: Any) -> list[Any]:
@@ -41,7 +53,7 @@ def plot_plan(
     if ax is None:
         import matplotlib.pyplot as plt
 
-        fig, ax = plt.subplots(figsize=(6.4, 6.4))
+        fig, ax = plt.subplots(figsize=(8.8, 6.4))
     else:
         fig = ax.figure  # type: ignore[assignment]
     if graph is not None:
@@ -50,9 +62,20 @@ def plot_plan(
         segs = graph.points[graph.edges]
         ax.add_collection(LineCollection(segs, colors="0.8", linewidths=0.4, zorder=1))
         ax.plot(*graph.points.T, ".", color="0.6", markersize=2, zorder=1)
-    paths = [(f"{r.planner}: {r.length:.2f} (opt {r.optimal_length:.2f})", r.path) for r in results]
+    paths = [(f"{r.planner}: {r.length:.2f} (graph optimum {r.optimal_length:.2f})", r.path) for r in results]
     _draw_scene(ax, env, paths, title if title is not None else (env.name or "plan"))
     return fig  # type: ignore[return-value]
+
+
+def exact_optimum_path(env: Environment) -> np.ndarray | None:
+    """The exact continuous shortest path's vertices (the ``vertices`` graph's Dijkstra path),
+    or None when the environment has too many corners for that graph or no path.
+    """
+    try:
+        graph = build_graph(env, GraphConfig(kind=GraphKind.VERTICES))
+        return graph.points[graph.shortest_path()]
+    except GraphError:
+        return None
 
 
 def _draw_scene(ax: Axes, env: Environment, paths: Sequence[tuple[str, Any]], title: str) -> None:
@@ -62,20 +85,30 @@ def _draw_scene(ax: Axes, env: Environment, paths: Sequence[tuple[str, Any]], ti
             ax.fill(*poly.exterior.xy, color="0.35", alpha=0.8, zorder=2, linewidth=0)
             for hole in poly.interiors:
                 ax.fill(*hole.xy, color="white", zorder=2, linewidth=0)
+    exact = exact_optimum_path(env)
+    if exact is not None:
+        length = float(np.sum(np.hypot(*np.diff(exact, axis=0).T)))
+        ax.plot(*exact.T, "--", color="black", linewidth=1.2, zorder=5, label=f"exact optimum: {length:.2f}")
     for i, (label, path) in enumerate(paths):
         xy = np.asarray(path)
         ax.plot(
-            xy[:, 0], xy[:, 1], "-", color=_COLOURS[i % len(_COLOURS)], linewidth=2, zorder=3, label=label
+            xy[:, 0],
+            xy[:, 1],
+            linestyle=_STYLES[i % len(_STYLES)],
+            color=_COLOURS[i % len(_COLOURS)],
+            linewidth=max(4.5 - 0.9 * i, 1.0),
+            zorder=3 + i / 100,
+            label=label,
         )
-    ax.plot(*env.start, "^", color="green", markersize=10, zorder=4, label="start")
-    ax.plot(*env.goal, "X", color="red", markersize=10, zorder=4, label="goal")
+    ax.plot(*env.start, "^", color="green", markersize=10, zorder=6, label="start")
+    ax.plot(*env.goal, "X", color="red", markersize=10, zorder=6, label="goal")
     xmin, ymin, xmax, ymax = env.bounds
     ax.set_xlim(xmin, xmax)
     ax.set_ylim(ymin, ymax)
     ax.set_aspect("equal")
     ax.set_title(title)
-    if paths:
-        ax.legend(loc="upper left", fontsize=8, framealpha=0.9)
+    # Outside the axes, so that it hides no obstacle and no path.
+    ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0, fontsize=8)
 
 
 def save_figure(fig: Figure, path: str | Path) -> None:
@@ -91,7 +124,7 @@ def plot_reproduction_scene(cell: Cell) -> Figure:
     import matplotlib.pyplot as plt
 
     env = environment_from_geojson(cell.environment)
-    fig, ax = plt.subplots(figsize=(6.4, 6.4))
+    fig, ax = plt.subplots(figsize=(8.8, 6.4))
     paths = [(f"{name}: {r.length:.2f}", r.path) for name, r in cell.planners.items()]
     optimum = next(iter(cell.planners.values())).optimal_length
     title = f"{cell.scenario} seed {cell.seed} (density {cell.density:.1%}); optimum {optimum:.2f}"
@@ -100,14 +133,17 @@ def plot_reproduction_scene(cell: Cell) -> Figure:
 
 
 def plot_summary(rows: Sequence[SummaryRow]) -> Figure:
-    """Length ratio to the optimum and time (log scale) per planner and scenario."""
+    """Length ratio to the optimum and time (log scale) per planner and scenario, with the
+    paper's numbers as black marks where it has them.
+    """
     import matplotlib.pyplot as plt
 
     scenarios = list(dict.fromkeys(r.scenario for r in rows))
     planners = list(dict.fromkeys(r.planner for r in rows))
-    fig, (a1, a2) = plt.subplots(1, 2, figsize=(12, 4.5))
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(13, 4.5))
     width = 0.8 / len(planners)
     x = np.arange(len(scenarios))
+    any_paper = False
     for i, name in enumerate(planners):
         sel = {r.scenario: r for r in rows if r.planner == name}
         ratio = [sel[s].length_mean / sel[s].optimal_length for s in scenarios]
@@ -115,6 +151,19 @@ def plot_summary(rows: Sequence[SummaryRow]) -> Figure:
         secs = [max(sel[s].seconds, 1e-5) for s in scenarios]
         a1.bar(x + i * width, ratio, width, yerr=err, label=name, color=_COLOURS[i % len(_COLOURS)])
         a2.bar(x + i * width, secs, width, label=name, color=_COLOURS[i % len(_COLOURS)])
+        # The paper's numbers beside ours: its length over our mean graph optimum (its scenes
+        # are not published, so this compares distributions), and its seconds.
+        paper = [
+            (x[j] + i * width, p_len / sel[s].optimal_length, p_secs)
+            for j, s in enumerate(scenarios)
+            if (p_len := sel[s].paper_length) is not None and (p_secs := sel[s].paper_seconds) is not None
+        ]
+        if paper:
+            px, pratio, psecs = zip(*paper, strict=True)
+            label = None if any_paper else "paper (tables 1-6)"
+            a1.plot(px, pratio, "k_", markersize=14, markeredgewidth=2, label=label)
+            a2.plot(px, psecs, "k_", markersize=14, markeredgewidth=2, label=label)
+            any_paper = True
     for ax in (a1, a2):
         ax.set_xticks(x + width * (len(planners) - 1) / 2, scenarios)
     a1.axhline(1, color="k", linewidth=0.8)
@@ -122,7 +171,7 @@ def plot_summary(rows: Sequence[SummaryRow]) -> Figure:
     a1.set_ylim(0.95, None)
     a2.set_yscale("log")
     a2.set_ylabel("seconds per plan (log)")
-    a1.legend(fontsize=8)
+    a1.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0)
     fig.tight_layout()
     return fig
 

@@ -115,3 +115,13 @@ def test_with_endpoints_shares_edges():
     assert h.edges is g.edges and tuple(h.points[h.start]) == (3, 3)
     with pytest.raises(GraphError, match="not a vertex"):
         g.with_endpoints((3.5, 3), (15, 4))
+
+
+@pytest.mark.parametrize("scenario", ["20-17", "30-35"])
+def test_shortest_path_is_dijkstras(scenario):
+    g = build_graph(generate_scenario(scenario, seed=0))
+    path = g.shortest_path()
+    assert path[0] == g.start and path[-1] == g.goal
+    assert g.path_length(path) == pytest.approx(
+        nx.dijkstra_path_length(g.to_networkx(), g.start, g.goal, weight="weight")
+    )
