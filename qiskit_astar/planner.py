@@ -279,7 +279,7 @@ def _backend_context(
 def plan(
     env: Environment,
     *,
-    planner: str = "euclidean",
+    planner: str | Heuristic = "euclidean",
     graph: Graph | GraphConfig | None = None,
     config: Any = None,
     preset: str = "default",
@@ -296,7 +296,9 @@ def plan(
 
     Args:
         env: the environment.
-        planner: one of :data:`PLANNERS`.
+        planner: one of :data:`PLANNERS`, or a heuristic object built for ``graph`` (a
+            :class:`~qiskit_astar.graph.Graph`, then required), e.g. a control of
+            :class:`~qiskit_astar.heuristics.AffineHeuristic`.
         graph: a prebuilt graph of ``env`` (to compare planners on one graph) or the settings
             to build one; default ``GraphConfig()`` (knn, k = 8, resolution 1).
         config: a quantum planner's settings: its config object (``QAOAConfig``,
@@ -329,7 +331,15 @@ def plan(
     """
     if not isinstance(env, Environment):
         raise TypeError(f"plan() env must be an Environment, got {type(env).__name__}.")
-    spec = get_planner(planner)
+    given = None if isinstance(planner, str) else planner
+    name = planner if isinstance(planner, str) else "euclidean"  # a given heuristic: the classical branch
+    if given is not None:
+        if not callable(getattr(given, "evaluate", None)) or getattr(given, "graph", None) is not graph:
+            raise TypeError(
+                "plan() planner must be a planner name or a heuristic built for the Graph passed as "
+                f"graph=, got {type(planner).__name__}."
+            )
+    spec = get_planner(name)
     t0 = time.perf_counter()
     if isinstance(graph, Graph):
         g, graph_seconds = graph, 0.0
@@ -354,7 +364,7 @@ def plan(
     else:
         if config is not None:
             raise ValueError(f"planner {planner!r} takes no config, got {config!r}.")
-        h = _maybe_bounded(spec.build(g), bound, g)
+        h = _maybe_bounded(given if given is not None else spec.build(g), bound, g)
         result = astar(g, h, schedule=schedule, batch_rows=batch_rows)
     stats = h.stats()
     ref = refs if refs is not None else references(g)

@@ -24,6 +24,7 @@ if TYPE_CHECKING:
 
 __all__ = [
     "exact_optimum_path",
+    "plot_grid",
     "plot_plan",
     "plot_reproduction_scene",
     "plot_summary",
@@ -176,8 +177,46 @@ def plot_summary(rows: Sequence[SummaryRow]) -> Figure:
     return fig
 
 
+def plot_grid(rows: Sequence[SummaryRow], settings: ReproductionSettings, key: str) -> Figure:
+    """Length ratio and expansions against the ``--grid`` setting ``key``, one line per planner
+    (means over scenarios, seeds and the other grid settings).
+    """
+    import matplotlib.pyplot as plt
+
+    values = dict(settings.grid)[key]
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4))
+    by_label = {v.label: v for v in settings.variants()}
+    planners = dict.fromkeys(v.planner for v in by_label.values() if key in v.swept and v.control is None)
+    for i, name in enumerate(planners):
+        ratio, expansions = [], []
+        for value in values:
+            sel = [
+                r
+                for r in rows
+                if (v := by_label[r.planner]).planner == name
+                and v.control is None
+                and v.swept.get(key) == value
+            ]
+            ratio.append(float(np.mean([r.ratio for r in sel])))
+            expansions.append(float(np.mean([r.expansions for r in sel])))
+        x = np.arange(len(values))
+        style = dict(marker="o", color=_COLOURS[i % len(_COLOURS)], label=name)
+        a1.plot(x, ratio, **style)  # type: ignore[arg-type]
+        a2.plot(x, expansions, **style)  # type: ignore[arg-type]
+    for ax in (a1, a2):
+        ax.set_xticks(np.arange(len(values)), [str(v) for v in values])
+        ax.set_xlabel(key)
+        ax.legend(fontsize=8)
+    a1.set_ylabel("path length / optimum on the graph (mean)")
+    a2.set_ylabel("expansions (mean)")
+    fig.tight_layout()
+    return fig
+
+
 def write_figures(cells: Sequence[Cell], settings: ReproductionSettings, out: str | Path) -> list[Path]:
-    """One figure per scenario (its first seed) and the summary figure, as PNG in ``out``."""
+    """One figure per scenario (its first seed), the summary figure and, for each ``--grid``
+    setting, ``grid-KEY.png``, as PNG in ``out``.
+    """
     out = Path(out)
     written = []
     for scenario in settings.scenarios:
@@ -186,5 +225,10 @@ def write_figures(cells: Sequence[Cell], settings: ReproductionSettings, out: st
             path = out / f"scenario-{scenario}.png"
             save_figure(plot_reproduction_scene(first), path)
             written.append(path)
-    save_figure(plot_summary(summarize(cells, settings.planners)), out / "summary.png")
-    return [*written, out / "summary.png"]
+    rows = summarize(cells, settings.labels())
+    save_figure(plot_summary(rows), out / "summary.png")
+    written.append(out / "summary.png")
+    for key, _ in settings.grid:
+        save_figure(plot_grid(rows, settings, key), out / f"grid-{key}.png")
+        written.append(out / f"grid-{key}.png")
+    return written

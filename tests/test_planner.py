@@ -91,3 +91,17 @@ def test_plan_leaves_a_given_backend_open_and_counts_its_jobs():
     made = plan(env, planner="cqrw", preset="hardware", backend=BackendConfig(name="aer", disk_cache=False))
     assert made.path == first.path and made.jobs == 1
     assert first.length >= first.optimal_length and math.isclose(made.length, first.length)
+
+
+def test_plan_takes_a_heuristic_built_for_the_graph():
+    from qiskit_astar import build_graph, generate_scenario
+    from qiskit_astar.heuristics import AffineHeuristic, EuclideanHeuristic
+
+    env = generate_scenario("20-30", seed=0)
+    g = build_graph(env)
+    same = plan(env, planner=AffineHeuristic(g, weight=1.0), graph=g)
+    euclid = plan(env, planner="euclidean", graph=g)
+    assert (same.length, same.expansions, same.path) == (euclid.length, euclid.expansions, euclid.path)
+    assert plan(env, planner=AffineHeuristic(g, weight=1.0, name="w1"), graph=g).planner == "w1"
+    with pytest.raises(TypeError, match="heuristic built for the Graph passed as graph="):
+        plan(env, planner=EuclideanHeuristic(g))  # no graph= : which graph would it be?

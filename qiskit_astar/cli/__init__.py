@@ -25,7 +25,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     except NoPathError as exc:
         print(f"qiskit-astar: no path: {exc}", file=sys.stderr)
         return EXIT_NO_PATH
-    except (QiskitAStarError, ValueError, TypeError, OSError) as exc:
+    except (QiskitAStarError, ValueError, TypeError, OSError, ImportError) as exc:
         print(f"qiskit-astar: error: {exc}", file=sys.stderr)
         return EXIT_ERROR
     except KeyboardInterrupt:

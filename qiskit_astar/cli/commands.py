@@ -280,6 +280,14 @@ def _cmd_circuits(args: argparse.Namespace) -> int:
     return 0
 
 
+def _grid_settings(pairs: list[tuple[str, tuple[object, ...]]]) -> tuple[tuple[str, tuple[object, ...]], ...]:
+    keys = [k for k, _ in pairs]
+    twice = sorted({k for k in keys if keys.count(k) > 1})
+    if twice:
+        raise ValueError(f"--grid names {', '.join(twice)} more than once; give all values in one --grid.")
+    return tuple(pairs)
+
+
 def _cmd_reproduce(args: argparse.Namespace) -> int:
     scenarios = tuple(_names(args.scenarios, "scenarios"))
     for name in scenarios:
@@ -296,6 +304,8 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
         preset=args.preset,
         schedule=args.schedule,
         batch_rows=args.batch_rows,
+        controls=args.controls,
+        grid=_grid_settings(args.grid),
     )
     quantum = [get_planner(p) for p in settings.planners if get_planner(p).quantum]
     if args.backend.startswith("ibm") and quantum:
@@ -315,8 +325,9 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
         resume=args.resume,
         progress=sys.stderr.isatty(),
         report=lambda line: print(line, file=sys.stderr),
+        dask=args.dask,
     )
-    rows = summarize(cells, settings.planners)
+    rows = summarize(cells, settings.labels())
     if args.out:
         from ..plotting import write_figures  # matplotlib (0.5 s to import) only when files are written
 
@@ -325,7 +336,7 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
     if args.json:
         print(_dumps([r.to_dict() for r in rows], indent=1))
     else:
-        print(markdown_report(rows, settings), end="")
+        print(markdown_report(rows, settings, cells), end="")
         if args.out:
             print(f"\nCSV, JSON, Markdown and figures written to {args.out}")
     return 0

@@ -65,6 +65,26 @@ def _real(text: str) -> float:
 
 _TYPES: dict[type, Callable[[str], object]] = {int: _int(1), float: _real, str: str}
 
+GRID_KINDS: dict[str, type] = {
+    **{opt.field: opt.kind for spec in PLANNERS.values() for opt in spec.options},
+    "shots": int,
+}
+"""The settings ``reproduce --grid`` sweeps, with their value types."""
+
+
+def _grid(text: str) -> tuple[str, tuple[object, ...]]:
+    """``KEY=V1,V2,...`` -> (key, typed values)."""
+    key, sep, values = text.partition("=")
+    key = key.strip().replace("-", "_")
+    if not sep or not values.strip():
+        raise argparse.ArgumentTypeError(f"expected KEY=V1,V2,..., got {text!r}")
+    if key not in GRID_KINDS:
+        raise argparse.ArgumentTypeError(
+            f"unknown setting {key!r}; choose one of {', '.join(sorted(GRID_KINDS))}"
+        )
+    convert = _TYPES[GRID_KINDS[key]]
+    return key, tuple(convert(v.strip()) for v in values.split(","))
+
 
 def _add_planner_options(parser: argparse.ArgumentParser) -> None:
     """The quantum planners' settings, each flag once (shared flags such as --alpha merged)."""
@@ -197,6 +217,27 @@ def build_parser() -> argparse.ArgumentParser:
     rp.add_argument("--out", metavar="DIR", help="write cells, CSV, JSON, Markdown and figures")
     rp.add_argument("--resume", action="store_true", help="reuse the cells in --out that match this run")
     rp.add_argument("--json", action="store_true", help="print the summary rows as JSON")
+    st = rp.add_argument_group("studies: controls, a grid over settings, a Dask cluster")
+    st.add_argument(
+        "--controls",
+        action="store_true",
+        help="add each quantum planner's classical controls: weighted (qaoa), qaoa-gamma0, cqrw-flat",
+    )
+    st.add_argument(
+        "--grid",
+        action="append",
+        type=_grid,
+        default=[],
+        metavar="KEY=V1,V2",
+        help="run every combination of these planner settings (alpha, p, qubits, steps, synthesis, "
+        "shots, ...) as extra rows; repeatable",
+    )
+    st.add_argument(
+        "--dask",
+        metavar="ADDRESS",
+        help="run the cells on a Dask cluster: a scheduler address, or local (a LocalCluster of "
+        "--jobs processes); needs the cluster extra",
+    )
 
     bk = sub.add_parser("backends", help="list the backends usable here and why others are not")
     bk.add_argument("--json", action="store_true")

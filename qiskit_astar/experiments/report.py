@@ -15,17 +15,35 @@ from typing import Any
 import numpy as np
 
 from .._io import atomic_write_text
-from ..planner import get_planner
 from .reproduction import Cell, ReproductionSettings
 
-__all__ = ["PAPER_RESULTS", "PLANNER_LABELS", "SummaryRow", "markdown_report", "summarize", "write_outputs"]
+__all__ = [
+    "PAPER_RESULTS",
+    "PLANNER_LABELS",
+    "ControlComparison",
+    "SummaryRow",
+    "compare_controls",
+    "markdown_report",
+    "summarize",
+    "write_outputs",
+]
 
 PLANNER_LABELS = {
     "influence": "Classical-A* (influence)",
     "euclidean": "A* euclidean (optimal)",
     "qaoa": "QAOA-A*",
     "cqrw": "CQRW-A*",
+    "weighted": "control: weighted A* (w = QAOA-A*'s mean h/d)",
+    "qaoa-gamma0": "control: QAOA-A* with gamma = 0",
+    "cqrw-flat": "control: CQRW-A* with mean p_goal",
 }
+
+
+def display_label(label: str) -> str:
+    """A row's name in the report: ``qaoa[alpha=0.05]`` -> ``QAOA-A* [alpha=0.05]``."""
+    base, sep, rest = label.partition("[")
+    return PLANNER_LABELS.get(base, base) + (f" [{rest}" if sep else "")
+
 
 PAPER_RESULTS: dict[tuple[str, str], tuple[float, float]] = {
     ("20-17", "influence"): (32.57, 0.073),
@@ -126,7 +144,9 @@ def _mean_or_none(values: list[float | None]) -> float | None:
 
 
 def summarize(cells: Sequence[Cell], planners: tuple[str, ...]) -> list[SummaryRow]:
-    """One row per (scenario, planner): statistics over seeds."""
+    """One row per (scenario, planner): statistics over seeds. ``planners`` are the cells'
+    row labels (:meth:`ReproductionSettings.labels`: planners, grid combinations, controls).
+    """
     rows = []
     for scenario in dict.fromkeys(c.scenario for c in cells):
         group = [c for c in cells if c.scenario == scenario]
@@ -155,8 +175,12 @@ def summarize(cells: Sequence[Cell], planners: tuple[str, ...]) -> list[SummaryR
     return rows
 
 
-def markdown_report(rows: Sequence[SummaryRow], settings: ReproductionSettings) -> str:
-    """The results table with the paper's numbers beside ours, then the audit."""
+def markdown_report(
+    rows: Sequence[SummaryRow], settings: ReproductionSettings, cells: Sequence[Cell] = ()
+) -> str:
+    """The results table with the paper's numbers beside ours, then the audit (and, with
+    ``settings.controls``, each quantum planner against its controls, paired over ``cells``).
+    """
     seeds = len(settings.seeds)
     lines = [
         f"## Reproduction: {len(settings.scenarios)} scenarios x {seeds} seed(s), "
@@ -171,7 +195,7 @@ def markdown_report(rows: Sequence[SummaryRow], settings: ReproductionSettings) 
     for r in rows:
         paper = "" if r.paper_length is None else f"{r.paper_length:.2f} / {r.paper_seconds:g}"
         lines.append(
-            f"| {r.scenario} | {r.density:.1%} | {PLANNER_LABELS.get(r.planner, r.planner)} "
+            f"| {r.scenario} | {r.density:.1%} | {display_label(r.planner)} "
             f"| {r.length_mean:.2f} ± {r.length_std:.2f} [{r.length_min:.2f}, "
             f"{r.length_max:.2f}] | {r.optimal_length:.2f} | {r.exact_length:.2f} | "
             f"{r.ratio:.3f} | {r.expansions:.0f} | {r.heuristic_evaluations:.0f} | "
@@ -212,11 +236,13 @@ def markdown_report(rows: Sequence[SummaryRow], settings: ReproductionSettings) 
         base = by.get((r.scenario, "euclidean"))
         vs_e = f"{r.expansions / base.expansions:.2f}" if base else "-"
         lines.append(
-            f"| {r.scenario} | {PLANNER_LABELS.get(r.planner, r.planner)} | "
+            f"| {r.scenario} | {display_label(r.planner)} | "
             f"{r.expansions:.0f} | {vs_e} | "
             f"{r.expansions / r.perfect_expansions:.2f} |"
         )
-    quantum = sum(r.seconds for r in rows if get_planner(r.planner).quantum)
+    quantum = sum(r.seconds for r in rows if r.planner in ("qaoa", "cqrw"))
+    if settings.controls and cells:
+        lines += ["", *controls_markdown(compare_controls(cells, settings))]
     lines += [
         "",
         f"Quantum planners' total time, averaged over seeds: {quantum:.1f} s against "
@@ -231,10 +257,11 @@ def write_outputs(cells: Sequence[Cell], settings: ReproductionSettings, out: st
     The figures are :func:`qiskit_astar.plotting.write_figures`'s.
     """
     out = Path(out)
-    rows = summarize(cells, settings.planners)
+    rows = summarize(cells, settings.labels())
     summary = {
         "settings": asdict(settings),
         "rows": [r.to_dict() for r in rows],
+        "controls": [c.to_dict() for c in compare_controls(cells, settings)],
         "cells": [{k: v for k, v in c.to_dict().items() if k != "environment"} for c in cells],
     }
     atomic_write_text(out / "reproduction.json", json.dumps(summary, indent=1, allow_nan=False))
@@ -243,5 +270,127 @@ def write_outputs(cells: Sequence[Cell], settings: ReproductionSettings, out: st
     w.writeheader()
     w.writerows(r.to_dict() for r in rows)
     atomic_write_text(out / "reproduction.csv", buf.getvalue())
-    atomic_write_text(out / "reproduction.md", markdown_report(rows, settings))
+    atomic_write_text(out / "reproduction.md", markdown_report(rows, settings, cells))
     return [out / "reproduction.json", out / "reproduction.csv", out / "reproduction.md"]
+
+
+@dataclass(frozen=True, kw_only=True)
+class ControlComparison:
+    """A quantum planner against one of its controls on one measure, paired cell by cell."""
+
+    planner: str
+    """The quantum row's label."""
+    control: str
+    """The control row's label."""
+    measure: str
+    """``ratio`` (length / optimum on the graph) or ``expansions``."""
+    scenario: str
+    """A scenario, or ``all``."""
+    cells: int
+    """Pairs compared (one per scene)."""
+    planner_mean: float
+    """The planner's mean."""
+    planner_sd: float
+    """Its standard deviation over the cells."""
+    control_mean: float
+    """The control's mean."""
+    control_sd: float
+    """Its standard deviation."""
+    difference_mean: float
+    """Mean of planner - control per cell (negative: the planner is better)."""
+    difference_sd: float
+    """Standard deviation of that difference."""
+    wins: int
+    """Cells where the planner is better (shorter, or fewer expansions)."""
+    ties: int
+    """Cells where both are equal (1e-9)."""
+    losses: int
+    """Cells where the control is better."""
+    p_value: float
+    """Two-sided sign test over the cells that are not ties (1 when all are)."""
+
+    @property
+    def verdict(self) -> str:
+        """``beats``, ``loses to`` or ``no significant difference from`` (sign test at 5 %)."""
+        if self.p_value < 0.05:
+            return "beats" if self.wins > self.losses else "loses to"
+        return "no significant difference from"
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready form, the verdict included."""
+        return {**asdict(self), "verdict": self.verdict}
+
+
+def _sd(x: np.ndarray) -> float:
+    return float(x.std(ddof=1)) if len(x) > 1 else 0.0
+
+
+def compare_controls(cells: Sequence[Cell], settings: ReproductionSettings) -> list[ControlComparison]:
+    """Each quantum row against each of its controls (``settings.controls``), on length ratio and
+    on expansions, per scenario and over all cells: paired, since both ran on the same graph.
+    """
+    from scipy.stats import binomtest
+
+    out = []
+    for v in settings.variants():
+        if v.control is None or v.base is None:
+            continue
+        for measure in ("ratio", "expansions"):
+            for scenario in [*dict.fromkeys(c.scenario for c in cells), "all"]:
+                group = [c for c in cells if scenario in ("all", c.scenario)]
+                a = np.array([float(getattr(c.planners[v.base], measure)) for c in group])
+                b = np.array([float(getattr(c.planners[v.label], measure)) for c in group])
+                diff = a - b
+                wins, losses = int(np.sum(diff < -1e-9)), int(np.sum(diff > 1e-9))
+                decided = wins + losses
+                out.append(
+                    ControlComparison(
+                        planner=v.base,
+                        control=v.label,
+                        measure=measure,
+                        scenario=scenario,
+                        cells=len(group),
+                        planner_mean=float(a.mean()),
+                        planner_sd=_sd(a),
+                        control_mean=float(b.mean()),
+                        control_sd=_sd(b),
+                        difference_mean=float(diff.mean()),
+                        difference_sd=_sd(diff),
+                        wins=wins,
+                        ties=len(group) - decided,
+                        losses=losses,
+                        p_value=float(binomtest(wins, decided).pvalue) if decided else 1.0,
+                    )
+                )
+    return out
+
+
+def controls_markdown(comparisons: Sequence[ControlComparison]) -> list[str]:
+    """The controls section of the report: per scenario, then one verdict line per pair."""
+    lines = [
+        "### Quantum planners against their controls (same graph, paired per scene)",
+        "",
+        "| planner | control | measure | scenario | planner mean ± sd | control mean ± sd | "
+        "difference mean ± sd | wins / ties / losses | sign test p |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    fmt = {"ratio": "{:.4f}", "expansions": "{:.1f}"}
+    for c in comparisons:
+        f = fmt[c.measure]
+        lines.append(
+            f"| {display_label(c.planner)} | {display_label(c.control)} | {c.measure} | {c.scenario} | "
+            f"{f.format(c.planner_mean)} ± {f.format(c.planner_sd)} | "
+            f"{f.format(c.control_mean)} ± {f.format(c.control_sd)} | "
+            f"{f.format(c.difference_mean)} ± {f.format(c.difference_sd)} | "
+            f"{c.wins} / {c.ties} / {c.losses} | {c.p_value:.3g} |"
+        )
+    lines.append("")
+    for c in comparisons:
+        if c.scenario == "all":
+            what = "length ratio" if c.measure == "ratio" else "expansions"
+            lines.append(
+                f"- {display_label(c.planner)} {c.verdict} {display_label(c.control)} on {what}: "
+                f"mean difference {c.difference_mean:+.4g} ± {c.difference_sd:.3g} over {c.cells} scenes, "
+                f"{c.wins} better, {c.ties} equal, {c.losses} worse (sign test p = {c.p_value:.3g})."
+            )
+    return lines

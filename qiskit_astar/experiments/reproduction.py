@@ -8,13 +8,15 @@ right shape, and recomputes it otherwise.
 
 from __future__ import annotations
 
+import dataclasses
+import itertools
 import json
 import math
 import os
 import signal
 import sys
 import time
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import MISSING, asdict, dataclass, field, fields
 from pathlib import Path
@@ -23,11 +25,11 @@ from typing import Any
 import numpy as np
 
 from .._io import atomic_write_text
-from .._validate import check_int
+from .._validate import check_flag, check_int
 from .._version import __version__
 from ..backends import BackendConfig
 from ..graph import build_graph
-from ..heuristics import EuclideanHeuristic
+from ..heuristics import AffineHeuristic, EuclideanHeuristic
 from ..io.geojson import environment_to_geojson
 from ..planner import get_planner, plan
 from ..result import references
@@ -35,10 +37,12 @@ from ..scenarios import SCENARIOS, generate_scenario
 from ..search import DEFAULT_BATCH_ROWS, Schedule, astar
 
 __all__ = [
+    "CONTROLS",
     "PAPER_PLANNERS",
     "Cell",
     "PlannerCell",
     "ReproductionSettings",
+    "Variant",
     "reproduce",
     "run_cell",
 ]
@@ -46,6 +50,42 @@ __all__ = [
 PAPER_PLANNERS = ("influence", "euclidean", "qaoa", "cqrw")
 """The planners of the reproduction: the paper's three, and A* with the admissible Euclidean
 heuristic, which gives the optimum on the same graph."""
+
+CONTROLS: dict[str, tuple[str, ...]] = {"qaoa": ("weighted", "qaoa-gamma0"), "cqrw": ("cqrw-flat",)}
+"""The classical controls of each quantum planner (``--controls``), on the same graph:
+
+- ``weighted``: A* with ``h = w d(n, g)``, ``w`` = the QAOA-A* run's mean ``h / d`` over the
+  nodes it evaluated (a weighted A* of the same average strength);
+- ``qaoa-gamma0``: QAOA-A* with its cost layer off (gamma = 0, beta still optimised);
+- ``cqrw-flat``: CQRW-A* with ``p_goal`` replaced by its mean over the nodes the run evaluated.
+"""
+
+GRID_BACKEND_KEYS = ("shots",)
+"""``--grid`` keys that are backend settings rather than planner settings."""
+
+
+@dataclass(frozen=True, kw_only=True)
+class Variant:
+    """One row of a cell: a planner with settings over the preset's, or a control of one."""
+
+    label: str
+    """Key in :attr:`Cell.planners` and the report's planner column."""
+    planner: str
+    """The registry name whose heuristic runs (``weighted`` and ``cqrw-flat`` run closed forms)."""
+    settings: Mapping[str, Any] = field(default_factory=dict)
+    """Settings over the preset's (a ``--grid`` combination; ``cost_layer`` for qaoa-gamma0)."""
+    shots: int | None = None
+    """Shots per row, when a ``--grid`` over ``shots`` sets them."""
+    control: str | None = None
+    """The control this row is (one of :data:`CONTROLS`), or None."""
+    base: str | None = None
+    """The label of the quantum row a control is derived from."""
+    swept: Mapping[str, Any] = field(default_factory=dict)
+    """The ``--grid`` values of this row (empty off the grid)."""
+
+
+def _suffix(swept: Mapping[str, Any]) -> str:
+    return "[" + ",".join(f"{k}={v}" for k, v in swept.items()) + "]" if swept else ""
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -68,6 +108,11 @@ class ReproductionSettings:
     """The search's schedule (None: each planner's default)."""
     batch_rows: int = DEFAULT_BATCH_ROWS
     """Rows of a frontier batch."""
+    controls: bool = False
+    """Add each quantum planner's classical controls (:data:`CONTROLS`) to every cell."""
+    grid: Sequence[tuple[str, Sequence[Any]]] = ()
+    """``(setting, values)`` pairs: every combination runs as extra rows of the planners it
+    applies to (planner settings such as ``alpha``, ``p``, ``qubits``, or ``shots``)."""
 
     def __post_init__(self) -> None:
         if isinstance(self.backend, str):
@@ -88,6 +133,89 @@ class ReproductionSettings:
             get_planner(name).make_config(self.preset) if get_planner(name).quantum else None
         if self.schedule is not None:
             Schedule.parse(self.schedule, "ReproductionSettings.schedule")
+        grid = tuple((str(k), tuple(v)) for k, v in dict(self.grid).items())
+        if len(grid) != len(self.grid):
+            raise ValueError("ReproductionSettings.grid names a setting twice.")
+        for key, values in grid:
+            if not values or len(set(map(repr, values))) != len(values):
+                raise ValueError(f"--grid {key} needs distinct values, got {list(values)!r}.")
+        object.__setattr__(self, "grid", grid)
+        check_flag(self.controls, "ReproductionSettings.controls")
+        variants = self.variants()  # every combination's config is checked here, before any run
+        if self.controls and not any(v.control for v in variants):
+            raise ValueError(
+                f"--controls needs a quantum planner with controls ({', '.join(CONTROLS)}) among "
+                f"the planners, got {', '.join(self.planners)}."
+            )
+
+    def _keys(self, name: str) -> set[str]:
+        """The ``grid`` settings that apply to planner ``name``."""
+        spec = get_planner(name)
+        if spec.config is None:
+            return set()
+        return {f.name for f in fields(spec.config)} | set(GRID_BACKEND_KEYS)
+
+    def _applies(self, name: str, key: str) -> bool:
+        return key in self._keys(name)
+
+    def variants(self) -> tuple[Variant, ...]:
+        """Every row of a cell, in report order: each planner (once per ``grid`` combination
+        of the settings that apply to it), each followed by its controls when ``controls``.
+
+        Raises:
+            ValueError: a grid setting applies to none of the planners, or a value is invalid
+                for a planner it applies to.
+
+        """
+        for key, _ in self.grid:
+            if not any(self._applies(n, key) for n in self.planners):
+                known = {k for n in self.planners for k in self._keys(n)}
+                raise ValueError(
+                    f"--grid {key} is no setting of {', '.join(self.planners)}"
+                    + (f"; theirs are {', '.join(sorted(known))}." if known else " (no quantum planner).")
+                )
+        out: list[Variant] = []
+        for name in self.planners:
+            keys = [(k, vs) for k, vs in self.grid if self._applies(name, k)]
+            for combo in itertools.product(*(vs for _, vs in keys)) if keys else [()]:
+                swept = dict(zip((k for k, _ in keys), combo, strict=True))
+                out.extend(self._rows(name, swept))
+        return tuple(out)
+
+    def _rows(self, name: str, swept: dict[str, Any]) -> Iterator[Variant]:
+        settings = {k: v for k, v in swept.items() if k not in GRID_BACKEND_KEYS}
+        shots = swept.get("shots")
+        spec = get_planner(name)
+        if spec.quantum:
+            where = f" (--grid {_suffix(swept)[1:-1]})" if swept else ""
+            try:
+                spec.make_config(self.preset, **settings)
+                if shots is not None:
+                    dataclasses.replace(self.backend, shots=shots)
+            except (TypeError, ValueError) as exc:
+                raise ValueError(f"{name}{where}: {exc}") from None
+        label = name + _suffix(swept)
+        yield Variant(label=label, planner=name, settings=settings, shots=shots, swept=swept)
+        if self.controls:
+            for control in CONTROLS.get(name, ()):
+                extra = {"cost_layer": False} if control == "qaoa-gamma0" else {}
+                yield Variant(
+                    label=control + _suffix(swept),
+                    planner=name,
+                    settings={**settings, **extra},
+                    shots=shots,
+                    control=control,
+                    base=label,
+                    swept=swept,
+                )
+
+    def labels(self) -> tuple[str, ...]:
+        """The rows of every cell (planners, grid combinations and controls), in report order."""
+        return tuple(v.label for v in self.variants())
+
+    def variant(self, label: str) -> Variant:
+        """The row called ``label``."""
+        return next(v for v in self.variants() if v.label == label)
 
     def cells(self) -> list[tuple[str, int]]:
         """(scenario, seed) pairs, in the order of the report."""
@@ -95,10 +223,15 @@ class ReproductionSettings:
 
     def produced_by(self, scenario: str, seed: int) -> dict[str, Any]:
         """What a cell of this run records about how it was made (compared on resume)."""
-        planners = {}
-        for name in self.planners:
-            spec = get_planner(name)
-            planners[name] = spec.make_config(self.preset).to_dict() if spec.quantum else None
+        planners: dict[str, Any] = {}
+        for v in self.variants():
+            spec = get_planner(v.planner)
+            planners[v.label] = {
+                "planner": v.planner,
+                "control": v.control,
+                "config": spec.make_config(self.preset, **v.settings).to_dict() if spec.quantum else None,
+                "shots": v.shots,
+            }
         backend = {
             k: v for k, v in self.backend.to_dict().items() if k not in ("cache_dir", "checkpoint_dir")
         }
@@ -148,6 +281,8 @@ class PlannerCell:
     """Largest |h_backend - h_exact| / d(n, g) of a quantum planner on a circuit backend."""
     cache: str | None = None
     """QAOA: where the parameters came from (a cached optimum skips the optimisation time)."""
+    control_value: float | None = None
+    """A control's constant: ``w`` of ``weighted``, the mean ``p_goal`` of ``cqrw-flat``."""
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -245,27 +380,47 @@ def _parse(cls: type, data: Any, where: str) -> dict[str, Any]:
     return out
 
 
+def _control_heuristic(v: Variant, base: Any, graph: Any) -> tuple[AffineHeuristic, float | None]:
+    """The closed-form control ``v`` of the quantum run ``base`` (a PlanResult), and its constant."""
+    if v.control == "weighted":
+        w = base.extra["mean_h_over_d"]
+        return AffineHeuristic(graph, weight=w, name="weighted"), w
+    alpha = base.extra["cqrw"]["alpha"]
+    p_goal = base.extra["mean_p_goal"]
+    offset = alpha / p_goal if p_goal is not None else 0.0
+    return AffineHeuristic(graph, weight=1 - alpha, offset=offset, name="cqrw-flat"), p_goal
+
+
 def run_cell(scenario: str, seed: int, settings: ReproductionSettings) -> Cell:
-    """All planners on one generated scene and one graph."""
+    """All planners (grid combinations and controls included) on one generated scene and one graph."""
     env = generate_scenario(scenario, seed=seed)
     t = time.perf_counter()
     graph = build_graph(env)
     graph_seconds = time.perf_counter() - t
     refs = references(graph)
+    runs: dict[str, Any] = {}
     results = {}
-    for name in settings.planners:
-        r = plan(
-            env,
-            planner=name,
-            graph=graph,
-            refs=refs,
-            backend=settings.backend,
-            cache_dir=settings.cache_dir,
-            preset=settings.preset,
-            schedule=settings.schedule,
-            batch_rows=settings.batch_rows,
-        )
-        results[name] = PlannerCell(
+    for v in settings.variants():
+        common = dict(graph=graph, refs=refs, schedule=settings.schedule, batch_rows=settings.batch_rows)
+        value = None
+        if v.control in ("weighted", "cqrw-flat"):
+            h, value = _control_heuristic(v, runs[v.base], graph)  # type: ignore[index]
+            r = plan(env, planner=h, **common)  # type: ignore[arg-type]
+        else:
+            backend = settings.backend
+            if v.shots is not None:
+                backend = dataclasses.replace(backend, shots=v.shots)
+            config = get_planner(v.planner).make_config(settings.preset, **v.settings)
+            r = plan(
+                env,
+                planner=v.planner,
+                config=config,
+                backend=backend,
+                cache_dir=settings.cache_dir,
+                **common,  # type: ignore[arg-type]
+            )
+        runs[v.label] = r
+        results[v.label] = PlannerCell(
             length=r.length,
             optimal_length=r.optimal_length,
             exact_length=r.exact_length,
@@ -281,6 +436,7 @@ def run_cell(scenario: str, seed: int, settings: ReproductionSettings) -> Cell:
             trotter_error=r.extra.get("trotter_error"),
             device_error=(r.extra.get("device_error") or {}).get("max"),
             cache=r.extra.get("cache"),
+            control_value=value,
         )
     return Cell(
         scenario=scenario,
@@ -332,12 +488,16 @@ def reproduce(
     resume: bool = False,
     progress: bool = False,
     report: Callable[[str], None] | None = None,
+    dask: str | None = None,
 ) -> list[Cell]:
     """Run every (scenario, seed) cell; with ``out``, each finished cell is written there
     atomically as it completes, and ``resume`` reuses stored cells that match this run.
 
-    ``jobs > 1`` runs cells in parallel processes that end with this one; the cells are
-    seeded, so the results (paths, lengths, counts) equal a serial run's. ``report``
+    ``jobs > 1`` runs cells in parallel processes that end with this one; ``dask`` runs them
+    on a Dask cluster instead: a scheduler address, or ``local`` for a LocalCluster of
+    ``jobs`` worker processes (the ``cluster`` extra). This process writes each cell as it
+    completes, either way. The cells are seeded, so the results (paths, lengths, counts)
+    equal a serial run's. ``report``
     receives one line saying how many stored cells were recomputed and why. Returns the
     cells in report order.
     """
@@ -373,7 +533,12 @@ def reproduce(
 
         bar = tqdm(total=len(todo), desc="cells", unit="cell", file=sys.stderr)
     try:
-        if jobs == 1:
+        if dask is not None:
+            for cell in _on_dask(dask, jobs, todo, settings):
+                finish(cell)
+                if bar is not None:
+                    bar.update()
+        elif jobs == 1:
             for scenario, seed in todo:
                 finish(run_cell(scenario, seed, settings))
                 if bar is not None:
@@ -394,3 +559,37 @@ def reproduce(
         if bar is not None:
             bar.close()
     return [done[c] for c in settings.cells() if c in done]
+
+
+def _on_dask(
+    address: str, jobs: int, todo: list[tuple[str, int]], settings: ReproductionSettings
+) -> Iterator[Cell]:
+    """Run ``todo`` on a Dask cluster; yield each cell as it completes."""
+    try:
+        from distributed import Client, LocalCluster
+        from distributed import as_completed as dask_completed
+    except ImportError:
+        raise ImportError(
+            "--dask needs Dask's distributed scheduler: pip install 'qiskit-astar[cluster]'."
+        ) from None
+    if not isinstance(address, str) or not address:
+        raise ValueError(f"--dask must be a scheduler address or 'local', got {address!r}.")
+    if address == "local":
+        cluster: Any = LocalCluster(
+            n_workers=jobs, threads_per_worker=1, processes=True, dashboard_address=None
+        )
+        client = Client(cluster)
+    else:
+        cluster = None
+        try:
+            client = Client(address, timeout=30)
+        except OSError as exc:
+            raise ValueError(f"--dask: no Dask scheduler answers at {address!r} ({exc}).") from None
+    try:
+        futures = [client.submit(run_cell, sc, sd, settings, pure=False) for sc, sd in todo]
+        for fut in dask_completed(futures):
+            yield fut.result()
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()

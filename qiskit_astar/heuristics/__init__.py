@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from .base import Heuristic, HeuristicStats, QuantumStats
 from .classical import (
+    AffineHeuristic,
     BoundedHeuristic,
     EuclideanHeuristic,
     InfluenceHeuristic,
@@ -20,6 +21,7 @@ from .qaoa import QAOAHeuristic, QAOAStats
 from .qaoa_parameters import OptimizedParameters, ParameterCache, find_parameters, optimize_qaoa
 
 __all__ = [
+    "AffineHeuristic",
     "BoundedHeuristic",
     "CQRWHeuristic",
     "CQRWStats",

@@ -23,20 +23,26 @@ class Evaluations:
 
     def __init__(self) -> None:
         self._batches: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
-        self._memo: tuple[int, Any] = (0, None)
+        self._memo: dict[str, tuple[int, Any]] = {}
 
     def add(self, nodes: np.ndarray, rows: np.ndarray, values: np.ndarray) -> None:
         """Record one batch."""
         self._batches.append((nodes, rows, values))
 
-    def summarise(self, compute: Callable[[np.ndarray, np.ndarray, np.ndarray], _T], empty: _T) -> _T:
-        """``compute(nodes, rows, values)`` over every batch so far (``empty`` before the first)."""
+    def summarise(
+        self, key: str, compute: Callable[[np.ndarray, np.ndarray, np.ndarray], _T], empty: _T
+    ) -> _T:
+        """``compute(nodes, rows, values)`` over every batch so far (``empty`` before the first),
+        remembered under ``key`` until the next batch.
+        """
         if not self._batches:
             return empty
-        if self._memo[0] < len(self._batches):
+        count, value = self._memo.get(key, (0, None))
+        if count < len(self._batches):
             arrays = (np.concatenate([b[i] for b in self._batches]) for i in range(3))
-            self._memo = (len(self._batches), compute(*arrays))
-        return self._memo[1]
+            value = compute(*arrays)
+            self._memo[key] = (len(self._batches), value)
+        return value  # type: ignore[no-any-return]
 
 
 @dataclass(frozen=True, kw_only=True)

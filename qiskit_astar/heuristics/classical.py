@@ -7,7 +7,11 @@ name              value                                         admissible
 ``euclidean``     d(n, g) (eq 11)                               yes, and consistent
 ``octile``        max(dx, dy) + (sqrt 2 - 1) min(dx, dy)        yes on ``grid8``, consistent
 ``influence``     d(n, g) (1 + sum_i 1 / d(n, O_i)^2) (eq 13)   no
+affine            c + w d(n, g), 0 at the goal                  iff c = 0 and w <= 1
 ================  ============================================  =============================
+
+:class:`AffineHeuristic` is the classical control of a quantum heuristic (issue 16): weighted
+A* with QAOA-A*'s mean ``h / d`` as ``w``, or CQRW-A* with ``p_goal`` replaced by its mean.
 
 :func:`bounded` clips any heuristic to ``w * d(n, g)``: with ``w = 1`` the result is
 admissible whatever the base, and A* then returns an optimal path.
@@ -21,10 +25,12 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from .._validate import check_real
 from ..graph import Graph, GraphKind, check_influence_defined
 from .base import Heuristic, HeuristicStats
 
 __all__ = [
+    "AffineHeuristic",
     "BoundedHeuristic",
     "EuclideanHeuristic",
     "InfluenceHeuristic",
@@ -108,6 +114,33 @@ class InfluenceHeuristic(_GraphHeuristic):
 
     def _values(self, nodes: np.ndarray) -> np.ndarray:
         return self.graph.distances_to_goal(nodes) * (1.0 + self.graph.influence_of(nodes))
+
+
+class AffineHeuristic(_GraphHeuristic):
+    """``offset + weight * d(n, g)``, and 0 at the goal: weighted A* for ``offset = 0``.
+
+    Not admissible for ``weight > 1`` or ``offset > 0``; with ``offset = 0`` the path costs at
+    most ``weight`` times the optimum on the graph.
+
+    Example:
+        >>> from qiskit_astar.graph import build_graph
+        >>> from qiskit_astar.scenarios import generate_scenario
+        >>> g = build_graph(generate_scenario("20-30", seed=0))
+        >>> h = AffineHeuristic(g, weight=1.3, name="weighted")
+        >>> float(h.evaluate([g.start])[0] / g.distances_to_goal([g.start])[0])
+        1.3
+
+    """
+
+    def __init__(self, graph: Graph, *, weight: float, offset: float = 0.0, name: str = "affine") -> None:
+        super().__init__(graph)
+        self.weight = check_real(weight, "AffineHeuristic.weight", low=0)
+        self.offset = check_real(offset, "AffineHeuristic.offset", low=0)
+        self.name = name
+
+    def _values(self, nodes: np.ndarray) -> np.ndarray:
+        out = self.offset + self.weight * self.graph.distances_to_goal(nodes)
+        return np.where(nodes == self.graph.goal, 0.0, out)
 
 
 class BoundedHeuristic:

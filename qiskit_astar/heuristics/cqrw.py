@@ -25,6 +25,8 @@ class CQRWStats(QuantumStats):
     device_error: dict[str, float] | None
     """``{max, mean}`` of ``|h_backend - h_exact| / d(n, g)`` over the evaluated nodes, h_exact from
     the exact product formula; None on the exact backend."""
+    mean_p_goal: float | None
+    """Mean ``p_goal`` over the evaluated nodes (the ``cqrw-flat`` control's constant)."""
     cqrw: dict[str, Any]
     """The walk's settings."""
 
@@ -101,7 +103,22 @@ class CQRWHeuristic:
             return trotter, DeviceError.between(values, self._values(nodes, product, None), self.graph, nodes)
 
         nothing_yet: tuple[float, DeviceError | None] = (0.0, None)
-        return self._evaluated.summarise(errors, nothing_yet)
+        return self._evaluated.summarise("diagnostics", errors, nothing_yet)
+
+    def mean_p_goal(self) -> float | None:
+        """Mean ``p_goal`` (as used, floor included) over the nodes evaluated so far: what the
+        ``cqrw-flat`` control puts in place of every node's own (issue 16); None before the
+        first evaluation or when ``alpha = 0`` (p_goal then plays no part).
+        """
+        alpha = self.config.alpha
+        if alpha == 0:
+            return None
+
+        def mean(nodes: np.ndarray, rows: np.ndarray, values: np.ndarray) -> float:
+            walk = values - (1 - alpha) * self.graph.distances_to_goal(nodes)  # alpha / p_goal
+            return float(np.mean(alpha / walk))
+
+        return self._evaluated.summarise("mean_p_goal", mean, None)
 
     def stats(self) -> CQRWStats:
         trotter, device = self.diagnostics()
@@ -109,5 +126,6 @@ class CQRWHeuristic:
             **QuantumStats.backend_fields(self.backend),
             trotter_error=trotter,
             device_error=None if device is None else device.to_dict(),
+            mean_p_goal=self.mean_p_goal(),
             cqrw=self.config.to_dict(),
         )

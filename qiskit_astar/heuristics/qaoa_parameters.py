@@ -68,19 +68,25 @@ def optimize_qaoa(
     p = model.config.p
     start = np.array([model.graph.start])
     x0 = np.random.default_rng(seed).uniform(0, 2 * np.pi, 2 * p)
+    if not model.config.cost_layer:  # gamma = 0: only beta is optimised
+        x0[:p] = 0.0
     count = 0
+
+    def angles(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        return (x[:p] if model.config.cost_layer else np.zeros(p)), x[p:]
 
     def objective(x: np.ndarray) -> float:
         nonlocal count
         count += 1
-        rows = model.rows(start, x[:p], x[p:])
+        rows = model.rows(start, *angles(x))
         probs = backend.probabilities(model.template, rows).values
         return float(model.energy(probs, start)[0])
 
     res = minimize(objective, x0, method="COBYLA", tol=1e-3, options={"maxiter": maxiter, "rhobeg": 0.5})
+    gamma, beta = angles(res.x)
     return OptimizedParameters(
-        gamma=tuple(float(v) for v in res.x[:p]),
-        beta=tuple(float(v) for v in res.x[p:]),
+        gamma=tuple(float(v) for v in gamma),
+        beta=tuple(float(v) for v in beta),
         energy=float(res.fun),
         evaluations=count,
     )
@@ -90,7 +96,11 @@ def _key_fields(model: QAOAModel, backend: Backend, seed: int) -> dict[str, Any]
     """Everything the optimum depends on (``backend``: the one it is optimised on)."""
     g = model.graph
     return {
-        "model": {"p": model.config.p, "weights": list(model.config.weights)},
+        "model": {
+            "p": model.config.p,
+            "weights": list(model.config.weights),
+            "cost_layer": model.config.cost_layer,
+        },
         "environment": g.env.fingerprint(),
         "start": list(g.env.start),
         "goal": list(g.env.goal),

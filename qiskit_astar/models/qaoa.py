@@ -19,7 +19,7 @@ from qiskit import QuantumCircuit
 from qiskit.quantum_info import SparsePauliOp
 
 from .._choices import Choice
-from .._validate import check_int, check_real
+from .._validate import check_flag, check_int, check_real
 from ..circuits.qaoa import (
     NUM_QUBITS,
     Synthesis,
@@ -63,8 +63,12 @@ class QAOAConfig:
     """How ``exp(-i gamma H_P)`` is built: ``flag`` (default: fewer gates, 7 - m ancillas; a whole
     30-35 plan on Aer 1.1-1.5x faster, benchmarks/bench_synthesis.py) or ``gray`` (8 qubits); the
     same unitary on the model qubits, so the same heuristic values."""
+    cost_layer: bool = True
+    """False: gamma = 0, no problem unitary at all, beta still optimised: the ``qaoa-gamma0``
+    control of ``reproduce --controls``, which says what the cost layer adds."""
 
     def __post_init__(self) -> None:
+        object.__setattr__(self, "cost_layer", check_flag(self.cost_layer, "QAOAConfig.cost_layer"))
         object.__setattr__(self, "synthesis", Synthesis.parse(self.synthesis, "QAOAConfig.synthesis"))
         object.__setattr__(self, "optimize_on", OptimizeOn.parse(self.optimize_on, "QAOAConfig.optimize_on"))
         object.__setattr__(self, "p", check_int(self.p, "QAOAConfig.p", low=1, high=MAX_LAYERS))
@@ -92,6 +96,7 @@ class QAOAConfig:
             "weights": list(self.weights),
             "optimize_on": self.optimize_on.value,
             "synthesis": self.synthesis.value,
+            "cost_layer": self.cost_layer,
         }
 
 

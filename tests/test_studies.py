@@ -1,0 +1,206 @@
+"""reproduce --controls, --grid and --dask (issue 16)."""
+
+from __future__ import annotations
+
+import builtins
+import json
+
+import networkx as nx
+import numpy as np
+import pytest
+from scipy.stats import binomtest
+
+from qiskit_astar import build_graph, generate_scenario, plan
+from qiskit_astar.backends import ExactBackend
+from qiskit_astar.cli import main
+from qiskit_astar.experiments import ReproductionSettings, reproduce
+from qiskit_astar.experiments.report import compare_controls, markdown_report, summarize
+from qiskit_astar.heuristics import AffineHeuristic, CQRWHeuristic, QAOAHeuristic, find_parameters
+from qiskit_astar.models import CQRWConfig, CQRWModel, QAOAConfig, QAOAModel
+
+CONTROLS = ReproductionSettings(
+    scenarios=("20-17", "20-30"), seeds=(0, 1), planners=("qaoa", "cqrw"), backend="exact", controls=True
+)
+
+
+@pytest.fixture(scope="module")
+def control_cells():
+    return reproduce(CONTROLS)
+
+
+def test_controls_are_rows_of_every_cell(control_cells):
+    assert CONTROLS.labels() == ("qaoa", "weighted", "qaoa-gamma0", "cqrw", "cqrw-flat")
+    for cell in control_cells:
+        assert list(cell.planners) == list(CONTROLS.labels())
+        for r in cell.planners.values():
+            assert r.optimal_length == cell.planners["qaoa"].optimal_length  # one graph per cell
+
+
+def test_weighted_control_is_weighted_astar_with_the_mean_h_over_d(control_cells):
+    cell = control_cells[0]
+    w = cell.planners["weighted"].control_value
+    assert 1 <= w <= 1 + 8 * 0.1
+    g = build_graph(generate_scenario(cell.scenario, seed=cell.seed))
+    goal = g.points[g.goal]
+
+    def h(u, _v):  # networkx's A* with the same weighted heuristic: the oracle
+        return 0.0 if u == g.goal else w * float(np.hypot(*(g.points[u] - goal)))
+
+    expected = nx.astar_path_length(g.to_networkx(), g.start, g.goal, heuristic=h, weight="weight")
+    assert cell.planners["weighted"].length == pytest.approx(expected)
+
+
+def test_mean_h_over_d_is_over_the_evaluated_nodes():
+    g = build_graph(generate_scenario("20-17", seed=0))
+    model = QAOAModel(g, QAOAConfig())
+    params, _ = find_parameters(model, ExactBackend(model))
+    h = QAOAHeuristic(model, ExactBackend(model), params)
+    assert h.mean_h_over_d() is None
+    nodes = np.array([g.start, 5, 40, 77])
+    values = h.evaluate(nodes)
+    assert h.mean_h_over_d() == pytest.approx(np.mean(values / g.distances_to_goal(nodes)))
+
+
+def test_gamma0_control_optimises_beta_only():
+    g = build_graph(generate_scenario("20-17", seed=0))
+    model = QAOAModel(g, QAOAConfig(cost_layer=False))
+    params, _ = find_parameters(model, ExactBackend(model))
+    assert params.gamma == (0.0,)
+    start = np.array([g.start])
+    grid = np.linspace(0, 2 * np.pi, 721)  # the oracle: the energy on a fine beta grid at gamma = 0
+    probs = ExactBackend(model).probabilities(
+        model.template, np.vstack([model.rows(start, [0.0], [b]) for b in grid])
+    )
+    energies = model.energy(probs.values, np.repeat(start, len(grid)))
+    assert params.energy <= energies.min() + 1e-3
+    assert QAOAConfig(cost_layer=False).to_dict()["cost_layer"] is False
+
+
+def test_cqrw_flat_replaces_p_goal_by_its_mean():
+    g = build_graph(generate_scenario("20-17", seed=0))
+    model = CQRWModel(g, CQRWConfig())
+    h = CQRWHeuristic(model, ExactBackend(model))
+    nodes = np.array([g.start, 12, 60])
+    values = h.evaluate(nodes)
+    d = g.distances_to_goal(nodes)
+    p_goal = 0.2 / (values - 0.8 * d)  # eq of Alg. 2 line 28, solved for p_goal
+    assert h.mean_p_goal() == pytest.approx(p_goal.mean())
+    flat = AffineHeuristic(g, weight=0.8, offset=0.2 / p_goal.mean())
+    assert flat.evaluate(nodes) == pytest.approx(0.2 / p_goal.mean() + 0.8 * d)
+    assert flat.evaluate([g.goal])[0] == 0.0
+
+
+def test_comparisons_are_paired_per_cell(control_cells):
+    comps = compare_controls(control_cells, CONTROLS)
+    (c,) = [x for x in comps if x.control == "weighted" and x.measure == "expansions" and x.scenario == "all"]
+    diff = np.array(
+        [cl.planners["qaoa"].expansions - cl.planners["weighted"].expansions for cl in control_cells]
+    )
+    assert (c.wins, c.ties, c.losses) == (
+        int((diff < 0).sum()),
+        int((diff == 0).sum()),
+        int((diff > 0).sum()),
+    )
+    assert c.difference_mean == pytest.approx(diff.mean())
+    decided = c.wins + c.losses
+    assert c.p_value == pytest.approx(binomtest(c.wins, decided).pvalue if decided else 1.0)
+    md = markdown_report(summarize(control_cells, CONTROLS.labels()), CONTROLS, control_cells)
+    assert "against their controls" in md and "control: weighted A*" in md
+
+
+def test_grid_runs_every_combination_as_rows():
+    settings = ReproductionSettings(
+        scenarios=("20-17",),
+        seeds=(0,),
+        planners=("euclidean", "qaoa"),
+        backend="exact",
+        grid={"alpha": (0.05, 0.2), "p": (1, 2)},
+    )
+    labels = settings.labels()
+    assert labels == (
+        "euclidean",
+        "qaoa[alpha=0.05,p=1]",
+        "qaoa[alpha=0.05,p=2]",
+        "qaoa[alpha=0.2,p=1]",
+        "qaoa[alpha=0.2,p=2]",
+    )
+    (cell,) = reproduce(settings)
+    env = generate_scenario("20-17", seed=0)
+    for alpha in (0.05, 0.2):
+        r = plan(env, planner="qaoa", config={"alpha": alpha, "p": 2}, backend="exact")
+        got = cell.planners[f"qaoa[alpha={alpha},p=2]"]
+        assert (got.length, got.expansions) == (pytest.approx(r.length), r.expansions)
+        assert cell.produced_by["planners"][f"qaoa[alpha={alpha},p=2]"]["config"]["alpha"] == alpha
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "match"),
+    [
+        (dict(planners=("euclidean",), grid={"alpha": (0.1,)}), "no setting of euclidean"),
+        (dict(planners=("qaoa",), grid={"qubits": (2,)}), "no setting of qaoa; theirs are"),
+        (dict(planners=("qaoa",), grid={"p": (1, 99)}), r"qaoa \(--grid p=99\): QAOAConfig.p"),
+        (dict(planners=("qaoa",), grid={"shots": (100,)}), "computes exact values"),
+        (dict(planners=("qaoa",), grid={"alpha": (0.1, 0.1)}), "distinct values"),
+        (dict(planners=("euclidean",), controls=True), "--controls needs a quantum planner"),
+    ],
+)
+def test_grid_and_controls_refuse_what_does_not_apply(kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        ReproductionSettings(scenarios=("20-17",), seeds=(0,), backend="exact", **kwargs)
+
+
+def test_cli_grid_and_controls(capsys, tmp_path):
+    code = main(
+        [
+            "reproduce",
+            "--planners",
+            "qaoa",
+            "--grid",
+            "alpha=0.05,0.2",
+            "--scenarios",
+            "20-17",
+            "--backend",
+            "exact",
+            "--json",
+            "--out",
+            str(tmp_path),
+        ]
+    )
+    rows = json.loads(capsys.readouterr().out)
+    assert code == 0 and [r["planner"] for r in rows] == ["qaoa[alpha=0.05]", "qaoa[alpha=0.2]"]
+    assert (tmp_path / "grid-alpha.png").exists()
+    assert main(["reproduce", "--grid", "colour=1,2"]) == 2
+    assert "unknown setting 'colour'" in capsys.readouterr().err
+    assert main(["reproduce", "--planners", "euclidean", "--grid", "alpha=0.1", "--backend", "exact"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "no setting of euclidean" in err
+
+
+def test_dask_local_cluster_gives_the_serial_results(tmp_path):
+    pytest.importorskip("distributed")
+    settings = ReproductionSettings(scenarios=("20-17", "20-30"), seeds=(0, 1), backend="exact")
+    serial = reproduce(settings)
+    on_dask = reproduce(settings, dask="local", jobs=2, out=tmp_path)
+    assert len(list((tmp_path / "cells").glob("*.json"))) == 4  # written by the client as they came
+    for a, b in zip(serial, on_dask, strict=True):
+        for name in settings.labels():
+            assert (a.planners[name].length, a.planners[name].expansions, a.planners[name].path) == (
+                b.planners[name].length,
+                b.planners[name].expansions,
+                b.planners[name].path,
+            )
+    resumed = reproduce(settings, dask="local", jobs=2, out=tmp_path, resume=True)
+    assert [c.to_dict() for c in resumed] == [c.to_dict() for c in on_dask]  # nothing recomputed
+
+
+def test_dask_without_distributed_names_the_extra(monkeypatch, capsys):
+    real = builtins.__import__
+
+    def no_distributed(name, *args, **kwargs):
+        if name == "distributed" or name.startswith("distributed."):
+            raise ImportError("No module named 'distributed'")
+        return real(name, *args, **kwargs)
+
+    monkeypatch.setattr(builtins, "__import__", no_distributed)
+    code = main(["reproduce", "--scenarios", "20-17", "--planners", "euclidean", "--dask", "local"])
+    assert code == 2 and "qiskit-astar[cluster]" in capsys.readouterr().err
