@@ -334,10 +334,12 @@ def plan(
     given = None if isinstance(planner, str) else planner
     name = planner if isinstance(planner, str) else "euclidean"  # a given heuristic: the classical branch
     if given is not None:
-        if not callable(getattr(given, "evaluate", None)) or getattr(given, "graph", None) is not graph:
+        if not callable(getattr(given, "evaluate", None)):
+            raise TypeError(f"plan() planner must be a str, got {type(planner).__name__}.")
+        if getattr(given, "graph", None) is not graph:
             raise TypeError(
-                "plan() planner must be a planner name or a heuristic built for the Graph passed as "
-                f"graph=, got {type(planner).__name__}."
+                f"plan() planner {type(planner).__name__} must be a heuristic built for the Graph "
+                "passed as graph=."
             )
     spec = get_planner(name)
     t0 = time.perf_counter()

@@ -32,7 +32,18 @@ __all__ = [
     "write_figures",
 ]
 
-_COLOURS = ("tab:blue", "tab:orange", "tab:green", "tab:purple", "tab:brown", "tab:pink")
+_COLOURS = (
+    "tab:blue",
+    "tab:orange",
+    "tab:green",
+    "tab:purple",
+    "tab:brown",
+    "tab:pink",
+    "tab:olive",
+    "tab:cyan",
+    "tab:red",
+    "tab:gray",
+)
 # Coinciding paths stay visible: each later path is drawn narrower, in its own dash pattern,
 # over the earlier ones.
 _STYLES = ("-", (0, (5, 2)), (0, (1, 1.5)), (0, (6, 2, 1, 2)), (0, (3, 1)), (0, (1, 3)))

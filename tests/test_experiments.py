@@ -254,7 +254,8 @@ def test_preset_and_schedule_reach_every_cell():
     (cell,) = reproduce(small)
     r = cell.planners["cqrw"]
     lazy = experiments.run_cell("20-17", 0, small).planners["cqrw"]
-    assert cell.produced_by["planners"]["cqrw"]["qubits"] == 2 and cell.produced_by["schedule"] == "lazy"
+    assert cell.produced_by["planners"]["cqrw"]["config"]["qubits"] == 2
+    assert cell.produced_by["schedule"] == "lazy"
     assert r.heuristic_batches == lazy.heuristic_batches > 1
     from qiskit_astar import generate_scenario, plan
 

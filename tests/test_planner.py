@@ -103,5 +103,5 @@ def test_plan_takes_a_heuristic_built_for_the_graph():
     euclid = plan(env, planner="euclidean", graph=g)
     assert (same.length, same.expansions, same.path) == (euclid.length, euclid.expansions, euclid.path)
     assert plan(env, planner=AffineHeuristic(g, weight=1.0, name="w1"), graph=g).planner == "w1"
-    with pytest.raises(TypeError, match="heuristic built for the Graph passed as graph="):
+    with pytest.raises(TypeError, match="must be a heuristic built for the Graph passed as graph="):
         plan(env, planner=EuclideanHeuristic(g))  # no graph= : which graph would it be?
