@@ -12,9 +12,9 @@ from .environment import Environment
 from .exceptions import GraphError
 from .experiments import Cell, SummaryRow, summarize
 from .experiments.reproduction import ReproductionSettings
-from .graph import GraphConfig, GraphKind, build_graph
 from .io.geojson import environment_from_geojson
 from .result import PlanResult
+from .visibility import exact_shortest_path
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -80,12 +80,11 @@ def plot_plan(
 
 
 def exact_optimum_path(env: Environment) -> np.ndarray | None:
-    """The exact continuous shortest path's vertices (the ``vertices`` graph's Dijkstra path),
-    or None when the environment has too many corners for that graph or no path.
+    """The exact continuous shortest path's vertices, or None when there is none or the
+    environment has more corners than :func:`~qiskit_astar.visibility.exact_shortest_path` takes.
     """
     try:
-        graph = build_graph(env, GraphConfig(kind=GraphKind.VERTICES))
-        return graph.points[graph.shortest_path()]
+        return exact_shortest_path(env)
     except GraphError:
         return None
 

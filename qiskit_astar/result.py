@@ -8,8 +8,11 @@ from collections.abc import Sequence
 from dataclasses import asdict, dataclass, field
 from typing import Any
 
+import numpy as np
+
 from .exceptions import GraphError
-from .graph import Graph, GraphConfig, GraphKind, build_graph
+from .graph import Graph, GraphKind
+from .visibility import exact_shortest_path
 
 __all__ = ["PlanResult", "References", "Timings", "format_table", "references"]
 
@@ -21,7 +24,8 @@ class References:
     optimal_length: float
     """Dijkstra on the search graph."""
     exact_length: float | None
-    """Dijkstra on the ``vertices`` graph (None when it is too large to build)."""
+    """The exact Euclidean shortest path's length: the ``vertices`` graph's optimum, found by
+    :func:`~qiskit_astar.visibility.exact_shortest_path` (None beyond its corner limit)."""
     seconds: float
     """Time it took to compute both."""
 
@@ -33,8 +37,10 @@ def references(graph: Graph) -> References:
     if graph.kind is GraphKind.VERTICES:
         exact: float | None = optimal
     else:
-        try:
-            exact = build_graph(graph.env, GraphConfig(kind=GraphKind.VERTICES)).optimal_length()
+        try:  # A* over the corners, pruned by the graph's optimal path: no all-pairs visibility
+            through = graph.points[graph.shortest_path()] if np.isfinite(optimal) else None
+            path = exact_shortest_path(graph.env, through=through)
+            exact = float(np.hypot(*np.diff(path, axis=0).T).sum())
         except GraphError:
             exact = None
     return References(optimal_length=optimal, exact_length=exact, seconds=time.perf_counter() - t)
