@@ -10,7 +10,7 @@ import pytest
 import shapely
 from shapely.geometry import box
 
-from qiskit_astar import Environment, GraphError, SCENARIOS, build_graph, generate_scenario, plan
+from qiskit_astar import SCENARIOS, Environment, GraphError, build_graph, generate_scenario, plan
 from qiskit_astar.graph import GraphConfig
 from qiskit_astar.visibility import exact_shortest_path, free_space, visible
 
