@@ -14,6 +14,7 @@ from qiskit.quantum_info import SparsePauliOp, Statevector
 
 from qiskit_astar import BackendError
 from qiskit_astar.backends import BackendConfig, TranspileCache, available_backends, get_backend
+from qiskit_astar.backends import base as backends_base
 
 Z8 = [SparsePauliOp("I" * (7 - j) + "Z" + "I" * j) for j in range(8)]
 
@@ -227,16 +228,28 @@ def test_truncated_cache_entry_is_rebuilt(tmp_path):
     other = tmp_path / "transpiled" / "unrelated.qpy"
     other.write_bytes(b"keep me")
     entry.write_bytes(entry.read_bytes()[: entry.stat().st_size // 2])  # cut mid-write
+    backends_base._TRANSPILED.clear()  # as in a new process: the disk cache is read again
     fresh = get_backend("fake:FakeManilaV2", cache_dir=str(tmp_path))
     with pytest.warns(RuntimeWarning, match="ignoring corrupt transpile cache entry"):
         isa = fresh.transpiled(qc)
     assert fresh.usage.transpiles == 1 and isa.num_qubits == 5
     assert other.read_bytes() == b"keep me"
+    backends_base._TRANSPILED.clear()
     again = get_backend("fake:FakeManilaV2", cache_dir=str(tmp_path))
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         again.transpiled(qc)
     assert again.usage.cache_hits == 1
+
+
+def test_a_template_is_transpiled_once_per_process_and_target(tmp_path):
+    qc = random_template(4, 6)
+    first = get_backend("fake:FakeManilaV2", cache_dir=str(tmp_path))
+    isa = first.transpiled(qc)
+    second = get_backend("fake:FakeManilaV2", cache_dir=False)  # no disk cache at all
+    assert second.transpiled(qc) is isa and second.usage.cache_hits == 1 and second.usage.transpiles == 0
+    other = random_template(4, 6)  # an equal circuit, another object: not taken from the memo
+    assert get_backend("fake:FakeManilaV2", cache_dir=False).transpiled(other) is not isa
 
 
 def test_cache_key_ignores_parameter_identity():

@@ -15,6 +15,7 @@ target (see :mod:`.cache`) and every row is bound to the same transpiled circuit
 from __future__ import annotations
 
 import abc
+import json
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass
@@ -32,6 +33,14 @@ from .checkpoint import JobCheckpoints
 from .estimate import Estimate
 
 __all__ = ["Backend", "Estimate", "Usage", "bind_columns"]
+
+_TRANSPILED: dict[tuple[int, bool, str], tuple[QuantumCircuit, QuantumCircuit]] = {}
+"""Templates transpiled in this process, by (template object, measured, target): the models
+share one template object per settings, so a new backend for the same target (one per
+``plan()``) skips the disk cache's structure walk and QPY load. Holds the template, so an id
+is never reused while its entry lives; the oldest entries go beyond ``_TRANSPILED_MAX``."""
+
+_TRANSPILED_MAX = 32
 
 
 @dataclass
@@ -217,11 +226,20 @@ class Backend(abc.ABC):
 
     def _transpiled(self, template: QuantumCircuit, measured: bool) -> QuantumCircuit:
         self._check_width(template)
-        circuit = template.copy()
-        if measured:
-            circuit.measure_all()
         t = time.perf_counter()
-        isa, hit = self.cache.get(circuit, self._target_key(), self._transpile)
+        target = self._target_key()
+        memo = (id(template), measured, json.dumps(target, sort_keys=True, default=str))
+        held = _TRANSPILED.get(memo)
+        if held is not None and held[0] is template:  # this process transpiled it already
+            isa, hit = held[1], True
+        else:
+            circuit = template.copy()
+            if measured:
+                circuit.measure_all()
+            isa, hit = self.cache.get(circuit, target, self._transpile)
+            _TRANSPILED[memo] = (template, isa)
+            while len(_TRANSPILED) > _TRANSPILED_MAX:
+                _TRANSPILED.pop(next(iter(_TRANSPILED)))
         self.usage.transpile_seconds += time.perf_counter() - t
         if hit:
             self.usage.cache_hits += 1

@@ -24,7 +24,7 @@ from __future__ import annotations
 from collections import deque
 from collections.abc import Sequence
 from dataclasses import dataclass
-from functools import cached_property
+from functools import cache, cached_property
 
 import numpy as np
 from qiskit import QuantumCircuit
@@ -35,6 +35,9 @@ from ..circuits.cqrw import Formula, Rotations, cqrw_template, even_y_paulis, pr
 from ..graph import Graph, check_influence_defined
 
 __all__ = ["MAX_QUBITS", "MAX_STEPS", "CQRWConfig", "CQRWModel"]
+
+_template = cache(cqrw_template)
+"""The template builder, memoised: one circuit object per settings in a process."""
 
 MAX_QUBITS = 6
 """Largest q: 64 local nodes, 2,080 Pauli terms (q = 8 would hold 17 GB of Pauli matrices)."""
@@ -112,12 +115,13 @@ class CQRWModel:
         self._dgoal = graph.distances_to_goal()
         self._local: dict[int, np.ndarray] = {}
 
-    @cached_property
+    @property
     def template(self) -> QuantumCircuit:
-        """The one parametric circuit for these settings."""
-        return cqrw_template(
-            self.config.qubits, self.config.steps, self.config.formula, self.config.rotations
-        )
+        """The one parametric circuit for these settings: built once per process and shared by
+        every model (and plan) with them, so backends reuse its transpiled form; treat it as
+        read-only (``copy()`` to change it).
+        """
+        return _template(self.config.qubits, self.config.steps, self.config.formula, self.config.rotations)
 
     @cached_property
     def paulis(self) -> list[Pauli]:
@@ -223,24 +227,23 @@ class CQRWModel:
 
     def product_formula_probabilities(self, rows: np.ndarray) -> np.ndarray:
         """``(N, m)`` probabilities of the template's product formula, computed in numpy."""
-        theta = rows
-        n = len(rows)
-        psi = np.zeros((n, self.size), dtype=complex)
-        psi[:, 0] = 1
+        theta = np.asarray(rows, dtype=float)
         idx = np.arange(self.size)
         perms, phases = [], []
-        for p in self.paulis:  # P|i> = phase(i) |i ^ xmask>
+        for p in self.paulis:  # P|i> = phase(i) |i ^ xmask>, so (P psi)[j] = phase(j ^ x) psi[j ^ x]
             xmask = int(np.dot(p.x, 1 << np.arange(p.num_qubits)))
             zmask = int(np.dot(p.z, 1 << np.arange(p.num_qubits)))
             ny = int(np.sum(p.x & p.z))
             sign = (-1.0) ** (np.bitwise_count(idx & zmask) & 1).astype(float)
             perms.append(idx ^ xmask)
-            phases.append(sign * 1j**ny)  # P = i^{n_Y} X^x Z^z
+            phases.append((sign * 1j**ny)[idx ^ xmask][:, None])  # P = i^{n_Y} X^x Z^z
         schedule = product_formula_schedule(len(self.paulis), self.config.formula)
+        ks = np.array([k for k, _ in schedule])
+        angles = np.array([frac for _, frac in schedule])[:, None] * theta[:, ks].T  # (S, N)
+        cos, isin = np.cos(angles), 1j * np.sin(angles)
+        psi = np.zeros((self.size, len(theta)), dtype=complex)  # amplitudes x rows: rows gather fast
+        psi[0] = 1
         for _ in range(self.config.steps):
-            for k, frac in schedule:
-                a = frac * theta[:, k : k + 1]
-                ppsi = np.empty_like(psi)
-                ppsi[:, perms[k]] = psi * phases[k]  # (P psi)[i ^ x] = phase(i) psi[i]
-                psi = np.cos(a) * psi - 1j * np.sin(a) * ppsi
-        return np.abs(psi) ** 2
+            for s, k in enumerate(ks):
+                psi = cos[s] * psi - isin[s] * (phases[k] * psi[perms[k]])
+        return np.abs(psi.T) ** 2

@@ -12,7 +12,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
-from functools import cached_property
+from functools import cache, cached_property
 
 import numpy as np
 from qiskit import QuantumCircuit
@@ -32,6 +32,9 @@ from ..circuits.qaoa import (
 from ..graph import Graph, check_influence_defined
 
 __all__ = ["MAX_LAYERS", "OptimizeOn", "QAOAConfig", "QAOAModel"]
+
+_template = cache(qaoa_template)
+"""The template builder, memoised: one circuit object per settings in a process."""
 
 
 class OptimizeOn(Choice):
@@ -121,10 +124,13 @@ class QAOAModel:
                 f"states of the {NUM_QUBITS}-qubit register can index; use a smaller k."
             )
 
-    @cached_property
+    @property
     def template(self) -> QuantumCircuit:
-        """The one parametric circuit for this graph."""
-        return qaoa_template(self.config.p, self.slots, self.config.synthesis)
+        """The one parametric circuit for this graph: built once per process for each
+        ``(p, slots, synthesis)`` and shared by every model (and plan) with those settings, so
+        backends reuse its transpiled form; treat it as read-only (``copy()`` to change it).
+        """
+        return _template(self.config.p, self.slots, self.config.synthesis)
 
     @cached_property
     def observables(self) -> list[SparsePauliOp]:
