@@ -146,7 +146,12 @@ def main():
             for name in series:
                 backend = "exact" if name == "qaoa" else "aer"
                 plan(env, planner=name, backend=backend, cache_dir=warm)  # warm the parameter cache
-                _, r = best(lambda: plan(env, planner=name, backend=backend, cache_dir=warm), args.repeat)
+                _, r = best(
+                    lambda env=env, name=name, backend=backend: plan(
+                        env, planner=name, backend=backend, cache_dir=warm
+                    ),
+                    args.repeat,
+                )
                 s = r.seconds
                 series[name].append((s.graph, s.reference, s.heuristic, s.search, s.total))
                 print(

@@ -123,7 +123,7 @@ class Planner:
         backend: Backend,
         *,
         schedule: str = "eager",
-        batch_rows: int = DEFAULT_BATCH_ROWS,
+        batch_rows: int | None = None,
     ) -> JobPlan:
         """What a plan with this planner will submit to ``backend`` (a device), before it runs.
 
@@ -145,7 +145,7 @@ class Planner:
                 graph,
                 self.build(model, ExactBackend(model), seed=0, cache=None),
                 schedule=mode,
-                batch_rows=batch_rows,
+                batch_rows=backend.frontier_rows if batch_rows is None else batch_rows,
             )
             rows, jobs = dry.stats.heuristic_evaluations, dry.stats.heuristic_batches
         return job_plan(
@@ -286,7 +286,7 @@ def plan(
     backend: str | BackendConfig | Backend = "aer",
     bound: float | None = None,
     schedule: str | None = None,
-    batch_rows: int = DEFAULT_BATCH_ROWS,
+    batch_rows: int | None = None,
     refs: References | None = None,
     seed: int = 0,
     cache_dir: str | None = None,
@@ -311,7 +311,8 @@ def plan(
             Algorithm 1), ``eager`` (every reachable node in one batch) or ``frontier`` (missing
             values plus the next best open nodes' neighbours, up to ``batch_rows``); None: the
             heuristic's default (eager for the closed-form ones, frontier for the quantum ones).
-        batch_rows: the most nodes in one frontier batch.
+        batch_rows: the most nodes in one frontier batch; None: the backend's
+            ``frontier_rows`` (48 on devices, 256 on simulators), 48 for closed forms.
         refs: precomputed :class:`References` for this graph (computed when None).
         seed: seed of QAOA's optimiser start (and of a backend made from a name).
         cache_dir: cache folder (QAOA parameters; transpiled templates of a backend made from
@@ -362,13 +363,16 @@ def plan(
         cache = ParameterCache(cache_dir) if use_cache else None
         with _backend_context(backend, model, cache_dir) as be:
             h = _maybe_bounded(spec.build(model, be, seed=seed, cache=cache), bound, g)
-            result = astar(g, h, schedule=schedule, batch_rows=batch_rows)
+            rows = be.frontier_rows if batch_rows is None else batch_rows
+            result = astar(g, h, schedule=schedule, batch_rows=rows)
     else:
         if config is not None:
             raise ValueError(f"planner {planner!r} takes no config, got {config!r}.")
         h = _maybe_bounded(given if given is not None else spec.build(g), bound, g)
-        result = astar(g, h, schedule=schedule, batch_rows=batch_rows)
+        rows = DEFAULT_BATCH_ROWS if batch_rows is None else batch_rows
+        result = astar(g, h, schedule=schedule, batch_rows=rows)
     stats = h.stats()
+    mode = Schedule.parse(h.default_schedule if schedule is None else schedule, "schedule")
     ref = refs if refs is not None else references(g)
     s = result.stats
     return PlanResult(
@@ -388,7 +392,8 @@ def plan(
         reopenings=s.reopenings,
         heuristic_evaluations=s.heuristic_evaluations,
         heuristic_batches=s.heuristic_batches,
-        schedule=Schedule.parse(h.default_schedule if schedule is None else schedule, "schedule").value,
+        schedule=mode.value,
+        batch_rows=rows if mode is Schedule.FRONTIER else None,
         density=env.density,
         seconds=Timings(
             graph=graph_seconds,

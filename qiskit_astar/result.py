@@ -105,6 +105,8 @@ class PlanResult:
     """Calls of the heuristic (one job each for a quantum heuristic)."""
     schedule: str
     """When A* asked for heuristic values: ``eager``, ``lazy`` or ``frontier``."""
+    batch_rows: int | None = None
+    """The ``frontier`` schedule's most rows per batch (None for ``eager`` and ``lazy``)."""
     density: float
     """Fraction of the domain covered by obstacles."""
     seconds: Timings

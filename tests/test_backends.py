@@ -246,10 +246,11 @@ def test_a_template_is_transpiled_once_per_process_and_target(tmp_path):
     qc = random_template(4, 6)
     first = get_backend("fake:FakeManilaV2", cache_dir=str(tmp_path))
     isa = first.transpiled(qc)
-    second = get_backend("fake:FakeManilaV2", cache_dir=False)  # no disk cache at all
+    second = get_backend("fake:FakeManilaV2", cache_dir=str(tmp_path / "empty"))  # nothing on disk
     assert second.transpiled(qc) is isa and second.usage.cache_hits == 1 and second.usage.transpiles == 0
     other = random_template(4, 6)  # an equal circuit, another object: not taken from the memo
-    assert get_backend("fake:FakeManilaV2", cache_dir=False).transpiled(other) is not isa
+    third = get_backend("fake:FakeManilaV2", cache_dir=str(tmp_path / "empty2"))
+    assert third.transpiled(other) is not isa and third.usage.transpiles == 1
 
 
 def test_cache_key_ignores_parameter_identity():

@@ -31,8 +31,16 @@ from qiskit_astar.search import astar
 def test_frontier_searches_as_lazy_does(name, planner, tmp_path):
     env = generate_scenario(name, seed=0)
     graph = build_graph(env)
-    runs = {
-        s: plan(env, planner=planner, graph=graph, backend="exact", schedule=s, cache_dir=str(tmp_path))
+    runs = {  # a device's batch size (48): the one whose rows cost QPU time
+        s: plan(
+            env,
+            planner=planner,
+            graph=graph,
+            backend="exact",
+            schedule=s,
+            batch_rows=48,
+            cache_dir=str(tmp_path),
+        )
         for s in ("lazy", "frontier", "eager")
     }
     lazy, frontier = runs["lazy"], runs["frontier"]
@@ -47,7 +55,7 @@ def test_frontier_on_aer_issue_13_numbers(tmp_path):
     env = generate_scenario("30-35", seed=0)
     graph = build_graph(env)
     lazy = plan(env, planner="qaoa", graph=graph, backend="aer", schedule="lazy", cache_dir=str(tmp_path))
-    front = plan(env, planner="qaoa", graph=graph, backend="aer", cache_dir=str(tmp_path))
+    front = plan(env, planner="qaoa", graph=graph, backend="aer", batch_rows=48, cache_dir=str(tmp_path))
     assert front.schedule == "frontier" and front.path == lazy.path and front.expansions == lazy.expansions
     assert front.jobs == front.heuristic_batches <= max(lazy.jobs / 5, 3)
     assert front.circuits <= 2 * lazy.circuits
@@ -138,7 +146,23 @@ def test_job_plan_of_the_frontier_is_the_exact_search(monkeypatch):
     graph = build_graph(env)
     cqrw = get_planner("cqrw")
     config = cqrw.make_config("hardware")
-    jp = cqrw.job_plan(graph, config, get_backend("fake:FakeManilaV2", shots=100), schedule="frontier")
-    exact = plan(env, planner="cqrw", graph=graph, config=config, backend="exact")
+    device = get_backend("fake:FakeManilaV2", shots=100)
+    jp = cqrw.job_plan(graph, config, device, schedule="frontier")
+    jp_rows = device.frontier_rows  # the device's batch size, 48
+    exact = plan(env, planner="cqrw", graph=graph, config=config, backend="exact", batch_rows=jp_rows)
     assert (jp.heuristic_jobs, jp.rows) == (exact.heuristic_batches, exact.heuristic_evaluations)
     assert jp.max_rows == len(graph.reachable) - 1 and jp.max_qpu_seconds >= jp.estimated_qpu_seconds
+
+
+def test_frontier_batch_size_is_the_backends():
+    env = generate_scenario("30-35", seed=0)
+    graph = build_graph(env)
+    sim = plan(env, planner="cqrw", graph=graph, backend="exact")
+    device = plan(env, planner="cqrw", graph=graph, backend="exact", batch_rows=48)
+    assert (sim.batch_rows, device.batch_rows) == (256, 48)
+    assert sim.path == device.path and sim.expansions == device.expansions  # the same search
+    assert sim.heuristic_batches < device.heuristic_batches  # fewer jobs where a job costs more than a row
+    from qiskit_astar import get_backend
+
+    assert get_backend("fake:FakeManilaV2").frontier_rows == 48 and get_backend("aer").frontier_rows == 256
+    assert plan(env, graph=graph).batch_rows is None  # eager: no batches to size

@@ -51,6 +51,7 @@ class AerBackend(_AerBase):
     """Aer statevector simulation: exact probabilities and expectation values."""
 
     name = "aer"
+    frontier_rows = 256  # a job costs ~55 ms (qiskit-aer assembles the circuit), a row ~1 ms
 
     def __init__(self, *, device: str = "CPU", **kwargs: Any) -> None:
         super().__init__(device=device, **kwargs)
@@ -98,6 +99,7 @@ class AerShotsBackend(SampledExpectations, _AerBase):
     """
 
     name = "aer-shots"
+    frontier_rows = 256
 
     def __init__(
         self,

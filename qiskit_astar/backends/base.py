@@ -127,6 +127,10 @@ class Backend(abc.ABC):
     """Shots per row requested; ``None`` for exact (statevector or numpy) values."""
     runs_circuits: bool = True
     """Whether values come from circuits (False for the exact backend's numpy reference)."""
+    frontier_rows: int = 48
+    """The ``frontier`` schedule's batch size unless one is given: 48 on devices, where each
+    row costs shots of QPU time; simulators, where a job's fixed cost is worth tens of rows,
+    take more (SPEC 9)."""
 
     def __init__(
         self,

@@ -50,6 +50,7 @@ class ExactBackend(Backend):
 
     name = "exact"
     runs_circuits = False
+    frontier_rows = 256  # no jobs at all: a batch is one numpy call
 
     def __init__(self, reference: Reference, **kwargs: Any) -> None:
         super().__init__(**kwargs)

@@ -124,8 +124,8 @@ def _add_schedule_options(parser: argparse.ArgumentParser) -> None:
     group.add_argument(
         "--batch-rows",
         type=_int(1, 1_000_000),
-        default=DEFAULT_BATCH_ROWS,
-        help=f"most nodes in one frontier batch (default {DEFAULT_BATCH_ROWS})",
+        default=None,
+        help=f"most nodes in one frontier batch (default 256 on simulators, {DEFAULT_BATCH_ROWS} on devices)",
     )
 
 

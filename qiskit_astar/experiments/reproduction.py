@@ -34,7 +34,7 @@ from ..io.geojson import environment_to_geojson
 from ..planner import get_planner, plan
 from ..result import references
 from ..scenarios import SCENARIOS, generate_scenario
-from ..search import DEFAULT_BATCH_ROWS, Schedule, astar
+from ..search import Schedule, astar
 
 __all__ = [
     "CONTROLS",
@@ -106,8 +106,8 @@ class ReproductionSettings:
     """Settings of the quantum planners (``hardware``: small ISA circuits)."""
     schedule: str | None = None
     """The search's schedule (None: each planner's default)."""
-    batch_rows: int = DEFAULT_BATCH_ROWS
-    """Rows of a frontier batch."""
+    batch_rows: int | None = None
+    """Rows of a frontier batch (None: the backend's ``frontier_rows``)."""
     controls: bool = False
     """Add each quantum planner's classical controls (:data:`CONTROLS`) to every cell."""
     grid: Sequence[tuple[str, Sequence[Any]]] = ()
