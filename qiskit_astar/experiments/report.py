@@ -15,14 +15,21 @@ from typing import Any
 import numpy as np
 
 from .._io import atomic_write_text
+from ..backends import get_backend
+from ..backends.resources import device_report
+from ..graph import build_graph
+from ..io.geojson import environment_from_geojson
+from ..planner import get_planner
 from .reproduction import Cell, ReproductionSettings
 
 __all__ = [
     "PAPER_RESULTS",
     "PLANNER_LABELS",
     "ControlComparison",
+    "DeviceRow",
     "SummaryRow",
     "compare_controls",
+    "device_rows",
     "markdown_report",
     "summarize",
     "write_outputs",
@@ -243,6 +250,9 @@ def markdown_report(
     quantum = sum(r.seconds for r in rows if r.planner in ("qaoa", "cqrw"))
     if settings.controls and cells:
         lines += ["", *controls_markdown(compare_controls(cells, settings))]
+    devices = device_rows(cells, settings) if cells else []
+    if devices:
+        lines += ["", *devices_markdown(devices, settings.backend.name)]
     lines += [
         "",
         f"Quantum planners' total time, averaged over seeds: {quantum:.1f} s against "
@@ -393,4 +403,88 @@ def controls_markdown(comparisons: Sequence[ControlComparison]) -> list[str]:
                 f"mean difference {c.difference_mean:+.4g} ± {c.difference_sd:.3g} over {c.cells} scenes, "
                 f"{c.wins} better, {c.ties} equal, {c.losses} worse (sign test p = {c.p_value:.3g})."
             )
+    return lines
+
+
+@dataclass(frozen=True, kw_only=True)
+class DeviceRow:
+    """What one quantum planner's circuits cost on the run's device, in one scene (SPEC 7)."""
+
+    scenario: str
+    """Scenario name."""
+    seed: int
+    """Scenario seed."""
+    planner: str
+    """The row's label."""
+    ratio: float
+    """Length / optimum on the graph."""
+    expansions: int
+    """A* expansions."""
+    device_error: float | None
+    """Largest ``|h_device - h_exact| / d`` over the evaluated nodes."""
+    two_qubit_gates: int
+    """Two-qubit gates of the ISA circuit."""
+    estimated_success: float
+    """Product of (1 - error) over the ISA circuit's gates and measurements, from the device's data."""
+    rows: int
+    """Circuits run (one per evaluated node)."""
+    qpu_seconds: float
+    """Estimated QPU time: rows x shots x (the ISA circuit's duration + repetition delay)."""
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready form."""
+        return asdict(self)
+
+
+def device_rows(cells: Sequence[Cell], settings: ReproductionSettings) -> list[DeviceRow]:
+    """For a device backend (``fake:NAME``, ``ibm``), each quantum row's ISA cost in each cell:
+    the templates are rebuilt from the cells' scenes and transpiled for the device (cached).
+    Empty for simulators.
+    """
+    name = settings.backend.name
+    if not (name.startswith("fake:") or name.startswith("ibm")):
+        return []
+    out = []
+    with get_backend(settings.backend) as backend:
+        for cell in cells:
+            graph = build_graph(environment_from_geojson(cell.environment))
+            for v in settings.variants():
+                spec = get_planner(v.planner)
+                if not spec.quantum or v.control in ("weighted", "cqrw-flat"):
+                    continue
+                model = spec.model(graph, spec.make_config(settings.preset, **v.settings))  # type: ignore[misc]
+                report = device_report(model.template, backend)
+                r = cell.planners[v.label]
+                out.append(
+                    DeviceRow(
+                        scenario=cell.scenario,
+                        seed=cell.seed,
+                        planner=v.label,
+                        ratio=r.ratio,
+                        expansions=r.expansions,
+                        device_error=r.device_error,
+                        two_qubit_gates=int(report["two_qubit_gates"]),
+                        estimated_success=float(report["estimated_success"]),
+                        rows=r.circuits,
+                        qpu_seconds=r.shots * float(report["shot_seconds"]),
+                    )
+                )
+    return out
+
+
+def devices_markdown(rows: Sequence[DeviceRow], device: str) -> list[str]:
+    """The device section of the report."""
+    lines = [
+        f"### On the device: `{device}` (ISA circuits, estimated from the device's own data)",
+        "",
+        "| scenario | seed | planner | ratio | expanded | device error (max) | two-qubit gates | "
+        "estimated success | circuits | estimated QPU s |",
+        "|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for d in rows:
+        err = "-" if d.device_error is None else f"{d.device_error:.3f}"
+        lines.append(
+            f"| {d.scenario} | {d.seed} | {display_label(d.planner)} | {d.ratio:.3f} | {d.expansions} | "
+            f"{err} | {d.two_qubit_gates} | {d.estimated_success:.3f} | {d.rows} | {d.qpu_seconds:.1f} |"
+        )
     return lines
