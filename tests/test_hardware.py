@@ -290,3 +290,41 @@ def test_ibm_connection_error_keeps_the_service_reason_not_the_token(monkeypatch
     ) as info:
         _ = get_backend("ibm:ibm_fez").device
     assert TOKEN not in str(info.value)
+
+
+def test_reproduce_on_a_fake_device_reports_the_isa_cost(tmp_path):
+    from qiskit_astar.experiments import ReproductionSettings, reproduce
+    from qiskit_astar.experiments.report import device_rows, markdown_report, summarize
+    from qiskit_astar.scenarios import generate_scenario
+
+    backend = BackendConfig(name="fake:FakeManilaV2", shots=64, cache_dir=str(tmp_path))
+    settings = ReproductionSettings(
+        scenarios=("20-17",),
+        seeds=(0,),
+        planners=("cqrw",),
+        backend=backend,
+        preset="hardware",
+        cache_dir=str(tmp_path),
+    )
+    cells = reproduce(settings)
+    (row,) = device_rows(cells, settings)
+    cell = cells[0].planners["cqrw"]
+    model = CQRWModel(
+        build_graph(generate_scenario("20-17", seed=0)),
+        CQRWConfig(qubits=2, steps=1, formula="lie", rotations="ladder"),
+    )
+    with get_backend(backend) as device:
+        isa = device.transpiled(model.template, measured=True)
+        shot = (
+            isa.estimate_duration(device.device.target, unit="s")
+            + device.device.configuration().default_rep_delay
+        )
+    assert row.two_qubit_gates == sum(
+        1 for i in isa.data if i.operation.num_qubits == 2 and i.operation.name != "barrier"
+    )
+    assert row.qpu_seconds == pytest.approx(cell.shots * shot)
+    assert row.rows == cell.circuits and cell.shots == 64 * cell.circuits
+    assert 0 < row.estimated_success < 1 and row.device_error == cell.device_error
+    assert "On the device: `fake:FakeManilaV2`" in markdown_report(
+        summarize(cells, settings.labels()), settings, cells
+    )
