@@ -46,6 +46,11 @@ PLANNER_LABELS = {
 }
 
 
+def _table_head(*columns: str) -> list[str]:
+    """A Markdown table's header and rule."""
+    return ["| " + " | ".join(columns) + " |", "|" + "---|" * len(columns)]
+
+
 def display_label(label: str) -> str:
     """A row's name in the report: ``qaoa[alpha=0.05]`` -> ``QAOA-A* [alpha=0.05]``."""
     base, sep, rest = label.partition("[")
@@ -194,10 +199,23 @@ def markdown_report(
         f"backend `{settings.backend.name}`"
         + (f", {settings.backend.sampled_shots} shots" if settings.backend.sampled_shots else ""),
         "",
-        "| scenario | density | planner | length mean ± sd [min, max] | optimum (graph) | exact "
-        "optimum | ratio | expanded | h evals | jobs | circuits | shots | device error | time s | "
-        "paper length / s |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+        *_table_head(
+            "scenario",
+            "density",
+            "planner",
+            "length mean ± sd [min, max]",
+            "optimum (graph)",
+            "exact optimum",
+            "ratio",
+            "expanded",
+            "h evals",
+            "jobs",
+            "circuits",
+            "shots",
+            "device error",
+            "time s",
+            "paper length / s",
+        ),
     ]
     for r in rows:
         paper = "" if r.paper_length is None else f"{r.paper_length:.2f} / {r.paper_seconds:g}"
@@ -218,11 +236,15 @@ def markdown_report(
         "length below the straight line from start to goal is impossible on any scene.",
         "",
     ]
-    lines += [
-        "| scenario | straight line | paper planner | paper length | below straight line? | "
-        "paper / our optimum | paper / our exact optimum |",
-        "|---|---|---|---|---|---|---|",
-    ]
+    lines += _table_head(
+        "scenario",
+        "straight line",
+        "paper planner",
+        "paper length",
+        "below straight line?",
+        "paper / our optimum",
+        "paper / our exact optimum",
+    )
     by = {(r.scenario, r.planner): r for r in rows}
     for (scenario, name), (length, _) in PAPER_RESULTS.items():
         ref = by.get((scenario, "euclidean")) or by.get((scenario, name))
@@ -234,11 +256,7 @@ def markdown_report(
             f"{'**yes: no path is that short**' if length < straight - 1e-9 else 'no'} | "
             f"{length / ref.optimal_length:.3f} | {length / ref.exact_length:.3f} |"
         )
-    lines += [
-        "",
-        "| scenario | planner | expanded | / euclidean | / perfect heuristic |",
-        "|---|---|---|---|---|",
-    ]
+    lines += ["", *_table_head("scenario", "planner", "expanded", "/ euclidean", "/ perfect heuristic")]
     for r in rows:
         base = by.get((r.scenario, "euclidean"))
         vs_e = f"{r.expansions / base.expansions:.2f}" if base else "-"
@@ -380,9 +398,17 @@ def controls_markdown(comparisons: Sequence[ControlComparison]) -> list[str]:
     lines = [
         "### Quantum planners against their controls (same graph, paired per scene)",
         "",
-        "| planner | control | measure | scenario | planner mean ± sd | control mean ± sd | "
-        "difference mean ± sd | wins / ties / losses | sign test p |",
-        "|---|---|---|---|---|---|---|---|---|",
+        *_table_head(
+            "planner",
+            "control",
+            "measure",
+            "scenario",
+            "planner mean ± sd",
+            "control mean ± sd",
+            "difference mean ± sd",
+            "wins / ties / losses",
+            "sign test p",
+        ),
     ]
     fmt = {"ratio": "{:.4f}", "expansions": "{:.1f}"}
     for c in comparisons:
@@ -477,9 +503,18 @@ def devices_markdown(rows: Sequence[DeviceRow], device: str) -> list[str]:
     lines = [
         f"### On the device: `{device}` (ISA circuits, estimated from the device's own data)",
         "",
-        "| scenario | seed | planner | ratio | expanded | device error (max) | two-qubit gates | "
-        "estimated success | circuits | estimated QPU s |",
-        "|---|---|---|---|---|---|---|---|---|---|",
+        *_table_head(
+            "scenario",
+            "seed",
+            "planner",
+            "ratio",
+            "expanded",
+            "device error (max)",
+            "two-qubit gates",
+            "estimated success",
+            "circuits",
+            "estimated QPU s",
+        ),
     ]
     for d in rows:
         err = "-" if d.device_error is None else f"{d.device_error:.3f}"
