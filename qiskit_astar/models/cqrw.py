@@ -165,28 +165,25 @@ class CQRWModel:
 
     def hamiltonians(self, nodes: Sequence[int] | np.ndarray) -> tuple[np.ndarray, list[np.ndarray]]:
         """``(N, m, m)`` matrices ``H = -gamma L`` (eq 29-30) and each node's local nodes."""
-        cfg, g = self.config, self.graph
-        indptr, indices, weights = g.adjacency.indptr, g.adjacency.indices, g.adjacency.data
+        cfg, g, m = self.config, self.graph, self.size
         locals_ = [self.local_nodes(int(n)) for n in nodes]
-        if locals_:
-            g.influence_of(np.concatenate(locals_))  # one computation for the whole batch
-        pos = np.full(g.num_nodes, -1)
-        out = np.zeros((len(nodes), self.size, self.size))
+        local = np.zeros((len(locals_), m), dtype=np.intp)
+        valid = np.zeros((len(locals_), m), dtype=bool)
         for r, loc in enumerate(locals_):
-            pos[loc] = np.arange(len(loc))
-            spans = [np.arange(indptr[u], indptr[u + 1]) for u in loc]
-            at = np.concatenate(spans)
-            i = np.repeat(np.arange(len(loc)), [len(sp) for sp in spans])
-            j = pos[indices[at]]
-            keep = j >= 0  # edges of G inside the subgraph
-            i, j, dist = i[keep], j[keep], weights[at][keep]  # dist = |vi - vj|
-            bias = 1 + cfg.beta * np.abs(self._dgoal[loc[i]] - self._dgoal[loc[j]]) / dist
-            near = g.influence_of(loc)  # from the memo
-            penalty = 1 / (1 + cfg.lam * (near[i] + near[j]) / 2)
-            adj = np.zeros((self.size, self.size))
-            adj[i, j] = bias * penalty / dist
-            out[r] = -cfg.gamma * (np.diag(adj.sum(axis=1)) - adj)  # H = -gamma (D - A)
-            pos[loc] = -1
+            local[r, : len(loc)], valid[r, : len(loc)] = loc, True
+        # every (i, j) pair of every subgraph at once: the edge length |vi - vj|, 0 off the graph
+        rows = np.broadcast_to(local[:, :, None], (len(local), m, m)).ravel()
+        cols = np.broadcast_to(local[:, None, :], (len(local), m, m)).ravel()
+        dist = np.asarray(g.adjacency[rows, cols]).reshape(len(local), m, m)
+        edge = (dist > 0) & valid[:, :, None] & valid[:, None, :]
+        dgoal = self._dgoal[local]
+        near = g.influence_of(local.ravel()).reshape(local.shape)
+        safe = np.where(edge, dist, 1.0)
+        bias = 1 + cfg.beta * np.abs(dgoal[:, :, None] - dgoal[:, None, :]) / safe
+        penalty = 1 / (1 + cfg.lam * (near[:, :, None] + near[:, None, :]) / 2)
+        adj = np.where(edge, bias * penalty / safe, 0.0)
+        degree = adj.sum(axis=2)
+        out = -cfg.gamma * (np.einsum("ni,ij->nij", degree, np.eye(m)) - adj)  # H = -gamma (D - A)
         return out, locals_
 
     def rows(self, nodes: Sequence[int] | np.ndarray) -> np.ndarray:
