@@ -122,13 +122,34 @@ class Environment:
 
     @cached_property
     def union(self) -> Any:
-        """The union of all obstacles (a shapely geometry, empty when there are none)."""
-        return shapely.union_all(self.obstacles) if self.obstacles else Polygon()
+        """The union of all obstacles (a shapely geometry, empty when there are none), prepared."""
+        union = shapely.union_all(self.obstacles) if self.obstacles else Polygon()
+        shapely.prepare(union)
+        return union
 
     @cached_property
     def tree(self) -> shapely.STRtree:
         """An STR-tree over the obstacles, for bulk intersection queries."""
         return shapely.STRtree(np.asarray(self.obstacles, dtype=object))
+
+    def blocked_xy(self, points: np.ndarray) -> np.ndarray:
+        """For ``(N, 2)`` coordinates, whether each point touches some obstacle (no geometries made)."""
+        points = np.asarray(points, dtype=float).reshape(-1, 2)
+        if not self.obstacles:
+            return np.zeros(len(points), dtype=bool)
+        return shapely.intersects_xy(self.union, points[:, 0], points[:, 1])
+
+    def near_xy(self, points: np.ndarray, distance: float) -> np.ndarray:
+        """For ``(N, 2)`` coordinates, ``True`` for every point within ``distance`` of an obstacle
+        (and possibly a few slightly farther: the union is buffered by 1 % more than
+        ``distance``, which covers the chords that approximate the buffer's round corners).
+        """
+        points = np.asarray(points, dtype=float).reshape(-1, 2)
+        if not self.obstacles:
+            return np.zeros(len(points), dtype=bool)
+        grown = self.union.buffer(distance * 1.01 + 1e-9)
+        shapely.prepare(grown)
+        return shapely.intersects_xy(grown, points[:, 0], points[:, 1])
 
     def blocked(self, geometries: np.ndarray) -> np.ndarray:
         """For an array of shapely geometries, whether each touches some obstacle."""

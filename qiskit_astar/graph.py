@@ -278,10 +278,9 @@ def build_graph(env: Environment, config: GraphConfig | None = None) -> Graph:
     if config.kind is GraphKind.VERTICES:
         return _vertices_graph(env, config)
     lattice, shape = _lattice(env, config)
-    geoms = shapely.points(lattice)  # made once: the free test here, the edge prefilter later
-    free = ~env.blocked(geoms)
+    free = ~env.blocked_xy(lattice)
     if config.kind is GraphKind.GRID8:
-        return _grid8_graph(env, config, lattice, shape, free, geoms[free])
+        return _grid8_graph(env, config, lattice, shape, free)
     return _knn_graph(env, config, lattice[free])
 
 
@@ -304,23 +303,19 @@ def _lattice(env: Environment, config: GraphConfig) -> tuple[np.ndarray, tuple[i
     return np.column_stack((gx.ravel(), gy.ravel())), (nx_, ny_)
 
 
-def _visible(
-    env: Environment, points: np.ndarray, pairs: np.ndarray, geoms: np.ndarray | None = None
-) -> np.ndarray:
+def _visible(env: Environment, points: np.ndarray, pairs: np.ndarray) -> np.ndarray:
     """Mask of the pairs whose segment touches no obstacle (eq 7, closed obstacles).
 
     A segment that touches an obstacle has both ends within its own length of it, so only
-    pairs whose two ends lie that close to an obstacle (one ``dwithin`` query of the points)
-    are built as segments and tested; the others are free.
+    pairs whose two ends lie that close to an obstacle (:meth:`Environment.near_xy`) are built
+    as segments and tested; the others are free.
     """
     ok = np.ones(len(pairs), dtype=bool)
     if len(pairs) == 0 or not env.obstacles:
         return ok
     a, b = points[pairs[:, 0]], points[pairs[:, 1]]
     reach = float(np.hypot(*(b - a).T).max()) * (1 + 1e-9)
-    near = np.zeros(len(points), dtype=bool)
-    geoms = shapely.points(points) if geoms is None else geoms
-    near[env.tree.query(geoms, predicate="dwithin", distance=reach)[0]] = True
+    near = env.near_xy(points, reach)
     test = np.flatnonzero(near[pairs[:, 0]] & near[pairs[:, 1]])
     segments = shapely.linestrings(np.stack((a[test], b[test]), axis=1))
     ok[test] = ~env.blocked(segments)
@@ -350,7 +345,6 @@ def _grid8_graph(
     lattice: np.ndarray,
     shape: tuple[int, int],
     free: np.ndarray,
-    geoms: np.ndarray,
 ) -> Graph:
     nx_, ny_ = shape
     ids = np.full(nx_ * ny_, -1, dtype=np.intp)
@@ -376,7 +370,7 @@ def _grid8_graph(
         pairs.append(np.column_stack((a[ok], b[ok])))
     cand = np.concatenate(pairs)
     cand.sort(axis=1)
-    edges = cand[_visible(env, points, cand, geoms)]
+    edges = cand[_visible(env, points, cand)]
     return Graph(env=env, config=config, points=points, edges=edges, start=ends[0], goal=ends[1])
 
 
