@@ -12,6 +12,8 @@ labelled so). ``--naive-full`` runs the whole naive search.
 from __future__ import annotations
 
 import argparse
+import os
+import tempfile
 import time
 
 import numpy as np
@@ -73,6 +75,8 @@ def main():
     ap.add_argument("--naive-calls", type=int, default=40)
     ap.add_argument("--naive-full", action="store_true")
     args = ap.parse_args()
+    cache = tempfile.TemporaryDirectory()  # the transpile cache: never the user's; removed at exit
+    os.environ["QISKIT_ASTAR_CACHE_DIR"] = cache.name
     env = generate_scenario(args.scenario, seed=0)
     graph = build_graph(env)
     runs = []

@@ -69,6 +69,7 @@ def main():
     sizes = [int(s) for s in args.sizes.split(",")]
     rows = []  # (figure, seconds, target, floor)
     with tempfile.TemporaryDirectory() as tmp:
+        os.environ["QISKIT_ASTAR_CACHE_DIR"] = os.path.join(tmp, "default")  # never the user's cache
         warm, cold = os.path.join(tmp, "warm"), os.path.join(tmp, "cold")
         env3035 = generate_scenario("30-35", seed=0)
 
@@ -91,7 +92,10 @@ def main():
         t_exact, _ = best(lambda: plan(env3035, planner="qaoa", backend="exact", cache_dir=warm), args.repeat)
         t, _ = best(lambda: plan(env3035, planner="qaoa", backend="aer", cache_dir=warm), args.repeat)
         rows.append(("QAOA-A* 30-35 on aer, warm cache", t, 0.3, t_exact))
-        t, _ = best(lambda: plan(env3035, planner="qaoa", backend="aer", use_cache=False), args.repeat)
+        t, _ = best(  # a new, empty cache folder each time: the parameters are optimised again
+            lambda: plan(env3035, planner="qaoa", backend="aer", cache_dir=tempfile.mkdtemp(dir=tmp)),
+            args.repeat,
+        )
         rows.append(("QAOA-A* 30-35 on aer, cold (no cache)", t, 0.6, t_exact))
         t_exact, _ = best(lambda: plan(env3035, planner="cqrw", backend="exact"), args.repeat)
         t, _ = best(lambda: plan(env3035, planner="cqrw", backend="aer"), args.repeat)
