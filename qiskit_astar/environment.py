@@ -24,6 +24,8 @@ from .exceptions import EnvironmentError_
 
 __all__ = ["Environment", "Obstacle", "as_point"]
 
+_FEW_PARTS = 64  # above this many union parts, near_xy queries the STR-tree instead of buffering
+
 Obstacle: TypeAlias = Polygon | MultiPolygon
 
 
@@ -141,12 +143,20 @@ class Environment:
 
     def near_xy(self, points: np.ndarray, distance: float) -> np.ndarray:
         """For ``(N, 2)`` coordinates, ``True`` for every point within ``distance`` of an obstacle
-        (and possibly a few slightly farther: the union is buffered by 1 % more than
-        ``distance``, which covers the chords that approximate the buffer's round corners).
+        (and possibly a few slightly farther).
+
+        A union of few parts (a maze's walls) is buffered by 1 % more than ``distance``, which
+        covers the chords that approximate the buffer's round corners, and the points are
+        tested against it without making point geometries; buffering hundreds of parts merges
+        them, which costs more than an STR-tree ``dwithin`` query of the points, used then.
         """
         points = np.asarray(points, dtype=float).reshape(-1, 2)
         if not self.obstacles:
             return np.zeros(len(points), dtype=bool)
+        if shapely.get_num_geometries(self.union) > _FEW_PARTS:
+            near = np.zeros(len(points), dtype=bool)
+            near[self.tree.query(shapely.points(points), predicate="dwithin", distance=distance)[0]] = True
+            return near
         grown = self.union.buffer(distance * 1.01 + 1e-9)
         shapely.prepare(grown)
         return shapely.intersects_xy(grown, points[:, 0], points[:, 1])
