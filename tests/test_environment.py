@@ -78,3 +78,24 @@ def test_wrong_types_in_the_python_api_name_the_argument():
         generate_scenario(2017)
     with pytest.raises(TypeError, match="generate_scenario\\(\\) seed must be an integer >= 0, got str"):
         generate_scenario("20-17", seed="0")
+
+
+@pytest.mark.parametrize("squares", [3, 120])  # the buffer branch and the STR-tree branch
+def test_near_xy_holds_every_point_within_the_distance(squares):
+    import shapely
+    from shapely.geometry import box as _box
+
+    rng = np.random.default_rng(squares)
+    corners = rng.uniform(0, 50, (squares, 2)).round()
+    env = Environment(
+        bounds=(0, 0, 52, 52),
+        obstacles=[_box(x, y, x + 1, y + 1) for x, y in corners],
+        start=(0, 0),
+        goal=(52, 52),
+    )
+    pts = rng.uniform(0, 52, (4000, 2))
+    truth = shapely.dwithin(shapely.points(pts), env.union, 1.5)
+    near = env.near_xy(pts, 1.5)
+    assert near[truth].all()  # no point within the distance is missed
+    assert (near & ~truth).sum() <= 0.02 * truth.sum() + 5  # and few beyond it
+    assert (env.blocked_xy(pts) == shapely.intersects(shapely.points(pts), env.union)).all()
