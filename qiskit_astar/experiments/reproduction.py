@@ -155,9 +155,6 @@ class ReproductionSettings:
             return set()
         return {f.name for f in fields(spec.config)} | set(GRID_BACKEND_KEYS)
 
-    def _applies(self, name: str, key: str) -> bool:
-        return key in self._keys(name)
-
     def variants(self) -> tuple[Variant, ...]:
         """Every row of a cell, in report order: each planner (once per ``grid`` combination
         of the settings that apply to it), each followed by its controls when ``controls``.
@@ -168,7 +165,7 @@ class ReproductionSettings:
 
         """
         for key, _ in self.grid:
-            if not any(self._applies(n, key) for n in self.planners):
+            if not any(key in self._keys(n) for n in self.planners):
                 known = {k for n in self.planners for k in self._keys(n)}
                 raise ValueError(
                     f"--grid {key} is no setting of {', '.join(self.planners)}"
@@ -176,7 +173,7 @@ class ReproductionSettings:
                 )
         out: list[Variant] = []
         for name in self.planners:
-            keys = [(k, vs) for k, vs in self.grid if self._applies(name, k)]
+            keys = [(k, vs) for k, vs in self.grid if k in self._keys(name)]
             for combo in itertools.product(*(vs for _, vs in keys)) if keys else [()]:
                 swept = dict(zip((k for k, _ in keys), combo, strict=True))
                 out.extend(self._rows(name, swept))
@@ -212,10 +209,6 @@ class ReproductionSettings:
     def labels(self) -> tuple[str, ...]:
         """The rows of every cell (planners, grid combinations and controls), in report order."""
         return tuple(v.label for v in self.variants())
-
-    def variant(self, label: str) -> Variant:
-        """The row called ``label``."""
-        return next(v for v in self.variants() if v.label == label)
 
     def cells(self) -> list[tuple[str, int]]:
         """(scenario, seed) pairs, in the order of the report."""
