@@ -2,13 +2,16 @@
 
 from __future__ import annotations
 
+import functools
 import time
 from typing import Any
 
 import numpy as np
 import qiskit_aer
-from qiskit import QuantumCircuit, transpile
+from qiskit import QuantumCircuit
 from qiskit.quantum_info import SparsePauliOp
+from qiskit.transpiler import PassManager
+from qiskit.transpiler.preset_passmanagers import generate_preset_pass_manager
 from qiskit_aer import AerSimulator
 from qiskit_aer.primitives import EstimatorV2 as AerEstimator
 from qiskit_aer.primitives import SamplerV2 as AerSampler
@@ -24,6 +27,16 @@ __all__ = ["AerBackend", "AerShotsBackend"]
 _OPTIONS = {"runtime_parameter_bind_enable": True, "fusion_enable": False}
 
 
+@functools.cache
+def _pass_manager(device: str) -> PassManager:
+    """Level-1 preset pass manager for Aer's statevector target, made once per process: making
+    one costs about 0.5 s (plugin discovery), which ``transpile()`` pays on every call. The same
+    passes as ``transpile(circuit, backend=sim, optimization_level=1, seed_transpiler=0)``.
+    """
+    sim = AerSimulator(method="statevector", device=device, **_OPTIONS)
+    return generate_preset_pass_manager(optimization_level=1, backend=sim, seed_transpiler=0)
+
+
 class _AerBase(Backend):
     def __init__(self, *, device: str = "CPU", **kwargs: Any) -> None:
         super().__init__(**kwargs)
@@ -37,7 +50,7 @@ class _AerBase(Backend):
 
     def _transpile(self, circuit: QuantumCircuit) -> QuantumCircuit:
         # Aer runs neither PauliEvolutionGate nor other high-level gates: synthesise them.
-        return transpile(circuit, backend=self._sim, optimization_level=1, seed_transpiler=0)
+        return _pass_manager(self.simulator_device).run(circuit)
 
     def describe(self) -> dict[str, Any]:
         return {
