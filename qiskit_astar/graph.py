@@ -201,11 +201,14 @@ class Graph:
         src = self.start if source is None else source
         return csgraph.dijkstra(self.adjacency, directed=False, indices=src)
 
+    @cached_property
+    def _from_start(self) -> tuple[np.ndarray, np.ndarray]:
+        """Dijkstra from the start, distances and predecessors: one run for the optimum and its path."""
+        return csgraph.dijkstra(self.adjacency, directed=False, indices=self.start, return_predecessors=True)
+
     def shortest_path(self) -> list[int]:
         """Node indices of one shortest start-goal path (Dijkstra); GraphError when there is none."""
-        dist, pred = csgraph.dijkstra(
-            self.adjacency, directed=False, indices=self.start, return_predecessors=True
-        )
+        dist, pred = self._from_start
         if not np.isfinite(dist[self.goal]):
             raise GraphError("the goal is not reachable from the start.")
         path = [self.goal]
@@ -215,7 +218,7 @@ class Graph:
 
     def optimal_length(self) -> float:
         """Length of the shortest start-goal path (inf when there is none)."""
-        return float(self.shortest_lengths()[self.goal])
+        return float(self._from_start[0][self.goal])
 
     def connected(self) -> bool:
         """Whether the goal is reachable from the start."""

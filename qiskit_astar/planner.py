@@ -332,17 +332,15 @@ def plan(
     """
     if not isinstance(env, Environment):
         raise TypeError(f"plan() env must be an Environment, got {type(env).__name__}.")
-    given = None if isinstance(planner, str) else planner
-    name = planner if isinstance(planner, str) else "euclidean"  # a given heuristic: the classical branch
-    if given is not None:
-        if not callable(getattr(given, "evaluate", None)):
+    spec = get_planner(planner) if isinstance(planner, str) else None  # None: a heuristic object
+    if spec is None:
+        if not callable(getattr(planner, "evaluate", None)):
             raise TypeError(f"plan() planner must be a str, got {type(planner).__name__}.")
-        if getattr(given, "graph", None) is not graph:
+        if getattr(planner, "graph", None) is not graph:
             raise TypeError(
                 f"plan() planner {type(planner).__name__} must be a heuristic built for the Graph "
                 "passed as graph=."
             )
-    spec = get_planner(name)
     t0 = time.perf_counter()
     if isinstance(graph, Graph):
         g, graph_seconds = graph, 0.0
@@ -351,7 +349,7 @@ def plan(
         graph_seconds = time.perf_counter() - t0
     else:
         raise TypeError(f"plan() graph must be a Graph or GraphConfig, got {type(graph).__name__}.")
-    if spec.quantum:
+    if spec is not None and spec.quantum:
         if config is None or isinstance(config, Mapping):
             config = spec.make_config(preset, **dict(config or {}))
         elif not isinstance(config, spec.config):  # type: ignore[arg-type]
@@ -368,7 +366,7 @@ def plan(
     else:
         if config is not None:
             raise ValueError(f"planner {planner!r} takes no config, got {config!r}.")
-        h = _maybe_bounded(given if given is not None else spec.build(g), bound, g)
+        h = _maybe_bounded(planner if spec is None else spec.build(g), bound, g)  # type: ignore[arg-type]
         rows = DEFAULT_BATCH_ROWS if batch_rows is None else batch_rows
         result = astar(g, h, schedule=schedule, batch_rows=rows)
     stats = h.stats()

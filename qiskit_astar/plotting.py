@@ -23,7 +23,6 @@ if TYPE_CHECKING:
     from .graph import Graph
 
 __all__ = [
-    "exact_optimum_path",
     "plot_grid",
     "plot_plan",
     "plot_reproduction_scene",
@@ -79,16 +78,6 @@ def plot_plan(
     return fig  # type: ignore[return-value]
 
 
-def exact_optimum_path(env: Environment) -> np.ndarray | None:
-    """The exact continuous shortest path's vertices, or None when there is none or the
-    environment has more corners than :func:`~qiskit_astar.visibility.exact_shortest_path` takes.
-    """
-    try:
-        return exact_shortest_path(env)
-    except GraphError:
-        return None
-
-
 def _draw_scene(ax: Axes, env: Environment, paths: Sequence[tuple[str, Any]], title: str) -> None:
     """Obstacles, labelled paths, start and goal, on the domain's extent."""
     for ob in env.obstacles:
@@ -96,7 +85,12 @@ def _draw_scene(ax: Axes, env: Environment, paths: Sequence[tuple[str, Any]], ti
             ax.fill(*poly.exterior.xy, color="0.35", alpha=0.8, zorder=2, linewidth=0)
             for hole in poly.interiors:
                 ax.fill(*hole.xy, color="white", zorder=2, linewidth=0)
-    exact = exact_optimum_path(env)
+    free = [np.asarray(path) for _, path in paths]  # planners' paths are free: they bound the search
+    shortest = min(free, key=lambda xy: float(np.hypot(*np.diff(xy, axis=0).T).sum()), default=None)
+    try:
+        exact = exact_shortest_path(env, through=shortest)
+    except GraphError:  # no path, or more corners than the exact search takes: no dashed line
+        exact = None
     if exact is not None:
         length = float(np.sum(np.hypot(*np.diff(exact, axis=0).T)))
         ax.plot(*exact.T, "--", color="black", linewidth=1.2, zorder=5, label=f"exact optimum: {length:.2f}")

@@ -108,7 +108,7 @@ def _interior_raster(env: Environment, cells: int = 1024, finest: float = 0.25) 
     return shapely.contains_xy(core, gx, gy), cell
 
 
-def _surely_blocked(space: FreeSpace, origin: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+def _surely_blocked(space: FreeSpace, a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Segments with a sample point (one per two cell lengths) in a :attr:`FreeSpace.core` cell."""
     step = 2 * space.cell
     counts = (np.hypot(*(b - a).T) // step).astype(np.intp) + 2
@@ -116,6 +116,7 @@ def _surely_blocked(space: FreeSpace, origin: np.ndarray, a: np.ndarray, b: np.n
     t = np.arange(len(seg)) - np.repeat(np.cumsum(counts) - counts, counts)
     t = t / np.repeat(counts - 1, counts)
     nx_, ny_ = space.core.shape
+    origin = space.origin
     ix = np.clip(
         ((a[seg, 0] + t * (b[seg, 0] - a[seg, 0]) - origin[0]) / space.cell).astype(np.intp), 0, nx_ - 1
     )
@@ -149,7 +150,7 @@ def visible(space: FreeSpace, a: np.ndarray, b: np.ndarray) -> np.ndarray:
     a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
     ok = np.ones(len(a), dtype=bool)
     if len(space.parts) and len(a):
-        ok &= ~_surely_blocked(space, space.origin, a, b)  # a cheap raster first; exact below
+        ok &= ~_surely_blocked(space, a, b)  # a cheap raster first; exact below
     todo = np.flatnonzero(ok)
     segments = shapely.linestrings(np.stack((a[todo], b[todo]), axis=1))
     if len(space.parts) and len(todo):

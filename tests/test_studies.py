@@ -102,6 +102,8 @@ def test_comparisons_are_paired_per_cell(control_cells):
         int((diff > 0).sum()),
     )
     assert c.difference_mean == pytest.approx(diff.mean())
+    ws = [cl.planners["weighted"].control_value for cl in control_cells]
+    assert c.control_values == (min(ws), max(ws))
     decided = c.wins + c.losses
     assert c.p_value == pytest.approx(binomtest(c.wins, decided).pvalue if decided else 1.0)
     md = markdown_report(summarize(control_cells, CONTROLS.labels()), CONTROLS, control_cells)

@@ -37,8 +37,12 @@ DEFAULT_SHOTS = 1024
 """Shots per row on a sampling backend when none are given."""
 
 
+def _is_device(name: str) -> bool:
+    return name.startswith("fake:") or name == "ibm" or name.startswith("ibm:")
+
+
 def _is_sampling(name: str) -> bool:
-    return name == "aer-shots" or name.startswith(("fake:", "ibm"))
+    return name == "aer-shots" or _is_device(name)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -90,6 +94,11 @@ class BackendConfig:
             check_flag(getattr(self, flag), f"BackendConfig.{flag}")
         if self.max_rows is not None:
             check_int(self.max_rows, "BackendConfig.max_rows", low=1)
+
+    @property
+    def is_device(self) -> bool:
+        """Whether the name is a device: ``fake:NAME`` (its ISA and noise model) or ``ibm[:NAME]``."""
+        return _is_device(self.name)
 
     @property
     def sampled_shots(self) -> int | None:
@@ -157,7 +166,7 @@ def get_backend(
         if name == "aer":
             return AerBackend(device=c.device, **common)
         return AerShotsBackend(shots=shots or DEFAULT_SHOTS, seed=c.seed, device=c.device, **common)
-    if not (name.startswith("fake:") or name == "ibm" or name.startswith("ibm:")):
+    if not _is_device(name):
         raise BackendError(f"unknown backend {name!r}; choose {BACKEND_NAMES}.")
     from .ibm import FakeDeviceBackend, IBMBackend  # qiskit-ibm-runtime takes about a second to import
 

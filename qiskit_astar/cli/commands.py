@@ -328,15 +328,17 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
         dask=args.dask,
     )
     rows = summarize(cells, settings.labels())
+    markdown = None
     if args.out:
         from ..plotting import write_figures  # matplotlib (0.5 s to import) only when files are written
 
-        write_outputs(cells, settings, args.out)
+        written = write_outputs(cells, settings, args.out)
         write_figures(cells, settings, args.out)
+        markdown = next(p for p in written if p.name == "reproduction.md").read_text(encoding="utf-8")
     if args.json:
         print(_dumps([r.to_dict() for r in rows], indent=1))
     else:
-        print(markdown_report(rows, settings, cells), end="")
+        print(markdown if markdown is not None else markdown_report(rows, settings, cells), end="")
         if args.out:
             print(f"\nCSV, JSON, Markdown and figures written to {args.out}")
     return 0

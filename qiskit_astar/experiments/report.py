@@ -336,6 +336,9 @@ class ControlComparison:
     """Cells where the control is better."""
     p_value: float
     """Two-sided sign test over the cells that are not ties (1 when all are)."""
+    control_values: tuple[float, float] | None = None
+    """Smallest and largest constant of the control over the cells (``w`` of ``weighted``, the
+    mean ``p_goal`` of ``cqrw-flat``; None for ``qaoa-gamma0``)."""
 
     @property
     def verdict(self) -> str:
@@ -368,6 +371,8 @@ def compare_controls(cells: Sequence[Cell], settings: ReproductionSettings) -> l
                 group = [c for c in cells if scenario in ("all", c.scenario)]
                 a = np.array([float(getattr(c.planners[v.base], measure)) for c in group])
                 b = np.array([float(getattr(c.planners[v.label], measure)) for c in group])
+                values = [c.planners[v.label].control_value for c in group]
+                known = [x for x in values if x is not None]
                 diff = a - b
                 wins, losses = int(np.sum(diff < -1e-9)), int(np.sum(diff > 1e-9))
                 decided = wins + losses
@@ -388,6 +393,7 @@ def compare_controls(cells: Sequence[Cell], settings: ReproductionSettings) -> l
                         ties=len(group) - decided,
                         losses=losses,
                         p_value=float(binomtest(wins, decided).pvalue) if decided else 1.0,
+                        control_values=(min(known), max(known)) if known else None,
                     )
                 )
     return out
@@ -424,10 +430,16 @@ def controls_markdown(comparisons: Sequence[ControlComparison]) -> list[str]:
     for c in comparisons:
         if c.scenario == "all":
             what = "length ratio" if c.measure == "ratio" else "expansions"
+            name = "w" if c.control.startswith("weighted") else "mean p_goal"
+            value = (
+                ""
+                if c.control_values is None
+                else f", {name} {c.control_values[0]:.3g}-{c.control_values[1]:.3g}"
+            )
             lines.append(
                 f"- {display_label(c.planner)} {c.verdict} {display_label(c.control)} on {what}: "
                 f"mean difference {c.difference_mean:+.4g} ± {c.difference_sd:.3g} over {c.cells} scenes, "
-                f"{c.wins} better, {c.ties} equal, {c.losses} worse (sign test p = {c.p_value:.3g})."
+                f"{c.wins} better, {c.ties} equal, {c.losses} worse (sign test p = {c.p_value:.3g}{value})."
             )
     return lines
 
@@ -467,8 +479,7 @@ def device_rows(cells: Sequence[Cell], settings: ReproductionSettings) -> list[D
     the templates are rebuilt from the cells' scenes and transpiled for the device (cached).
     Empty for simulators.
     """
-    name = settings.backend.name
-    if not (name.startswith("fake:") or name.startswith("ibm")):
+    if not settings.backend.is_device:
         return []
     out = []
     with get_backend(settings.backend) as backend:

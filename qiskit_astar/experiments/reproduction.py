@@ -141,7 +141,8 @@ class ReproductionSettings:
                 raise ValueError(f"--grid {key} needs distinct values, got {list(values)!r}.")
         object.__setattr__(self, "grid", grid)
         check_flag(self.controls, "ReproductionSettings.controls")
-        variants = self.variants()  # every combination's config is checked here, before any run
+        variants = self._expand()  # every combination's config is checked here, before any run
+        object.__setattr__(self, "_variants", variants)
         if self.controls and not any(v.control for v in variants):
             raise ValueError(
                 f"--controls needs a quantum planner with controls ({', '.join(CONTROLS)}) among "
@@ -158,6 +159,11 @@ class ReproductionSettings:
     def variants(self) -> tuple[Variant, ...]:
         """Every row of a cell, in report order: each planner (once per ``grid`` combination
         of the settings that apply to it), each followed by its controls when ``controls``.
+        """
+        return self._variants  # type: ignore[attr-defined, no-any-return]
+
+    def _expand(self) -> tuple[Variant, ...]:
+        """:meth:`variants`, made and checked once, at construction.
 
         Raises:
             ValueError: a grid setting applies to none of the planners, or a value is invalid
@@ -393,8 +399,8 @@ def run_cell(scenario: str, seed: int, settings: ReproductionSettings) -> Cell:
     refs = references(graph)
     runs: dict[str, Any] = {}
     results = {}
+    common = dict(graph=graph, refs=refs, schedule=settings.schedule, batch_rows=settings.batch_rows)
     for v in settings.variants():
-        common = dict(graph=graph, refs=refs, schedule=settings.schedule, batch_rows=settings.batch_rows)
         value = None
         if v.control in ("weighted", "cqrw-flat"):
             h, value = _control_heuristic(v, runs[v.base], graph)  # type: ignore[index]
