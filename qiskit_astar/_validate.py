@@ -5,10 +5,13 @@ A value of the wrong type raises ``TypeError``; a number outside its range ``Val
 
 from __future__ import annotations
 
+import dataclasses
+import enum
 import math
 import numbers
+from typing import Any
 
-__all__ = ["check_flag", "check_int", "check_real"]
+__all__ = ["check_flag", "check_int", "check_real", "fields_dict"]
 
 
 def _rule(low: float | None, high: float | None, *, low_open: bool = False) -> str:
@@ -76,3 +79,23 @@ def check_flag(value: object, what: str) -> bool:
     if not isinstance(value, bool):
         raise TypeError(f"{what} must be True or False, got {type(value).__name__} {value!r}.")
     return value
+
+
+def fields_dict(config: Any) -> dict[str, Any]:
+    """Every field of a frozen config dataclass, JSON-ready (enums as their values, tuples as
+    lists): what reports record and cache keys hash, so a field added later is in both
+    without anyone remembering to add it.
+    """
+
+    def plain(value: Any) -> Any:
+        if isinstance(value, enum.Enum):
+            return value.value
+        if isinstance(value, (tuple, list)):
+            return [plain(v) for v in value]
+        if isinstance(value, numbers.Integral) and not isinstance(value, bool):
+            return int(value)
+        if isinstance(value, numbers.Real) and not isinstance(value, bool):
+            return float(value)
+        return value
+
+    return {f.name: plain(getattr(config, f.name)) for f in dataclasses.fields(config)}

@@ -293,14 +293,17 @@ def test_flag_and_gray_syntheses_are_one_unitary(graph):
 
 
 @pytest.mark.parametrize("name", sorted(SCENARIOS))
-def test_flag_and_gray_plan_alike_on_aer(name, tmp_path):
+def test_flag_and_gray_plan_alike_on_aer(name):
+    """The same unitary at the same parameters: the same values, so the same search. (Each
+    synthesis optimised on its own may stop elsewhere on COBYLA's flat landscape, so the
+    parameters are found once and given to both.)"""
     env = generate_scenario(name, seed=0)
     graph = build_graph(env)
-    runs = [
-        plan(
-            env, planner="qaoa", graph=graph, backend="aer", config={"synthesis": s}, cache_dir=str(tmp_path)
-        )
-        for s in ("gray", "flag")
-    ]
+    gray, flag = (QAOAModel(graph, QAOAConfig(synthesis=s)) for s in ("gray", "flag"))
+    params, _ = find_parameters(gray, ExactBackend(gray))
+    with get_backend("aer", disk_cache=False) as aer:
+        runs = [plan(env, planner=QAOAHeuristic(m, aer, params), graph=graph) for m in (gray, flag)]
     assert runs[0].path == runs[1].path and runs[0].expansions == runs[1].expansions
     assert runs[1].extra["device_error"]["max"] < 1e-9
+    exact = plan(env, planner=QAOAHeuristic(flag, ExactBackend(flag), params), graph=graph)
+    assert exact.path == runs[1].path

@@ -28,7 +28,7 @@ from scipy.optimize import minimize
 
 from .._io import atomic_write_text
 from .._version import __version__
-from ..backends import Backend, ExactBackend, default_cache_dir
+from ..backends import ExactBackend, Runner, default_cache_dir
 from ..models.qaoa import OptimizeOn, QAOAModel
 
 __all__ = [
@@ -41,6 +41,9 @@ __all__ = [
 
 DEFAULT_MAXITER = 60
 """COBYLA's iteration limit: one job each on a circuit backend."""
+
+_TOL, _RHOBEG = 1e-3, 0.5
+"""COBYLA's tolerance and initial step."""
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -58,7 +61,7 @@ class OptimizedParameters:
 
 
 def optimize_qaoa(
-    model: QAOAModel, backend: Backend, *, seed: int = 0, maxiter: int = DEFAULT_MAXITER
+    model: QAOAModel, backend: Runner, *, seed: int = 0, maxiter: int = DEFAULT_MAXITER
 ) -> OptimizedParameters:
     """Minimise ``<H_P>`` of the start node over ``(gamma, beta)`` with COBYLA.
 
@@ -82,7 +85,7 @@ def optimize_qaoa(
         probs = backend.probabilities(model.template, rows).values
         return float(model.energy(probs, start)[0])
 
-    res = minimize(objective, x0, method="COBYLA", tol=1e-3, options={"maxiter": maxiter, "rhobeg": 0.5})
+    res = minimize(objective, x0, method="COBYLA", tol=_TOL, options={"maxiter": maxiter, "rhobeg": _RHOBEG})
     gamma, beta = angles(res.x)
     return OptimizedParameters(
         gamma=tuple(float(v) for v in gamma),
@@ -92,21 +95,20 @@ def optimize_qaoa(
     )
 
 
-def _key_fields(model: QAOAModel, backend: Backend, seed: int) -> dict[str, Any]:
-    """Everything the optimum depends on (``backend``: the one it is optimised on)."""
+def _key_fields(model: QAOAModel, backend: Runner, seed: int, maxiter: int) -> dict[str, Any]:
+    """Everything the optimum depends on: the whole config (every field, so one added later is
+    in the key too), the optimiser's settings, the problem, and the runner it is optimised on
+    as it describes itself (class, options, seed, Target, mitigation; "exact" for the model).
+    """
     g = model.graph
     return {
-        "model": {
-            "p": model.config.p,
-            "weights": list(model.config.weights),
-            "cost_layer": model.config.cost_layer,
-        },
+        "config": model.config.to_dict(),
+        "optimizer": {"method": "COBYLA", "tol": _TOL, "rhobeg": _RHOBEG, "maxiter": maxiter},
         "environment": g.env.fingerprint(),
         "start": list(g.env.start),
         "goal": list(g.env.goal),
         "graph": g.config.to_dict(),
-        "backend": backend.name,
-        "shots": backend.shots,
+        "backend": backend.describe(),
         "seed": seed,
         "version": __version__,
     }
@@ -178,7 +180,7 @@ class ParameterCache:
 
 def find_parameters(
     model: QAOAModel,
-    backend: Backend,
+    backend: Runner,
     *,
     seed: int = 0,
     cache: ParameterCache | None = None,
@@ -192,7 +194,14 @@ def find_parameters(
     """
     if model.config.optimize_on is OptimizeOn.EXACT:
         backend = ExactBackend(model)
-    fields = _key_fields(model, backend, seed)
+    limit, width = backend.max_probability_qubits, model.template.num_qubits
+    if limit is not None and width > limit:
+        raise ValueError(
+            f"qaoa with optimize_on='backend' minimises <H_P> from the probabilities of its {width}-qubit "
+            f"circuit, which {backend.name} gives for at most {limit} qubits: pass a BaseSamplerV2 or a "
+            "BackendV2, or use optimize_on='exact'."
+        )
+    fields = _key_fields(model, backend, seed, maxiter)
     if cache is not None:
         found = cache.load(fields, model.config.p)
         if found is not None:

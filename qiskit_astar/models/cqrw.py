@@ -30,7 +30,7 @@ import numpy as np
 from qiskit import QuantumCircuit
 from qiskit.quantum_info import Pauli
 
-from .._validate import check_int, check_real
+from .._validate import check_int, check_real, fields_dict
 from ..circuits.cqrw import Formula, Rotations, cqrw_template, even_y_paulis, product_formula_schedule
 from ..graph import Graph, check_influence_defined
 
@@ -90,18 +90,8 @@ class CQRWConfig:
         object.__setattr__(self, "alpha", check_real(self.alpha, "CQRWConfig.alpha", low=0, high=1))
 
     def to_dict(self) -> dict[str, object]:
-        """Settings for reports."""
-        return {
-            "qubits": int(self.qubits),
-            "gamma": float(self.gamma),
-            "time": float(self.time),
-            "steps": int(self.steps),
-            "formula": self.formula.value,
-            "beta": float(self.beta),
-            "lam": float(self.lam),
-            "alpha": float(self.alpha),
-            "rotations": self.rotations.value,
-        }
+        """Every setting, for reports and cache keys."""
+        return fields_dict(self)
 
 
 class CQRWModel:

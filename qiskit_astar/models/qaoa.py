@@ -19,7 +19,7 @@ from qiskit import QuantumCircuit
 from qiskit.quantum_info import SparsePauliOp
 
 from .._choices import Choice
-from .._validate import check_flag, check_int, check_real
+from .._validate import check_flag, check_int, check_real, fields_dict
 from ..circuits.qaoa import (
     NUM_QUBITS,
     Synthesis,
@@ -92,15 +92,8 @@ class QAOAConfig:
         return 1 + self.alpha * NUM_QUBITS
 
     def to_dict(self) -> dict[str, object]:
-        """Settings for reports and cache keys."""
-        return {
-            "p": int(self.p),
-            "alpha": float(self.alpha),
-            "weights": list(self.weights),
-            "optimize_on": self.optimize_on.value,
-            "synthesis": self.synthesis.value,
-            "cost_layer": self.cost_layer,
-        }
+        """Every setting, for reports and cache keys."""
+        return fields_dict(self)
 
 
 class QAOAModel:
