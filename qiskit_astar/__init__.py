@@ -6,8 +6,9 @@ The workflow names: build an :class:`Environment` (or generate one of the paper'
 
 from __future__ import annotations
 
+from . import backends as _backends
 from ._version import __version__
-from .backends import BackendConfig, get_backend
+from .backends import BackendConfig, Runner, get_backend
 from .environment import Environment
 from .exceptions import BackendError, EnvironmentError_, GraphError, NoPathError, QiskitAStarError
 from .graph import Graph, GraphConfig, GraphKind, build_graph
@@ -35,6 +36,7 @@ __all__ = [
     "PlanResult",
     "QAOAConfig",
     "QiskitAStarError",
+    "Runner",
     "__version__",
     "astar",
     "bounded",
@@ -47,3 +49,10 @@ __all__ = [
     "plan",
     "save_geojson",
 ]
+
+
+def __getattr__(name: str) -> object:
+    """``Backend``: the deprecated name of :class:`Runner`, kept for one release."""
+    if name == "Backend":
+        return _backends.__getattr__("Backend")
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

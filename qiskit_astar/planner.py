@@ -15,7 +15,7 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
-from .backends import Backend, BackendConfig, ExactBackend, get_backend
+from .backends import BackendConfig, ExactBackend, Runner, get_backend, is_backend_object
 from .backends.resources import JobPlan, job_plan
 from .environment import Environment
 from .graph import Graph, GraphConfig, build_graph
@@ -27,6 +27,7 @@ from .heuristics import (
     OctileHeuristic,
     ParameterCache,
     QAOAHeuristic,
+    QuantumStats,
     ZeroHeuristic,
     bounded,
     find_parameters,
@@ -120,7 +121,7 @@ class Planner:
         self,
         graph: Graph,
         config: Any,
-        backend: Backend,
+        backend: Runner,
         *,
         schedule: str = "eager",
         batch_rows: int | None = None,
@@ -166,12 +167,12 @@ def _qaoa_setup(config: QAOAConfig) -> tuple[int, str]:
     return 0, ""
 
 
-def _build_qaoa(model: QAOAModel, backend: Backend, *, seed: int, cache: ParameterCache | None) -> Heuristic:
+def _build_qaoa(model: QAOAModel, backend: Runner, *, seed: int, cache: ParameterCache | None) -> Heuristic:
     parameters, status = find_parameters(model, backend, seed=seed, cache=cache)
     return QAOAHeuristic(model, backend, parameters, provenance=status)
 
 
-def _build_cqrw(model: CQRWModel, backend: Backend, *, seed: int, cache: ParameterCache | None) -> Heuristic:
+def _build_cqrw(model: CQRWModel, backend: Runner, *, seed: int, cache: ParameterCache | None) -> Heuristic:
     return CQRWHeuristic(model, backend)
 
 
@@ -260,18 +261,22 @@ def get_planner(name: str) -> Planner:
 
 
 def _backend_context(
-    backend: str | BackendConfig | Backend, model: Any, cache_dir: str | None
-) -> contextlib.AbstractContextManager[Backend]:
-    """The backend to use: a given object stays open (its creator closes it); one made here
-    from a name or a config is closed here (an IBM Batch must not stay open).
+    backend: Any, model: Any, cache_dir: str | None
+) -> contextlib.AbstractContextManager[Runner]:
+    """The runner to use: a given runner stays open (its creator closes it); one made here from
+    a name, a config or a Qiskit object is closed here (an IBM Batch it opened must not stay
+    open; the Qiskit object itself is the caller's and is never closed).
     """
-    if isinstance(backend, Backend):
+    if isinstance(backend, Runner):
         return contextlib.nullcontext(backend)
+    if is_backend_object(backend):
+        return get_backend(backend, cache_dir=cache_dir)
     if isinstance(backend, str):
         backend = BackendConfig(name=backend, cache_dir=cache_dir)
     if not isinstance(backend, BackendConfig):
         raise TypeError(
-            f"plan() backend must be a str, BackendConfig or Backend, got {type(backend).__name__}."
+            "plan() backend must be a name, a BackendConfig, a Runner, a BackendV2, a BaseSamplerV2 "
+            f"or a BaseEstimatorV2, got {type(backend).__name__}."
         )
     return get_backend(backend, reference=model)
 
@@ -283,7 +288,7 @@ def plan(
     graph: Graph | GraphConfig | None = None,
     config: Any = None,
     preset: str = "default",
-    backend: str | BackendConfig | Backend = "aer",
+    backend: Any = "aer",
     bound: float | None = None,
     schedule: str | None = None,
     batch_rows: int | None = None,
@@ -304,8 +309,11 @@ def plan(
         config: a quantum planner's settings: its config object (``QAOAConfig``,
             ``CQRWConfig``), or a mapping of settings put over ``preset``; None: the preset.
         preset: named settings of a quantum planner (``default``, ``hardware``).
-        backend: where a quantum planner's circuits run: a name, a :class:`BackendConfig`
-            (both made and closed here) or a backend object (left open for its creator).
+        backend: where a quantum planner's circuits run: a name or a :class:`BackendConfig`
+            (made and closed here), a :class:`~qiskit_astar.backends.Runner` (left open for
+            its creator), or a Qiskit object: any ``BackendV2`` (ISA circuits for its
+            Target), a ``BaseSamplerV2`` or a ``BaseEstimatorV2`` you configured (wrapped
+            here; never closed, its options never changed).
         bound: if given, clip the heuristic to ``bound * d(n, g)`` (path cost <= bound * optimum).
         schedule: when A* asks for heuristic values: ``lazy`` (one batch per expansion,
             Algorithm 1), ``eager`` (every reachable node in one batch) or ``frontier`` (missing
@@ -360,16 +368,20 @@ def plan(
         model = spec.model(g, config)  # type: ignore[misc]
         cache = ParameterCache(cache_dir) if use_cache else None
         with _backend_context(backend, model, cache_dir) as be:
+            before = be.usage.copy()  # a runner used before reports only this plan's share
             h = _maybe_bounded(spec.build(model, be, seed=seed, cache=cache), bound, g)
             rows = be.frontier_rows if batch_rows is None else batch_rows
             result = astar(g, h, schedule=schedule, batch_rows=rows)
+            stats = h.stats()
+            if isinstance(stats, QuantumStats):
+                stats = dataclasses.replace(stats, **QuantumStats.usage_fields(be.usage.since(before)))
     else:
         if config is not None:
             raise ValueError(f"planner {planner!r} takes no config, got {config!r}.")
         h = _maybe_bounded(planner if spec is None else spec.build(g), bound, g)  # type: ignore[arg-type]
         rows = DEFAULT_BATCH_ROWS if batch_rows is None else batch_rows
         result = astar(g, h, schedule=schedule, batch_rows=rows)
-    stats = h.stats()
+        stats = h.stats()
     mode = Schedule.parse(h.default_schedule if schedule is None else schedule, "schedule")
     ref = refs if refs is not None else references(g)
     s = result.stats

@@ -138,7 +138,7 @@ def test_unknown_and_misused_backends():
         BackendError, match="the exact backend computes a model's numpy reference: pass reference="
     ):
         get_backend("exact")
-    with pytest.raises(TypeError, match="get_backend\\(\\) config must be a str or BackendConfig, got int"):
+    with pytest.raises(TypeError, match=r"get_backend\(\) config must be a name, .*, got int"):
         get_backend(3)
 
 
@@ -339,4 +339,15 @@ def test_ibm_code_path_through_local_testing_mode():
 
 def test_available_backends_lists_every_kind():
     names = [b["name"] for b in available_backends()]
-    assert names == ["exact", "aer", "aer-shots", "fake:NAME", "ibm[:NAME]"]
+    objects = ["BackendV2 object", "BaseSamplerV2 object", "BaseEstimatorV2 object"]
+    assert names == ["exact", "aer", "aer-shots", "fake:NAME", "ibm[:NAME]", *objects]
+
+
+def test_backend_is_a_deprecated_alias_of_runner():
+    import qiskit_astar
+    from qiskit_astar import backends
+
+    with pytest.warns(DeprecationWarning, match="now called Runner .*not a qiskit.providers.Backend"):
+        assert backends.Backend is backends.Runner
+    with pytest.warns(DeprecationWarning, match="now called Runner"):
+        assert qiskit_astar.Backend is qiskit_astar.Runner

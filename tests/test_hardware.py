@@ -162,7 +162,7 @@ def test_job_plan_estimate_from_device_timing(tiny):
     assert qaoa.setup_jobs == 0 and qaoa.rows == rows  # optimised on the exact model
     on_device = PLANNERS["qaoa"].job_plan(graph, PLANNERS["qaoa"].make_config(optimize_on="backend"), fez)
     assert on_device.setup_jobs == 60 and on_device.rows == 60 + rows
-    with pytest.raises(ValueError, match="needs a device backend"):
+    with pytest.raises(ValueError, match="needs a runner with a Target"):
         cqrw.job_plan(graph, cqrw.make_config(), get_backend("aer"))
 
 

@@ -72,7 +72,7 @@ def test_plan_takes_a_config_object_or_a_mapping(tmp_path):
         ({"graph": "knn"}, "plan\\(\\) graph must be a Graph or GraphConfig, got str"),
         (
             {"planner": "qaoa", "backend": 7},
-            "plan\\(\\) backend must be a str, BackendConfig or Backend, got int",
+            "plan\\(\\) backend must be a name, a BackendConfig, a Runner, .* got int",
         ),
     ],
 )

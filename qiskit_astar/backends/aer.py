@@ -18,17 +18,17 @@ from qiskit_aer.primitives import SamplerV2 as AerSampler
 
 from .._validate import check_int
 from ..exceptions import BackendError
-from .base import Backend, Estimate, bind_columns
+from .base import Estimate, Runner, bind_columns
 from .sampling import MAX_SHOTS, SampledExpectations, sampled_estimate
 
-__all__ = ["AerBackend", "AerShotsBackend"]
+__all__ = ["AerBackend", "AerShotsBackend", "aer_pass_manager", "aer_target_key"]
 
 # Small parametric circuits: bind at run time and skip gate fusion (20x faster, SPEC 9).
 _OPTIONS = {"runtime_parameter_bind_enable": True, "fusion_enable": False}
 
 
 @functools.cache
-def _pass_manager(device: str) -> PassManager:
+def aer_pass_manager(device: str = "CPU") -> PassManager:
     """Level-1 preset pass manager for Aer's statevector target, made once per process: making
     one costs about 0.5 s (plugin discovery), which ``transpile()`` pays on every call. The same
     passes as ``transpile(circuit, backend=sim, optimization_level=1, seed_transpiler=0)``.
@@ -37,7 +37,12 @@ def _pass_manager(device: str) -> PassManager:
     return generate_preset_pass_manager(optimization_level=1, backend=sim, seed_transpiler=0)
 
 
-class _AerBase(Backend):
+def aer_target_key() -> dict[str, Any]:
+    """The transpile cache's target key of :func:`aer_pass_manager`'s circuits."""
+    return {"backend": "aer_simulator", "aer": qiskit_aer.__version__, "level": 1}
+
+
+class _AerBase(Runner):
     def __init__(self, *, device: str = "CPU", **kwargs: Any) -> None:
         super().__init__(**kwargs)
         if device not in ("CPU", "GPU"):
@@ -46,11 +51,11 @@ class _AerBase(Backend):
         self._sim = AerSimulator(method="statevector", device=device, **_OPTIONS)
 
     def _target_key(self) -> dict[str, Any]:
-        return {"backend": "aer_simulator", "aer": qiskit_aer.__version__, "level": 1}
+        return aer_target_key()
 
     def _transpile(self, circuit: QuantumCircuit) -> QuantumCircuit:
         # Aer runs neither PauliEvolutionGate nor other high-level gates: synthesise them.
-        return _pass_manager(self.simulator_device).run(circuit)
+        return aer_pass_manager(self.simulator_device).run(circuit)
 
     def describe(self) -> dict[str, Any]:
         return {

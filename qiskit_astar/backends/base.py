@@ -4,9 +4,9 @@ A backend runs a parametric ``QuantumCircuit`` (the *template*, without measurem
 ``(N, P)`` array of parameter *rows*, ``P = template.num_parameters`` in the order of
 ``template.parameters`` (sorted by name), as ONE primitive job holding one PUB, and returns
 
-- :meth:`Backend.probabilities`: ``(N, 2**n)`` basis-state probabilities (Qiskit bit order:
+- :meth:`Runner.probabilities`: ``(N, 2**n)`` basis-state probabilities (Qiskit bit order:
   qubit 0 is the least significant bit), or
-- :meth:`Backend.expectation_values`: ``(N, K)`` values of ``K`` observables,
+- :meth:`Runner.expectation_values`: ``(N, K)`` values of ``K`` observables,
 
 with their standard errors when estimated from shots. The template is transpiled once per
 target (see :mod:`.cache`) and every row is bound to the same transpiled circuit.
@@ -18,7 +18,7 @@ import abc
 import json
 import time
 from collections.abc import Callable, Sequence
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, fields, replace
 from types import TracebackType
 from typing import Any
 
@@ -32,7 +32,7 @@ from .cache import TranspileCache, template_structure
 from .checkpoint import JobCheckpoints
 from .estimate import Estimate
 
-__all__ = ["Backend", "Estimate", "Usage", "bind_columns"]
+__all__ = ["Estimate", "Runner", "Usage", "bind_columns"]
 
 _TRANSPILED: dict[tuple[int, bool, str], tuple[QuantumCircuit, QuantumCircuit]] = {}
 """Templates transpiled in this process, by (template object, measured, target): the models
@@ -74,6 +74,14 @@ class Usage:
         """A JSON-ready copy."""
         return asdict(self)
 
+    def copy(self) -> Usage:
+        """A snapshot of the totals so far."""
+        return replace(self)
+
+    def since(self, earlier: Usage) -> Usage:
+        """What was done after ``earlier`` (a :meth:`copy` of these totals)."""
+        return Usage(**{f.name: getattr(self, f.name) - getattr(earlier, f.name) for f in fields(self)})
+
 
 def _check_rows(template: QuantumCircuit, rows: np.ndarray) -> np.ndarray:
     rows = np.asarray(rows, dtype=float)
@@ -106,11 +114,17 @@ def _as_observables(observables: Sequence[Any], num_qubits: int) -> list[SparseP
     return out
 
 
-class Backend(abc.ABC):
+class Runner(abc.ABC):
     """Runs parametric templates for many parameter rows; the only code that executes circuits.
 
-    A backend is a context manager: whoever creates one closes it (an IBM Batch or Session is
-    released; nothing is held locally). Construction runs nothing.
+    Not a ``qiskit.providers.Backend``: a runner stands between a planner and what executes
+    its circuits (a numpy reference, Aer, any ``BackendV2``, a user's ``BaseSamplerV2`` or
+    ``BaseEstimatorV2``), transpiles each template once per target, binds every parameter row
+    to it and submits one job per batch. :func:`~qiskit_astar.backends.get_backend` makes one.
+
+    A runner is a context manager: whoever creates one closes it (an IBM Batch or Session that
+    the runner opened is released; an object the caller passed in is never closed).
+    Construction runs nothing.
 
     Args:
         cache: the transpile cache (default: in memory and in the user cache folder).
@@ -125,6 +139,8 @@ class Backend(abc.ABC):
     """The name :func:`~qiskit_astar.backends.get_backend` knows it by."""
     shots: int | None = None
     """Shots per row requested; ``None`` for exact (statevector or numpy) values."""
+    max_probability_qubits: int | None = None
+    """Widest template whose probabilities this runner gives (None: any that fits in memory)."""
     runs_circuits: bool = True
     """Whether values come from circuits (False for the exact backend's numpy reference)."""
     frontier_rows: int = 48
@@ -146,7 +162,7 @@ class Backend(abc.ABC):
         # per template object: (template kept alive so its id stays unique, prepared circuit)
         self._prepared: dict[tuple[int, str], tuple[QuantumCircuit, QuantumCircuit]] = {}
 
-    def __enter__(self) -> Backend:
+    def __enter__(self) -> Runner:
         return self
 
     def __exit__(
@@ -190,6 +206,19 @@ class Backend(abc.ABC):
             "measured" if measured else "plain",
             lambda: self._transpiled(template, measured),
         )
+
+    @property
+    def target(self) -> Any:
+        """The ``Target`` whose ISA the circuits are transpiled to; None off devices (Aer's
+        statevector, the exact reference, a primitive without a backend).
+        """
+        return None
+
+    def shots_per_row(self) -> int | None:
+        """Shots each row takes (None: exact values); a primitive's own default where the
+        runner sets none.
+        """
+        return self.shots
 
     def describe(self) -> dict[str, Any]:
         """Name, kind and settings for reports (what produced a result)."""

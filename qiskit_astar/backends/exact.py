@@ -10,7 +10,7 @@ from qiskit import QuantumCircuit
 from qiskit.quantum_info import SparsePauliOp
 
 from ..exceptions import BackendError
-from .base import Backend
+from .base import Runner
 from .estimate import Estimate
 from .sampling import diagonal_expectations
 
@@ -30,7 +30,7 @@ class Reference(Protocol):
         ...
 
 
-class ExactBackend(Backend):
+class ExactBackend(Runner):
     """Evaluates a model's numpy reference instead of running its template.
 
     It is the reference every circuit backend is tested against; expectation values of I/Z

@@ -21,12 +21,10 @@ from typing import Any
 import numpy as np
 from qiskit import QuantumCircuit
 from qiskit.quantum_info import SparsePauliOp
-from qiskit.transpiler import generate_preset_pass_manager
 
-from .._validate import check_int
 from ..exceptions import BackendError
-from .base import Backend, Estimate, bind_columns
-from .sampling import MAX_SHOTS, SampledExpectations, sampled_estimate
+from .base import Estimate, bind_columns
+from .device import DD_SEQUENCES, DeviceBackend
 
 __all__ = [
     "DD_SEQUENCES",
@@ -36,9 +34,6 @@ __all__ = [
     "fake_device",
     "fake_device_names",
 ]
-
-DD_SEQUENCES = ("XX", "XpXm", "XY4")
-"""Dynamical-decoupling sequences of qiskit-ibm-runtime."""
 
 HOW_TO_CONFIGURE = (
     "set QISKIT_IBM_TOKEN (and QISKIT_IBM_INSTANCE) in the environment, or save an account once "
@@ -95,105 +90,7 @@ def fake_device(name: str) -> Any:
     )
 
 
-class _RuntimeBackend(Backend):
-    """ISA transpilation and runtime primitives on a ``BackendV2`` device."""
-
-    def __init__(
-        self,
-        *,
-        shots: int,
-        optimization_level: int,
-        seed: int | None,
-        twirling: bool = False,
-        dd: str | None = None,
-        **kwargs: Any,
-    ) -> None:
-        super().__init__(**kwargs)
-        self.shots = check_int(shots, "shots", low=1, high=MAX_SHOTS)
-        self.optimization_level = check_int(optimization_level, "optimization_level", low=0, high=3)
-        if dd is not None and dd not in DD_SEQUENCES:
-            raise ValueError(f"dd must be one of {', '.join(DD_SEQUENCES)}, got {dd!r}.")
-        self.twirling, self.dd = twirling, dd
-        self.seed = seed
-
-    @property
-    def device(self) -> Any:
-        """The ``BackendV2`` the circuits run on."""
-        raise BackendError("no device")  # pragma: no cover - overridden
-
-    def _target_key(self) -> dict[str, Any]:
-        dev = self.device
-        props = dev.properties() if hasattr(dev, "properties") else None
-        return {
-            "backend": dev.name,
-            "version": str(getattr(dev, "backend_version", "")),
-            "num_qubits": dev.num_qubits,
-            "calibration": str(getattr(props, "last_update_date", "")) if props else "",
-            "level": self.optimization_level,
-            "seed": self.seed,
-        }
-
-    def _transpile(self, circuit: QuantumCircuit) -> QuantumCircuit:
-        pm = generate_preset_pass_manager(
-            optimization_level=self.optimization_level,
-            backend=self.device,
-            seed_transpiler=self.seed,
-        )
-        return pm.run(circuit)
-
-    def _check_width(self, template: QuantumCircuit) -> None:
-        if template.num_qubits > self.device.num_qubits:
-            raise BackendError(
-                f"the circuit has {template.num_qubits} qubits but {self.device.name} has "
-                f"{self.device.num_qubits}."
-            )
-
-    def _mode(self) -> Any:
-        return self.device
-
-    def _options(self, primitive: Any) -> Any:
-        """Twirling, dynamical decoupling and the simulator seed on a primitive's options."""
-        opts = primitive.options
-        if self.twirling:
-            opts.twirling.enable_gates = True
-            opts.twirling.enable_measure = True
-        if self.dd:
-            opts.dynamical_decoupling.enable = True
-            opts.dynamical_decoupling.sequence_type = self.dd
-        if self.seed is not None:
-            opts.simulator.seed_simulator = self.seed
-        return primitive
-
-    def _sampler(self) -> Any:
-        from qiskit_ibm_runtime.executor_sampler import Sampler
-
-        sampler = self._options(Sampler(mode=self._mode()))
-        sampler.options.default_shots = self.shots
-        return sampler
-
-    def _run(self, primitive: Any, pubs: list[Any]) -> Any:
-        job = primitive.run(pubs)
-        try:
-            result = job.result()
-        except Exception as exc:
-            raise BackendError(f"job {job.job_id()} on {self.name} failed: {exc}") from exc
-        try:
-            self.usage.qpu_seconds += float(job.usage())  # the service's own count
-        except Exception:  # local testing mode has no usage
-            pass
-        return result
-
-    def _probabilities(self, template: QuantumCircuit, rows: np.ndarray) -> Estimate:
-        isa = self.transpiled(template, measured=True)
-        values = bind_columns(template, isa, rows)
-        t = time.perf_counter()
-        bits = self._run(self._sampler(), [(isa, values)])[0].data.meas
-        est = sampled_estimate(bits, len(rows), template.num_qubits)
-        self._account(rows, time.perf_counter() - t, est.shots)
-        return est
-
-
-class FakeDeviceBackend(SampledExpectations, _RuntimeBackend):
+class FakeDeviceBackend(DeviceBackend):
     """A qiskit-ibm-runtime fake device through local testing mode (Aer with its noise model).
 
     Expectation values are estimated from the sampler's bitstrings (I/Z observables), since the
@@ -214,32 +111,23 @@ class FakeDeviceBackend(SampledExpectations, _RuntimeBackend):
     ) -> None:
         if resilience_level is not None:
             raise ValueError(
-                "--resilience-level is an Estimator option, and fake:NAME estimates from sampler "
+                "resilience_level is an Estimator option, and fake:NAME estimates from sampler "
                 "bitstrings (the client-side Estimator simulates every qubit of the device); use "
-                "--twirling / --dd here, or ibm[:NAME] for resilience."
+                "twirling / dd here, or ibm[:NAME] for resilience."
             )
         super().__init__(
-            shots=shots, optimization_level=optimization_level, seed=seed, twirling=twirling, dd=dd, **kwargs
+            fake_device(device) if isinstance(device, str) else device,
+            shots=shots,
+            optimization_level=optimization_level,
+            seed=seed,
+            twirling=twirling,
+            dd=dd,
+            **kwargs,
         )
-        self._device = fake_device(device) if isinstance(device, str) else device
-        self.name = f"fake:{type(self._device).__name__}"
-
-    @property
-    def device(self) -> Any:
-        return self._device
-
-    def describe(self) -> dict[str, Any]:
-        return {
-            **super().describe(),
-            "device": self._device.name,
-            "num_qubits": self._device.num_qubits,
-            "optimization_level": self.optimization_level,
-            "mitigation": {k: v for k, v in {"twirling": self.twirling, "dd": self.dd}.items() if v},
-            "mitigation_applied": bool(self.twirling or self.dd),
-        }
+        self.name = f"fake:{type(self.device).__name__}"
 
 
-class IBMBackend(_RuntimeBackend):
+class IBMBackend(DeviceBackend):
     """IBM Quantum hardware through qiskit-ibm-runtime, in Batch mode (or one Session).
 
     ``device_name=None`` picks the least busy operational device with enough qubits.
@@ -263,7 +151,13 @@ class IBMBackend(_RuntimeBackend):
         **kwargs: Any,
     ) -> None:
         super().__init__(
-            shots=shots, optimization_level=optimization_level, seed=seed, twirling=twirling, dd=dd, **kwargs
+            device,
+            shots=shots,
+            optimization_level=optimization_level,
+            seed=seed,
+            twirling=twirling,
+            dd=dd,
+            **kwargs,
         )
         if resilience_level not in (None, 0, 1, 2):
             raise ValueError(f"resilience_level must be 0, 1 or 2, got {resilience_level!r}.")
@@ -273,8 +167,9 @@ class IBMBackend(_RuntimeBackend):
         self.resilience_level = resilience_level
         self.session = session
         self.min_qubits = min_qubits
-        self._device = device
         self._batch: Any = None
+        if device is not None:
+            device_name = device.name
         self.name = "ibm" if device_name is None else f"ibm:{device_name}"
 
     @property
@@ -315,12 +210,6 @@ class IBMBackend(_RuntimeBackend):
             self._batch = (Session if self.session else Batch)(backend=self.device)
         return self._batch
 
-    def close(self) -> None:
-        """Close the Batch or Session, if one was opened."""
-        if self._batch is not None:
-            self._batch.close()
-            self._batch = None
-
     def _expectation_values(
         self, template: QuantumCircuit, rows: np.ndarray, observables: list[SparsePauliOp]
     ) -> Estimate:
@@ -339,15 +228,21 @@ class IBMBackend(_RuntimeBackend):
         n, k = len(rows), len(observables)
         return Estimate(np.asarray(data.evs).reshape(n, k), np.asarray(data.stds).reshape(n, k), self.shots)
 
+    def close(self) -> None:
+        """Close the Batch or Session this runner opened, if any (never the device itself)."""
+        if self._batch is not None:
+            self._batch.close()
+            self._batch = None
+            self._sampler_obj = None
+
     def describe(self) -> dict[str, Any]:
+        """The device the jobs run on (resolved: never "least busy"), its Target's fingerprint
+        and the mitigation requested.
+        """
+        mitigation = {"resilience_level": self.resilience_level, "twirling": self.twirling, "dd": self.dd}
         return {
             **super().describe(),
-            "device": self.device_name or "least busy",
-            "optimization_level": self.optimization_level,
-            "mitigation": {
-                "resilience_level": self.resilience_level,
-                "twirling": self.twirling,
-                "dd": self.dd,
-            },
+            "mitigation": {k: v for k, v in mitigation.items() if v not in (None, False)},
+            "mitigation_applied": any(v not in (None, False, 0) for v in mitigation.values()),
             "mode": "session" if self.session else "batch",
         }

@@ -1,5 +1,5 @@
-"""Backends by name (SPEC 7): :class:`BackendConfig` says which and how, :func:`get_backend`
-makes one.
+"""Runners by name or from a Qiskit object: :class:`BackendConfig` says which and how,
+:func:`get_backend` makes one.
 
 ================  ==========================================================  ============
 name              what                                                        when
@@ -10,23 +10,41 @@ name              what                                                        wh
 ``fake:NAME``     qiskit-ibm-runtime fake device, ISA, device noise model     CI (tiny)
 ``ibm[:NAME]``    IBM Quantum, Batch mode, ISA, mitigation options            credentials
 ================  ==========================================================  ============
+
+Besides the names, :func:`get_backend` (and so ``plan(backend=...)``) takes the objects a
+Qiskit user holds: any ``qiskit.providers.BackendV2`` (an IBM backend from
+``QiskitRuntimeService().backend(...)``, a fake device, ``AerSimulator``, ``GenericBackendV2``,
+another provider's backend), or a configured ``BaseSamplerV2`` / ``BaseEstimatorV2``.
 """
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, fields
 from pathlib import Path
 from typing import Any
 
+from qiskit.primitives import BaseEstimatorV2, BaseSamplerV2
+from qiskit.providers import BackendV2
+
 from .._validate import check_flag, check_int
 from ..exceptions import BackendError
-from .base import Backend
+from .base import Runner
 from .cache import TranspileCache
 from .checkpoint import JobCheckpoints
+from .device import DeviceBackend, is_runtime_backend
 from .exact import ExactBackend, Reference
+from .ibm import FakeDeviceBackend, IBMBackend, credentials_source, fake_device_names
 from .sampling import MAX_SHOTS
 
-__all__ = ["BACKEND_NAMES", "RUNTIME_SUPPORTED", "BackendConfig", "available_backends", "get_backend"]
+__all__ = [
+    "BACKEND_NAMES",
+    "RUNTIME_SUPPORTED",
+    "BackendConfig",
+    "available_backends",
+    "backend_record",
+    "get_backend",
+    "is_backend_object",
+]
 
 BACKEND_NAMES = "exact, aer, aer-shots, fake:NAME (e.g. fake:FakeFez), ibm or ibm:NAME"
 
@@ -112,13 +130,122 @@ class BackendConfig:
         return asdict(self)
 
 
-def get_backend(
-    config: str | BackendConfig = "aer", *, reference: Reference | None = None, **settings: Any
-) -> Backend:
-    """The backend that ``config`` names (a name, with ``settings`` as in :class:`BackendConfig`).
+def is_backend_object(obj: Any) -> bool:
+    """Whether ``obj`` is a Qiskit object :func:`get_backend` wraps: a ``BackendV2``, a
+    ``BaseSamplerV2`` or a ``BaseEstimatorV2``.
+    """
+    return isinstance(obj, (BackendV2, BaseSamplerV2, BaseEstimatorV2))
+
+
+_COMMON = {"cache_dir", "disk_cache", "checkpoint_dir", "max_rows"}
+"""Settings of every runner: where its caches and checkpoints go, rows per job."""
+
+
+def _common(
+    cache_dir: str | None, disk_cache: bool, checkpoint_dir: str | None, max_rows: int | None
+) -> dict[str, Any]:
+    """The keyword arguments every runner takes, from the settings of :data:`_COMMON`."""
+    return {
+        "cache": TranspileCache(
+            False if not disk_cache else (None if cache_dir is None else Path(cache_dir) / "transpiled")
+        ),
+        "checkpoints": None if checkpoint_dir is None else JobCheckpoints(checkpoint_dir),
+        "max_rows": max_rows,
+    }
+
+
+def _refuse(given: dict[str, Any], allowed: set[str], what: str, why: str) -> None:
+    extra = sorted(k for k, v in given.items() if k not in allowed and v not in (None, False))
+    if extra:
+        raise ValueError(
+            f"{', '.join(extra)} {'does' if len(extra) == 1 else 'do'} not apply to {what}: {why}."
+        )
+
+
+def _from_object(obj: Any, settings: dict[str, Any]) -> Runner:
+    """The runner of a user's Qiskit object, with the settings that apply to it."""
+    known = {f.name for f in fields(BackendConfig)} - {"name", "device"}
+    unknown = sorted(set(settings) - known)
+    if unknown:
+        raise TypeError(
+            f"get_backend() got unknown settings {', '.join(unknown)}; known: {', '.join(sorted(known))}."
+        )
+    common = _common(
+        settings.get("cache_dir"),
+        settings.get("disk_cache", True) is not False,
+        settings.get("checkpoint_dir"),
+        settings.get("max_rows"),
+    )
+    level = settings.get("optimization_level")
+    level = 2 if level is None else check_int(level, "optimization_level", low=0, high=3)
+    if isinstance(obj, (BaseSamplerV2, BaseEstimatorV2)):
+        from .primitives import EstimatorBackend, SamplerBackend, primitive_backend  # imports Aer
+
+        sampler = isinstance(obj, BaseSamplerV2)
+        what = f"a {type(obj).__name__} passed as the backend"
+        allowed = _COMMON | {"shots"} if sampler else set(_COMMON)
+        if primitive_backend(obj) is not None:
+            allowed |= {"optimization_level"}
+        why = (
+            "a primitive you configured keeps its own options (set twirling, dynamical decoupling, "
+            "resilience, precision or seeds on it)"
+        )
+        _refuse(settings, allowed, what, why)
+        if sampler:
+            return SamplerBackend(obj, shots=settings.get("shots"), optimization_level=level, **common)
+        return EstimatorBackend(obj, optimization_level=level, **common)
+    shots = settings.get("shots")
+    shots = DEFAULT_SHOTS if shots is None else check_int(shots, "shots", low=1, high=MAX_SHOTS)
+    device_settings = {
+        "shots": shots,
+        "seed": settings.get("seed", 0),
+        "optimization_level": level,
+        "twirling": bool(settings.get("twirling", False)),
+        "dd": settings.get("dd"),
+    }
+    if not is_runtime_backend(obj):
+        _refuse(
+            settings,
+            _COMMON | {"shots", "seed", "optimization_level"},
+            f"{obj.name} ({type(obj).__name__})",
+            "it runs through BackendSamplerV2, which has no runtime options",
+        )
+        return DeviceBackend(obj, **device_settings, **common)
+    if type(obj).__module__.startswith("qiskit_ibm_runtime.fake_provider"):
+        _refuse(
+            settings,
+            _COMMON | {"shots", "seed", "optimization_level", "twirling", "dd"},
+            f"the fake device {type(obj).__name__}",
+            "it runs in local testing mode from sampler bitstrings",
+        )
+        return FakeDeviceBackend(obj, **device_settings, **common)
+    return IBMBackend(
+        device=obj,
+        resilience_level=settings.get("resilience_level"),
+        session=bool(settings.get("session", False)),
+        **device_settings,
+        **common,
+    )
+
+
+def get_backend(config: Any = "aer", *, reference: Reference | None = None, **settings: Any) -> Runner:
+    """The runner for ``config``: a name (with ``settings`` as in :class:`BackendConfig`), a
+    :class:`BackendConfig`, or a Qiskit object.
 
     ``exact`` evaluates a model's numpy reference, so it needs ``reference`` (the model);
     the other backends run any template. Construction submits no job and opens no connection.
+
+    A Qiskit object is the caller's: it is wrapped, never closed and never reconfigured.
+
+    - any ``BackendV2``: ISA circuits for its Target at ``optimization_level``, run with
+      ``shots`` (default 1024) through qiskit-ibm-runtime's Sampler (IBM backends and fakes;
+      ``twirling`` and ``dd`` apply there, ``resilience_level`` and ``session`` on IBM
+      hardware) or ``BackendSamplerV2`` (any other provider);
+    - a ``BaseSamplerV2``: its bitstrings, with its own default shots unless ``shots`` is given;
+    - a ``BaseEstimatorV2``: its expectation values (probabilities through Z-strings, for
+      templates of at most 8 qubits).
+
+    A setting that does not apply to the object is refused, naming it.
 
     Example:
         >>> import numpy as np
@@ -137,21 +264,19 @@ def get_backend(
         ValueError: a setting is out of range or does not suit the backend (shots on an exact one).
 
     """
+    if is_backend_object(config):
+        return _from_object(config, settings)
     if isinstance(config, str):
         config = BackendConfig(name=config, **settings)
     elif not isinstance(config, BackendConfig):
-        raise TypeError(f"get_backend() config must be a str or BackendConfig, got {type(config).__name__}.")
+        raise TypeError(
+            "get_backend() config must be a name, a BackendConfig, a BackendV2, a BaseSamplerV2 or a "
+            f"BaseEstimatorV2, got {type(config).__name__}."
+        )
     elif settings:
         raise TypeError("get_backend() takes settings either in the BackendConfig or as keywords, not both.")
     c = config
-    cache = TranspileCache(
-        False if not c.disk_cache else (None if c.cache_dir is None else Path(c.cache_dir) / "transpiled")
-    )
-    common: dict[str, Any] = {
-        "cache": cache,
-        "checkpoints": None if c.checkpoint_dir is None else JobCheckpoints(c.checkpoint_dir),
-        "max_rows": c.max_rows,
-    }
+    common = _common(c.cache_dir, c.disk_cache, c.checkpoint_dir, c.max_rows)
     name, shots = c.name, c.sampled_shots
     if name == "exact":
         if reference is None:
@@ -168,8 +293,6 @@ def get_backend(
         return AerShotsBackend(shots=shots or DEFAULT_SHOTS, seed=c.seed, device=c.device, **common)
     if not _is_device(name):
         raise BackendError(f"unknown backend {name!r}; choose {BACKEND_NAMES}.")
-    from .ibm import FakeDeviceBackend, IBMBackend  # qiskit-ibm-runtime takes about a second to import
-
     if name.startswith("fake:"):
         return FakeDeviceBackend(
             name.removeprefix("fake:"),
@@ -200,8 +323,6 @@ def available_backends() -> list[dict[str, Any]]:
 
     from qiskit_aer import AerSimulator
 
-    from .ibm import credentials_source, fake_device_names  # qiskit-ibm-runtime, as above
-
     devices = AerSimulator().available_devices()
     fakes = [n for n in fake_device_names() if "V2" not in n]
     creds = credentials_source()
@@ -220,4 +341,33 @@ def available_backends() -> list[dict[str, Any]]:
             "available": creds is not None,
             "detail": (f"credentials from {creds}" if creds else "no credentials found") + f"; {runtime}",
         },
+        {
+            "name": "BackendV2 object",
+            "available": True,
+            "detail": "Python API: any provider's backend (service.backend(...), AerSimulator, "
+            "GenericBackendV2, a fake device), ISA for its Target",
+        },
+        {
+            "name": "BaseSamplerV2 object",
+            "available": True,
+            "detail": "Python API: a sampler you configured (StatevectorSampler, runtime SamplerV2, "
+            "Aer SamplerV2); its options are kept",
+        },
+        {
+            "name": "BaseEstimatorV2 object",
+            "available": True,
+            "detail": "Python API: an estimator you configured; probabilities (CQRW) through Z-strings "
+            "for at most 8 qubits",
+        },
     ]
+
+
+def backend_record(backend: Any) -> dict[str, Any]:
+    """What a run's backend is, JSON-ready, for the records that decide whether a stored result
+    may be reused (reproduction cells): a :class:`BackendConfig`'s settings (folders left out),
+    or a Qiskit object's description by content (class, provider version, options, Target).
+    """
+    if isinstance(backend, BackendConfig):
+        return {k: v for k, v in backend.to_dict().items() if k not in ("cache_dir", "checkpoint_dir")}
+    with get_backend(backend, disk_cache=False) as runner:
+        return runner.describe()

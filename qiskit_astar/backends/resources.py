@@ -9,7 +9,7 @@ from typing import Any
 
 from qiskit import QuantumCircuit
 
-from .base import Backend
+from .base import Runner
 
 __all__ = ["JobPlan", "device_report", "estimated_success", "job_plan", "resource_counts", "template_report"]
 
@@ -36,53 +36,66 @@ def resource_counts(circuit: QuantumCircuit) -> dict[str, Any]:
     }
 
 
-def template_report(template: QuantumCircuit, backend: Backend | None = None) -> dict[str, Any]:
+def template_report(template: QuantumCircuit, backend: Runner | None = None) -> dict[str, Any]:
     """Counts of the logical template and, for a circuit backend, of the circuit it runs."""
     report: dict[str, Any] = {"name": template.name, "logical": resource_counts(template)}
-    if backend is not None and backend.name != "exact":
+    if backend is not None and backend.runs_circuits:
         report["backend"] = backend.name
-        if hasattr(backend, "device"):
+        if backend.target is not None:
             report["transpiled"] = device_report(template, backend)
         else:
             report["transpiled"] = resource_counts(backend.transpiled(template))
     return report
 
 
-def estimated_success(isa: QuantumCircuit, target: Any) -> float:
+def estimated_success(isa: QuantumCircuit, target: Any) -> float | None:
     """Product over the ISA circuit's operations of ``1 - error`` from the device's own gate and
     readout error rates (``Target`` instruction properties); an upper bound on the chance that
-    a shot runs without any error.
+    a shot runs without any error. None when the Target holds no error rate for any of them.
     """
-    p = 1.0
+    p, known = 1.0, False
     for inst in isa.data:
         name = inst.operation.name
         if name in ("barrier", "delay") or name not in target.operation_names:
             continue
         qargs = tuple(isa.find_bit(q).index for q in inst.qubits)
-        props = target[name].get(qargs)
+        props = (target[name] or {}).get(qargs)
         if props is not None and props.error is not None:
             p *= 1.0 - props.error
-    return p
+            known = True
+    return p if known else None
 
 
-def device_report(template: QuantumCircuit, backend: Backend) -> dict[str, Any]:
-    """ISA counts of ``template`` on a device backend with its estimated success probability
-    and the duration of one shot (circuit schedule plus the device's repetition delay).
+def device_report(template: QuantumCircuit, backend: Runner) -> dict[str, Any]:
+    """ISA counts of ``template`` on a runner with a Target, its estimated success probability
+    and the duration of one shot (circuit schedule plus the device's repetition delay), with
+    ``unknown`` saying in words what the Target does not tell (None in the numbers).
     """
     isa = backend.transpiled(template, measured=True)
-    device = backend.device  # type: ignore[attr-defined]
-    target = device.target
-    config = device.configuration() if hasattr(device, "configuration") else None
-    rep_delay = float(getattr(config, "default_rep_delay", 250e-6) or 250e-6)
+    target = backend.target
+    if target is None:
+        raise ValueError(f"{backend.name} has no Target: it runs no ISA circuits.")
+    device = getattr(backend, "device", None)
+    unknown = []
+    success = estimated_success(isa, target)
+    if success is None:
+        unknown.append("the Target holds no error rates, so the estimated success is unknown")
     try:
-        duration = float(isa.estimate_duration(target, unit="s"))
+        duration: float | None = float(isa.estimate_duration(target, unit="s"))
     except Exception:  # a target without durations
-        duration = float("nan")
+        duration = None
+        unknown.append("the Target holds no gate durations, so the QPU time is unknown")
+    configuration = getattr(device, "configuration", None)
+    config = configuration() if callable(configuration) else None
+    rep_delay = getattr(config, "default_rep_delay", None)
+    if rep_delay is None and duration is not None:
+        unknown.append("the backend gives no repetition delay: shot time is the circuit's alone")
     return {
         **resource_counts(isa),
-        "device": device.name,
-        "estimated_success": estimated_success(isa, target),
-        "shot_seconds": duration + rep_delay,
+        "device": device.name if device is not None else backend.name,
+        "estimated_success": success,
+        "shot_seconds": None if duration is None else duration + float(rep_delay or 0.0),
+        "unknown": "; ".join(unknown),
     }
 
 
@@ -110,16 +123,19 @@ class JobPlan:
     """Upper bound of ``rows``: every reachable node, set-up included."""
     shots_per_row: int
     """Shots per row."""
-    shot_seconds: float
-    """Duration of one shot: the ISA circuit's schedule plus the repetition delay."""
-    estimated_qpu_seconds: float
+    shot_seconds: float | None
+    """Duration of one shot: the ISA circuit's schedule plus the repetition delay (None: the
+    Target has no durations)."""
+    estimated_qpu_seconds: float | None
     """rows x shots x shot_seconds; the service's overheads come on top."""
-    max_qpu_seconds: float
+    max_qpu_seconds: float | None
     """The same for ``max_rows``."""
-    estimated_success: float
-    """Estimated probability that a shot runs without error."""
+    estimated_success: float | None
+    """Estimated probability that a shot runs without error (None: the Target has no errors)."""
     two_qubit_gates: int
     """Two-qubit gates of the ISA circuit."""
+    unknown: str = ""
+    """What the Target does not tell, in words ("" when it tells everything)."""
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready form."""
@@ -128,7 +144,7 @@ class JobPlan:
 
 def job_plan(
     template: QuantumCircuit,
-    backend: Backend,
+    backend: Runner,
     *,
     rows: int,
     heuristic_jobs: int,
@@ -144,15 +160,20 @@ def job_plan(
     from the device's own timing data.
 
     Raises:
-        ValueError: ``backend`` is not a device backend (fake:NAME or ibm[:NAME]).
+        ValueError: ``backend`` has no Target (it is not a device, a ``BackendV2`` or a
+            primitive with a backend).
 
     """
-    if not hasattr(backend, "device"):
-        raise ValueError("job_plan needs a device backend object (fake:NAME or ibm[:NAME]).")
+    if backend.target is None:
+        raise ValueError(
+            "job_plan needs a runner with a Target (fake:NAME, ibm[:NAME], a BackendV2); "
+            f"{backend.name} has none."
+        )
     report = device_report(template, backend)
     total = setup_jobs + rows
     bound = setup_jobs + (rows if max_rows is None else max_rows)
-    shots = int(backend.shots or 0)
+    shots = int(backend.shots_per_row() or 0)
+    shot = report["shot_seconds"]
     return JobPlan(
         backend=backend.name,
         device=report["device"],
@@ -164,9 +185,10 @@ def job_plan(
         rows=total,
         max_rows=bound,
         shots_per_row=shots,
-        shot_seconds=report["shot_seconds"],
-        estimated_qpu_seconds=total * shots * report["shot_seconds"],
-        max_qpu_seconds=bound * shots * report["shot_seconds"],
+        shot_seconds=shot,
+        estimated_qpu_seconds=None if shot is None else total * shots * shot,
+        max_qpu_seconds=None if shot is None else bound * shots * shot,
         estimated_success=report["estimated_success"],
         two_qubit_gates=report["two_qubit_gates"],
+        unknown=report["unknown"],
     )

@@ -350,7 +350,7 @@ def _cmd_backends(args: argparse.Namespace) -> int:
         print(_dumps(rows, indent=1))
     else:
         for b in rows:
-            print(f"{b['name']:<12} {'yes' if b['available'] else 'no ':<4} {b['detail']}")
+            print(f"{b['name']:<23} {'yes' if b['available'] else 'no ':<4} {b['detail']}")
     return 0
 
 

@@ -194,10 +194,10 @@ def markdown_report(
     ``settings.controls``, each quantum planner against its controls, paired over ``cells``).
     """
     seeds = len(settings.seeds)
+    name, shots, _ = settings.backend_summary()
     lines = [
         f"## Reproduction: {len(settings.scenarios)} scenarios x {seeds} seed(s), "
-        f"backend `{settings.backend.name}`"
-        + (f", {settings.backend.sampled_shots} shots" if settings.backend.sampled_shots else ""),
+        f"backend `{name}`" + (f", {shots} shots" if shots else ""),
         "",
         *_table_head(
             "scenario",
@@ -270,7 +270,7 @@ def markdown_report(
         lines += ["", *controls_markdown(compare_controls(cells, settings))]
     devices = device_rows(cells, settings) if cells else []
     if devices:
-        lines += ["", *devices_markdown(devices, settings.backend.name)]
+        lines += ["", *devices_markdown(devices, settings.backend_summary()[0])]
     lines += [
         "",
         f"Quantum planners' total time, averaged over seeds: {quantum:.1f} s against "
@@ -462,12 +462,14 @@ class DeviceRow:
     """Largest ``|h_device - h_exact| / d`` over the evaluated nodes."""
     two_qubit_gates: int
     """Two-qubit gates of the ISA circuit."""
-    estimated_success: float
-    """Product of (1 - error) over the ISA circuit's gates and measurements, from the device's data."""
+    estimated_success: float | None
+    """Product of (1 - error) over the ISA circuit's gates and measurements, from the device's
+    data (None: its Target has no error rates)."""
     rows: int
     """Circuits run (one per evaluated node)."""
-    qpu_seconds: float
-    """Estimated QPU time: rows x shots x (the ISA circuit's duration + repetition delay)."""
+    qpu_seconds: float | None
+    """Estimated QPU time: rows x shots x (the ISA circuit's duration + repetition delay)
+    (None: its Target has no durations)."""
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready form."""
@@ -479,7 +481,7 @@ def device_rows(cells: Sequence[Cell], settings: ReproductionSettings) -> list[D
     the templates are rebuilt from the cells' scenes and transpiled for the device (cached).
     Empty for simulators.
     """
-    if not settings.backend.is_device:
+    if not settings.backend_summary()[2]:
         return []
     out = []
     with get_backend(settings.backend) as backend:
@@ -501,9 +503,11 @@ def device_rows(cells: Sequence[Cell], settings: ReproductionSettings) -> list[D
                         expansions=r.expansions,
                         device_error=r.device_error,
                         two_qubit_gates=int(report["two_qubit_gates"]),
-                        estimated_success=float(report["estimated_success"]),
+                        estimated_success=report["estimated_success"],
                         rows=r.circuits,
-                        qpu_seconds=r.shots * float(report["shot_seconds"]),
+                        qpu_seconds=None
+                        if report["shot_seconds"] is None
+                        else r.shots * report["shot_seconds"],
                     )
                 )
     return out
@@ -529,8 +533,10 @@ def devices_markdown(rows: Sequence[DeviceRow], device: str) -> list[str]:
     ]
     for d in rows:
         err = "-" if d.device_error is None else f"{d.device_error:.3f}"
+        success = "unknown" if d.estimated_success is None else f"{d.estimated_success:.3f}"
+        qpu = "unknown" if d.qpu_seconds is None else f"{d.qpu_seconds:.1f}"
         lines.append(
             f"| {d.scenario} | {d.seed} | {display_label(d.planner)} | {d.ratio:.3f} | {d.expansions} | "
-            f"{err} | {d.two_qubit_gates} | {d.estimated_success:.3f} | {d.rows} | {d.qpu_seconds:.1f} |"
+            f"{err} | {d.two_qubit_gates} | {success} | {d.rows} | {qpu} |"
         )
     return lines

@@ -8,6 +8,7 @@ right shape, and recomputes it otherwise.
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import itertools
 import json
@@ -27,7 +28,7 @@ import numpy as np
 from .._io import atomic_write_text
 from .._validate import check_flag, check_int
 from .._version import __version__
-from ..backends import BackendConfig
+from ..backends import BackendConfig, Runner, backend_record, get_backend, is_backend_object
 from ..graph import build_graph
 from ..heuristics import AffineHeuristic, EuclideanHeuristic
 from ..io.geojson import environment_to_geojson
@@ -99,7 +100,7 @@ class ReproductionSettings:
     planners: tuple[str, ...] = PAPER_PLANNERS
     """Planner names."""
     backend: BackendConfig = field(default_factory=BackendConfig)
-    """Backend of the quantum planners (a name is turned into a BackendConfig)."""
+    """Runner of the quantum planners (a name is turned into a BackendConfig)."""
     cache_dir: str | None = None
     """Cache folder (transpiled templates, QAOA parameters)."""
     preset: str = "default"
@@ -117,6 +118,11 @@ class ReproductionSettings:
     def __post_init__(self) -> None:
         if isinstance(self.backend, str):
             object.__setattr__(self, "backend", BackendConfig(name=self.backend, cache_dir=self.cache_dir))
+        if not isinstance(self.backend, BackendConfig) and not is_backend_object(self.backend):
+            raise TypeError(
+                "ReproductionSettings.backend must be a name, a BackendConfig, a BackendV2, a "
+                f"BaseSamplerV2 or a BaseEstimatorV2, got {type(self.backend).__name__}."
+            )
         object.__setattr__(self, "scenarios", tuple(self.scenarios))
         object.__setattr__(self, "seeds", tuple(check_int(s, "seed", low=0) for s in self.seeds))
         object.__setattr__(self, "planners", tuple(self.planners))
@@ -194,7 +200,7 @@ class ReproductionSettings:
             try:
                 spec.make_config(self.preset, **settings)
                 if shots is not None:
-                    dataclasses.replace(self.backend, shots=shots)
+                    self.backend_for(shots)
             except (TypeError, ValueError) as exc:
                 raise ValueError(f"{name}{where}: {exc}") from None
         label = name + _suffix(swept)
@@ -211,6 +217,28 @@ class ReproductionSettings:
                     base=label,
                     swept=swept,
                 )
+
+    def backend_for(self, shots: int | None = None) -> Any:
+        """What ``plan(backend=...)`` gets for a row with ``shots`` (None: the run's own): a
+        BackendConfig, the caller's object, or a runner over it with those shots (closed by
+        whoever asked).
+        """
+        if isinstance(self.backend, BackendConfig):
+            return self.backend if shots is None else dataclasses.replace(self.backend, shots=shots)
+        if shots is None:
+            return self.backend
+        return get_backend(self.backend, shots=shots, cache_dir=self.cache_dir)
+
+    def backend_summary(self) -> tuple[str, int | None, bool]:
+        """The run's backend for reports: its name, shots per row (None: exact values) and
+        whether it has a device Target (an ISA section in the report).
+        """
+        if isinstance(self.backend, BackendConfig):
+            b = self.backend
+            return b.name, b.sampled_shots, b.is_device
+        with get_backend(self.backend, disk_cache=False) as runner:
+            shots = runner.shots_per_row()
+            return runner.name, shots, runner.target is not None
 
     def labels(self) -> tuple[str, ...]:
         """The rows of every cell (planners, grid combinations and controls), in report order."""
@@ -231,9 +259,9 @@ class ReproductionSettings:
                 "config": spec.make_config(self.preset, **v.settings).to_dict() if spec.quantum else None,
                 "shots": v.shots,
             }
-        backend = {
-            k: v for k, v in self.backend.to_dict().items() if k not in ("cache_dir", "checkpoint_dir")
-        }
+        if not hasattr(self, "_backend_record"):  # described once: an object's options do not change
+            object.__setattr__(self, "_backend_record", backend_record(self.backend))
+        backend = self._backend_record  # type: ignore[attr-defined]
         uses_backend = any(get_planner(n).quantum for n in self.planners)
         return {
             "scenario": scenario,
@@ -406,18 +434,19 @@ def run_cell(scenario: str, seed: int, settings: ReproductionSettings) -> Cell:
             h, value = _control_heuristic(v, runs[v.base], graph)  # type: ignore[index]
             r = plan(env, planner=h, **common)  # type: ignore[arg-type]
         else:
-            backend = settings.backend
-            if v.shots is not None:
-                backend = dataclasses.replace(backend, shots=v.shots)
             config = get_planner(v.planner).make_config(settings.preset, **v.settings)
-            r = plan(
-                env,
-                planner=v.planner,
-                config=config,
-                backend=backend,
-                cache_dir=settings.cache_dir,
-                **common,  # type: ignore[arg-type]
-            )
+            with contextlib.ExitStack() as stack:
+                backend = settings.backend_for(v.shots)
+                if isinstance(backend, Runner):  # made for this row's shots: closed here
+                    stack.enter_context(backend)
+                r = plan(
+                    env,
+                    planner=v.planner,
+                    config=config,
+                    backend=backend,
+                    cache_dir=settings.cache_dir,
+                    **common,  # type: ignore[arg-type]
+                )
         runs[v.label] = r
         results[v.label] = PlannerCell(
             length=r.length,
@@ -502,7 +531,12 @@ def reproduce(
     """
     if not isinstance(settings, ReproductionSettings):
         raise TypeError(f"reproduce() settings must be ReproductionSettings, got {type(settings).__name__}.")
-    jobs = check_int(jobs, "--jobs", low=1, high=256)
+    jobs = check_int(jobs, "jobs", low=1, high=256)
+    if (jobs > 1 or dask is not None) and not isinstance(settings.backend, BackendConfig):
+        raise ValueError(
+            f"ReproductionSettings.backend is a {type(settings.backend).__name__} object: run it with "
+            "jobs=1 and no dask (an object is not shared between processes)."
+        )
     out_dir = Path(out) if out is not None else None
     done: dict[tuple[str, int], Cell] = {}
     todo = []

@@ -8,7 +8,7 @@ from typing import Any, Protocol, TypeVar, runtime_checkable
 
 import numpy as np
 
-from ..backends import Backend
+from ..backends import Runner, Usage
 
 __all__ = ["DeviceError", "Evaluations", "Heuristic", "HeuristicStats", "QuantumStats"]
 
@@ -114,11 +114,18 @@ class QuantumStats(HeuristicStats):
     """The backend's own description (what produced the numbers)."""
 
     @staticmethod
-    def backend_fields(backend: Backend) -> dict[str, Any]:
-        """The fields of this class, read from ``backend``'s usage."""
-        u = backend.usage
+    def backend_fields(backend: Runner) -> dict[str, Any]:
+        """The fields of this class, read from ``backend``'s usage (its totals so far)."""
         return {
             "backend": backend.name,
+            **QuantumStats.usage_fields(backend.usage),
+            "backend_settings": backend.describe(),
+        }
+
+    @staticmethod
+    def usage_fields(u: Usage) -> dict[str, Any]:
+        """The counting fields of this class from one :class:`~qiskit_astar.backends.Usage`."""
+        return {
             "jobs": u.jobs,
             "circuits": u.circuits,
             "shots": u.shots,
@@ -128,7 +135,6 @@ class QuantumStats(HeuristicStats):
             "run_seconds": u.run_seconds,
             "resumed_jobs": u.resumed_jobs,
             "qpu_seconds": u.qpu_seconds,
-            "backend_settings": backend.describe(),
         }
 
 

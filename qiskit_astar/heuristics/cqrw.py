@@ -8,7 +8,7 @@ from typing import Any
 
 import numpy as np
 
-from ..backends import Backend
+from ..backends import Runner
 from ..models.cqrw import CQRWModel
 from .base import DeviceError, Evaluations, QuantumStats
 
@@ -49,11 +49,11 @@ class CQRWHeuristic:
     name = "cqrw"
     default_schedule = "frontier"  # few jobs, rows close to lazy's (benchmarks/bench_schedules.py)
 
-    def __init__(self, model: CQRWModel, backend: Backend) -> None:
+    def __init__(self, model: CQRWModel, backend: Runner) -> None:
         if not isinstance(model, CQRWModel):
             raise TypeError(f"CQRWHeuristic() model must be a CQRWModel, got {type(model).__name__}.")
-        if not isinstance(backend, Backend):
-            raise TypeError(f"CQRWHeuristic() backend must be a Backend, got {type(backend).__name__}.")
+        if not isinstance(backend, Runner):
+            raise TypeError(f"CQRWHeuristic() backend must be a Runner, got {type(backend).__name__}.")
         self.model, self.backend = model, backend
         self.graph, self.config = model.graph, model.config
         self._evaluated = Evaluations()

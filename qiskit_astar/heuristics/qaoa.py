@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..backends import Backend
+from ..backends import Runner
 from ..models.qaoa import QAOAModel
 from .base import DeviceError, Evaluations, QuantumStats
 from .qaoa_parameters import OptimizedParameters
@@ -63,15 +63,15 @@ class QAOAHeuristic:
     def __init__(
         self,
         model: QAOAModel,
-        backend: Backend,
+        backend: Runner,
         parameters: OptimizedParameters,
         *,
         provenance: str = "given",
     ) -> None:
         if not isinstance(model, QAOAModel):
             raise TypeError(f"QAOAHeuristic() model must be a QAOAModel, got {type(model).__name__}.")
-        if not isinstance(backend, Backend):
-            raise TypeError(f"QAOAHeuristic() backend must be a Backend, got {type(backend).__name__}.")
+        if not isinstance(backend, Runner):
+            raise TypeError(f"QAOAHeuristic() backend must be a Runner, got {type(backend).__name__}.")
         p = model.config.p
         if len(parameters.gamma) != p or len(parameters.beta) != p:
             raise ValueError(f"QAOAHeuristic() parameters must have {p} gamma and {p} beta values.")

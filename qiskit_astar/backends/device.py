@@ -1,0 +1,191 @@
+"""Any ``qiskit.providers.BackendV2`` as a runner: ISA circuits for its ``Target``, sampled.
+
+The template is transpiled with the preset pass manager at ``optimization_level`` for the
+backend, once per template and Target *content* (the transpile cache key holds a fingerprint
+of the Target's instructions, qubits, errors and durations, not only the backend's name).
+Circuits run through qiskit-ibm-runtime's client-side ``Sampler`` for IBM backends and their
+fakes (where twirling and dynamical decoupling apply) and through Qiskit's
+``BackendSamplerV2`` for any other provider's backend (Aer, ``GenericBackendV2``, IonQ, IQM,
+AQT, Braket ...). Expectation values of I/Z observables come from the same bitstrings.
+"""
+
+from __future__ import annotations
+
+import time
+from typing import Any
+
+import numpy as np
+from qiskit import QuantumCircuit
+from qiskit.primitives import BackendSamplerV2
+from qiskit.transpiler import generate_preset_pass_manager
+
+from .._validate import check_int
+from ..exceptions import BackendError
+from .base import Estimate, Runner, bind_columns
+from .provenance import provenance, target_fingerprint
+from .sampling import MAX_SHOTS, SampledExpectations, sampled_estimate
+
+__all__ = ["DD_SEQUENCES", "DeviceBackend", "is_runtime_backend"]
+
+DD_SEQUENCES = ("XX", "XpXm", "XY4")
+"""Dynamical-decoupling sequences of qiskit-ibm-runtime."""
+
+
+def is_runtime_backend(device: Any) -> bool:
+    """Whether ``device`` comes from qiskit-ibm-runtime (an IBM backend or one of its fakes)."""
+    return type(device).__module__.startswith("qiskit_ibm_runtime")
+
+
+class DeviceBackend(SampledExpectations, Runner):
+    """Runs templates on a ``BackendV2`` object: ISA circuits for its Target, sampled bitstrings.
+
+    Args:
+        device: the backend (yours: it is never closed or reconfigured here).
+        shots: shots per row.
+        optimization_level: preset pass manager level, 0-3.
+        seed: transpiler seed, and the simulator seed where the backend simulates.
+        twirling, dd: gate and measurement twirling, dynamical decoupling (qiskit-ibm-runtime
+            backends only: ``BackendSamplerV2`` has neither).
+        **kwargs: as :class:`~qiskit_astar.backends.base.Runner`.
+
+    """
+
+    def __init__(
+        self,
+        device: Any,
+        *,
+        shots: int = 1024,
+        optimization_level: int = 2,
+        seed: int | None = 0,
+        twirling: bool = False,
+        dd: str | None = None,
+        **kwargs: Any,
+    ) -> None:
+        super().__init__(**kwargs)
+        self.shots = check_int(shots, "shots", low=1, high=MAX_SHOTS)
+        self.optimization_level = check_int(optimization_level, "optimization_level", low=0, high=3)
+        if dd is not None and dd not in DD_SEQUENCES:
+            raise ValueError(f"dd must be one of {', '.join(DD_SEQUENCES)}, got {dd!r}.")
+        self.twirling, self.dd = twirling, dd
+        self.seed = seed
+        self._device = device
+        self._fingerprint: tuple[int, str] | None = None
+        self._sampler_obj: Any = None
+        if device is not None:
+            self.name = f"backend:{device.name}"
+            if (twirling or dd) and not is_runtime_backend(device):
+                raise ValueError(
+                    f"twirling and dd are qiskit-ibm-runtime options; {device.name} "
+                    f"({type(device).__name__}) runs through BackendSamplerV2, which has neither."
+                )
+
+    @property
+    def device(self) -> Any:
+        """The ``BackendV2`` the circuits run on."""
+        return self._device
+
+    @property
+    def target(self) -> Any:
+        return self.device.target
+
+    def target_fingerprint(self) -> str:
+        """The fingerprint of the device's Target (computed once per Target object)."""
+        target = self.target
+        if self._fingerprint is None or self._fingerprint[0] != id(target):
+            self._fingerprint = (id(target), target_fingerprint(target))
+        return self._fingerprint[1]
+
+    def _target_key(self) -> dict[str, Any]:
+        dev = self.device
+        return {
+            "backend": dev.name,
+            "class": provenance(dev)["class"],
+            "target": self.target_fingerprint(),
+            "level": self.optimization_level,
+            "seed": self.seed,
+        }
+
+    def _transpile(self, circuit: QuantumCircuit) -> QuantumCircuit:
+        pm = generate_preset_pass_manager(
+            optimization_level=self.optimization_level,
+            backend=self.device,
+            seed_transpiler=self.seed,
+        )
+        return pm.run(circuit)
+
+    def _check_width(self, template: QuantumCircuit) -> None:
+        if template.num_qubits > self.device.num_qubits:
+            raise BackendError(
+                f"the circuit has {template.num_qubits} qubits but {self.device.name} has "
+                f"{self.device.num_qubits}."
+            )
+
+    def _mode(self) -> Any:
+        return self.device
+
+    def _options(self, primitive: Any) -> Any:
+        """Twirling, dynamical decoupling and the simulator seed on a runtime primitive's options."""
+        opts = primitive.options
+        if self.twirling:
+            opts.twirling.enable_gates = True
+            opts.twirling.enable_measure = True
+        if self.dd:
+            opts.dynamical_decoupling.enable = True
+            opts.dynamical_decoupling.sequence_type = self.dd
+        if self.seed is not None:
+            opts.simulator.seed_simulator = self.seed
+        return primitive
+
+    def _sampler(self) -> Any:
+        """The sampler for this device, made once: the runtime's client-side one for IBM
+        backends and fakes, ``BackendSamplerV2`` for any other.
+        """
+        if self._sampler_obj is None:
+            if is_runtime_backend(self.device):
+                from qiskit_ibm_runtime.executor_sampler import Sampler  # the runtime: ~1 s to import
+
+                sampler = self._options(Sampler(mode=self._mode()))
+                sampler.options.default_shots = self.shots
+            else:
+                sampler = BackendSamplerV2(
+                    backend=self.device, options={"default_shots": self.shots, "seed_simulator": self.seed}
+                )
+            self._sampler_obj = sampler
+        return self._sampler_obj
+
+    def _run(self, primitive: Any, pubs: list[Any]) -> Any:
+        job = primitive.run(pubs)
+        try:
+            result = job.result()
+        except Exception as exc:
+            raise BackendError(f"job {job.job_id()} on {self.name} failed: {exc}") from exc
+        try:
+            self.usage.qpu_seconds += float(job.usage())  # the service's own count
+        except Exception:  # local simulators have no usage
+            pass
+        return result
+
+    def _probabilities(self, template: QuantumCircuit, rows: np.ndarray) -> Estimate:
+        isa = self.transpiled(template, measured=True)
+        values = bind_columns(template, isa, rows)
+        t = time.perf_counter()
+        bits = self._run(self._sampler(), [(isa, values)])[0].data.meas
+        est = sampled_estimate(bits, len(rows), template.num_qubits)
+        self._account(rows, time.perf_counter() - t, est.shots)
+        return est
+
+    def describe(self) -> dict[str, Any]:
+        dev = self.device
+        mitigation = {k: v for k, v in {"twirling": self.twirling, "dd": self.dd}.items() if v}
+        return {
+            **super().describe(),
+            "device": dev.name,
+            "num_qubits": dev.num_qubits,
+            "seed": self.seed,
+            "optimization_level": self.optimization_level,
+            "provider": provenance(dev),
+            "target": self.target_fingerprint(),
+            "sampler": "qiskit-ibm-runtime Sampler" if is_runtime_backend(dev) else "BackendSamplerV2",
+            "mitigation": mitigation,
+            "mitigation_applied": bool(mitigation),
+        }

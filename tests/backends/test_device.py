@@ -1,0 +1,123 @@
+"""Any BackendV2 as the backend: ISA circuits for its Target, the matching sampler, the ISA
+report and job plan from the Target's own data, and plain words where it has none."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from _oracles import assert_within_shot_noise, small_circuit
+from qiskit.providers import BackendV2, Options
+from qiskit.providers.fake_provider import GenericBackendV2
+from qiskit.quantum_info import SparsePauliOp
+from qiskit_aer import AerSimulator
+from qiskit_ibm_runtime.fake_provider import FakeManilaV2
+
+from qiskit_astar import build_graph, generate_scenario, get_backend, plan
+from qiskit_astar.backends.resources import template_report
+from qiskit_astar.planner import PLANNERS
+
+ENV = generate_scenario("20-17", seed=0)
+GRAPH = build_graph(ENV)
+CQRW = PLANNERS["cqrw"]
+HARDWARE = CQRW.make_config("hardware")
+
+
+class ThirdPartyBackend(BackendV2):
+    """What another provider's backend looks like to us: a Target and a run(); here Aer does
+    the running."""
+
+    def __init__(self) -> None:
+        super().__init__(name="third_party_5q", backend_version="1.0")
+        self._generic = GenericBackendV2(num_qubits=5, seed=4)
+        self._sim = AerSimulator()
+
+    @property
+    def target(self):
+        return self._generic.target
+
+    @property
+    def max_circuits(self):
+        return None
+
+    @classmethod
+    def _default_options(cls):
+        return Options(shots=1024)
+
+    def run(self, run_input, **options):
+        options.pop("seed_simulator", None)
+        return self._sim.run(run_input, seed_simulator=3, **options)
+
+
+@pytest.mark.parametrize(
+    "device",
+    [AerSimulator(), GenericBackendV2(num_qubits=5, seed=3), ThirdPartyBackend()],
+    ids=["AerSimulator", "GenericBackendV2", "third-party"],
+)
+def test_a_backend_object_plans_with_isa_circuits_and_a_job_plan(device):
+    exact = plan(ENV, planner="cqrw", preset="hardware", graph=GRAPH, backend="exact")
+    r = plan(ENV, planner="cqrw", preset="hardware", graph=GRAPH, backend=device)
+    assert r.backend == f"backend:{device.name}"
+    assert r.length <= exact.length * 1.05 and r.shots == 1024 * r.circuits
+    assert r.extra["backend_settings"]["sampler"] == "BackendSamplerV2"
+    with get_backend(device) as runner:
+        report = template_report(CQRW.model(GRAPH, HARDWARE).template, runner)["transpiled"]
+        isa = runner.transpiled(CQRW.model(GRAPH, HARDWARE).template, measured=True)
+        names = set(device.target.operation_names)
+        assert {i.operation.name for i in isa.data} <= names | {"barrier", "measure"}
+        jp = CQRW.job_plan(GRAPH, HARDWARE, runner, schedule="frontier")
+    dry = plan(ENV, planner="cqrw", preset="hardware", graph=GRAPH, backend="exact", batch_rows=48)
+    assert runner.frontier_rows == 48 and jp.rows == dry.heuristic_evaluations  # the exact search's rows
+    assert jp.device == device.name and jp.shots_per_row == 1024
+    assert report["two_qubit_gates"] == sum(
+        len(i.qubits) == 2 for i in isa.data if i.operation.name != "barrier"
+    )
+    if isinstance(device, AerSimulator):  # no error rates, no durations: said so, no number made up
+        assert report["estimated_success"] is None and jp.estimated_qpu_seconds is None
+        assert "no error rates" in jp.unknown and "no gate durations" in jp.unknown
+    else:
+        p = 1.0
+        for inst in (i for i in isa.data if i.operation.name != "barrier"):
+            props = device.target[inst.operation.name].get(tuple(isa.find_bit(q).index for q in inst.qubits))
+            if props is not None and props.error is not None:
+                p *= 1 - props.error
+        assert report["estimated_success"] == pytest.approx(p)
+        assert jp.estimated_qpu_seconds == pytest.approx(jp.rows * 1024 * jp.shot_seconds)
+        assert "repetition delay" in jp.unknown  # GenericBackendV2 has durations but no rep delay
+
+
+def test_generic_backend_values_agree_with_statevector_within_shot_noise():
+    qc = small_circuit()
+    rows = np.random.default_rng(0).uniform(-3, 3, (30, 6))
+    runner = get_backend(GenericBackendV2(num_qubits=5, seed=3, noise_info=False), shots=4000)
+    obs = [SparsePauliOp("IIZ"), SparsePauliOp("ZII")]
+    est = runner.expectation_values(qc, rows, obs)
+    assert runner.usage.jobs == 1 and est.shots == 4000
+    assert_within_shot_noise(qc, rows, obs, est)
+
+
+def test_transpile_cache_is_keyed_on_the_target_not_the_name(tmp_path):
+    template = CQRW.model(GRAPH, HARDWARE).template
+    a, b = GenericBackendV2(num_qubits=5, seed=3), GenericBackendV2(num_qubits=5, seed=9)
+    assert a.name == b.name  # same name, other couplings and error rates
+    keys = [get_backend(d, cache_dir=str(tmp_path))._target_key() for d in (a, b)]
+    assert keys[0] != keys[1]
+    one = get_backend(a, cache_dir=str(tmp_path))
+    one.transpiled(template)
+    again = get_backend(GenericBackendV2(num_qubits=5, seed=3), cache_dir=str(tmp_path))
+    again.transpiled(template)
+    assert (one.usage.transpiles, again.usage.cache_hits) == (1, 1)
+    assert len(list((tmp_path / "transpiled").glob("*.qpy"))) == 1
+
+
+def test_runtime_fake_passed_as_object_runs_through_the_runtime_sampler():
+    r = plan(ENV, planner="cqrw", preset="hardware", graph=GRAPH, backend=FakeManilaV2())
+    settings = r.extra["backend_settings"]
+    assert r.backend == "fake:FakeManilaV2" and settings["sampler"] == "qiskit-ibm-runtime Sampler"
+    assert settings["provider"]["package"] == "qiskit-ibm-runtime" and settings["seed"] == 0
+
+
+def test_settings_that_do_not_apply_to_a_backend_are_refused():
+    with pytest.raises(ValueError, match="twirling does not apply to aer_simulator .*BackendSamplerV2"):
+        get_backend(AerSimulator(), twirling=True)
+    with pytest.raises(ValueError, match="resilience_level does not apply to the fake device FakeManilaV2"):
+        get_backend(FakeManilaV2(), resilience_level=1)
