@@ -44,8 +44,10 @@ def main():
     env = generate_scenario(args.scenario, seed=0)
     graph = build_graph(env)
     print(f"{args.scenario} seed 0, knn graph, {graph.num_nodes} nodes")
-    print("| planner | preset | backend | length | same path as exact | expanded | rows | jobs | shots | s | device error max |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    head = ["planner", "preset", "backend", "length", "same path as exact", "expanded", "rows", "jobs"]
+    head += ["shots", "s", "device error max"]
+    print("| " + " | ".join(head) + " |")
+    print("|" + "---|" * len(head))
     with tempfile.TemporaryDirectory() as cache:
         for planner, preset in (("qaoa", "default"), ("cqrw", "default"), ("cqrw", "hardware")):
             exact = plan(env, planner=planner, preset=preset, graph=graph, backend="exact", cache_dir=cache)
@@ -57,8 +59,9 @@ def main():
                 t = time.perf_counter()
                 r = plan(env, planner=planner, preset=preset, graph=graph, backend=obj, cache_dir=cache)
                 err = r.extra["device_error"]["max"]
+                same = r.path_nodes == exact.path_nodes
                 print(
-                    f"| {planner} | {preset} | {label} | {r.length:.4f} | {r.path_nodes == exact.path_nodes} | "
+                    f"| {planner} | {preset} | {label} | {r.length:.4f} | {same} | "
                     f"{r.expansions} | {r.circuits} | {r.jobs} | {r.shots} | {time.perf_counter() - t:.2f} | "
                     f"{err:.2g} |",
                     flush=True,
