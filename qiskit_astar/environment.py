@@ -84,6 +84,11 @@ class Environment:
             raise EnvironmentError_(
                 f"Environment.bounds must have xmin < xmax and ymin < ymax, got {self.bounds!r}."
             )
+        if not (math.isfinite(xmax - xmin) and math.isfinite(ymax - ymin)):
+            raise EnvironmentError_(
+                f"Environment.bounds span more than a float can hold (width {xmax - xmin}, height "
+                f"{ymax - ymin}), got {self.bounds!r}."
+            )
         object.__setattr__(self, "bounds", (xmin, ymin, xmax, ymax))
         try:
             obstacles = tuple(self.obstacles)

@@ -8,6 +8,8 @@ cKDTree for nearest neighbours.
 
 from __future__ import annotations
 
+import hashlib
+import json
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -95,6 +97,12 @@ class Graph:
     def kind(self) -> GraphKind:
         """The construction used."""
         return self.config.kind
+
+    @cached_property
+    def fingerprint(self) -> str:
+        """SHA-256 of the environment's fingerprint and the settings: what the graph is of."""
+        text = json.dumps([self.env.fingerprint(), self.config.to_dict()], sort_keys=True)
+        return hashlib.sha256(text.encode()).hexdigest()
 
     @property
     def num_nodes(self) -> int:
@@ -292,6 +300,13 @@ def _lattice(env: Environment, config: GraphConfig) -> tuple[np.ndarray, tuple[i
     xmin, ymin, xmax, ymax = env.bounds
     ox, oy = env.lattice_origin
     d = config.resolution
+    span = ((xmax - xmin) / d + 1) * ((ymax - ymin) / d + 1)  # in floats: never an OverflowError
+    if not span <= 1e15:  # far beyond any limit: the integer count below would overflow
+        raise GraphError(
+            f"a lattice at resolution {d:g} over a {xmax - xmin:g} x {ymax - ymin:g} domain has about "
+            f"{span:.3g} points, which exceeds the limit of {config.max_points:,}; use a coarser "
+            "resolution."
+        )
     i0, i1 = math.ceil((xmin - ox) / d - _EPS), math.floor((xmax - ox) / d + _EPS)
     j0, j1 = math.ceil((ymin - oy) / d - _EPS), math.floor((ymax - oy) / d + _EPS)
     nx_, ny_ = max(i1 - i0 + 1, 0), max(j1 - j0 + 1, 0)

@@ -351,12 +351,18 @@ def plan(
             )
     t0 = time.perf_counter()
     if isinstance(graph, Graph):
+        _check_same_environment(graph.env, env)
         g, graph_seconds = graph, 0.0
     elif graph is None or isinstance(graph, GraphConfig):
         g = build_graph(env, graph)
         graph_seconds = time.perf_counter() - t0
     else:
         raise TypeError(f"plan() graph must be a Graph or GraphConfig, got {type(graph).__name__}.")
+    if refs is not None and refs.graph is not None and refs.graph != g.fingerprint:
+        raise ValueError(
+            "plan() refs were computed on another graph (another environment or graph settings): "
+            "pass refs=references(graph) of the graph planned on, or leave refs out."
+        )
     if spec is not None and spec.quantum:
         if config is None or isinstance(config, Mapping):
             config = spec.make_config(preset, **dict(config or {}))
@@ -417,6 +423,24 @@ def plan(
         circuits=stats.circuits,
         shots=stats.shots,
         extra=stats.extra(),
+    )
+
+
+def _check_same_environment(built_for: Environment, env: Environment) -> None:
+    """Refuse a graph built for another environment, naming what differs."""
+    if built_for is env or built_for.fingerprint() == env.fingerprint():
+        return
+    parts = {
+        "start": built_for.start != env.start,
+        "goal": built_for.goal != env.goal,
+        "bounds": built_for.bounds != env.bounds,
+        "obstacles": [o.wkb for o in built_for.obstacles] != [o.wkb for o in env.obstacles],
+        "lattice origin": built_for.origin != env.origin,
+    }
+    differ = ", ".join(k for k, v in parts.items() if v) or "geometry"
+    raise ValueError(
+        f"plan() graph was built for another environment (its {differ} differ from env's): build it "
+        "from env with build_graph(env), or pass graph=GraphConfig(...)."
     )
 
 

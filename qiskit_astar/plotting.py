@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
+import io
 from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from ._io import atomic_write_bytes
 from .environment import Environment
 from .exceptions import GraphError
 from .experiments import Cell, SummaryRow, summarize
@@ -117,11 +119,18 @@ def _draw_scene(ax: Axes, env: Environment, paths: Sequence[tuple[str, Any]], ti
 
 
 def save_figure(fig: Figure, path: str | Path) -> None:
-    """Save ``fig`` (PNG, PDF or SVG by suffix) and close it."""
+    """Save ``fig`` (PNG, PDF or SVG by suffix) and close it. The file is replaced whole or not
+    at all: a full disk or an interrupt leaves the old figure, never a truncated one.
+    """
     import matplotlib.pyplot as plt
 
-    fig.savefig(path, dpi=120, bbox_inches="tight")
-    plt.close(fig)
+    path = Path(path)
+    buf = io.BytesIO()
+    try:
+        fig.savefig(buf, format=path.suffix.lstrip(".").lower() or "png", dpi=120, bbox_inches="tight")
+    finally:
+        plt.close(fig)
+    atomic_write_bytes(path, buf.getvalue())
 
 
 def plot_reproduction_scene(cell: Cell) -> Figure:

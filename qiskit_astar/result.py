@@ -28,6 +28,10 @@ class References:
     :func:`~qiskit_astar.visibility.exact_shortest_path` (None beyond its corner limit)."""
     seconds: float
     """Time it took to compute both."""
+    graph: str | None = None
+    """:attr:`~qiskit_astar.graph.Graph.fingerprint` of the graph they were computed on (None:
+    not computed on a graph, e.g. a benchmark's published optimum); ``plan`` refuses them for
+    any other graph."""
 
 
 def references(graph: Graph) -> References:
@@ -43,7 +47,9 @@ def references(graph: Graph) -> References:
             exact = float(np.hypot(*np.diff(path, axis=0).T).sum())
         except GraphError:
             exact = None
-    return References(optimal_length=optimal, exact_length=exact, seconds=time.perf_counter() - t)
+    return References(
+        optimal_length=optimal, exact_length=exact, seconds=time.perf_counter() - t, graph=graph.fingerprint
+    )
 
 
 @dataclass(frozen=True, kw_only=True)

@@ -233,7 +233,7 @@ def test_plan_qaoa_json_and_cache(capsys, tmp_path):
         ),
         (
             ["plan", "--scenario", "20-17", "--planner", "qaoa", "--p", "99"],
-            "QAOAConfig.p must be an integer in [1, 16]",
+            "--p must be an integer in [1, 16]",
         ),
         (
             ["plan", "--scenario", "20-17", "--planner", "qaoa", "--alpha", "12"],

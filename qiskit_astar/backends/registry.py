@@ -73,8 +73,8 @@ class BackendConfig:
     """Shots per row on sampling backends (default 1024); must be None for exact and aer."""
     seed: int | None = 0
     """Simulator and transpiler seed."""
-    optimization_level: int = 2
-    """Transpiler level for devices, 0-3."""
+    optimization_level: int | None = None
+    """Transpiler level for devices, 0-3 (None: 2); must be None off devices."""
     device: str = "CPU"
     """Aer's device: CPU or GPU."""
     resilience_level: int | None = None
@@ -105,11 +105,28 @@ class BackendConfig:
                 )
         if self.seed is not None:
             check_int(self.seed, "BackendConfig.seed", low=0)
-        check_int(self.optimization_level, "BackendConfig.optimization_level", low=0, high=3)
+        if self.optimization_level is not None:
+            check_int(self.optimization_level, "BackendConfig.optimization_level", low=0, high=3)
         if self.resilience_level is not None:
             check_int(self.resilience_level, "BackendConfig.resilience_level", low=0, high=2)
         for flag in ("twirling", "session", "disk_cache"):
             check_flag(getattr(self, flag), f"BackendConfig.{flag}")
+        # an option that changes nothing is an error, naming it and why
+        ibm = self.name == "ibm" or self.name.startswith("ibm:")
+        device_only = {
+            "optimization_level": self.optimization_level,
+            "twirling": self.twirling,
+            "dd": self.dd,
+        }
+        for what, value in device_only.items():
+            if value not in (None, False) and not self.is_device:
+                raise ValueError(
+                    f"BackendConfig.{what} applies to devices (fake:NAME, ibm[:NAME]); backend "
+                    f"{self.name!r} runs no ISA circuits."
+                )
+        for what, value in {"session": self.session, "resilience_level": self.resilience_level}.items():
+            if value not in (None, False) and not ibm and not self.name.startswith("fake:"):
+                raise ValueError(f"BackendConfig.{what} applies to ibm[:NAME] only, not {self.name!r}.")
         if self.max_rows is not None:
             check_int(self.max_rows, "BackendConfig.max_rows", low=1)
 
@@ -293,12 +310,13 @@ def get_backend(config: Any = "aer", *, reference: Reference | None = None, **se
         return AerShotsBackend(shots=shots or DEFAULT_SHOTS, seed=c.seed, device=c.device, **common)
     if not _is_device(name):
         raise BackendError(f"unknown backend {name!r}; choose {BACKEND_NAMES}.")
+    level = 2 if c.optimization_level is None else c.optimization_level
     if name.startswith("fake:"):
         return FakeDeviceBackend(
             name.removeprefix("fake:"),
             shots=shots or DEFAULT_SHOTS,
             seed=c.seed,
-            optimization_level=c.optimization_level,
+            optimization_level=level,
             resilience_level=c.resilience_level,
             twirling=c.twirling,
             dd=c.dd,
@@ -308,7 +326,7 @@ def get_backend(config: Any = "aer", *, reference: Reference | None = None, **se
         name.removeprefix("ibm").removeprefix(":") or None,
         shots=shots or DEFAULT_SHOTS,
         seed=c.seed,
-        optimization_level=c.optimization_level,
+        optimization_level=level,
         session=c.session,
         resilience_level=c.resilience_level,
         twirling=c.twirling,

@@ -5,20 +5,26 @@ from __future__ import annotations
 import argparse
 import re
 import sys
+import traceback
 from collections.abc import Sequence
 
 from ..exceptions import NoPathError, QiskitAStarError
-from .commands import COMMANDS
+from .commands import COMMANDS, EXIT_MISMATCH
 from .parser import EXIT_ERROR, build_parser
 
-__all__ = ["EXIT_ERROR", "EXIT_NO_PATH", "main"]
+__all__ = ["EXIT_ERROR", "EXIT_INTERNAL", "EXIT_INTERRUPTED", "EXIT_MISMATCH", "EXIT_NO_PATH", "main"]
 
 EXIT_NO_PATH = 3
+"""No path between start and goal."""
+EXIT_INTERRUPTED = 130
+"""Ctrl-C (SIGINT)."""
+EXIT_INTERNAL = 70
+"""An unexpected error (a bug): the traceback is printed. No other status means this."""
 
 
 def _flags(parser: argparse.ArgumentParser) -> dict[str, str]:
-    """Python parameter names with an underscore (``batch_rows``) -> the flag that sets them
-    (``--batch-rows``), over every subcommand: library errors name parameters, the CLI flags.
+    """Python parameter names (``batch_rows``) -> the flag that sets them (``--batch-rows``),
+    over every subcommand: library errors name parameters, the CLI names flags.
     """
     out: dict[str, str] = {}
     stack = [parser]
@@ -27,25 +33,43 @@ def _flags(parser: argparse.ArgumentParser) -> dict[str, str]:
         for action in p._actions:
             if isinstance(action, argparse._SubParsersAction):
                 stack.extend(action.choices.values())
-            elif "_" in action.dest and action.option_strings:
+            elif action.option_strings and action.dest not in ("help", "version"):
                 out[action.dest] = max(action.option_strings, key=len)
     return out
 
 
 def _in_flags(message: str, flags: dict[str, str]) -> str:
-    """``message`` with each parameter name that the CLI sets through a flag written as that flag."""
-    return re.sub(r"\b[a-z]+(?:_[a-z]+)+\b", lambda m: flags.get(m.group(0), m.group(0)), message)
+    """``message`` with the parameters the CLI sets through flags written as those flags: names
+    with an underscore (``batch_rows``, ``BackendConfig.optimization_level``) and ``name=True``.
+    """
+    message = re.sub(r"(?<![.\w])([a-z_]+)=True\b", lambda m: flags.get(m.group(1), m.group(0)), message)
+    message = re.sub(r"\b[A-Z]\w*\.([a-z_]+)\b", lambda m: flags.get(m.group(1), m.group(0)), message)
+    return re.sub(r"(?<![.\w])[a-z]+(?:_[a-z]+)+\b", lambda m: flags.get(m.group(0), m.group(0)), message)
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run the command; return its exit status (0 ok, 2 bad input, 3 no path)."""
+    """Run the command; return its exit status: 0 done, 1 ``scen`` found mismatches, 2 bad input
+    (one line on stderr, also when stdout is closed), 3 no path, 70 an internal error (a bug:
+    its traceback on stderr), 130 interrupted.
+    """
     parser = build_parser()
     try:
         args = parser.parse_args(argv)
     except SystemExit as exc:  # --help, --version, or a one-line usage error
         return int(exc.code or 0)
+    if sys.stdout is None:  # started with stdout closed: the results would go nowhere
+        print(
+            "qiskit-astar: error: standard output is closed; nothing to write the results to.",
+            file=sys.stderr,
+        )
+        return EXIT_ERROR
     try:
-        return COMMANDS[args.command](args)
+        code = COMMANDS[args.command](args)
+        sys.stdout.flush()
+        return code
+    except BrokenPipeError:
+        sys.stderr.write("qiskit-astar: error: standard output closed before the results were written.\n")
+        return EXIT_ERROR
     except NoPathError as exc:
         print(f"qiskit-astar: no path: {exc}", file=sys.stderr)
         return EXIT_NO_PATH
@@ -54,4 +78,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_ERROR
     except KeyboardInterrupt:
         print("qiskit-astar: interrupted", file=sys.stderr)
-        return 130
+        return EXIT_INTERRUPTED
+    except Exception:  # a bug: never exit with a status that means something else
+        traceback.print_exc()
+        print(
+            "qiskit-astar: internal error (the traceback above is a bug: please report it)", file=sys.stderr
+        )
+        return EXIT_INTERNAL

@@ -26,7 +26,10 @@ from ..planner import PLANNERS, Planner, get_planner, plan
 from ..result import format_table, references
 from ..scenarios import SCENARIOS, generate_scenario
 
-__all__ = ["COMMANDS"]
+__all__ = ["COMMANDS", "EXIT_MISMATCH"]
+
+EXIT_MISMATCH = 1
+"""``scen``: some problems do not match the published optima (or have no path on our graph)."""
 
 ALL_FAKES = (
     "FakeFez",
@@ -102,6 +105,11 @@ def _environment(args: argparse.Namespace) -> Environment:
     return env
 
 
+def _number(value: float | None, spec: str) -> str:
+    """``value`` formatted, or "unknown" where the Target did not tell."""
+    return "unknown" if value is None else format(value, spec)
+
+
 def _confirm_submission(plans: list[JobPlan], args: argparse.Namespace, *, repeat: int = 1) -> None:
     """Print the job plan of IBM submissions; go on only with --yes or a yes on a terminal."""
     for jp in plans:
@@ -110,8 +118,9 @@ def _confirm_submission(plans: list[JobPlan], args: argparse.Namespace, *, repea
             f"job plan on {jp.backend} ({jp.device}): {times}{jp.setup_jobs} set-up jobs "
             f"({jp.setup or 'none'}), {jp.schedule} schedule: {jp.heuristic_jobs} heuristic jobs, "
             f"1 PUB each, {jp.rows} rows (at most {jp.max_rows}) x {jp.shots_per_row} shots; "
-            f"estimated QPU time {jp.estimated_qpu_seconds:.1f} s (at most {jp.max_qpu_seconds:.1f} s; "
-            f"estimated success per shot {jp.estimated_success:.3g})",
+            f"estimated QPU time {_number(jp.estimated_qpu_seconds, '.1f')} s (at most "
+            f"{_number(jp.max_qpu_seconds, '.1f')} s; estimated success per shot "
+            f"{_number(jp.estimated_success, '.3g')})" + (f"; {jp.unknown}" if jp.unknown else ""),
             file=sys.stderr,
         )
     if args.yes:
@@ -123,7 +132,15 @@ def _confirm_submission(plans: list[JobPlan], args: argparse.Namespace, *, repea
     raise ValueError("nothing submitted: pass --yes to submit the jobs above.")
 
 
+def _refuse_yes_off_ibm(args: argparse.Namespace) -> None:
+    if args.yes and not args.backend.startswith("ibm"):
+        raise ValueError(f"--yes confirms IBM Quantum submissions; backend {args.backend!r} submits none.")
+
+
 def _cmd_plan(args: argparse.Namespace) -> int:
+    _refuse_yes_off_ibm(args)
+    if args.show_graph and not args.plot:
+        raise ValueError("--show-graph draws the graph into --plot's figure: pass --plot FILE.png too.")
     env = _environment(args)
     if args.save_env:
         save_geojson(env, args.save_env)
@@ -216,6 +233,7 @@ def _cmd_scen(args: argparse.Namespace) -> int:
         planner=args.planner,
         backend=_backend_config(args),
         schedule=args.schedule,
+        cache_dir=args.cache_dir,
     )
     if args.json:
         print(_dumps(report.to_dict(), indent=1))
@@ -227,21 +245,32 @@ def _cmd_scen(args: argparse.Namespace) -> int:
             f"{report.seconds:.1f} s"
         )
     else:
+        ratios = (
+            "none solved"
+            if report.mean_ratio is None or report.worst_ratio is None
+            else f"mean {report.mean_ratio:.4f}, worst {report.worst_ratio:.4f}"
+        )
         print(
             f"{report.map}, {report.planner} on {args.backend}: length / published optimum "
-            f"mean {report.mean_ratio:.4f}, worst {report.worst_ratio:.4f} over {report.problems} "
-            f"problems ({report.matched} optimal); {report.heuristic_evaluations} nodes evaluated "
-            f"in {report.jobs} jobs, {report.seconds:.1f} s"
+            f"{ratios} over {report.problems} problems ({report.matched} optimal); "
+            f"{report.heuristic_evaluations} nodes evaluated in {report.jobs} jobs, {report.seconds:.1f} s"
         )
-    if args.planner is not None:  # an inadmissible heuristic is not expected to match
+    if report.unsolved and not args.json:
+        lines = ", ".join(str(n) for n in report.unsolved[:10]) + (
+            " ..." if len(report.unsolved) > 10 else ""
+        )
+        print(f"no path on our graph for {len(report.unsolved)} problem(s), {args.scen} lines {lines}")
+    if args.planner is not None and not report.unsolved:  # an inadmissible heuristic need not match
         return 0
-    return 0 if report.matched == report.problems else 1
+    return 0 if report.matched == report.problems else EXIT_MISMATCH
 
 
 def _cmd_circuits(args: argparse.Namespace) -> int:
     spec = get_planner(args.planner)
     if not spec.quantum:
         raise ValueError(f"circuits is for the quantum planners, got {args.planner!r}.")
+    if args.all_fakes and args.backend is not None:
+        raise ValueError(f"--all-fakes reports its own set of fake devices; drop --backend {args.backend}.")
     config = _planner_configs([spec], args)[spec.name]
     graph = build_graph(generate_scenario(args.scenario, seed=0))
     model = spec.model(graph, config)  # type: ignore[misc]
@@ -271,7 +300,9 @@ def _cmd_circuits(args: argparse.Namespace) -> int:
         for part in parts:
             c = report[part]
             where = c.get("device", "") if part == "transpiled" else ""
-            success = f"  est. success {c['estimated_success']:.3g}" if "estimated_success" in c else ""
+            success = (
+                f"  est. success {_number(c['estimated_success'], '.3g')}" if "estimated_success" in c else ""
+            )
             print(
                 f"{part:<10} {where:<16} qubits {c['qubits']:>3}  depth {c['depth']:>5}  "
                 f"2q gates {c['two_qubit_gates']:>5}  2q depth {c['two_qubit_depth']:>5}  "
@@ -289,6 +320,7 @@ def _grid_settings(pairs: list[tuple[str, tuple[object, ...]]]) -> tuple[tuple[s
 
 
 def _cmd_reproduce(args: argparse.Namespace) -> int:
+    _refuse_yes_off_ibm(args)
     scenarios = tuple(_names(args.scenarios, "scenarios"))
     for name in scenarios:
         if name not in SCENARIOS:
@@ -323,6 +355,7 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
         out=args.out,
         jobs=args.jobs,
         resume=args.resume,
+        overwrite=args.overwrite,
         progress=sys.stderr.isatty(),
         report=lambda line: print(line, file=sys.stderr),
         dask=args.dask,

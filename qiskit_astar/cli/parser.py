@@ -139,7 +139,7 @@ def _add_backend_options(
             "--shots", type=_int(1, 1_000_000), help="shots per circuit on sampling backends (1024)"
         )
     group.add_argument(
-        "--optimization-level", type=_int(0, 3), default=2, help="transpiler level for devices"
+        "--optimization-level", type=_int(0, 3), help="transpiler level for devices (default 2)"
     )
     if ibm:
         group.add_argument("--resilience-level", type=_int(0, 2), help="ibm: Estimator resilience level 0-2")
@@ -216,6 +216,9 @@ def build_parser() -> argparse.ArgumentParser:
     rp.add_argument("--jobs", type=_int(1, 256), default=1, help="parallel processes (default 1)")
     rp.add_argument("--out", metavar="DIR", help="write cells, CSV, JSON, Markdown and figures")
     rp.add_argument("--resume", action="store_true", help="reuse the cells in --out that match this run")
+    rp.add_argument(
+        "--overwrite", action="store_true", help="replace an earlier run's cells, tables and figures in --out"
+    )
     rp.add_argument("--json", action="store_true", help="print the summary rows as JSON")
     st = rp.add_argument_group("studies: controls, a grid over settings, a Dask cluster")
     st.add_argument(

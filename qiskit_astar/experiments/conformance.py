@@ -10,6 +10,7 @@ import numpy as np
 
 from .._validate import check_int
 from ..backends import BackendConfig
+from ..exceptions import EnvironmentError_, GraphError, NoPathError
 from ..graph import GraphConfig, GraphKind, build_graph
 from ..io.movingai import load_movingai_map, load_movingai_scen
 from ..planner import get_planner, plan
@@ -34,9 +35,9 @@ class ScenReport:
     """Problems whose length is within ``tolerance`` of the published optimum."""
     worst_difference: float
     """Largest absolute difference between our length and the published one."""
-    mean_ratio: float
-    """Mean of length / published optimum (1 for an admissible planner)."""
-    worst_ratio: float
+    mean_ratio: float | None
+    """Mean of length / published optimum (1 for an admissible planner; None: none solved)."""
+    worst_ratio: float | None
     """Largest length / published optimum: an inadmissible planner's worst case."""
     tolerance: float
     """Agreement tolerance."""
@@ -48,6 +49,8 @@ class ScenReport:
     """Primitive jobs over all problems."""
     seconds: float
     """Wall time, graph build included."""
+    unsolved: tuple[int, ...] = ()
+    """Lines of the problems our graph finds no path for (published as solvable: mismatches)."""
 
     def to_dict(self) -> dict[str, object]:
         """JSON-ready form (the ``scen --json`` object)."""
@@ -64,6 +67,7 @@ def check_scen(
     planner: str | None = None,
     backend: str | BackendConfig = "exact",
     schedule: str | None = None,
+    cache_dir: str | None = None,
 ) -> ScenReport:
     """Solve the problems of a ``.scen`` file with A* and compare with the published optima.
 
@@ -71,6 +75,10 @@ def check_scen(
     that many problems evenly spread over the file (all buckets), not the first ones. With
     ``planner`` (e.g. ``qaoa``, on ``backend``) each problem is planned with it: an
     inadmissible heuristic need not match, so read ``mean_ratio`` and ``worst_ratio``.
+    ``cache_dir`` holds the QAOA parameters (and a named backend's transpiled templates).
+
+    A problem whose start or goal is no vertex of the graph is refused as ``FILE:LINE``; one our
+    graph finds no path for is reported in ``unsolved`` (a mismatch), and the run goes on.
     """
     t0 = time.perf_counter()
     kind = GraphKind.parse(graph, "--graph")
@@ -89,11 +97,28 @@ def check_scen(
     name = planner if planner is not None else ("octile" if kind is GraphKind.GRID8 else "euclidean")
     get_planner(name)
     worst, matched, expansions, evaluations, jobs = 0.0, 0, 0, 0, 0
-    ratios = []
+    ratios: list[float] = []
+    unsolved: list[int] = []
     for prob in problems:
-        g = base.with_endpoints(prob.start, prob.goal)
+        where = f"{scen_path}:{prob.line}"
+        try:
+            g = base.with_endpoints(prob.start, prob.goal)
+        except (GraphError, EnvironmentError_) as exc:
+            raise ValueError(f"{where}: {exc}") from None
         published = References(optimal_length=prob.optimal_length, exact_length=None, seconds=0.0)
-        r = plan(g.env, planner=name, graph=g, refs=published, backend=backend, schedule=schedule)
+        try:
+            r = plan(
+                g.env,
+                planner=name,
+                graph=g,
+                refs=published,
+                backend=backend,
+                schedule=schedule,
+                cache_dir=cache_dir,
+            )
+        except NoPathError:
+            unsolved.append(prob.line)
+            continue
         diff = abs(r.length - prob.optimal_length)
         worst = max(worst, diff)
         matched += diff <= tolerance
@@ -108,11 +133,12 @@ def check_scen(
         problems=len(problems),
         matched=matched,
         worst_difference=worst,
-        mean_ratio=float(np.mean(ratios)),
-        worst_ratio=float(np.max(ratios)),
+        mean_ratio=float(np.mean(ratios)) if ratios else None,
+        worst_ratio=float(np.max(ratios)) if ratios else None,
         tolerance=tolerance,
         expansions=expansions,
         heuristic_evaluations=evaluations,
         jobs=jobs,
         seconds=time.perf_counter() - t0,
+        unsolved=tuple(unsolved),
     )

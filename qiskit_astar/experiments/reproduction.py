@@ -8,6 +8,7 @@ right shape, and recomputes it otherwise.
 
 from __future__ import annotations
 
+import asyncio
 import contextlib
 import dataclasses
 import itertools
@@ -60,6 +61,9 @@ CONTROLS: dict[str, tuple[str, ...]] = {"qaoa": ("weighted", "qaoa-gamma0"), "cq
 - ``qaoa-gamma0``: QAOA-A* with its cost layer off (gamma = 0, beta still optimised);
 - ``cqrw-flat``: CQRW-A* with ``p_goal`` replaced by its mean over the nodes the run evaluated.
 """
+
+DASK_CONNECT_SECONDS = 5
+"""How long ``dask=ADDRESS`` waits for the scheduler before giving up."""
 
 GRID_BACKEND_KEYS = ("shots",)
 """``--grid`` keys that are backend settings rather than planner settings."""
@@ -493,7 +497,27 @@ def _stored_cell(path: Path, expected: Mapping[str, Any]) -> tuple[Cell | None, 
         return None, f"unreadable ({exc})"
     if cell.produced_by != json.loads(json.dumps(expected)):
         return None, "made with other settings"
+    rows, wanted = set(cell.planners), set(expected["planners"])
+    if rows != wanted:  # the record and the rows it describes disagree: a damaged or edited file
+        missing = ", ".join(sorted(wanted - rows)) or "none"
+        return (
+            None,
+            f"inconsistent (rows missing: {missing}; extra: {', '.join(sorted(rows - wanted)) or 'none'})",
+        )
+    if (cell.scenario, cell.seed) != (expected["scenario"], expected["seed"]):
+        return None, f"inconsistent (it holds {cell.scenario} seed {cell.seed})"
     return cell, ""
+
+
+def _run_files(out: Path) -> list[Path]:
+    """The files a reproduction writes in ``out`` that are there now: cells, tables, figures."""
+    if not out.is_dir():
+        return []
+    names = ("reproduction.json", "reproduction.csv", "reproduction.md", "summary.png")
+    found = sorted((out / "cells").glob("*.json")) if (out / "cells").is_dir() else []
+    found += [out / n for n in names if (out / n).is_file()]
+    found += sorted(out.glob("scenario-*.png")) + sorted(out.glob("grid-*.png"))
+    return found
 
 
 def _worker_init() -> None:
@@ -514,6 +538,7 @@ def reproduce(
     out: str | Path | None = None,
     jobs: int = 1,
     resume: bool = False,
+    overwrite: bool = False,
     progress: bool = False,
     report: Callable[[str], None] | None = None,
     dask: str | None = None,
@@ -525,7 +550,9 @@ def reproduce(
     on a Dask cluster instead: a scheduler address, or ``local`` for a LocalCluster of
     ``jobs`` worker processes (the ``cluster`` extra). This process writes each cell as it
     completes, either way. The cells are seeded, so the results (paths, lengths, counts)
-    equal a serial run's. ``report``
+    equal a serial run's. An ``out`` folder that holds an earlier run is refused unless
+    ``resume`` (continue it) or ``overwrite`` (its cells, tables and figures are removed
+    first; other files are left alone). ``report``
     receives one line saying how many stored cells were recomputed and why. Returns the
     cells in report order.
     """
@@ -538,6 +565,19 @@ def reproduce(
             "jobs=1 and no dask (an object is not shared between processes)."
         )
     out_dir = Path(out) if out is not None else None
+    check_flag(resume, "resume")
+    check_flag(overwrite, "overwrite")
+    if resume and overwrite:
+        raise ValueError("resume=True and overwrite=True contradict each other: choose one.")
+    if out_dir is not None and not resume:
+        earlier = _run_files(out_dir)
+        if earlier and not overwrite:
+            raise ValueError(
+                f"{out_dir} holds an earlier run ({len(earlier)} files such as {earlier[0].name}); pass "
+                "resume=True to continue it, overwrite=True to replace it, or choose another folder."
+            )
+        for old in earlier:
+            old.unlink()
     done: dict[tuple[str, int], Cell] = {}
     todo = []
     stale: dict[str, int] = {}
@@ -578,6 +618,7 @@ def reproduce(
                     bar.update()
         else:
             pool = ProcessPoolExecutor(max_workers=jobs, initializer=_worker_init)
+            futures = []
             try:
                 futures = [pool.submit(run_cell, sc, sd, settings) for sc, sd in todo]
                 for fut in as_completed(futures):
@@ -585,13 +626,39 @@ def reproduce(
                     if bar is not None:
                         bar.update()
             except BaseException:
-                pool.shutdown(wait=False, cancel_futures=True)  # workers end with this process
+                # keep every cell that finished, then stop the workers now (not after their cells)
+                for fut in futures:
+                    if fut.done() and not fut.cancelled() and fut.exception() is None:
+                        cell = fut.result()
+                        if (cell.scenario, cell.seed) not in done:
+                            finish(cell)
+                workers = list(getattr(pool, "_processes", {}).values())
+                pool.shutdown(wait=False, cancel_futures=True)
+                for proc in workers:
+                    proc.terminate()
                 raise
             pool.shutdown(wait=True)
     finally:
         if bar is not None:
             bar.close()
     return [done[c] for c in settings.cells() if c in done]
+
+
+def _probe_scheduler(address: str) -> None:
+    """Ask ``address`` for its identity within :data:`DASK_CONNECT_SECONDS`; raise if it does not
+    answer as a Dask scheduler (refused, silent, or another protocol).
+    """
+    from distributed.core import rpc
+
+    async def identity() -> Any:
+        async with rpc(address, timeout=DASK_CONNECT_SECONDS) as scheduler:
+            return await scheduler.identity()
+
+    found = asyncio.run(asyncio.wait_for(identity(), DASK_CONNECT_SECONDS))
+    if not isinstance(found, dict) or found.get("type") != "Scheduler":
+        raise ValueError(
+            f"it answers as {found.get('type') if isinstance(found, dict) else type(found).__name__}"
+        )
 
 
 def _on_dask(
@@ -603,10 +670,10 @@ def _on_dask(
         from distributed import as_completed as dask_completed
     except ImportError:
         raise ImportError(
-            "--dask needs Dask's distributed scheduler: pip install 'qiskit-astar[cluster]'."
+            "dask needs Dask's distributed scheduler: pip install 'qiskit-astar[cluster]'."
         ) from None
     if not isinstance(address, str) or not address:
-        raise ValueError(f"--dask must be a scheduler address or 'local', got {address!r}.")
+        raise ValueError(f"dask must be a scheduler address or 'local', got {address!r}.")
     if address == "local":
         cluster: Any = LocalCluster(
             n_workers=jobs, threads_per_worker=1, processes=True, dashboard_address=None
@@ -615,9 +682,15 @@ def _on_dask(
     else:
         cluster = None
         try:
-            client = Client(address, timeout=30)
-        except OSError as exc:
-            raise ValueError(f"--dask: no Dask scheduler answers at {address!r} ({exc}).") from None
+            _probe_scheduler(address)  # Client() itself waits forever on a silent peer
+            client = Client(address, timeout=DASK_CONNECT_SECONDS)
+        except (OSError, TimeoutError, MemoryError, ValueError, TypeError) as exc:
+            # refused, silent, or not a Dask scheduler at all (an HTTP server's reply read as a
+            # frame length asks for exabytes): one line naming the address
+            why = f"{type(exc).__name__}: {str(exc).splitlines()[0][:200]}" if str(exc) else "no answer"
+            raise ValueError(
+                f"dask: no Dask scheduler answers at {address!r} within {DASK_CONNECT_SECONDS} s ({why})."
+            ) from None
     try:
         futures = [client.submit(run_cell, sc, sd, settings, pure=False) for sc, sd in todo]
         for fut in dask_completed(futures):

@@ -121,6 +121,8 @@ class ScenarioProblem:
     """Goal cell (column, row)."""
     optimal_length: float
     """The published optimal length (octile moves, no corner cutting)."""
+    line: int = 0
+    """The problem's line in its file (1-based; 0 when not read from a file)."""
 
 
 def load_movingai_scen(path: str | Path) -> list[ScenarioProblem]:
@@ -141,6 +143,7 @@ def load_movingai_scen(path: str | Path) -> list[ScenarioProblem]:
                     start=(float(parts[4]), float(parts[5])),
                     goal=(float(parts[6]), float(parts[7])),
                     optimal_length=float(parts[8]),
+                    line=n,
                 )
             )
         except ValueError as exc:
