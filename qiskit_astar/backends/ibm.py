@@ -24,6 +24,7 @@ from qiskit.quantum_info import SparsePauliOp
 
 from ..exceptions import BackendError
 from .base import Estimate, bind_columns
+from .compact import compact
 from .device import DD_SEQUENCES, DeviceBackend
 
 __all__ = [
@@ -125,6 +126,32 @@ class FakeDeviceBackend(DeviceBackend):
             **kwargs,
         )
         self.name = f"fake:{type(self.device).__name__}"
+
+    def _probabilities(self, template: QuantumCircuit, rows: np.ndarray) -> Estimate:
+        """Without twirling or DD: the ISA circuit compacted onto its active qubits with the
+        device's noise restricted to them (:mod:`.compact`), one Aer run for all rows; the same
+        distribution as local testing mode. With them: the runtime's own path.
+        """
+        if self.twirling or self.dd:
+            return super()._probabilities(template, rows)
+        isa = self.transpiled(template, measured=True)
+        compacted = self._prepare(template, "compacted", lambda: compact(isa, self.target, self.name))
+        if compacted is None:  # delays in the circuit: relaxation is the runtime's to add
+            return super()._probabilities(template, rows)
+        values = bind_columns(template, compacted.circuit, rows)
+        t = time.perf_counter()
+        try:
+            counts = compacted.counts(values, shots=self.shots, seed=self.seed)
+        except Exception as exc:
+            raise BackendError(f"{self.name}: the noisy simulation failed: {exc}") from exc
+        n = template.num_qubits
+        probs = np.zeros((len(rows), 1 << n))
+        for r, c in enumerate(counts):
+            for key, k in c.items():
+                probs[r, int(key.replace(" ", ""), 2) & ((1 << n) - 1)] += k
+        probs /= self.shots
+        self._account(rows, time.perf_counter() - t, self.shots)
+        return Estimate(probs, np.sqrt(probs * (1 - probs) / self.shots), self.shots)
 
 
 class IBMBackend(DeviceBackend):

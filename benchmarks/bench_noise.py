@@ -1,0 +1,72 @@
+"""Noisy simulation of a fake device: the runtime's local testing mode against the compacted
+fast path (the ISA circuit on its active qubits, the device's noise restricted to them), side
+by side in one run on the same rows, with a two-sample chi-square test of their agreement.
+
+    python benchmarks/bench_noise.py [--device FakeFez] [--rows 8] [--shots 256] [--planner qaoa]
+
+Rows: the first nodes of 30-35 (seed 0) with the hardware preset. Each path's time includes
+its first job (noise model and simulator set-up), as a plan pays it.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+import warnings
+
+import numpy as np
+from qiskit_ibm_runtime import fake_provider
+from scipy.stats import chi2
+
+from qiskit_astar import build_graph, generate_scenario
+from qiskit_astar.backends import TranspileCache
+from qiskit_astar.backends.ibm import FakeDeviceBackend, IBMBackend
+from qiskit_astar.planner import PLANNERS
+
+
+def chi_square(a: np.ndarray, b: np.ndarray, shots: int) -> tuple[float, int]:
+    """Two-sample chi-square statistic and degrees of freedom over all rows (equal shots)."""
+    stat, dof = 0.0, 0
+    for p, q in zip(a * shots, b * shots, strict=True):
+        keep = (p + q) > 0
+        stat += float(np.sum((p[keep] - q[keep]) ** 2 / (p[keep] + q[keep])))
+        dof += int(keep.sum()) - 1
+    return stat, dof
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--device", default="FakeFez")
+    ap.add_argument("--rows", type=int, default=8)
+    ap.add_argument("--shots", type=int, default=256)
+    ap.add_argument("--planner", default="qaoa", choices=["qaoa", "cqrw"])
+    args = ap.parse_args()
+    warnings.simplefilter("ignore", UserWarning)
+    graph = build_graph(generate_scenario("30-35", seed=0))
+    spec = PLANNERS[args.planner]
+    model = spec.model(graph, spec.make_config("hardware"))
+    nodes = np.arange(args.rows)
+    rows = model.rows(nodes, [0.4], [0.3]) if args.planner == "qaoa" else model.rows(nodes)
+    device = getattr(fake_provider, args.device)
+    fast = FakeDeviceBackend(device(), shots=args.shots, cache=TranspileCache(False))
+    runtime = IBMBackend(device=device(), shots=args.shots, cache=TranspileCache(False))  # local testing mode
+    isa = fast.transpiled(model.template, measured=True)
+    runtime.transpiled(model.template, measured=True)
+    t = time.perf_counter()
+    a = fast.probabilities(model.template, rows).values
+    fast_s = time.perf_counter() - t
+    t = time.perf_counter()
+    b = runtime.probabilities(model.template, rows).values
+    runtime_s = time.perf_counter() - t
+    stat, dof = chi_square(a, b, args.shots)
+    two = sum(len(i.qubits) == 2 for i in isa.data if i.operation.name != "barrier")
+    where = f"{args.planner} hardware preset on {args.device}"
+    print(f"{where}: {args.rows} rows x {args.shots} shots, ISA {two} two-qubit gates")
+    print(f"local testing mode   {runtime_s:8.2f} s")
+    print(f"compacted fast path  {fast_s:8.2f} s")
+    print(f"ratio                {runtime_s / fast_s:8.2f}x")
+    print(f"agreement: chi-square {stat:.1f} on {dof} degrees of freedom, p = {chi2.sf(stat, dof):.3f}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,133 @@
+"""Noisy simulation of a device on the qubits a circuit uses: the fast path of ``fake:NAME``.
+
+The runtime's local testing mode simulates a fake device's ISA circuit with the noise model of
+the whole device (``NoiseModel.from_backend`` over all 156 qubits of FakeFez takes 13-17 s,
+and the simulator is copied per job). Gate and readout errors act only where gates and
+measurements are, so the same distribution comes from the circuit *compacted* onto its active
+physical qubits, with a noise model built from the device's Target restricted to those qubits
+(their gate errors and durations, readout errors, T1/T2), simulated by Aer with the parameter
+rows bound at run time. A circuit with delays (scheduled, dynamical decoupling) is not
+compacted: relaxation during delays is the runtime's to add.
+"""
+
+from __future__ import annotations
+
+import functools
+from typing import Any
+
+import numpy as np
+from qiskit import QuantumCircuit
+from qiskit.providers import BackendV2, Options
+from qiskit.transpiler import Target
+
+__all__ = ["Compacted", "active_qubits", "compact"]
+
+
+def active_qubits(circuit: QuantumCircuit) -> tuple[int, ...]:
+    """Physical qubits that a gate or a measurement touches, in increasing order."""
+    used = {
+        circuit.find_bit(q).index
+        for inst in circuit.data
+        if inst.operation.name != "barrier"
+        for q in inst.qubits
+    }
+    return tuple(sorted(used))
+
+
+class _RestrictedDevice(BackendV2):
+    """A device's Target on a few of its qubits (renumbered 0..k-1): what Aer's
+    ``NoiseModel.from_backend`` needs, and no more.
+    """
+
+    def __init__(self, target: Target, name: str) -> None:
+        super().__init__(name=name)
+        self._target = target
+
+    @property
+    def target(self) -> Target:
+        return self._target
+
+    @property
+    def max_circuits(self) -> None:
+        return None
+
+    @classmethod
+    def _default_options(cls) -> Options:
+        return Options()
+
+    def run(self, run_input: Any, **options: Any) -> Any:  # pragma: no cover - never run
+        raise NotImplementedError("a restricted Target only builds noise models")
+
+
+def _restricted_target(target: Target, qubits: tuple[int, ...]) -> Target:
+    remap = {q: i for i, q in enumerate(qubits)}
+    props = target.qubit_properties
+    sub = Target(
+        num_qubits=len(qubits),
+        dt=target.dt,
+        qubit_properties=None if props is None else [props[q] for q in qubits],
+    )
+    for name in target.operation_names:
+        op = target.operation_from_name(name)
+        if isinstance(op, type):  # a variable-width class (control flow): no noise of its own
+            continue
+        kept = {
+            tuple(remap[q] for q in qargs): p
+            for qargs, p in (target[name] or {}).items()
+            if qargs is not None and all(q in remap for q in qargs)
+        }
+        if kept:
+            sub.add_instruction(op, kept, name=name)
+    return sub
+
+
+@functools.lru_cache(maxsize=32)
+def _noise_model(device_key: str, qubits: tuple[int, ...], target: Any) -> Any:
+    from qiskit_aer.noise import NoiseModel  # Aer only where a fake device is simulated
+
+    device = _RestrictedDevice(_restricted_target(target, qubits), f"{device_key}{list(qubits)}")
+    return NoiseModel.from_backend(device)
+
+
+class Compacted:
+    """An ISA circuit on its active qubits and the noise model of those qubits, made once."""
+
+    def __init__(self, isa: QuantumCircuit, target: Target, device_key: str) -> None:
+        qubits = active_qubits(isa)
+        remap = {q: i for i, q in enumerate(qubits)}
+        circuit = QuantumCircuit(len(qubits), isa.num_clbits, name=isa.name)
+        for inst in isa.data:
+            if inst.operation.name == "barrier":
+                continue
+            circuit.append(
+                inst.operation,
+                [remap[isa.find_bit(q).index] for q in inst.qubits],
+                [isa.find_bit(c).index for c in inst.clbits],
+            )
+        self.qubits = qubits
+        """The physical qubits, in the order of the compacted circuit's."""
+        self.circuit = circuit
+        """The compacted circuit."""
+        self.noise_model = _noise_model(device_key, qubits, target)
+        """Aer's noise model of the device on :attr:`qubits`."""
+        from qiskit_aer import AerSimulator  # as above
+
+        # statevector trajectories; fusion from one qubit up (Aer fuses only from 14 qubits by
+        # default, so a 10-qubit circuit was never fused)
+        self._simulator = AerSimulator(noise_model=self.noise_model, method="statevector", fusion_threshold=1)
+
+    def counts(self, values: np.ndarray, *, shots: int, seed: int | None) -> list[dict[str, int]]:
+        """Counts of each row of ``values`` (columns as ``self.circuit.parameters``), one Aer job."""
+        binds = (
+            [{p: values[:, j] for j, p in enumerate(self.circuit.parameters)}] if values.shape[1] else None
+        )
+        job = self._simulator.run(self.circuit, parameter_binds=binds, shots=shots, seed_simulator=seed)
+        result = job.result()
+        return [result.get_counts(i) for i in range(len(values))]
+
+
+def compact(isa: QuantumCircuit, target: Target, device_key: str) -> Compacted | None:
+    """The compacted form of ``isa``, or None when it holds delays (kept on the runtime path)."""
+    if any(inst.operation.name == "delay" for inst in isa.data):
+        return None
+    return Compacted(isa, target, device_key)

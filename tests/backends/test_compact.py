@@ -1,0 +1,56 @@
+"""The fake devices' fast path: the ISA circuit on its active qubits with the device's noise
+restricted to them samples the same distribution as the runtime's local testing mode."""
+
+from __future__ import annotations
+
+import numpy as np
+from qiskit import QuantumCircuit
+from qiskit_ibm_runtime.fake_provider import FakeManilaV2
+from scipy.stats import chi2
+
+from qiskit_astar import build_graph, generate_scenario
+from qiskit_astar.backends import TranspileCache
+from qiskit_astar.backends.compact import active_qubits, compact
+from qiskit_astar.backends.ibm import FakeDeviceBackend, IBMBackend
+from qiskit_astar.planner import PLANNERS
+
+GRAPH = build_graph(generate_scenario("20-17", seed=0))
+CQRW = PLANNERS["cqrw"]
+
+
+def test_compacted_and_local_testing_mode_sample_the_same_distribution():
+    model = CQRW.model(GRAPH, CQRW.make_config("hardware"))
+    rows = model.rows(np.arange(40))
+    shots = 2000
+    fast = FakeDeviceBackend(FakeManilaV2(), shots=shots, seed=1, cache=TranspileCache(False))
+    runtime = IBMBackend(device=FakeManilaV2(), shots=shots, seed=2, cache=TranspileCache(False))
+    a = fast.probabilities(model.template, rows).values * shots
+    b = runtime.probabilities(model.template, rows).values * shots
+    stat, dof = 0.0, 0
+    for p, q in zip(a, b, strict=True):  # two-sample chi-square over every row's outcomes
+        keep = (p + q) > 0
+        stat += float(np.sum((p[keep] - q[keep]) ** 2 / (p[keep] + q[keep])))
+        dof += int(keep.sum()) - 1
+    assert chi2.sf(stat, dof) > 1e-3, (stat, dof)
+    ideal = model.product_formula_probabilities(rows)
+    assert np.abs(a / shots - ideal).max() > 0.02  # the noise is there: not the ideal walk
+
+
+def test_the_compacted_circuit_and_its_noise_cover_only_the_active_qubits():
+    model = CQRW.model(GRAPH, CQRW.make_config("hardware"))
+    fast = FakeDeviceBackend(FakeManilaV2(), cache=TranspileCache(False))
+    isa = fast.transpiled(model.template, measured=True)
+    used = active_qubits(isa)
+    c = compact(isa, fast.target, fast.name)
+    assert c is not None and c.qubits == used and c.circuit.num_qubits == len(used) < isa.num_qubits
+    assert set(c.noise_model.noise_qubits) == set(range(len(used)))
+    two = [i for i in isa.data if len(i.qubits) == 2 and i.operation.name != "barrier"]
+    assert len([i for i in c.circuit.data if len(i.qubits) == 2]) == len(two)
+
+
+def test_a_circuit_with_delays_is_left_to_the_runtime():
+    qc = QuantumCircuit(5, 1)
+    qc.x(0)
+    qc.delay(1000, 0)
+    qc.measure(0, 0)
+    assert compact(qc, FakeManilaV2().target, "fake:FakeManilaV2") is None
