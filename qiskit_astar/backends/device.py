@@ -23,12 +23,17 @@ from .._validate import check_int
 from ..exceptions import BackendError
 from .base import Estimate, Runner, bind_columns
 from .provenance import provenance, target_fingerprint
+from .resources import estimated_success
 from .sampling import MAX_SHOTS, SampledExpectations, sampled_estimate
 
 __all__ = ["DD_SEQUENCES", "DeviceBackend", "is_runtime_backend"]
 
 DD_SEQUENCES = ("XX", "XpXm", "XY4")
 """Dynamical-decoupling sequences of qiskit-ibm-runtime."""
+
+SUCCESS_SEEDS = 4
+"""Transpiler seeds tried where the Target has error rates: the ISA circuit with the highest
+estimated success is kept (seed, seed + 1, ...)."""
 
 
 def is_runtime_backend(device: Any) -> bool:
@@ -103,15 +108,28 @@ class DeviceBackend(SampledExpectations, Runner):
             "target": self.target_fingerprint(),
             "level": self.optimization_level,
             "seed": self.seed,
+            "seeds_tried": SUCCESS_SEEDS,
         }
 
     def _transpile(self, circuit: QuantumCircuit) -> QuantumCircuit:
-        pm = generate_preset_pass_manager(
-            optimization_level=self.optimization_level,
-            backend=self.device,
-            seed_transpiler=self.seed,
-        )
-        return pm.run(circuit)
+        """The preset pass manager's ISA circuit; where the Target has error rates, the one with
+        the highest estimated success over :data:`SUCCESS_SEEDS` seeds (its metadata says which)."""
+        first = self.seed or 0
+        best: tuple[float, int, QuantumCircuit] | None = None
+        for seed in range(first, first + SUCCESS_SEEDS):
+            pm = generate_preset_pass_manager(
+                optimization_level=self.optimization_level, backend=self.device, seed_transpiler=seed
+            )
+            isa = pm.run(circuit)
+            success = estimated_success(isa, self.target)
+            if success is None:  # no error rates: nothing to choose by
+                return isa
+            if best is None or success > best[0]:
+                best = (success, seed, isa)
+        assert best is not None
+        isa = best[2]
+        isa.metadata = {**(isa.metadata or {}), "transpile_seed": best[1], "seeds_tried": SUCCESS_SEEDS}
+        return isa
 
     def _check_width(self, template: QuantumCircuit) -> None:
         if template.num_qubits > self.device.num_qubits:

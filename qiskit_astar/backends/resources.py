@@ -90,9 +90,12 @@ def device_report(template: QuantumCircuit, backend: Runner) -> dict[str, Any]:
     rep_delay = getattr(config, "default_rep_delay", None)
     if rep_delay is None and duration is not None:
         unknown.append("the backend gives no repetition delay: shot time is the circuit's alone")
+    meta = isa.metadata or {}
     return {
         **resource_counts(isa),
         "device": device.name if device is not None else backend.name,
+        "transpile_seed": meta.get("transpile_seed"),
+        "seeds_tried": meta.get("seeds_tried", 1),
         "estimated_success": success,
         "shot_seconds": None if duration is None else duration + float(rep_delay or 0.0),
         "unknown": "; ".join(unknown),

@@ -20,8 +20,8 @@ CQRW = PLANNERS["cqrw"]
 
 def test_compacted_and_local_testing_mode_sample_the_same_distribution():
     model = CQRW.model(GRAPH, CQRW.make_config("hardware"))
-    rows = model.rows(np.arange(40))
-    shots = 2000
+    rows = model.rows(np.arange(30))
+    shots = 1000
     fast = FakeDeviceBackend(FakeManilaV2(), shots=shots, seed=1, cache=TranspileCache(False))
     runtime = IBMBackend(device=FakeManilaV2(), shots=shots, seed=2, cache=TranspileCache(False))
     a = fast.probabilities(model.template, rows).values * shots

@@ -9,11 +9,13 @@ from _oracles import assert_within_shot_noise, small_circuit
 from qiskit.providers import BackendV2, Options
 from qiskit.providers.fake_provider import GenericBackendV2
 from qiskit.quantum_info import SparsePauliOp
+from qiskit.transpiler import generate_preset_pass_manager
 from qiskit_aer import AerSimulator
 from qiskit_ibm_runtime.fake_provider import FakeManilaV2
 
 from qiskit_astar import build_graph, generate_scenario, get_backend, plan
-from qiskit_astar.backends.resources import template_report
+from qiskit_astar.backends.device import SUCCESS_SEEDS
+from qiskit_astar.backends.resources import estimated_success, template_report
 from qiskit_astar.planner import PLANNERS
 
 ENV = generate_scenario("20-17", seed=0)
@@ -121,3 +123,36 @@ def test_settings_that_do_not_apply_to_a_backend_are_refused():
         get_backend(AerSimulator(), twirling=True)
     with pytest.raises(ValueError, match="resilience_level does not apply to the fake device FakeManilaV2"):
         get_backend(FakeManilaV2(), resilience_level=1)
+
+
+def test_the_isa_circuit_kept_has_the_best_estimated_success_of_the_seeds_tried():
+    template = PLANNERS["qaoa"].model(GRAPH, PLANNERS["qaoa"].make_config("hardware")).template
+    measured = template.copy()
+    measured.measure_all()
+    device = GenericBackendV2(num_qubits=16, seed=5)  # error rates that differ qubit to qubit
+    with get_backend(device) as runner:
+        report = template_report(template, runner)["transpiled"]
+    each = [
+        estimated_success(
+            generate_preset_pass_manager(optimization_level=2, backend=device, seed_transpiler=s).run(
+                measured
+            ),
+            device.target,
+        )
+        for s in range(SUCCESS_SEEDS)
+    ]
+    assert report["seeds_tried"] == SUCCESS_SEEDS and report["estimated_success"] == pytest.approx(max(each))
+    assert each[report["transpile_seed"]] == pytest.approx(max(each))
+
+
+def test_a_target_with_fractional_rzz_gates_is_accepted_and_reported():
+    device = GenericBackendV2(num_qubits=12, basis_gates=["cz", "rz", "sx", "x", "rzz", "id"], seed=1)
+    assert "rzz" in device.target.operation_names
+    template = PLANNERS["qaoa"].model(GRAPH, PLANNERS["qaoa"].make_config("hardware")).template
+    with get_backend(device) as runner:
+        report = template_report(template, runner)["transpiled"]
+        jp = PLANNERS["qaoa"].job_plan(
+            GRAPH, PLANNERS["qaoa"].make_config("hardware"), runner, schedule="eager"
+        )
+    assert set(report["operations"]) <= set(device.target.operation_names) | {"barrier"}
+    assert 0 < report["estimated_success"] < 1 and jp.estimated_success == report["estimated_success"]
