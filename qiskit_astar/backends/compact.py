@@ -17,8 +17,8 @@ from typing import Any
 
 import numpy as np
 from qiskit import QuantumCircuit
-from qiskit.providers import BackendV2, Options
-from qiskit.transpiler import Target
+from qiskit.providers import BackendV2, Options, QubitProperties
+from qiskit.transpiler import InstructionProperties, Target
 
 __all__ = ["Compacted", "active_qubits", "compact"]
 
@@ -59,20 +59,39 @@ class _RestrictedDevice(BackendV2):
         raise NotImplementedError("a restricted Target only builds noise models")
 
 
-def _restricted_target(target: Target, qubits: tuple[int, ...]) -> Target:
+def _scaled(p: Any, scale: float) -> Any:
+    if p is None or scale == 1 or p.error is None:
+        return p
+    return InstructionProperties(duration=p.duration, error=min(p.error * scale, 1.0))
+
+
+def _scaled_qubit(q: Any, scale: float) -> Any:
+    if q is None or scale == 1:
+        return q
+
+    def times(t: float | None) -> float | None:
+        return None if t is None else (float("inf") if scale == 0 else t / scale)
+
+    return QubitProperties(t1=times(q.t1), t2=times(q.t2), frequency=q.frequency)
+
+
+def _restricted_target(target: Target, qubits: tuple[int, ...], scale: float = 1.0) -> Target:
+    """``target`` on ``qubits`` only, renumbered; every error rate times ``scale`` (at most 1)
+    and T1, T2 divided by it.
+    """
     remap = {q: i for i, q in enumerate(qubits)}
     props = target.qubit_properties
     sub = Target(
         num_qubits=len(qubits),
         dt=target.dt,
-        qubit_properties=None if props is None else [props[q] for q in qubits],
+        qubit_properties=None if props is None else [_scaled_qubit(props[q], scale) for q in qubits],
     )
     for name in target.operation_names:
         op = target.operation_from_name(name)
         if isinstance(op, type):  # a variable-width class (control flow): no noise of its own
             continue
         kept = {
-            tuple(remap[q] for q in qargs): p
+            tuple(remap[q] for q in qargs): _scaled(p, scale)
             for qargs, p in (target[name] or {}).items()
             if qargs is not None and all(q in remap for q in qargs)
         }
@@ -82,17 +101,19 @@ def _restricted_target(target: Target, qubits: tuple[int, ...]) -> Target:
 
 
 @functools.lru_cache(maxsize=32)
-def _noise_model(device_key: str, qubits: tuple[int, ...], target: Any) -> Any:
+def _noise_model(device_key: str, qubits: tuple[int, ...], target: Any, scale: float) -> Any:
     from qiskit_aer.noise import NoiseModel  # Aer only where a fake device is simulated
 
-    device = _RestrictedDevice(_restricted_target(target, qubits), f"{device_key}{list(qubits)}")
+    device = _RestrictedDevice(_restricted_target(target, qubits, scale), f"{device_key}{list(qubits)}")
     return NoiseModel.from_backend(device)
 
 
 class Compacted:
     """An ISA circuit on its active qubits and the noise model of those qubits, made once."""
 
-    def __init__(self, isa: QuantumCircuit, target: Target, device_key: str) -> None:
+    def __init__(
+        self, isa: QuantumCircuit, target: Target, device_key: str, noise_scale: float = 1.0
+    ) -> None:
         qubits = active_qubits(isa)
         remap = {q: i for i, q in enumerate(qubits)}
         circuit = QuantumCircuit(len(qubits), isa.num_clbits, name=isa.name)
@@ -108,26 +129,44 @@ class Compacted:
         """The physical qubits, in the order of the compacted circuit's."""
         self.circuit = circuit
         """The compacted circuit."""
-        self.noise_model = _noise_model(device_key, qubits, target)
+        self.noise_model = _noise_model(device_key, qubits, target, noise_scale)
         """Aer's noise model of the device on :attr:`qubits`."""
-        from qiskit_aer import AerSimulator  # as above
+        self._simulators: dict[str, Any] = {}
 
-        # statevector trajectories; fusion from one qubit up (Aer fuses only from 14 qubits by
-        # default, so a 10-qubit circuit was never fused)
-        self._simulator = AerSimulator(noise_model=self.noise_model, method="statevector", fusion_threshold=1)
+    def method(self, shots: int) -> str:
+        """Aer's method for ``shots`` per row: the density matrix (its cost does not grow with
+        shots) for a few qubits or many shots, else statevector trajectories. Measured on
+        FakeFez, per row: 2 qubits 1.4 ms against 211 ms; 10 qubits, 1024 shots 1.2-1.4 s
+        against 1.1 s, 256 shots 1.6 s against 0.32 s.
+        """
+        n = len(self.qubits)
+        return "density_matrix" if n <= 6 or (n <= 12 and shots >= 1500) else "statevector"
 
     def counts(self, values: np.ndarray, *, shots: int, seed: int | None) -> list[dict[str, int]]:
         """Counts of each row of ``values`` (columns as ``self.circuit.parameters``), one Aer job."""
-        binds = (
-            [{p: values[:, j] for j, p in enumerate(self.circuit.parameters)}] if values.shape[1] else None
+        method = self.method(shots)
+        if method not in self._simulators:
+            from qiskit_aer import AerSimulator  # Aer only where a fake device is simulated
+
+            # gate fusion from one qubit up: Aer fuses only from 14 qubits by default, so a
+            # 10-qubit circuit was never fused (3x slower)
+            sim = AerSimulator(noise_model=self.noise_model, method=method, fusion_threshold=1)
+            self._simulators[method] = sim
+        params = self.circuit.parameters
+        binds = [{p: values[:, j] for j, p in enumerate(params)}] if values.shape[1] else None
+        job = self._simulators[method].run(
+            self.circuit, parameter_binds=binds, shots=shots, seed_simulator=seed
         )
-        job = self._simulator.run(self.circuit, parameter_binds=binds, shots=shots, seed_simulator=seed)
         result = job.result()
         return [result.get_counts(i) for i in range(len(values))]
 
 
-def compact(isa: QuantumCircuit, target: Target, device_key: str) -> Compacted | None:
-    """The compacted form of ``isa``, or None when it holds delays (kept on the runtime path)."""
+def compact(
+    isa: QuantumCircuit, target: Target, device_key: str, noise_scale: float = 1.0
+) -> Compacted | None:
+    """The compacted form of ``isa`` (its noise model's error rates times ``noise_scale``), or
+    None when it holds delays (kept on the runtime path).
+    """
     if any(inst.operation.name == "delay" for inst in isa.data):
         return None
-    return Compacted(isa, target, device_key)
+    return Compacted(isa, target, device_key, noise_scale)

@@ -113,7 +113,8 @@ class DeviceBackend(SampledExpectations, Runner):
 
     def _transpile(self, circuit: QuantumCircuit) -> QuantumCircuit:
         """The preset pass manager's ISA circuit; where the Target has error rates, the one with
-        the highest estimated success over :data:`SUCCESS_SEEDS` seeds (its metadata says which)."""
+        the highest estimated success over :data:`SUCCESS_SEEDS` seeds (its metadata says which).
+        """
         first = self.seed or 0
         best: tuple[float, int, QuantumCircuit] | None = None
         for seed in range(first, first + SUCCESS_SEEDS):

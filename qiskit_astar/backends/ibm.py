@@ -22,6 +22,7 @@ import numpy as np
 from qiskit import QuantumCircuit
 from qiskit.quantum_info import SparsePauliOp
 
+from .._validate import check_real
 from ..exceptions import BackendError
 from .base import Estimate, bind_columns
 from .compact import compact
@@ -108,8 +109,14 @@ class FakeDeviceBackend(DeviceBackend):
         twirling: bool = False,
         dd: str | None = None,
         resilience_level: int | None = None,
+        noise_scale: float = 1.0,
         **kwargs: Any,
     ) -> None:
+        if noise_scale != 1 and (twirling or dd):
+            raise ValueError(
+                "noise_scale scales the noise model of the compacted simulation, and twirling and dd "
+                "run through the runtime's local testing mode, whose noise model is the device's own."
+            )
         if resilience_level is not None:
             raise ValueError(
                 "resilience_level is an Estimator option, and fake:NAME estimates from sampler "
@@ -126,6 +133,10 @@ class FakeDeviceBackend(DeviceBackend):
             **kwargs,
         )
         self.name = f"fake:{type(self.device).__name__}"
+        self.noise_scale = check_real(noise_scale, "noise_scale", low=0, high=10)
+
+    def describe(self) -> dict[str, Any]:
+        return {**super().describe(), "noise_scale": self.noise_scale}
 
     def _probabilities(self, template: QuantumCircuit, rows: np.ndarray) -> Estimate:
         """Without twirling or DD: the ISA circuit compacted onto its active qubits with the
@@ -135,7 +146,9 @@ class FakeDeviceBackend(DeviceBackend):
         if self.twirling or self.dd:
             return super()._probabilities(template, rows)
         isa = self.transpiled(template, measured=True)
-        compacted = self._prepare(template, "compacted", lambda: compact(isa, self.target, self.name))
+        compacted = self._prepare(
+            template, "compacted", lambda: compact(isa, self.target, self.name, self.noise_scale)
+        )
         if compacted is None:  # delays in the circuit: relaxation is the runtime's to add
             return super()._probabilities(template, rows)
         values = bind_columns(template, compacted.circuit, rows)

@@ -26,7 +26,7 @@ from typing import Any
 from qiskit.primitives import BaseEstimatorV2, BaseSamplerV2
 from qiskit.providers import BackendV2
 
-from .._validate import check_flag, check_int
+from .._validate import check_flag, check_int, check_real
 from ..exceptions import BackendError
 from .base import Runner
 from .cache import TranspileCache
@@ -93,6 +93,9 @@ class BackendConfig:
     """Keep each finished job's results here (``--run-dir``)."""
     max_rows: int | None = None
     """Rows per job; larger batches become several jobs."""
+    noise_scale: float = 1.0
+    """``fake:NAME`` only: every error rate of the device's noise model times this, and T1,
+    T2 divided by it (0: no noise; 2: a device twice as noisy), in [0, 10]."""
 
     def __post_init__(self) -> None:
         if not isinstance(self.name, str):
@@ -129,6 +132,12 @@ class BackendConfig:
                 raise ValueError(f"BackendConfig.{what} applies to ibm[:NAME] only, not {self.name!r}.")
         if self.max_rows is not None:
             check_int(self.max_rows, "BackendConfig.max_rows", low=1)
+        check_real(self.noise_scale, "BackendConfig.noise_scale", low=0, high=10)
+        if self.noise_scale != 1 and not self.name.startswith("fake:"):
+            raise ValueError(
+                "BackendConfig.noise_scale scales a fake device's noise model; "
+                f"{self.name!r} has none to scale."
+            )
 
     @property
     def is_device(self) -> bool:
@@ -231,11 +240,13 @@ def _from_object(obj: Any, settings: dict[str, Any]) -> Runner:
     if type(obj).__module__.startswith("qiskit_ibm_runtime.fake_provider"):
         _refuse(
             settings,
-            _COMMON | {"shots", "seed", "optimization_level", "twirling", "dd"},
+            _COMMON | {"shots", "seed", "optimization_level", "twirling", "dd", "noise_scale"},
             f"the fake device {type(obj).__name__}",
             "it runs in local testing mode from sampler bitstrings",
         )
-        return FakeDeviceBackend(obj, **device_settings, **common)
+        return FakeDeviceBackend(
+            obj, **device_settings, noise_scale=settings.get("noise_scale", 1.0), **common
+        )
     return IBMBackend(
         device=obj,
         resilience_level=settings.get("resilience_level"),
@@ -320,6 +331,7 @@ def get_backend(config: Any = "aer", *, reference: Reference | None = None, **se
             resilience_level=c.resilience_level,
             twirling=c.twirling,
             dd=c.dd,
+            noise_scale=c.noise_scale,
             **common,
         )
     return IBMBackend(

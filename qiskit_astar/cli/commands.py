@@ -89,6 +89,7 @@ def _backend_config(args: argparse.Namespace, **extra: Any) -> BackendConfig:
         twirling=getattr(args, "twirling", False),
         dd=getattr(args, "dd", None),
         session=getattr(args, "session", False),
+        noise_scale=1.0 if getattr(args, "noise_scale", None) is None else args.noise_scale,
         cache_dir=args.cache_dir,
         **extra,
     )
@@ -269,6 +270,10 @@ def _cmd_circuits(args: argparse.Namespace) -> int:
     spec = get_planner(args.planner)
     if not spec.quantum:
         raise ValueError(f"circuits is for the quantum planners, got {args.planner!r}.")
+    if args.noise_scale is not None:
+        raise ValueError(
+            "--noise-scale changes simulated shots; circuits runs none (its counts do not depend on it)."
+        )
     if args.all_fakes and args.backend is not None:
         raise ValueError(f"--all-fakes reports its own set of fake devices; drop --backend {args.backend}.")
     config = _planner_configs([spec], args)[spec.name]

@@ -68,6 +68,7 @@ _TYPES: dict[type, Callable[[str], object]] = {int: _int(1), float: _real, str: 
 GRID_KINDS: dict[str, type] = {
     **{opt.field: opt.kind for spec in PLANNERS.values() for opt in spec.options},
     "shots": int,
+    "noise": float,
 }
 """The settings ``reproduce --grid`` sweeps, with their value types."""
 
@@ -147,6 +148,11 @@ def _add_backend_options(
         group.add_argument("--dd", metavar="SEQUENCE", help="ibm: dynamical decoupling (XX, XpXm, XY4)")
         group.add_argument("--session", action="store_true", help="ibm: one Session instead of a Batch")
         group.add_argument("--yes", action="store_true", help="ibm: submit without asking")
+    group.add_argument(
+        "--noise-scale",
+        type=_real,
+        help="fake:NAME: every error rate of the device's noise model times this, 0-10 (default 1)",
+    )
     group.add_argument("--cache-dir", help="cache folder (default $QISKIT_ASTAR_CACHE_DIR or the user cache)")
 
 
@@ -233,7 +239,7 @@ def build_parser() -> argparse.ArgumentParser:
         default=[],
         metavar="KEY=V1,V2",
         help="run every combination of these planner settings (alpha, p, qubits, steps, synthesis, "
-        "shots, ...) as extra rows; repeatable",
+        "shots, noise (a fake device's noise scale), ...) as extra rows; repeatable",
     )
     st.add_argument(
         "--dask",

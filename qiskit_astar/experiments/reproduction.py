@@ -65,8 +65,10 @@ CONTROLS: dict[str, tuple[str, ...]] = {"qaoa": ("weighted", "qaoa-gamma0"), "cq
 DASK_CONNECT_SECONDS = 5
 """How long ``dask=ADDRESS`` waits for the scheduler before giving up."""
 
-GRID_BACKEND_KEYS = ("shots",)
-"""``--grid`` keys that are backend settings rather than planner settings."""
+GRID_BACKEND_KEYS = {"shots": "shots", "noise": "noise_scale"}
+"""``--grid`` keys that are backend settings rather than planner settings, and the
+:class:`~qiskit_astar.backends.BackendConfig` field each sets (``noise``: scale every error
+rate of a fake device's noise model)."""
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -79,8 +81,8 @@ class Variant:
     """The registry name whose heuristic runs (``weighted`` and ``cqrw-flat`` run closed forms)."""
     settings: Mapping[str, Any] = field(default_factory=dict)
     """Settings over the preset's (a ``--grid`` combination; ``cost_layer`` for qaoa-gamma0)."""
-    shots: int | None = None
-    """Shots per row, when a ``--grid`` over ``shots`` sets them."""
+    backend: Mapping[str, Any] = field(default_factory=dict)
+    """Backend settings over the run's (``shots``, ``noise_scale``), when a ``--grid`` sets them."""
     control: str | None = None
     """The control this row is (one of :data:`CONTROLS`), or None."""
     base: str | None = None
@@ -197,18 +199,20 @@ class ReproductionSettings:
 
     def _rows(self, name: str, swept: dict[str, Any]) -> Iterator[Variant]:
         settings = {k: v for k, v in swept.items() if k not in GRID_BACKEND_KEYS}
-        shots = swept.get("shots")
+        backend = {GRID_BACKEND_KEYS[k]: v for k, v in swept.items() if k in GRID_BACKEND_KEYS}
         spec = get_planner(name)
         if spec.quantum:
             where = f" (--grid {_suffix(swept)[1:-1]})" if swept else ""
             try:
                 spec.make_config(self.preset, **settings)
-                if shots is not None:
-                    self.backend_for(shots)
+                if backend:
+                    made = self.backend_for(**backend)
+                    if isinstance(made, Runner):
+                        made.close()
             except (TypeError, ValueError) as exc:
                 raise ValueError(f"{name}{where}: {exc}") from None
         label = name + _suffix(swept)
-        yield Variant(label=label, planner=name, settings=settings, shots=shots, swept=swept)
+        yield Variant(label=label, planner=name, settings=settings, backend=backend, swept=swept)
         if self.controls:
             for control in CONTROLS.get(name, ()):
                 extra = {"cost_layer": False} if control == "qaoa-gamma0" else {}
@@ -216,22 +220,22 @@ class ReproductionSettings:
                     label=control + _suffix(swept),
                     planner=name,
                     settings={**settings, **extra},
-                    shots=shots,
+                    backend=backend,
                     control=control,
                     base=label,
                     swept=swept,
                 )
 
-    def backend_for(self, shots: int | None = None) -> Any:
-        """What ``plan(backend=...)`` gets for a row with ``shots`` (None: the run's own): a
-        BackendConfig, the caller's object, or a runner over it with those shots (closed by
-        whoever asked).
+    def backend_for(self, **overrides: Any) -> Any:
+        """What ``plan(backend=...)`` gets for a row with these backend settings over the run's
+        (``shots``, ``noise_scale``; none: the run's own): a BackendConfig, the caller's object,
+        or a runner over it with those settings (closed by whoever asked).
         """
         if isinstance(self.backend, BackendConfig):
-            return self.backend if shots is None else dataclasses.replace(self.backend, shots=shots)
-        if shots is None:
+            return dataclasses.replace(self.backend, **overrides) if overrides else self.backend
+        if not overrides:
             return self.backend
-        return get_backend(self.backend, shots=shots, cache_dir=self.cache_dir)
+        return get_backend(self.backend, **overrides, cache_dir=self.cache_dir)
 
     def backend_summary(self) -> tuple[str, int | None, bool]:
         """The run's backend for reports: its name, shots per row (None: exact values) and
@@ -261,7 +265,7 @@ class ReproductionSettings:
                 "planner": v.planner,
                 "control": v.control,
                 "config": spec.make_config(self.preset, **v.settings).to_dict() if spec.quantum else None,
-                "shots": v.shots,
+                "backend_settings": dict(v.backend),
             }
         if not hasattr(self, "_backend_record"):  # described once: an object's options do not change
             object.__setattr__(self, "_backend_record", backend_record(self.backend))
@@ -440,8 +444,8 @@ def run_cell(scenario: str, seed: int, settings: ReproductionSettings) -> Cell:
         else:
             config = get_planner(v.planner).make_config(settings.preset, **v.settings)
             with contextlib.ExitStack() as stack:
-                backend = settings.backend_for(v.shots)
-                if isinstance(backend, Runner):  # made for this row's shots: closed here
+                backend = settings.backend_for(**v.backend)
+                if isinstance(backend, Runner):  # made for this row's settings: closed here
                     stack.enter_context(backend)
                 r = plan(
                     env,
