@@ -16,7 +16,7 @@ demo: $(STAMP)
 	mkdir -p $(OUT)
 	$(VENV)/bin/qiskit-astar plan --scenario 30-35 --seed 0 --planner euclidean,influence,qaoa,cqrw \
 		--backend aer --plot $(OUT)/plan-30-35.png
-	$(VENV)/bin/qiskit-astar reproduce --seeds 1 --backend aer --out $(OUT)/reproduction
+	$(VENV)/bin/qiskit-astar reproduce --seeds 1 --backend aer --out $(OUT)/reproduction --overwrite
 
 test: $(STAMP)
 	$(PY) -m pytest
