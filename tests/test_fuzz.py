@@ -12,6 +12,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from qiskit_astar.cli import main
+from qiskit_astar.experiments import ReproductionSettings, reproduce
 
 FUZZ = settings(
     max_examples=80,
@@ -211,3 +212,39 @@ def test_fuzz_cli_options(capsys, data, option):
         argv.remove("--preset")
         argv.remove("hardware")
     _check(capsys, argv)
+
+
+def _stored_cell(tmp_path_factory):
+    """A reproduction cell on disk, for the inconsistency fuzz below."""
+    settings_ = ReproductionSettings(scenarios=("20-17",), seeds=(0,), planners=("euclidean", "zero"))
+    out = tmp_path_factory.mktemp("cell")
+    reproduce(settings_, out=out)
+    return out / "cells" / "20-17_seed0.json", settings_
+
+
+_FIELDS = ["scenario", "seed", "planners", "produced_by", "environment", "density", "graph_nodes"]
+_FIELDS += ["obstacles"]
+
+
+@FUZZ
+@given(
+    field=st.sampled_from(_FIELDS),
+    replacement=st.one_of(anything, st.just("20-30"), st.just(1), st.just({})),
+    drop_row=st.sampled_from([None, "euclidean", "zero"]),
+)
+def test_fuzz_inconsistent_cells_are_recomputed_never_used(tmp_path_factory, field, replacement, drop_row):
+    """A stored cell whose fields disagree with each other or with the run is recomputed (with
+    one line saying why), never used and never a crash."""
+    path, settings_ = _stored_cell(tmp_path_factory)
+    data = json.loads(path.read_text())
+    original = json.loads(json.dumps(data))
+    data[field] = replacement
+    if drop_row is not None and isinstance(data.get("planners"), dict):
+        data["planners"].pop(drop_row, None)
+    path.write_text(json.dumps(data))
+    lines: list[str] = []
+    (cell,) = reproduce(settings_, out=path.parent.parent, resume=True, report=lines.append)
+    changed = data != original
+    assert (len(lines) == 1 and lines[0].startswith("resume: recomputing 1 stored cell(s)")) == changed
+    assert set(cell.planners) == {"euclidean", "zero"} and cell.scenario == "20-17" and cell.seed == 0
+    assert cell.planners["euclidean"].ratio == pytest.approx(1.0)

@@ -510,7 +510,27 @@ def _stored_cell(path: Path, expected: Mapping[str, Any]) -> tuple[Cell | None, 
         )
     if (cell.scenario, cell.seed) != (expected["scenario"], expected["seed"]):
         return None, f"inconsistent (it holds {cell.scenario} seed {cell.seed})"
+    env = generate_scenario(cell.scenario, seed=cell.seed)  # the scene the cell claims: milliseconds
+    derived = {
+        "environment": json.loads(json.dumps(environment_to_geojson(env))),
+        "density": env.density,
+        "obstacles": len(env.obstacles),
+        "graph_nodes": build_graph(env).num_nodes,
+    }
+    stored = {k: getattr(cell, k) for k in derived}
+    differ = [k for k in derived if not _same(stored[k], derived[k])]
+    if differ:
+        return None, f"inconsistent ({', '.join(differ)} disagree with the scene)"
     return cell, ""
+
+
+def _same(a: Any, b: Any) -> bool:
+    """Equal, floats to 1e-12 (a stored float is the same number read back)."""
+    if isinstance(a, float) or isinstance(b, float):
+        return (
+            isinstance(a, (int, float)) and isinstance(b, (int, float)) and math.isclose(a, b, abs_tol=1e-12)
+        )
+    return bool(a == b)
 
 
 def _run_files(out: Path) -> list[Path]:
