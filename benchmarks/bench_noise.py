@@ -15,11 +15,14 @@ import time
 import warnings
 
 import numpy as np
+from qiskit_aer import AerSimulator
 from qiskit_ibm_runtime import fake_provider
 from scipy.stats import chi2
 
 from qiskit_astar import build_graph, generate_scenario
 from qiskit_astar.backends import TranspileCache
+from qiskit_astar.backends.base import bind_columns
+from qiskit_astar.backends.compact import compact
 from qiskit_astar.backends.ibm import FakeDeviceBackend, IBMBackend
 from qiskit_astar.planner import PLANNERS
 
@@ -51,7 +54,8 @@ def main():
     fast = FakeDeviceBackend(device(), shots=args.shots, cache=TranspileCache(False))
     runtime = IBMBackend(device=device(), shots=args.shots, cache=TranspileCache(False))  # local testing mode
     isa = fast.transpiled(model.template, measured=True)
-    runtime.transpiled(model.template, measured=True)
+    runtime.transpiled(model.template, measured=True)  # the same ISA circuit for both ...
+    runtime.seed = 1  # ... and another simulator seed: two independent samples for the chi-square
     t = time.perf_counter()
     a = fast.probabilities(model.template, rows).values
     fast_s = time.perf_counter() - t
@@ -66,6 +70,23 @@ def main():
     print(f"compacted fast path  {fast_s:8.2f} s")
     print(f"ratio                {runtime_s / fast_s:8.2f}x")
     print(f"agreement: chi-square {stat:.1f} on {dof} degrees of freedom, p = {chi2.sf(stat, dof):.3f}")
+    # the compacted circuit on each of Aer's methods (what Compacted.method chooses between)
+    compacted = compact(isa, fast.target, fast.name)
+    values = bind_columns(model.template, compacted.circuit, rows)
+    binds = [{p: values[:, j] for j, p in enumerate(compacted.circuit.parameters)}]
+    for method, options in (
+        ("statevector", {"fusion_threshold": 1}),
+        ("statevector", {}),
+        ("density_matrix", {}),
+    ):
+        sim = AerSimulator(noise_model=compacted.noise_model, method=method, **options)
+        for shots in sorted({args.shots, 1024}):
+            t = time.perf_counter()
+            sim.run(compacted.circuit, parameter_binds=binds, shots=shots, seed_simulator=0).result()
+            per_row = (time.perf_counter() - t) / len(rows)
+            what = f"{len(compacted.qubits)} qubits, {method} {options or ''}, {shots} shots"
+            print(f"  {what}: {per_row:.4f} s a row")
+    print(f"  chosen at {args.shots} shots: {compacted.method(args.shots)}")
 
 
 if __name__ == "__main__":

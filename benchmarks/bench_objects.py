@@ -6,7 +6,8 @@ backend: the path, its length, expansions, rows, jobs, shots, time and device er
 ``--quick`` leaves out the slow objects (StatevectorEstimator on QAOA, GenericBackendV2's
 noisy simulation). StatevectorEstimator on CQRW-A*'s default walk is never run: it simulates
 each (row, observable) pair apart, and the walk's probabilities take 16 Z-string observables of
-a 3,387-gate circuit (about 2.7 s a row); Aer's EstimatorV2 is the estimator to use there.
+a 3,387-gate circuit (the last line prints the cost of a row); Aer's EstimatorV2 is the estimator
+to use there.
 """
 
 from __future__ import annotations
@@ -21,7 +22,8 @@ from qiskit.providers.fake_provider import GenericBackendV2
 from qiskit_aer import AerSimulator
 from qiskit_aer.primitives import EstimatorV2, SamplerV2
 
-from qiskit_astar import build_graph, generate_scenario, plan
+from qiskit_astar import build_graph, generate_scenario, get_backend, plan
+from qiskit_astar.models import CQRWConfig, CQRWModel
 
 
 def objects(quick: bool, planner: str, preset: str):
@@ -66,6 +68,14 @@ def main():
                     f"{err:.2g} |",
                     flush=True,
                 )
+    # why StatevectorEstimator is left out of CQRW-A*'s default walk: its cost per row
+    model = CQRWModel(graph, CQRWConfig())
+    rows = model.rows(graph.reachable[:2])
+    runner = get_backend(StatevectorEstimator(), disk_cache=False)
+    runner.transpiled(model.template)
+    t = time.perf_counter()
+    runner.probabilities(model.template, rows)
+    print(f"StatevectorEstimator, CQRW-A* default walk: {(time.perf_counter() - t) / len(rows):.2f} s a row")
 
 
 if __name__ == "__main__":

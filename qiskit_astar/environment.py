@@ -1,4 +1,4 @@
-"""Environments: a rectangular domain, polygonal obstacles, a start and a goal (SPEC 3).
+"""Environments: a rectangular domain, polygonal obstacles, a start and a goal.
 
 An :class:`Environment` is immutable and validated when it is made. The readers and writers
 are in :mod:`qiskit_astar.io` (GeoJSON, Moving AI); the paper's scenarios in

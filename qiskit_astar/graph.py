@@ -1,4 +1,4 @@
-"""Search graphs over an environment (SPEC 3): ``knn``, ``grid8`` and ``vertices``.
+"""Search graphs over an environment: ``knn``, ``grid8`` and ``vertices``.
 
 A :class:`Graph` keeps numpy arrays inside (points, undirected edge list, a symmetric CSR
 adjacency) and offers a networkx view outside (:meth:`Graph.to_networkx`). All geometry is
@@ -36,7 +36,7 @@ _EPS = 1e-9
 
 
 class GraphKind(Choice):
-    """The graph constructions of SPEC 3."""
+    """The graph constructions: knn, grid8, vertices."""
 
     KNN = "knn"
     """Lattice points, each joined to its k nearest visible vertices (ties included)."""
@@ -51,7 +51,7 @@ class GraphConfig:
     """How to build a graph over an environment."""
 
     kind: GraphKind = GraphKind.KNN
-    """Which construction (SPEC 3)."""
+    """Which construction."""
     k: int = 8
     """Nearest neighbours per vertex for ``knn`` (the paper's "moving direction 8"); >= 1."""
     resolution: float = 1.0
@@ -270,7 +270,7 @@ def check_influence_defined(graph: Graph, who: str) -> None:
 
 
 def build_graph(env: Environment, config: GraphConfig | None = None) -> Graph:
-    """Build the graph of ``config.kind`` over ``env`` (SPEC 3).
+    """Build the graph of ``config.kind`` over ``env``.
 
     Example:
         >>> from shapely.geometry import box

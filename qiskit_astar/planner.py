@@ -1,4 +1,4 @@
-"""``plan``: one call from an environment to a :class:`PlanResult` (SPEC 2), and the ONE
+"""``plan``: one call from an environment to a :class:`PlanResult`, and the ONE
 registry of planners that the CLI, the job plan and the reproduction read.
 
 Each :class:`Planner` declares its heuristic, and for the quantum planners its config class,

@@ -1,4 +1,4 @@
-"""Plan results (SPEC 2): the path, its length next to both optima, counts and timings."""
+"""Plan results: the path, its length next to both optima, counts and timings."""
 
 from __future__ import annotations
 

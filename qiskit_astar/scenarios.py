@@ -1,4 +1,4 @@
-"""The paper's six scenarios (section 4.1, SPEC 3 and 8) and their seeded generator."""
+"""The paper's six scenarios (section 4.1) and their seeded generator."""
 
 from __future__ import annotations
 
@@ -19,7 +19,7 @@ __all__ = ["SCENARIOS", "Scenario", "generate_scenario"]
 
 @dataclass(frozen=True, kw_only=True)
 class Scenario:
-    """One of the paper's experimental settings (section 4.1, SPEC 8)."""
+    """One of the paper's experimental settings (section 4.1)."""
 
     name: str
     """Short name, ``"<size>-<density %>"``."""
@@ -61,7 +61,7 @@ def _star_polygon(rng: np.random.Generator, centre: np.ndarray, radius: float) -
 
 
 def generate_scenario(name: str, *, seed: int = 0, max_attempts: int = 500) -> Environment:
-    """Generate one of the paper's scenarios (SPEC 3, 8) reproducibly from a seed.
+    """Generate one of the paper's scenarios reproducibly from a seed.
 
     Random simple polygons, as many as the paper says, are placed uniformly and scaled
     together until the union covers the target density (within 0.1 percentage points); a

@@ -1,8 +1,8 @@
-"""The A* engine (SPEC 2): batched heuristic calls, re-opening, statistics.
+"""The A* engine: batched heuristic calls, re-opening, statistics.
 
 networkx's ``astar_path`` calls its heuristic one node at a time; a quantum heuristic needs
 batches (one job per batch), so this engine asks for heuristic values in batches, on one of
-three schedules (:class:`Schedule`, SPEC 4):
+three schedules (:class:`Schedule`):
 
 - ``lazy`` (Algorithm 1): the not-yet-known neighbours of each expanded node, one batch each.
 - ``eager``: every node reachable from the start, in one batch before the search begins.
@@ -43,7 +43,7 @@ DEFAULT_BATCH_ROWS = 48
 
 
 class Schedule(Choice):
-    """When A* asks for heuristic values (SPEC 4)."""
+    """When A* asks for heuristic values."""
 
     LAZY = "lazy"
     """The new neighbours of each expanded node: one batch per expansion (Algorithm 1)."""

@@ -1,4 +1,4 @@
-"""The geometry of the exact ``vertices`` graph (SPEC 3): free space, the corners where a
+"""The geometry of the exact ``vertices`` graph: free space, the corners where a
 shortest path can bend, and which corner pairs see each other.
 
 Dijkstra over these corners plus start and goal gives the exact Euclidean shortest path among

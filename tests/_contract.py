@@ -1,4 +1,4 @@
-"""The keys `plan --json` and `PlanResult.to_dict()` promise (issue 2), shared by the tests."""
+"""The keys `plan --json` and `PlanResult.to_dict()` promise, shared by the tests."""
 
 PLAN_JSON_KEYS = (
     "planner",

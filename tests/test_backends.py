@@ -169,7 +169,7 @@ def test_unknown_and_misused_backends():
     ],
 )
 def test_backend_settings_are_checked_not_reinterpreted(settings, error, match):
-    """Issue 14, item 2: --shots 0 became 1024."""
+    """Regression: --shots 0 became 1024."""
     with pytest.raises(error, match=match):
         BackendConfig(**settings)
 

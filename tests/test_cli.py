@@ -295,7 +295,7 @@ def test_plan_cqrw_json(capsys):
 
 
 def test_start_equal_goal_is_strict_json(capsys):
-    """Issue 14, item 10: the ratio was printed as NaN."""
+    """Regression: the ratio was printed as NaN."""
     code, out, _ = run(capsys, "plan", "--scenario", "20-17", "--start", "2,2", "--goal", "2,2", "--json")
     d = json.loads(out, parse_constant=lambda c: pytest.fail(f"non-strict JSON constant {c}"))
     assert code == 0 and d["length"] == 0 and d["ratio"] == 1.0

@@ -182,7 +182,7 @@ def test_exact_backend_refuses_another_circuit(model):
 
 @pytest.mark.parametrize(("qubits", "formula"), [(2, "lie"), (3, "suzuki2")])
 def test_pauli_product_rotations_are_the_ladders_unitary(qubits, formula):
-    """Issue 12, item 5: the same unitary whichever way each rotation is written."""
+    """Regression: the same unitary whichever way each rotation is written."""
     from qiskit.quantum_info import Operator
 
     ladder = cqrw_template(qubits, 2, formula, "ladder")

@@ -140,7 +140,7 @@ def test_cli_reproduce(capsys, tmp_path):
 
 
 def test_resume_recomputes_cells_made_with_other_settings(tmp_path):
-    """Issue 14, item 1: resuming with another backend relabelled exact cells as aer-shots."""
+    """Regression: resuming with another backend relabelled exact cells as aer-shots."""
     small = ReproductionSettings(
         scenarios=("20-17",), seeds=(0,), planners=("euclidean", "cqrw"), backend="exact"
     )
@@ -177,7 +177,7 @@ def _shots(n):
     ids=["wrong-shape", "list", "broken", "empty"],
 )
 def test_resume_recomputes_a_cell_of_the_wrong_shape(tmp_path, content):
-    """Issue 14, item 6: a KeyError traceback, and the run stayed stuck."""
+    """Regression: a KeyError traceback, and the run stayed stuck."""
     small = ReproductionSettings(scenarios=("20-17",), seeds=(0,), planners=("euclidean",))
     (tmp_path / "cells").mkdir()
     (tmp_path / "cells" / "20-17_seed0.json").write_text(content)
@@ -198,14 +198,14 @@ def test_resume_recomputes_a_cell_of_the_wrong_shape(tmp_path, content):
     ],
 )
 def test_empty_or_bad_reproduction_is_an_error(capsys, argv, message):
-    """Issue 14, item 8: empty runs printed an empty report and exited 0."""
+    """Regression: empty runs printed an empty report and exited 0."""
     code = main(["reproduce", *argv])
     err = capsys.readouterr().err
     assert code == 2 and message in err and err.count("\n") == 1
 
 
 def test_workers_die_with_a_killed_parent(tmp_path):
-    """Issue 14, item 9: after SIGKILL of reproduce --jobs 2 the workers lived on, reparented to init."""
+    """Regression: after SIGKILL of reproduce --jobs 2 the workers lived on, reparented to init."""
     import os
     import signal
     import subprocess

@@ -1,4 +1,4 @@
-"""Fuzz (issue 14): generated GeoJSON documents, Moving AI maps and scen files, and CLI option
+"""Fuzz: generated GeoJSON documents, Moving AI maps and scen files, and CLI option
 values. Every run either succeeds or exits 2 (3: no path) with one line and no traceback.
 """
 

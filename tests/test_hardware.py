@@ -1,4 +1,4 @@
-"""Issue 7: ISA plans on fake devices, eager one-job plans, job plan and --yes gate, checkpoints."""
+"""ISA plans on fake devices, eager one-job plans, job plan and --yes gate, checkpoints."""
 
 from __future__ import annotations
 
@@ -84,7 +84,7 @@ def test_failed_second_of_three_jobs_then_resume(tiny, tmp_path):
     ids=["truncated", "empty", "foreign"],
 )
 def test_damaged_checkpoint_is_recomputed_not_fatal(tiny, tmp_path, damage):
-    """Issue 14, item 3: EOFError / BadZipFile tracebacks until the files were deleted."""
+    """Regression: EOFError / BadZipFile tracebacks until the files were deleted."""
     graph = build_graph(tiny)
     settings = {"shots": 100, "disk_cache": False, "checkpoint_dir": str(tmp_path / "jobs")}
     before = plan(tiny, planner="cqrw", graph=graph, backend=get_backend("aer-shots", **settings))
@@ -168,7 +168,7 @@ def test_job_plan_estimate_from_device_timing(tiny):
 
 @pytest.mark.filterwarnings("error::DeprecationWarning:qiskit_astar")
 def test_twirled_plan_on_a_fake_device_takes_the_shots_it_returns(capsys):
-    """Issue 12, item 4: with twirling the service returns randomizations x shots per
+    """Regression: with twirling the service returns randomizations x shots per
     randomization (1024 for 1000); the old code reshaped with the requested count and failed."""
     argv = [
         "plan",
@@ -276,7 +276,7 @@ def test_plan_closes_the_batch_it_opened(fake_account, monkeypatch):
 
 
 def test_ibm_connection_error_keeps_the_service_reason_not_the_token(monkeypatch):
-    """Issue 14, item 11: the message hid the service's reason."""
+    """Regression: the message hid the service's reason."""
     import qiskit_ibm_runtime
 
     class _Refusing:

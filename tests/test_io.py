@@ -131,7 +131,7 @@ def test_movingai_bad_file(tmp_path):
 
 
 def test_deeply_nested_json_is_one_clean_error(tmp_path):
-    """Issue 14, item 5: a RecursionError traceback before."""
+    """Regression: a RecursionError traceback before."""
     deep = tmp_path / "deep.geojson"
     deep.write_text("[" * 100_000 + "]" * 100_000)
     with pytest.raises(EnvironmentError_, match="deep.geojson nests JSON too deeply"):

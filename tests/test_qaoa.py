@@ -176,7 +176,7 @@ def test_parameter_cache_entry_that_does_not_match_is_recomputed(tmp_path, damag
 
 
 def test_entry_of_another_scene_copied_over_a_key_is_not_a_hit(tmp_path):
-    """Issue 14, item 4: a valid entry of 20-30 under 20-17's key planned 23.799 instead of 22.627."""
+    """Regression: a valid entry of 20-30 under 20-17's key planned 23.799 instead of 22.627."""
     a = build_graph(generate_scenario("20-17", seed=0))
     b = build_graph(generate_scenario("20-30", seed=0))
     _heuristic(a, tmp_path / "a")
@@ -225,14 +225,14 @@ def test_one_template_for_any_slot_count():
 
 
 def test_vertices_graph_is_refused_with_a_message():
-    """Issue 14, item 7: obstacle corners have infinite influence; before, rows were NaN."""
+    """Regression: obstacle corners have infinite influence; before, rows were NaN."""
     g = build_graph(generate_scenario("20-17", seed=0), GraphConfig(kind="vertices"))
     with pytest.raises(GraphError, match="QAOA-A\\* uses the obstacle influence of eq 12"):
         QAOAModel(g, QAOAConfig())
 
 
 def test_optimised_on_the_exact_model_by_default(tmp_path):
-    """Issue 12, item 2: no set-up jobs on the backend; the optimum serves every backend."""
+    """Regression: no set-up jobs on the backend; the optimum serves every backend."""
     env = generate_scenario("20-17", seed=2)
     shots = BackendConfig(name="aer-shots", shots=256, disk_cache=False)
     r = plan(env, planner="qaoa", backend=shots, cache_dir=str(tmp_path))
@@ -247,7 +247,7 @@ def test_optimised_on_the_exact_model_by_default(tmp_path):
 
 @pytest.mark.parametrize("planner", ["qaoa", "cqrw"])
 def test_device_error_against_the_exact_backend(planner):
-    """Issue 12, item 3: |h_backend - h_exact| / d(n, g), CQRW against its exact product formula."""
+    """Regression: |h_backend - h_exact| / d(n, g), CQRW against its exact product formula."""
     from qiskit_astar.heuristics import CQRWHeuristic, OptimizedParameters
     from qiskit_astar.models import CQRWConfig, CQRWModel
 
@@ -276,7 +276,7 @@ def test_device_error_against_the_exact_backend(planner):
 
 @pytest.mark.parametrize("graph", [GraphConfig(), GraphConfig(kind="grid8")], ids=["knn-m5", "grid8-m3"])
 def test_flag_and_gray_syntheses_are_one_unitary(graph):
-    """Issue 12, item 1: the same 8-qubit unitary (up to a global phase), ancillas back to |0>."""
+    """Regression: the same 8-qubit unitary (up to a global phase), ancillas back to |0>."""
     g = build_graph(generate_scenario("30-35", seed=0), graph)
     gray = QAOAModel(g, QAOAConfig(p=2, synthesis="gray"))
     flag = QAOAModel(g, QAOAConfig(p=2, synthesis="flag"))

@@ -1,4 +1,4 @@
-"""The three schedules (issue 13): with the same values, the same search; frontier in few batches."""
+"""The three schedules: with the same values, the same search; frontier in few batches."""
 
 from __future__ import annotations
 
@@ -50,7 +50,7 @@ def test_frontier_searches_as_lazy_does(name, planner, tmp_path):
     assert frontier.heuristic_evaluations <= min(2 * lazy.heuristic_evaluations, len(graph.reachable))
 
 
-def test_frontier_on_aer_issue_13_numbers(tmp_path):
+def test_frontier_on_aer_jobs_and_rows(tmp_path):
     """30-35 seed 0, QAOA-A* on aer: lazy's path in at most a fifth of its jobs, <= 2x its rows."""
     env = generate_scenario("30-35", seed=0)
     graph = build_graph(env)

@@ -1,4 +1,4 @@
-"""reproduce --controls, --grid and --dask (issue 16)."""
+"""reproduce --controls, --grid and --dask."""
 
 from __future__ import annotations
 

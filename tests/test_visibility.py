@@ -1,4 +1,4 @@
-"""The exact optimum (SPEC 3) without all-pairs visibility, against an all-pairs oracle."""
+"""The exact optimum without all-pairs visibility, against an all-pairs oracle."""
 
 from __future__ import annotations
 

@@ -23,7 +23,7 @@ from .sampling import MAX_SHOTS, SampledExpectations, sampled_estimate
 
 __all__ = ["AerBackend", "AerShotsBackend", "aer_pass_manager", "aer_target_key"]
 
-# Small parametric circuits: bind at run time and skip gate fusion (20x faster, SPEC 9).
+# Small parametric circuits: bind at run time and skip gate fusion (20x faster).
 _OPTIONS = {"runtime_parameter_bind_enable": True, "fusion_enable": False}
 
 
@@ -100,7 +100,7 @@ class AerBackend(_AerBase):
         values = bind_columns(template, circuit, rows)
         t = time.perf_counter()
         try:
-            # (N, 1, P) parameters against K observables broadcast to (N, K) (SPEC 9).
+            # (N, 1, P) parameters against K observables broadcast to (N, K).
             job = self._estimator.run([(circuit, observables, values[:, None, :])])
             evs = np.asarray(job.result()[0].data.evs)
         except Exception as exc:

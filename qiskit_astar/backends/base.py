@@ -146,7 +146,7 @@ class Runner(abc.ABC):
     frontier_rows: int = 48
     """The ``frontier`` schedule's batch size unless one is given: 48 on devices, where each
     row costs shots of QPU time; simulators, where a job's fixed cost is worth tens of rows,
-    take more (SPEC 9)."""
+    take more."""
 
     def __init__(
         self,

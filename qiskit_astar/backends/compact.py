@@ -13,11 +13,12 @@ compacted: relaxation during delays is the runtime's to add.
 from __future__ import annotations
 
 import functools
+from types import SimpleNamespace
 from typing import Any
 
 import numpy as np
 from qiskit import QuantumCircuit
-from qiskit.providers import BackendV2, Options, QubitProperties
+from qiskit.providers import QubitProperties
 from qiskit.transpiler import InstructionProperties, Target
 
 __all__ = ["Compacted", "active_qubits", "compact"]
@@ -34,29 +35,14 @@ def active_qubits(circuit: QuantumCircuit) -> tuple[int, ...]:
     return tuple(sorted(used))
 
 
-class _RestrictedDevice(BackendV2):
-    """A device's Target on a few of its qubits (renumbered 0..k-1): what Aer's
-    ``NoiseModel.from_backend`` needs, and no more.
+def _restricted_device(target: Target, name: str) -> Any:
+    """What Aer's ``NoiseModel.from_backend`` reads of a ``BackendV2`` (interface version 2, its
+    Target, operation names and ``dt``), for a device's Target on a few of its qubits: no
+    backend that could be run is made for it.
     """
-
-    def __init__(self, target: Target, name: str) -> None:
-        super().__init__(name=name)
-        self._target = target
-
-    @property
-    def target(self) -> Target:
-        return self._target
-
-    @property
-    def max_circuits(self) -> None:
-        return None
-
-    @classmethod
-    def _default_options(cls) -> Options:
-        return Options()
-
-    def run(self, run_input: Any, **options: Any) -> Any:  # pragma: no cover - never run
-        raise NotImplementedError("a restricted Target only builds noise models")
+    return SimpleNamespace(
+        version=2, name=name, target=target, operation_names=list(target.operation_names), dt=target.dt
+    )
 
 
 def _scaled(p: Any, scale: float) -> Any:
@@ -104,7 +90,7 @@ def _restricted_target(target: Target, qubits: tuple[int, ...], scale: float = 1
 def _noise_model(device_key: str, qubits: tuple[int, ...], target: Any, scale: float) -> Any:
     from qiskit_aer.noise import NoiseModel  # Aer only where a fake device is simulated
 
-    device = _RestrictedDevice(_restricted_target(target, qubits, scale), f"{device_key}{list(qubits)}")
+    device = _restricted_device(_restricted_target(target, qubits, scale), f"{device_key}{list(qubits)}")
     return NoiseModel.from_backend(device)
 
 
@@ -135,9 +121,9 @@ class Compacted:
 
     def method(self, shots: int) -> str:
         """Aer's method for ``shots`` per row: the density matrix (its cost does not grow with
-        shots) for a few qubits or many shots, else statevector trajectories. Measured on
-        FakeFez, per row: 2 qubits 1.4 ms against 211 ms; 10 qubits, 1024 shots 1.2-1.4 s
-        against 1.1 s, 256 shots 1.6 s against 0.32 s.
+        shots) for a few qubits or many shots, else statevector trajectories with fusion.
+        ``benchmarks/bench_noise.py`` on FakeFez, per row: 2 qubits, 1024 shots, 1.5 ms against
+        238 ms; 10 qubits, 256 shots, 1.5 s against 0.34 s, 1024 shots about equal (1.2 s).
         """
         n = len(self.qubits)
         return "density_matrix" if n <= 6 or (n <= 12 and shots >= 1500) else "statevector"

@@ -27,6 +27,7 @@ from ..exceptions import BackendError
 from .base import Estimate, bind_columns
 from .compact import compact
 from .device import DD_SEQUENCES, DeviceBackend
+from .sampling import counts_estimate
 
 __all__ = [
     "DD_SEQUENCES",
@@ -157,14 +158,8 @@ class FakeDeviceBackend(DeviceBackend):
             counts = compacted.counts(values, shots=self.shots, seed=self.seed)
         except Exception as exc:
             raise BackendError(f"{self.name}: the noisy simulation failed: {exc}") from exc
-        n = template.num_qubits
-        probs = np.zeros((len(rows), 1 << n))
-        for r, c in enumerate(counts):
-            for key, k in c.items():
-                probs[r, int(key.replace(" ", ""), 2) & ((1 << n) - 1)] += k
-        probs /= self.shots
         self._account(rows, time.perf_counter() - t, self.shots)
-        return Estimate(probs, np.sqrt(probs * (1 - probs) / self.shots), self.shots)
+        return counts_estimate(counts, template.num_qubits, int(self.shots or 0))
 
 
 class IBMBackend(DeviceBackend):

@@ -31,7 +31,7 @@ from .aer import aer_pass_manager, aer_target_key
 from .base import Estimate, Runner, bind_columns
 from .device import is_runtime_backend
 from .provenance import mitigation_of, object_options, provenance, target_fingerprint
-from .sampling import MAX_SHOTS, SampledExpectations, sampled_estimate
+from .sampling import MAX_SHOTS, SampledExpectations, frequencies_estimate, sampled_estimate
 
 __all__ = ["ESTIMATOR_PROBABILITY_QUBITS", "EstimatorBackend", "SamplerBackend", "primitive_backend"]
 
@@ -221,5 +221,4 @@ class EstimatorBackend(_PrimitiveRunner):
         signs = 1 - 2 * parity  # (S, x)
         probs = np.clip(est.values @ signs / (1 << n), 0.0, None)
         probs /= probs.sum(axis=1, keepdims=True)
-        stderr = None if est.shots is None else np.sqrt(probs * (1 - probs) / est.shots)
-        return Estimate(probs, stderr, est.shots)
+        return Estimate(probs) if est.shots is None else frequencies_estimate(probs, est.shots)

@@ -19,7 +19,9 @@ from .estimate import Estimate
 __all__ = [
     "MAX_SHOTS",
     "SampledExpectations",
+    "counts_estimate",
     "diagonal_expectations",
+    "frequencies_estimate",
     "probabilities_from_bits",
     "sampled_estimate",
 ]
@@ -48,7 +50,22 @@ def sampled_estimate(bits: Any, rows: int, num_qubits: int) -> Estimate:
     array = np.asarray(bits.array)
     if array.size != rows * shots * array.shape[-1]:
         raise BackendError(f"the sampler returned {array.shape[:-1]} bitstrings for {rows} rows.")
-    probs = probabilities_from_bits(array.reshape(rows, shots, -1), num_qubits)
+    return frequencies_estimate(probabilities_from_bits(array.reshape(rows, shots, -1), num_qubits), shots)
+
+
+def counts_estimate(counts: Sequence[dict[str, int]], num_qubits: int, shots: int) -> Estimate:
+    """:func:`frequencies_estimate` of one counts dictionary per row (Qiskit bit strings, qubit 0
+    rightmost), as ``Result.get_counts`` gives them.
+    """
+    probs = np.zeros((len(counts), 1 << num_qubits))
+    for r, c in enumerate(counts):
+        for key, k in c.items():
+            probs[r, int(key.replace(" ", ""), 2) & ((1 << num_qubits) - 1)] += k
+    return frequencies_estimate(probs / shots, shots)
+
+
+def frequencies_estimate(probs: np.ndarray, shots: int) -> Estimate:
+    """Observed frequencies ``(rows, 2**n)`` with their binomial standard errors."""
     return Estimate(probs, np.sqrt(probs * (1 - probs) / shots), shots)
 
 

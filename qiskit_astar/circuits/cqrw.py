@@ -1,4 +1,4 @@
-"""The Trotterised continuous-time quantum walk of CQRW-A* (paper 3.6, SPEC 6) as one
+"""The Trotterised continuous-time quantum walk of CQRW-A* (paper 3.6) as one
 parametric template. Pure: it builds circuits and never runs them.
 
 The walk Hamiltonian of a node's local subgraph is a real symmetric ``2**q x 2**q`` matrix,

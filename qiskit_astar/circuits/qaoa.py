@@ -1,4 +1,4 @@
-"""The QAOA circuit of QAOA-A* (paper 3.5, SPEC 5) as one parametric template. Pure: it
+"""The QAOA circuit of QAOA-A* (paper 3.5) as one parametric template. Pure: it
 builds circuits and operators and never runs them.
 
 Eight qubits are prepared with the state encoding of eq 18-21 (position on q0-q3, direction to
@@ -34,14 +34,14 @@ __all__ = [
 ]
 
 NUM_QUBITS = 8
-"""Register size of SPEC 5 (eq 18)."""
+"""Register size (eq 18)."""
 
 TERMS = (1 << NUM_QUBITS) - 1
 """Non-identity Z-strings of the 8-qubit diagonal: phase parameters per layer (gray)."""
 
 
 class Synthesis(Choice):
-    """Two exact syntheses of ``exp(-i gamma H_P)`` (SPEC 5)."""
+    """Two exact syntheses of ``exp(-i gamma H_P)``."""
 
     GRAY = "gray"
     """All 255 Z-strings of the 8-qubit diagonal in Gray-code order: 254 CX per layer."""

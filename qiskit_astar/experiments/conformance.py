@@ -1,4 +1,4 @@
-"""The Moving AI conformance check (SPEC 3): our optimal lengths against the published ones."""
+"""The Moving AI conformance check: our optimal lengths against the published ones."""
 
 from __future__ import annotations
 

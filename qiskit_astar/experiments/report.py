@@ -1,4 +1,4 @@
-"""The reproduction's report: the paper's numbers beside ours (SPEC 8), the computed audit,
+"""The reproduction's report: the paper's numbers beside ours, the computed audit,
 and the CSV, JSON, Markdown and figures written to ``--out``.
 """
 
@@ -77,7 +77,7 @@ PAPER_RESULTS: dict[tuple[str, str], tuple[float, float]] = {
     ("30-35", "qaoa"): (42.10, 169.69),
     ("30-35", "cqrw"): (39.30, 515.52),
 }
-"""The paper's tables 1-6 (SPEC 8): (path length, seconds) per scenario and planner."""
+"""The paper's tables 1-6: (path length, seconds) per scenario and planner."""
 
 PAPER_QUANTUM_SECONDS = 1983.8
 """Sum of the paper's QAOA-A* and CQRW-A* times over the six scenarios."""
@@ -446,7 +446,7 @@ def controls_markdown(comparisons: Sequence[ControlComparison]) -> list[str]:
 
 @dataclass(frozen=True, kw_only=True)
 class DeviceRow:
-    """What one quantum planner's circuits cost on the run's device, in one scene (SPEC 7)."""
+    """What one quantum planner's circuits cost on the run's device, in one scene."""
 
     scenario: str
     """Scenario name."""

@@ -1,4 +1,4 @@
-"""The paper's experiment (SPEC 8): the six scenarios x planners x seeds, as typed cells.
+"""The paper's experiment: the six scenarios x planners x seeds, as typed cells.
 
 One *cell* is one generated scene (scenario, seed) with every planner on one graph. A cell
 records what produced it (planner settings, backend settings, package version); ``--resume``

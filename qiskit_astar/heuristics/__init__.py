@@ -1,4 +1,4 @@
-"""Heuristics for A* (SPEC 4): the batched protocol, the closed-form ones, QAOA-A*'s and CQRW-A*'s.
+"""Heuristics for A*: the batched protocol, the closed-form ones, QAOA-A*'s and CQRW-A*'s.
 
 Every heuristic answers :meth:`Heuristic.evaluate` for a batch of node indices of one graph,
 towards that graph's goal, and reports typed :class:`HeuristicStats`.

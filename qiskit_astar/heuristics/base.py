@@ -1,4 +1,4 @@
-"""The heuristic protocol A* asks (SPEC 4) and the typed statistics a heuristic reports."""
+"""The heuristic protocol A* asks and the typed statistics a heuristic reports."""
 
 from __future__ import annotations
 
@@ -47,7 +47,7 @@ class Evaluations:
 
 @dataclass(frozen=True, kw_only=True)
 class DeviceError:
-    """How far a backend's heuristic values are from the exact ones (SPEC 7), in units of the
+    """How far a backend's heuristic values are from the exact ones, in units of the
     distance to the goal: ``|h_backend - h_exact| / d(n, g)`` over the evaluated nodes.
     """
 

@@ -1,4 +1,4 @@
-"""The closed-form heuristics (SPEC 4), each built as ``cls(graph)``, and :func:`bounded`.
+"""The closed-form heuristics, each built as ``cls(graph)``, and :func:`bounded`.
 
 ================  ============================================  =============================
 name              value                                         admissible
@@ -10,7 +10,7 @@ name              value                                         admissible
 affine            c + w d(n, g), 0 at the goal                  iff c = 0 and w <= 1
 ================  ============================================  =============================
 
-:class:`AffineHeuristic` is the classical control of a quantum heuristic (issue 16): weighted
+:class:`AffineHeuristic` is the classical control of a quantum heuristic: weighted
 A* with QAOA-A*'s mean ``h / d`` as ``w``, or CQRW-A* with ``p_goal`` replaced by its mean.
 
 :func:`bounded` clips any heuristic to ``w * d(n, g)``: with ``w = 1`` the result is
@@ -144,7 +144,7 @@ class AffineHeuristic(_GraphHeuristic):
 
 
 class BoundedHeuristic:
-    """``min(h(n), w * d(n, g))``: a weighted-A* bound on any heuristic (SPEC 4).
+    """``min(h(n), w * d(n, g))``: a weighted-A* bound on any heuristic.
 
     With ``w >= 1`` the search returns a path of cost at most ``w`` times the optimum on the
     same graph (Pohl 1970; Likhachev et al. 2003); with ``w = 1`` it is optimal.
@@ -166,7 +166,7 @@ class BoundedHeuristic:
 
 
 def bounded(h: Heuristic, w: float, graph: Graph | None = None) -> BoundedHeuristic:
-    """Clip ``h`` to ``w * d(n, g)`` (SPEC 4).
+    """Clip ``h`` to ``w * d(n, g)``.
 
     Example:
         >>> from qiskit_astar.graph import build_graph

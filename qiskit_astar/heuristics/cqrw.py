@@ -35,7 +35,7 @@ class CQRWHeuristic:
     """The CQRW-A* heuristic of Alg. 2 line 28: ``alpha / p_goal + (1 - alpha) * d(n, g)``.
 
     ``p_goal`` is the walk's probability at the goal when the goal is in the node's local
-    subgraph, else the proximity-weighted sum ``sum_j P_j / (1 + d(v_j, g))`` (eq 33, SPEC 6);
+    subgraph, else the proximity-weighted sum ``sum_j P_j / (1 + d(v_j, g))`` (eq 33);
     it is floored at ``1 / (2 shots)`` when estimated from shots (at 1e-12 otherwise, so that
     ``h`` stays finite). ``h(goal) = 0``. The probabilities come from the Trotterised walk
     (:mod:`qiskit_astar.models.cqrw`), one job per batch on ``backend``; the ``exact`` backend
@@ -107,7 +107,7 @@ class CQRWHeuristic:
 
     def mean_p_goal(self) -> float | None:
         """Mean ``p_goal`` (as used, floor included) over the nodes evaluated so far: what the
-        ``cqrw-flat`` control puts in place of every node's own (issue 16); None before the
+        ``cqrw-flat`` control puts in place of every node's own; None before the
         first evaluation or when ``alpha = 0`` (p_goal then plays no part).
         """
         alpha = self.config.alpha

@@ -108,7 +108,7 @@ class QAOAHeuristic:
 
     def mean_h_over_d(self) -> float | None:
         """Mean ``h(n) / d(n, g)`` over the nodes evaluated so far (the goal excluded): the
-        weight of the weighted-A* control (issue 16); None before the first evaluation.
+        weight of the weighted-A* control; None before the first evaluation.
         """
 
         def mean(nodes: np.ndarray, rows: np.ndarray, values: np.ndarray) -> float:

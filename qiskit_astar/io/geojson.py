@@ -1,4 +1,4 @@
-"""GeoJSON in and out (SPEC 3): a FeatureCollection whose top-level ``bbox`` is the domain,
+"""GeoJSON in and out: a FeatureCollection whose top-level ``bbox`` is the domain,
 Polygon / MultiPolygon features are obstacles, and Point features with property ``role`` =
 ``start`` / ``goal`` are the endpoints.
 """
@@ -21,7 +21,7 @@ __all__ = ["environment_from_geojson", "environment_to_geojson", "load_geojson",
 
 
 def environment_to_geojson(env: Environment) -> dict[str, Any]:
-    """``env`` as a GeoJSON FeatureCollection (SPEC 3).
+    """``env`` as a GeoJSON FeatureCollection.
 
     Example:
         >>> from shapely.geometry import box

@@ -1,4 +1,4 @@
-"""The CQRW model of CQRW-A* (paper 3.6, SPEC 6): settings, local subgraphs, walk
+"""The CQRW model of CQRW-A* (paper 3.6): settings, local subgraphs, walk
 Hamiltonians, parameter rows, and two numpy references.
 
 For a node ``n`` the walk runs on its local subgraph: the ``m = 2**q`` nodes nearest to ``n``
@@ -48,7 +48,7 @@ MAX_STEPS = 64
 
 @dataclass(frozen=True, kw_only=True)
 class CQRWConfig:
-    """Settings of the CQRW heuristic (SPEC 6). The defaults keep the Trotter error (total
+    """Settings of the CQRW heuristic. The defaults keep the Trotter error (total
     variation distance between the circuit's and the ideal walk's distribution) below 0.01 on
     the paper's six scenarios (tests/test_cqrw.py measures it).
     """

@@ -1,4 +1,4 @@
-"""The QAOA model of QAOA-A* (paper 3.5, SPEC 5): settings, graph -> parameter rows, and the
+"""The QAOA model of QAOA-A* (paper 3.5): settings, graph -> parameter rows, and the
 model's own numpy formulation (a 256-amplitude statevector per node, vectorised over nodes),
 the reference of the ``exact`` backend.
 
@@ -38,7 +38,7 @@ _template = cache(qaoa_template)
 
 
 class OptimizeOn(Choice):
-    """Where the QAOA parameters are optimised (SPEC 5)."""
+    """Where the QAOA parameters are optimised."""
 
     EXACT = "exact"
     """COBYLA on the model's numpy energy (microseconds each): no set-up job on any backend."""
@@ -52,7 +52,7 @@ MAX_LAYERS = 16
 
 @dataclass(frozen=True, kw_only=True)
 class QAOAConfig:
-    """Settings of the QAOA heuristic (SPEC 5)."""
+    """Settings of the QAOA heuristic."""
 
     p: int = 1
     """Number of QAOA layers (eq 14); in [1, 16]."""

@@ -5,7 +5,7 @@ features:
     active qubits only, with a noise model built from the device's Target restricted to them
     (gate and readout errors, durations, T1/T2), in one Aer run with the parameter rows bound:
     the same distribution as qiskit-ibm-runtime's local testing mode (a chi-square test in the
-    suite), 9x faster on 8 rows of QAOA-A*'s FakeFez circuit, and CQRW-A*'s plans on its
+    suite), 6-9x faster on 8 rows of QAOA-A*'s FakeFez circuit, and CQRW-A*'s plans on its
     2-qubit walk take about 1 s instead of 34-84 s (density matrix for up to 6 qubits, fused
     statevector trajectories above).
     The README's one-seed noisy reproduction takes 513 s instead of 61 min.

@@ -25,7 +25,10 @@ def test_compacted_and_local_testing_mode_sample_the_same_distribution():
     rows = model.rows(np.arange(30))
     shots = 1000
     fast = FakeDeviceBackend(FakeManilaV2(), shots=shots, seed=1, cache=TranspileCache(False))
-    runtime = IBMBackend(device=FakeManilaV2(), shots=shots, seed=2, cache=TranspileCache(False))
+    runtime = IBMBackend(device=FakeManilaV2(), shots=shots, seed=1, cache=TranspileCache(False))
+    isa = runtime.transpiled(model.template, measured=True)  # the same ISA circuit for both ...
+    assert isa == fast.transpiled(model.template, measured=True)
+    runtime.seed = 2  # ... and another simulator seed: two independent samples
     a = fast.probabilities(model.template, rows).values * shots
     b = runtime.probabilities(model.template, rows).values * shots
     stat, dof = 0.0, 0
