@@ -22,14 +22,14 @@ same path; they differ only in batches (jobs) and evaluated nodes (rows).
 
 from __future__ import annotations
 
-import heapq
-import math
 import time
-from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
+from ._astar_core import COUNTER, EXPANSIONS, FOUND, HEAP_FULL, NEED_VALUES, REOPENINGS, SIZE
+from ._astar_core import lookahead as _lookahead_loop
+from ._astar_core import run as _search_loop
 from ._choices import Choice
 from ._validate import check_int
 from .exceptions import NoPathError
@@ -89,19 +89,19 @@ class SearchResult:
 
 
 class _Memo:
-    """Memoised, counted and timed heuristic values for one search."""
+    """Memoised, counted and timed heuristic values for one search (NaN: not evaluated yet)."""
 
-    def __init__(self, heuristic: Heuristic, n: int, *, eager: bool) -> None:  # noqa: D107
+    def __init__(self, heuristic: Heuristic, n: int) -> None:  # noqa: D107
         self.heuristic = heuristic
-        self.n = n
-        self.values: list[float | None] = [] if eager else [None] * n
+        self.values = np.full(n, np.nan)
         self.seconds = 0.0
         self.batches = 0
         self.evaluations = 0
         self.ratio = 1.0  # mean h / d(n, g) of the evaluated nodes: the frontier's proxy scale
         self._sums = [0.0, 0.0]
 
-    def _evaluate(self, nodes: Sequence[int] | np.ndarray) -> np.ndarray:
+    def fill(self, nodes: np.ndarray, dgoal: np.ndarray | None = None) -> None:
+        """Evaluate ``nodes`` in one call; with ``dgoal``, keep the mean h / d up to date."""
         t = time.perf_counter()
         out = np.asarray(self.heuristic.evaluate(nodes), dtype=np.float64)
         self.seconds += time.perf_counter() - t
@@ -113,24 +113,12 @@ class _Memo:
             raise ValueError(f"heuristic {self.heuristic.name!r} returned NaN.")
         self.batches += 1
         self.evaluations += len(nodes)
-        return out
-
-    def fill(self, nodes: list[int], dgoal: list[float] | None = None) -> None:
-        """Evaluate a (small) batch of nodes; with ``dgoal``, keep the mean h / d up to date."""
-        values = self._evaluate(nodes).tolist()
-        for v, hv in zip(nodes, values, strict=True):
-            self.values[v] = hv
-        if dgoal is not None:
-            self._sums[0] += sum(values)
-            self._sums[1] += sum(dgoal[v] for v in nodes)
+        self.values[nodes] = out
+        if dgoal is not None:  # summed in order, as floats: the same ratio on every platform
+            self._sums[0] += sum(out.tolist())
+            self._sums[1] += sum(dgoal[nodes].tolist())
             if self._sums[1] > 0 and self._sums[0] > 0:
                 self.ratio = self._sums[0] / self._sums[1]
-
-    def fill_all(self, nodes: np.ndarray) -> None:
-        """Evaluate a whole array of nodes in one call (eager mode)."""
-        full = np.full(self.n, np.nan)
-        full[nodes] = self._evaluate(nodes)
-        self.values = full.tolist()  # type: ignore[assignment]  # NaN only where unreachable
 
 
 def astar(
@@ -141,6 +129,11 @@ def astar(
     batch_rows: int = DEFAULT_BATCH_ROWS,
 ) -> SearchResult:
     """Find a start-goal path in ``graph`` with A*.
+
+    The loop runs compiled (numba, over the graph's CSR arrays); it stops whenever it needs
+    heuristic values it does not have, this function asks ``heuristic`` for them in one
+    batch, and the loop resumes. The first search of a new process loads the compiled code
+    from numba's on-disk cache (it is compiled once, on first use after installing).
 
     Args:
         graph: the graph; its ``start`` and ``goal`` are the search's.
@@ -159,6 +152,7 @@ def astar(
         NoPathError: the goal cannot be reached from the start.
 
     Example:
+        >>> import math
         >>> from qiskit_astar.graph import build_graph
         >>> from qiskit_astar.heuristics import EuclideanHeuristic
         >>> from qiskit_astar.scenarios import generate_scenario
@@ -172,82 +166,95 @@ def astar(
 
     """
     t0 = time.perf_counter()
-    n = graph.num_nodes
-    indptr, indices, data = graph.adjacency_lists
-    start, goal = graph.start, graph.goal
     mode = Schedule.parse(heuristic.default_schedule if schedule is None else schedule, "schedule")
     budget = check_int(batch_rows, "batch_rows", low=1)
-    eager, frontier = mode is Schedule.EAGER, mode is Schedule.FRONTIER
-    memo = _Memo(heuristic, n, eager=eager)
-    inf = math.inf
-    g = [inf] * n
-    parent = [-1] * n
-    closed = bytearray(n)
-    if eager:
-        memo.fill_all(graph.reachable)
-    elif frontier:
-        dgoal = graph.distances_to_goal().tolist()
-        look = _Lookahead(indptr, indices, data, dgoal, budget)
-        memo.fill(look.batch([start], [(0.0, 0, start, 0.0)], memo.values, closed, g, memo.ratio), dgoal)
-    else:
-        memo.fill([start])
+    indptr, indices, data = graph.csr
+    n, start, goal = graph.num_nodes, graph.start, graph.goal
+    memo = _Memo(heuristic, n)
     h = memo.values
+    g = np.full(n, np.inf)
+    parent = np.full(n, -1, dtype=np.int64)
+    closed = np.zeros(n, dtype=np.uint8)
+    look = _Lookahead(graph, budget, closed, g) if mode is Schedule.FRONTIER else None
+    if mode is Schedule.EAGER:
+        memo.fill(graph.reachable)
+    elif look is not None:
+        memo.fill(look.batch(np.array([start]), memo, _Heap.of_start(start)), look.dgoal)
+    else:
+        memo.fill(np.array([start]))
     g[start] = 0.0
-    heap: list[tuple[float, int, int, float]] = [(h[start], 0, start, 0.0)]  # type: ignore[list-item]
-    counter = 1
-    expansions = reopenings = 0
-    found = False
-    push, pop = heapq.heappush, heapq.heappop
-    while heap:
-        _, _, u, gu = pop(heap)
-        if closed[u] or gu > g[u]:
-            continue
-        if u == goal:
-            found = True
+    heap = _Heap(min(len(indices) + 1, 1 << 16))
+    heap.f[0], heap.c[0], heap.n[0], heap.g[0], heap.size = h[start], 0, start, 0.0, 1
+    istate = np.array([heap.size, 1, 0, 0, -1], dtype=np.int64)
+    fstate = np.zeros(1)
+    missing = np.empty(int(np.diff(indptr).max(initial=0)), dtype=np.int64)
+    check = mode is not Schedule.EAGER
+    while True:
+        status, m = _search_loop(
+            indptr, indices, data, h, g, parent, closed, heap.f, heap.c, heap.n, heap.g,
+            istate, fstate, goal, check, missing, _REOPEN_TOL,
+        )  # fmt: skip
+        heap.size = int(istate[SIZE])
+        if status == NEED_VALUES:
+            todo = missing[:m].copy()
+            memo.fill(todo) if look is None else memo.fill(look.batch(todo, memo, heap), look.dgoal)
+        elif status == HEAP_FULL:
+            heap.grow(int(istate[COUNTER]), len(missing))
+        else:
             break
-        closed[u] = 1
-        expansions += 1
-        lo, hi = indptr[u], indptr[u + 1]
-        nbrs = indices[lo:hi]
-        if not eager:
-            todo = [v for v in nbrs if h[v] is None]
-            if todo:
-                if frontier:
-                    memo.fill(look.batch(todo, heap, h, closed, g, memo.ratio), dgoal)
-                else:
-                    memo.fill(todo)
-        for v, w in zip(nbrs, data[lo:hi]):  # noqa: B905 - equal CSR slices; hot loop
-            ng = gu + w
-            if ng < g[v]:
-                if closed[v]:
-                    if ng > g[v] - _REOPEN_TOL * (1.0 + ng):
-                        continue  # a rounding-level "improvement" is no reason to re-expand
-                    closed[v] = 0
-                    reopenings += 1
-                g[v] = ng
-                parent[v] = u
-                push(heap, (ng + h[v], counter, v, ng))  # type: ignore[operator]
-                counter += 1
     elapsed = time.perf_counter() - t0
-    if not found:
+    expansions = int(istate[EXPANSIONS])
+    if status != FOUND:
         raise NoPathError(
             f"no path from start {graph.env.start} to goal {graph.env.goal} in the "
             f"{graph.kind.value} graph ({expansions} nodes expanded)."
         )
     path = [goal]
     while path[-1] != start:
-        path.append(parent[path[-1]])
+        path.append(int(parent[path[-1]]))
     path.reverse()
     stats = SearchStats(
         expansions=expansions,
-        generated=counter,
-        reopenings=reopenings,
+        generated=int(istate[COUNTER]),
+        reopenings=int(istate[REOPENINGS]),
         heuristic_evaluations=memo.evaluations,
         heuristic_batches=memo.batches,
         heuristic_seconds=memo.seconds,
         search_seconds=elapsed - memo.seconds,
     )
-    return SearchResult(path=tuple(path), cost=g[goal], stats=stats)
+    return SearchResult(path=tuple(path), cost=float(g[goal]), stats=stats)
+
+
+class _Heap:
+    """The open list: a binary heap of keys ``(f, c)`` (``c`` the insertion counter), and each
+    entry's node ``n[c]`` and path cost ``g[c]``, indexed by its counter.
+    """
+
+    def __init__(self, capacity: int) -> None:
+        self.f = np.empty(capacity)
+        self.c = np.empty(capacity, dtype=np.int64)
+        self.n = np.empty(capacity, dtype=np.int32)
+        self.g = np.empty(capacity)
+        self.size = 0
+
+    @classmethod
+    def of_start(cls, start: int) -> _Heap:
+        """The one-entry open list the first frontier batch looks ahead from (f = 0)."""
+        heap = cls(1)
+        heap.f[0], heap.c[0], heap.n[0], heap.g[0], heap.size = 0.0, 0, start, 0.0, 1
+        return heap
+
+    def grow(self, counter: int, room: int) -> None:
+        """Double the keys (``size`` used) or the entries (``counter`` used), whichever lacks
+        ``room`` free places (one expansion's pushes).
+        """
+        for names, used in ((("f", "c"), self.size), (("n", "g"), counter)):
+            for name in names:
+                old = getattr(self, name)
+                if used + room > len(old):
+                    new = np.empty(max(2 * len(old), used + room), dtype=old.dtype)
+                    new[: len(old)] = old
+                    setattr(self, name, new)
 
 
 class _Lookahead:
@@ -259,57 +266,21 @@ class _Lookahead:
     the true values it would name exactly the next nodes lazy A* evaluates.
     """
 
-    def __init__(
-        self, indptr: list[int], indices: list[int], weights: list[float], dgoal: list[float], budget: int
-    ) -> None:
-        self.indptr, self.indices, self.weights, self.dgoal, self.budget = (
-            indptr,
-            indices,
-            weights,
-            dgoal,
-            budget,
-        )
+    def __init__(self, graph: Graph, budget: int, closed: np.ndarray, g: np.ndarray) -> None:  # noqa: D107
+        n = graph.num_nodes
+        self.graph, self.budget, self.closed, self.g = graph, budget, closed, g
+        self.dgoal = graph.distances_to_goal()
+        self.seen = np.zeros(n, dtype=np.int64)  # scratch, current where equal to the call's stamp
+        self.mark = np.zeros(n, dtype=np.int64)
+        self.best = np.zeros(n)
+        self.stamp = 0
 
-    def batch(
-        self,
-        missing: list[int],
-        heap: list[tuple[float, int, int, float]],
-        h: list[float | None],
-        closed: bytearray,
-        g: list[float],
-        ratio: float,
-    ) -> list[int]:
+    def batch(self, missing: np.ndarray, memo: _Memo, heap: _Heap) -> np.ndarray:
         """``missing`` first, then what the lookahead reaches, at most ``budget`` nodes in all."""
-        batch = dict.fromkeys(missing)
-        if len(batch) >= self.budget:
-            return list(batch)
-        indptr, indices, weights, dgoal = self.indptr, self.indices, self.weights, self.dgoal
-        best: dict[int, float] = {}
-        local = []
-        for f, _, v, gv in heapq.nsmallest(self.budget, heap):
-            if not closed[v] and gv <= g[v] and gv < best.get(v, math.inf):
-                best[v] = gv
-                hv = h[v]
-                scale = hv / dgoal[v] if hv is not None and dgoal[v] > 0 else ratio
-                local.append((f, v, gv, scale))
-        heapq.heapify(local)
-        while local:
-            _, u, gu, scale = heapq.heappop(local)
-            if gu > best.get(u, math.inf):
-                continue
-            for k in range(indptr[u], indptr[u + 1]):
-                w, gw = indices[k], gu + weights[k]
-                if closed[w] or gw >= best.get(w, math.inf) or gw >= g[w]:
-                    continue
-                hw = h[w]
-                if hw is None:
-                    if w not in batch:
-                        batch[w] = None
-                        if len(batch) >= self.budget:
-                            return list(batch)
-                    hw, sw = scale * dgoal[w], scale  # the parent's h / d, carried forward
-                else:
-                    sw = hw / dgoal[w] if dgoal[w] > 0 else scale
-                best[w] = gw
-                heapq.heappush(local, (gw + hw, w, gw, sw))
-        return list(batch)
+        self.stamp += 1
+        indptr, indices, data = self.graph.csr
+        return _lookahead_loop(
+            indptr, indices, data, self.dgoal, memo.values, self.closed, self.g,
+            heap.f, heap.c, heap.n, heap.g, heap.size, missing, self.budget, memo.ratio,
+            self.stamp, self.seen, self.best, self.mark,
+        )  # fmt: skip

@@ -6,6 +6,7 @@ import networkx as nx
 import numpy as np
 import pytest
 import shapely
+from _reference_search import reference_astar
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 from shapely.geometry import box
@@ -81,14 +82,95 @@ def test_admissible_astar_equals_networkx_dijkstra(env, kind, schedule):
         assert not (env.obstacles and shapely.intersects(segs, env.union).any())
 
 
+class _Recording:
+    """A heuristic from a fixed table of values, recording every batch it is asked for."""
+
+    name = "recording"
+    default_schedule = "lazy"
+
+    def __init__(self, values):
+        self.values, self.batches = np.asarray(values, dtype=float), []
+
+    def evaluate(self, nodes):
+        self.batches.append([int(v) for v in nodes])
+        return self.values[np.asarray(nodes, dtype=np.intp)]
+
+    def stats(self):
+        return HeuristicStats()
+
+
 def test_lazy_batches_are_the_new_neighbours():
     g = build_graph(generate_scenario("20-30", seed=0))
-    r = astar(g, EuclideanHeuristic(g), schedule="lazy")
-    # one batch for the start, then at most one per expansion; every node evaluated once
-    assert r.stats.heuristic_batches <= r.stats.expansions + 1
-    assert r.stats.heuristic_evaluations <= g.num_nodes
+    h = _Recording(g.distances_to_goal())
+    r = astar(g, h, schedule="lazy")
+    # the start alone, then per expansion that meets unevaluated nodes exactly those neighbours
+    assert h.batches[0] == [g.start]
+    seen = {g.start}
+    for batch in h.batches[1:]:
+        # the unevaluated neighbours, in adjacency order, of some node whose neighbour was seen
+        unseen = {u: [v for v in g.neighbors(u).tolist() if v not in seen] for u in seen}
+        assert batch in unseen.values(), batch
+        seen |= set(batch)
+    assert len(h.batches) == r.stats.heuristic_batches
+    assert sum(map(len, h.batches)) == r.stats.heuristic_evaluations
     e = astar(g, EuclideanHeuristic(g), schedule="eager")
     assert e.stats.heuristic_batches == 1 and e.cost == pytest.approx(r.cost)
+
+
+def _table(g, kind, seed):
+    """Heuristic values that exercise ties, re-openings and inadmissible guidance."""
+    rng = np.random.default_rng(seed)
+    d = g.distances_to_goal()
+    if kind == "ties":
+        return np.floor(d)  # many equal f values: the insertion order decides
+    if kind == "inconsistent":
+        return np.where(rng.random(g.num_nodes) < 0.5, g.shortest_lengths(g.goal), 0.0)
+    return d * rng.uniform(0.5, 3.0, g.num_nodes)  # inadmissible, as QAOA-A*'s and CQRW-A*'s
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(
+    env=scenes(),
+    kind=st.sampled_from(["knn", "grid8"]),
+    schedule=st.sampled_from(["lazy", "eager", "frontier"]),
+    values=st.sampled_from(["ties", "inconsistent", "inadmissible"]),
+    rows=st.integers(1, 40),
+    seed=st.integers(0, 10_000),
+)
+def test_compiled_engine_equals_the_python_reference(env, kind, schedule, values, rows, seed):
+    """Same batches (in order, with the same nodes), path, cost and statistics as the
+    pure-Python engine the compiled one replaced."""
+    assume(env is not None)
+    g = build_graph(env, GraphConfig(kind=kind))
+    table = _table(g, values, seed)
+    ours, ref = _Recording(table), _Recording(table)
+    try:
+        expected = reference_astar(g, ref, schedule=schedule, batch_rows=rows)
+    except NoPathError:
+        with pytest.raises(NoPathError, match="no path from start"):
+            astar(g, ours, schedule=schedule, batch_rows=rows)
+        assert ours.batches == ref.batches
+        return
+    got = astar(g, ours, schedule=schedule, batch_rows=rows)
+    assert ours.batches == ref.batches
+    assert got.path == expected.path and got.cost == expected.cost
+    for field in ("expansions", "generated", "reopenings", "heuristic_evaluations", "heuristic_batches"):
+        assert getattr(got.stats, field) == getattr(expected.stats, field), field
+
+
+@pytest.mark.parametrize("schedule", ["eager", "lazy", "frontier"])
+def test_compiled_engine_equals_the_reference_on_a_maze(movingai, schedule):
+    """A large heap (it grows several times) and long searches, against the reference."""
+    from qiskit_astar import load_movingai_map
+
+    env = load_movingai_map(movingai / "arena.map", start=(3, 3), goal=(45, 40))
+    g = build_graph(env, GraphConfig(kind="grid8"))
+    table = _table(g, "inadmissible", 7)
+    ours, ref = _Recording(table), _Recording(table)
+    got = astar(g, ours, schedule=schedule, batch_rows=48)
+    expected = reference_astar(g, ref, schedule=schedule, batch_rows=48)
+    assert ours.batches == ref.batches and got.path == expected.path
+    assert got.stats.expansions == expected.stats.expansions > 100
 
 
 class _Counting:
