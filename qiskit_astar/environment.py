@@ -20,9 +20,13 @@ import shapely
 import shapely.affinity
 from shapely.geometry import MultiPolygon, Point, Polygon, box, mapping
 
+from ._geometry_core import rectangle_distances
 from .exceptions import EnvironmentError_
 
 __all__ = ["Environment", "Obstacle", "as_point"]
+
+_GEOMETRY_CACHES = ("union", "tree", "_rectangles", "_obstacles_json", "density")
+"""Cached properties that depend on the bounds, obstacles and origin only."""
 
 _FEW_PARTS = 64  # above this many union parts, near_xy queries the STR-tree instead of buffering
 
@@ -90,27 +94,13 @@ class Environment:
                 f"{ymax - ymin}), got {self.bounds!r}."
             )
         object.__setattr__(self, "bounds", (xmin, ymin, xmax, ymax))
-        try:
-            obstacles = tuple(self.obstacles)
-        except TypeError:
-            raise TypeError(
-                "Environment.obstacles must be a sequence of shapely Polygons, got "
-                f"{type(self.obstacles).__name__}."
-            ) from None
-        for i, ob in enumerate(obstacles):
-            if not isinstance(ob, Polygon | MultiPolygon):
-                raise EnvironmentError_(
-                    f"obstacle {i} must be a shapely Polygon or MultiPolygon, got {type(ob).__name__}."
-                )
-            if ob.is_empty:
-                raise EnvironmentError_(f"obstacle {i} is empty.")
-            if not ob.is_valid:
-                raise EnvironmentError_(
-                    f"obstacle {i} is not a valid polygon: {shapely.is_valid_reason(ob)}."
-                )
-        object.__setattr__(self, "obstacles", obstacles)
+        object.__setattr__(self, "obstacles", _checked_obstacles(self.obstacles))
         if self.origin is not None:
             object.__setattr__(self, "origin", as_point(self.origin, "Environment.origin"))
+        self._check_endpoints()
+
+    def _check_endpoints(self) -> None:
+        xmin, ymin, xmax, ymax = self.bounds
         for what in ("start", "goal"):
             p = as_point(getattr(self, what), f"Environment.{what}")
             object.__setattr__(self, what, p)
@@ -173,7 +163,7 @@ class Environment:
             hit[self.tree.query(geometries, predicate="intersects")[0]] = True
         return hit
 
-    @property
+    @cached_property
     def density(self) -> float:
         """Fraction of the domain's area covered by the union of the obstacles."""
         if not self.obstacles:
@@ -192,17 +182,16 @@ class Environment:
     def obstacle_distances(self, points: np.ndarray) -> np.ndarray:
         """Distances ``d(p, O_i)`` of each point to each obstacle, shape ``(len(points), m)``.
 
-        Axis-aligned rectangles (every obstacle of a Moving AI map) are measured in numpy, the
-        other polygons by shapely; both are exact.
+        Axis-aligned rectangles (every obstacle of a Moving AI map) are measured by a compiled
+        loop, the other polygons by shapely; both are exact.
         """
-        xy = np.asarray(points, dtype=float).reshape(-1, 2)
-        out = np.empty((len(xy), len(self.obstacles)))
+        xy = np.ascontiguousarray(np.asarray(points, dtype=float).reshape(-1, 2))
         rect, boxes = self._rectangles
+        if rect.all():
+            return rectangle_distances(xy, boxes)
+        out = np.empty((len(xy), len(self.obstacles)))
         if rect.any():
-            x, y = xy[:, :1], xy[:, 1:]
-            dx = np.maximum(np.maximum(boxes[:, 0] - x, x - boxes[:, 2]), 0.0)
-            dy = np.maximum(np.maximum(boxes[:, 1] - y, y - boxes[:, 3]), 0.0)
-            out[:, rect] = np.hypot(dx, dy)
+            out[:, rect] = rectangle_distances(xy, boxes)
         if not rect.all():
             obs = np.asarray(self.obstacles, dtype=object)[~rect]
             out[:, ~rect] = shapely.distance(shapely.points(xy)[:, None], obs[None, :])
@@ -239,16 +228,20 @@ class Environment:
     def fingerprint(self) -> str:
         """A SHA-256 of the geometry, start, goal and lattice origin (label excluded): equal
         problems, equal prints. Cache keys use it.
+
+        The text hashed is ``json.dumps`` of ``{"bounds", "goal", "obstacles", "origin",
+        "start"}`` with sorted keys and no spaces; the obstacles' part is serialised once per
+        geometry (environments made by :meth:`replace` share it).
         """
-        data = {
-            "bounds": self.bounds,
-            "obstacles": [mapping(ob) for ob in self.obstacles],
-            "start": self.start,
-            "goal": self.goal,
-            "origin": self.origin,
-        }
-        text = json.dumps(data, sort_keys=True, separators=(",", ":"))
+        part = {"bounds": self.bounds, "goal": self.goal, "origin": self.origin, "start": self.start}
+        pieces = {k: json.dumps(v, sort_keys=True, separators=(",", ":")) for k, v in part.items()}
+        pieces["obstacles"] = self._obstacles_json
+        text = "{" + ",".join(f'"{k}":{pieces[k]}' for k in sorted(pieces)) + "}"
         return hashlib.sha256(text.encode()).hexdigest()
+
+    @cached_property
+    def _obstacles_json(self) -> str:
+        return json.dumps([mapping(ob) for ob in self.obstacles], sort_keys=True, separators=(",", ":"))
 
     def replace(self, **changes: Any) -> Environment:
         """A copy with some fields changed (validated again)."""
@@ -261,4 +254,36 @@ class Environment:
             "name": self.name,
         }
         fields.update(changes)
-        return Environment(**fields)
+        same = all(fields[k] is getattr(self, k) for k in ("bounds", "obstacles", "origin"))
+        if not same:
+            return Environment(**fields)
+        # The same geometry (a .scen file's problems on one map): the obstacles are not checked
+        # again, and what was computed of them is shared.
+        new = object.__new__(Environment)
+        for name, value in fields.items():
+            object.__setattr__(new, name, value)
+        for cached in _GEOMETRY_CACHES:
+            if cached in self.__dict__:
+                new.__dict__[cached] = self.__dict__[cached]
+        new._check_endpoints()
+        return new
+
+
+def _checked_obstacles(given: Any) -> tuple[Obstacle, ...]:
+    """The obstacles as a tuple, each a valid non-empty Polygon or MultiPolygon."""
+    try:
+        obstacles = tuple(given)
+    except TypeError:
+        raise TypeError(
+            f"Environment.obstacles must be a sequence of shapely Polygons, got {type(given).__name__}."
+        ) from None
+    for i, ob in enumerate(obstacles):
+        if not isinstance(ob, Polygon | MultiPolygon):
+            raise EnvironmentError_(
+                f"obstacle {i} must be a shapely Polygon or MultiPolygon, got {type(ob).__name__}."
+            )
+        if ob.is_empty:
+            raise EnvironmentError_(f"obstacle {i} is empty.")
+        if not ob.is_valid:
+            raise EnvironmentError_(f"obstacle {i} is not a valid polygon: {shapely.is_valid_reason(ob)}.")
+    return obstacles

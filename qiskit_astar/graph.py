@@ -34,6 +34,9 @@ __all__ = ["Graph", "GraphConfig", "GraphKind", "build_graph", "check_influence_
 
 _EPS = 1e-9
 
+_SHARED_CACHES = ("weights", "adjacency", "csr", "_influence_memo", "_components", "_point_tree")
+"""What :meth:`Graph.with_endpoints` shares: it depends on the vertices and edges only."""
+
 
 class GraphKind(Choice):
     """The graph constructions: knn, grid8, vertices."""
@@ -127,17 +130,30 @@ class Graph:
         return m.tocsr()
 
     @cached_property
-    def adjacency_lists(self) -> tuple[list[int], list[int], list[float]]:
-        """The CSR arrays ``(indptr, indices, data)`` as Python lists, for the A* inner loop."""
+    def csr(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The adjacency's CSR arrays ``(indptr, indices, data)`` as int64, int64, float64: the
+        compiled A* loop's input (one type, so it is compiled once).
+        """
         a = self.adjacency
-        return a.indptr.tolist(), a.indices.tolist(), a.data.tolist()
+        return (
+            a.indptr.astype(np.int64),
+            a.indices.astype(np.int32),
+            np.ascontiguousarray(a.data, dtype=np.float64),
+        )
+
+    @cached_property
+    def _components(self) -> np.ndarray:
+        """Connected-component label of each vertex (shared by graphs of other endpoints)."""
+        return csgraph.connected_components(self.adjacency, directed=False)[1]
 
     @cached_property
     def reachable(self) -> np.ndarray:
-        """Indices of the vertices reachable from the start (breadth-first order)."""
-        return csgraph.breadth_first_order(
-            self.adjacency, self.start, directed=False, return_predecessors=False
-        )
+        """Indices of the vertices reachable from the start, in increasing order."""
+        return np.flatnonzero(self._components == self._components[self.start])
+
+    @cached_property
+    def _point_tree(self) -> cKDTree:
+        return cKDTree(self.points)
 
     def with_endpoints(self, start: Sequence[float], goal: Sequence[float]) -> Graph:
         """The same graph searched between other vertices (e.g. the problems of a .scen file).
@@ -149,10 +165,11 @@ class Graph:
         env = self.env.replace(start=tuple(start), goal=tuple(goal))
         ends = []
         for name in ("start", "goal"):
-            node = _locate(self.points, getattr(env, name))
-            if node < 0:
-                raise GraphError(f"{name} {getattr(env, name)} is not a vertex of this graph.")
-            ends.append(node)
+            p = getattr(env, name)
+            dist, node = self._point_tree.query(p, distance_upper_bound=_EPS * 2)
+            if not (dist < math.inf and np.all(np.abs(self.points[node] - p) <= _EPS)):
+                raise GraphError(f"{name} {p} is not a vertex of this graph.")
+            ends.append(int(node))
         new = Graph(
             env=env,
             config=self.config,
@@ -161,7 +178,7 @@ class Graph:
             start=ends[0],
             goal=ends[1],
         )
-        for cached in ("weights", "adjacency", "adjacency_lists", "_influence_memo"):  # same vertices
+        for cached in _SHARED_CACHES:  # the same vertices and edges
             if cached in self.__dict__:
                 new.__dict__[cached] = self.__dict__[cached]
         return new
@@ -230,18 +247,18 @@ class Graph:
 
     def connected(self) -> bool:
         """Whether the goal is reachable from the start."""
-        return bool(np.any(self.reachable == self.goal))
+        return bool(self._components[self.goal] == self._components[self.start])
 
     def path_length(self, path: Sequence[int]) -> float:
         """Sum of edge weights along ``path``; raises if two consecutive nodes are not joined."""
-        total = 0.0
-        a = self.adjacency
-        for u, v in zip(path[:-1], path[1:], strict=True):
-            w = a[u, v]
-            if w == 0:
-                raise GraphError(f"nodes {u} and {v} are not adjacent.")
-            total += float(w)
-        return total
+        nodes = np.asarray(path, dtype=np.intp)
+        if len(nodes) < 2:
+            return 0.0
+        w = np.asarray(self.adjacency[nodes[:-1], nodes[1:]]).ravel()
+        if (w == 0).any():
+            i = int(np.flatnonzero(w == 0)[0])
+            raise GraphError(f"nodes {nodes[i]} and {nodes[i + 1]} are not adjacent.")
+        return float(sum(w.tolist()))  # in path order, as the search sums its costs
 
     def to_networkx(self) -> nx.Graph:
         """A networkx view: nodes are indices with a ``pos`` attribute, edges carry ``weight``."""

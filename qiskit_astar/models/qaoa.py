@@ -160,17 +160,27 @@ class QAOAModel:
         """``(N, slots)`` neighbour costs of eq 16, min-max scaled to [0, 1] per node; 1 for empty slots."""
         g = self.graph
         w1, w2, w3 = self.config.weights
+        nodes = np.asarray(nodes, dtype=np.intp)
         out = np.ones((len(nodes), self.slots))
         indptr, indices = g.adjacency.indptr, g.adjacency.indices
-        dgoal = g.distances_to_goal()
-        for r, c in enumerate(nodes):
-            nb = indices[indptr[c] : indptr[c + 1]]
-            if len(nb) == 0:
-                continue
-            step = np.hypot(*(g.points[nb] - g.points[c]).T)
-            cost = w1 * dgoal[nb] + w2 * g.influence_of(nb) + w3 * step
-            span = cost.max() - cost.min()
-            out[r, : len(nb)] = (cost - cost.min()) / span if span > 0 else 0.0
+        counts = indptr[nodes + 1] - indptr[nodes]
+        if not counts.sum():
+            return out
+        # every node's neighbours in one flat array: owner row, slot, neighbour
+        owner = np.repeat(np.arange(len(nodes)), counts)
+        first = np.cumsum(counts) - counts
+        slot = np.arange(len(owner)) - first[owner]
+        nb = indices[indptr[nodes][owner] + slot]
+        d = g.points[nb] - g.points[nodes[owner]]
+        cost = w1 * g.distances_to_goal(nb) + w2 * g.influence_of(nb) + w3 * np.hypot(d[:, 0], d[:, 1])
+        has = counts > 0
+        lo = np.full(len(nodes), np.inf)
+        hi = np.full(len(nodes), -np.inf)
+        lo[has] = np.minimum.reduceat(cost, first[has])
+        hi[has] = np.maximum.reduceat(cost, first[has])
+        span = (hi - lo)[owner]
+        with np.errstate(invalid="ignore", divide="ignore"):
+            out[owner, slot] = np.where(span > 0, (cost - lo[owner]) / span, 0.0)
         return out
 
     def cost_diagonals(self, nodes: np.ndarray) -> np.ndarray:
