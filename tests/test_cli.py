@@ -193,11 +193,14 @@ def test_scen_maze_sample(capsys, movingai):
 
 
 @pytest.mark.slow
-def test_scen_maze_500(capsys, movingai):
+def test_scen_maze_whole_file(capsys, movingai, tmp_path):
+    """All 8,010 problems of maze512-32-9 in two processes, each row written as it completes."""
     maze = movingai / "maze512-32-9.map"
-    code, out, _ = run(capsys, "scen", str(maze), f"{maze}.scen", "--limit", "500", "--json")
+    rows = tmp_path / "rows.jsonl"
+    code, out, _ = run(capsys, "scen", str(maze), f"{maze}.scen", "--jobs", "2", "--out", str(rows), "--json")
     d = json.loads(out)
-    assert code == 0 and d["matched"] == d["problems"] == 500
+    assert code == 0 and d["matched"] == d["problems"] == 8010 and d["unsolved"] == []
+    assert len(rows.read_text().splitlines()) == 8011  # the header and a row per problem
 
 
 def test_plan_qaoa_json_and_cache(capsys, tmp_path):

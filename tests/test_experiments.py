@@ -9,9 +9,16 @@ import shapely
 
 from qiskit_astar import SCENARIOS, experiments
 from qiskit_astar.cli import main
-from qiskit_astar.experiments import ReproductionSettings, SummaryRow, reproduce, summarize, write_outputs
+from qiskit_astar.experiments import (
+    ReproductionSettings,
+    SummaryRow,
+    check_scen,
+    reproduce,
+    summarize,
+    write_outputs,
+)
 from qiskit_astar.experiments import reproduction as reproduction_module
-from qiskit_astar.io import environment_from_geojson
+from qiskit_astar.io import environment_from_geojson, load_movingai_scen
 
 SETTINGS = ReproductionSettings(scenarios=("20-17", "20-35"), seeds=(0, 1), backend="exact")
 
@@ -263,3 +270,41 @@ def test_preset_and_schedule_reach_every_cell():
         generate_scenario("20-17"), planner="cqrw", backend="exact", preset="hardware", schedule="lazy"
     )
     assert (r.path, r.heuristic_batches) == ([list(p) for p in direct.path], direct.heuristic_batches)
+
+
+def _rows(path):
+    lines = path.read_text().splitlines()
+    return json.loads(lines[0])["produced_by"], [json.loads(x) for x in lines[1:]]
+
+
+def test_scen_rows_jobs_and_resume(movingai, tmp_path):
+    """Two processes give the rows one process gives; an interrupted file is resumed, and rows
+    that do not parse or belong to another problem are planned again."""
+    arena = movingai / "arena.map"
+    one = check_scen(arena, f"{arena}.scen", out=tmp_path / "one.jsonl")
+    two = check_scen(arena, f"{arena}.scen", out=tmp_path / "two.jsonl", jobs=2)
+    header, rows1 = _rows(tmp_path / "one.jsonl")
+    _, rows2 = _rows(tmp_path / "two.jsonl")
+    assert one.matched == two.matched == 160 and len(rows1) == 160
+    key = ("line", "length", "expansions", "published")
+    assert sorted(tuple(r[k] for k in key) for r in rows1) == sorted(tuple(r[k] for k in key) for r in rows2)
+    assert header["planner"] == "octile" and header["graph"] == "grid8" and len(header["map_sha256"]) == 64
+    # the rows agree with the published optima of the .scen file
+    published = {p.line: p.optimal_length for p in load_movingai_scen(f"{arena}.scen")}
+    assert all(abs(r["length"] - published[r["line"]]) < 1e-3 for r in rows1)
+    # interrupt: keep 100 rows, cut the last one in half, corrupt another's goal
+    lines = (tmp_path / "one.jsonl").read_text().splitlines()
+    bad = json.loads(lines[5])
+    bad["goal"] = [0.0, 0.0]
+    kept = [lines[0], *lines[1:5], json.dumps(bad), *lines[6:100], lines[100][:30]]
+    (tmp_path / "one.jsonl").write_text("\n".join(kept))
+    seen = []
+    again = check_scen(arena, f"{arena}.scen", out=tmp_path / "one.jsonl", resume=True, report=seen.append)
+    assert again.reused == 98 and again.matched == 160
+    assert seen == ["resume: planning again 2 stored row(s) that do not parse or disagree with their problem"]
+    _, rows3 = _rows(tmp_path / "one.jsonl")
+    assert sorted(r["line"] for r in rows3) == sorted(r["line"] for r in rows1)
+    with pytest.raises(ValueError, match="holds an earlier run's rows; pass resume=True"):
+        check_scen(arena, f"{arena}.scen", out=tmp_path / "one.jsonl")
+    with pytest.raises(ValueError, match=r"rows of another run \(its planner differ"):
+        check_scen(arena, f"{arena}.scen", out=tmp_path / "one.jsonl", resume=True, planner="euclidean")

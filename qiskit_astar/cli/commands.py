@@ -235,6 +235,12 @@ def _cmd_scen(args: argparse.Namespace) -> int:
         backend=_backend_config(args),
         schedule=args.schedule,
         cache_dir=args.cache_dir,
+        jobs=args.jobs,
+        out=args.out,
+        resume=args.resume,
+        overwrite=args.overwrite,
+        progress=sys.stderr.isatty(),
+        report=lambda line: print(line, file=sys.stderr),
     )
     if args.json:
         print(_dumps(report.to_dict(), indent=1))

@@ -259,5 +259,11 @@ def build_parser() -> argparse.ArgumentParser:
     sc.add_argument("--planner", help="plan each problem with this planner (default: octile A*, admissible)")
     _add_schedule_options(sc)
     _add_backend_options(sc, default="exact", ibm=False)
+    sc.add_argument("--jobs", type=_int(1, 256), default=1, help="parallel processes (default 1)")
+    sc.add_argument(
+        "--out", metavar="FILE.jsonl", help="append each problem's row to this file as it completes"
+    )
+    sc.add_argument("--resume", action="store_true", help="reuse the rows in --out that match this run")
+    sc.add_argument("--overwrite", action="store_true", help="replace an earlier run's rows in --out")
     sc.add_argument("--json", action="store_true")
     return p

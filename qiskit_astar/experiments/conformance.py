@@ -1,22 +1,113 @@
-"""The Moving AI conformance check: our optimal lengths against the published ones."""
+"""The Moving AI conformance check: our optimal lengths against the published ones.
+
+:func:`check_scen` builds the map's graph once and searches it between each problem's cells,
+in this process or in ``jobs`` worker processes (each builds the graph once). With ``out`` it
+writes each problem's row to a JSON-lines file as the problem completes: the first line says
+what produced the rows (map and ``.scen`` contents, graph, planner, backend, schedule, package
+version), and ``resume`` reuses the rows of a file whose first line matches this run, so an
+interrupted run of a whole benchmark continues where it stopped.
+"""
 
 from __future__ import annotations
 
+import hashlib
+import json
+import math
+import os
+import sys
 import time
-from dataclasses import asdict, dataclass
+from collections.abc import Callable, Iterable, Iterator
+from concurrent.futures import as_completed
+from dataclasses import asdict, dataclass, fields
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
-from .._validate import check_int
-from ..backends import BackendConfig
+from .._io import atomic_write_text
+from .._validate import check_flag, check_int
+from .._version import __version__
+from ..backends import BackendConfig, backend_record
 from ..exceptions import EnvironmentError_, GraphError, NoPathError
-from ..graph import GraphConfig, GraphKind, build_graph
-from ..io.movingai import load_movingai_map, load_movingai_scen
+from ..graph import Graph, GraphConfig, GraphKind, build_graph
+from ..io.movingai import ScenarioProblem, load_movingai_map, load_movingai_scen
 from ..planner import get_planner, plan
 from ..result import References
+from ._pool import stop_workers, worker_pool
 
-__all__ = ["ScenReport", "check_scen"]
+__all__ = ["ScenReport", "ScenRow", "check_scen"]
+
+CHUNK = 16
+"""Problems per task handed to a worker process (one round trip each)."""
+
+
+@dataclass(frozen=True, kw_only=True)
+class ScenRow:
+    """One problem's result (a line of the ``out`` file)."""
+
+    line: int
+    """The problem's line in the ``.scen`` file."""
+    bucket: int
+    """Its difficulty bucket."""
+    start: tuple[float, float]
+    """Start cell."""
+    goal: tuple[float, float]
+    """Goal cell."""
+    published: float
+    """The published optimal length."""
+    length: float | None
+    """Our path's length; None when our graph has no path (a mismatch)."""
+    expansions: int
+    """A* expansions."""
+    heuristic_evaluations: int
+    """Nodes evaluated (a quantum planner's rows)."""
+    jobs: int
+    """Primitive jobs."""
+    seconds: float
+    """Wall time of the plan."""
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready form."""
+        return asdict(self)
+
+    @classmethod
+    def from_dict(cls, data: Any, problem: ScenarioProblem) -> ScenRow:
+        """A stored row, checked field by field and against the problem of its line.
+
+        Raises:
+            ValueError: a field is missing, of the wrong type, or disagrees with ``problem``.
+
+        """
+        names = {f.name for f in fields(cls)}
+        if not isinstance(data, dict) or set(data) != names:
+            raise ValueError("not a row of this format")
+        ints = ("line", "bucket", "expansions", "heuristic_evaluations", "jobs")
+        if any(isinstance(data[k], bool) or not isinstance(data[k], int) or data[k] < 0 for k in ints):
+            raise ValueError("a count is not a non-negative integer")
+        if not all(_number(data[k]) for k in ("published", "seconds")) or not (
+            data["length"] is None or _number(data["length"])
+        ):
+            raise ValueError("a length or time is not a finite number")
+        row = cls(**{**data, "start": _point(data["start"]), "goal": _point(data["goal"])})
+        if (row.line, row.bucket, row.start, row.goal, row.published) != (
+            problem.line,
+            problem.bucket,
+            problem.start,
+            problem.goal,
+            problem.optimal_length,
+        ):
+            raise ValueError("its problem differs from the .scen file's")
+        return row
+
+
+def _number(x: Any) -> bool:
+    return isinstance(x, int | float) and not isinstance(x, bool) and math.isfinite(x)
+
+
+def _point(p: Any) -> tuple[float, float]:
+    if not (isinstance(p, list) and len(p) == 2 and all(_number(c) for c in p)):
+        raise ValueError("a start or goal is not a point")
+    return (float(p[0]), float(p[1]))
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -48,13 +139,83 @@ class ScenReport:
     jobs: int
     """Primitive jobs over all problems."""
     seconds: float
-    """Wall time, graph build included."""
+    """Wall time of this call, graph build included."""
     unsolved: tuple[int, ...] = ()
     """Lines of the problems our graph finds no path for (published as solvable: mismatches)."""
+    reused: int = 0
+    """Problems whose rows were read back from ``out`` (``resume``) rather than planned."""
 
     def to_dict(self) -> dict[str, object]:
         """JSON-ready form (the ``scen --json`` object)."""
         return asdict(self)
+
+
+@dataclass(frozen=True)
+class _Task:
+    """What a worker needs to plan problems on its own copy of the graph."""
+
+    map_path: str
+    kind: str
+    planner: str
+    backend: str | BackendConfig
+    schedule: str | None
+    cache_dir: str | None
+
+
+_WORKER_GRAPH: dict[tuple[str, str], Graph] = {}
+
+
+def _base_graph(map_path: str, kind: str) -> Graph:
+    """The map's graph with everything its problems share computed once (one per process)."""
+    key = (map_path, kind)
+    if key not in _WORKER_GRAPH:
+        base = build_graph(load_movingai_map(map_path), GraphConfig(kind=GraphKind(kind)))
+        base.csr, base.reachable, base.connected()  # noqa: B018 - shared by every problem's graph
+        _WORKER_GRAPH.clear()
+        _WORKER_GRAPH[key] = base
+    return _WORKER_GRAPH[key]
+
+
+def _solve(task: _Task, problems: list[ScenarioProblem], scen_path: str) -> list[ScenRow]:
+    """Plan ``problems`` on the map's graph; a row each (length None: no path on our graph)."""
+    base = _base_graph(task.map_path, task.kind)
+    rows = []
+    for prob in problems:
+        try:
+            g = base.with_endpoints(prob.start, prob.goal)
+        except (GraphError, EnvironmentError_) as exc:
+            raise ValueError(f"{scen_path}:{prob.line}: {exc}") from None
+        published = References(optimal_length=prob.optimal_length, exact_length=None, seconds=0.0)
+        t = time.perf_counter()
+        numbers: tuple[float | None, int, int, int]
+        try:
+            r = plan(
+                g.env,
+                planner=task.planner,
+                graph=g,
+                refs=published,
+                backend=task.backend,
+                schedule=task.schedule,
+                cache_dir=task.cache_dir,
+            )
+            numbers = (r.length, r.expansions, r.heuristic_evaluations, r.jobs)
+        except NoPathError:
+            numbers = (None, 0, 0, 0)
+        rows.append(
+            ScenRow(
+                line=prob.line,
+                bucket=prob.bucket,
+                start=prob.start,
+                goal=prob.goal,
+                published=prob.optimal_length,
+                length=numbers[0],
+                expansions=numbers[1],
+                heuristic_evaluations=numbers[2],
+                jobs=numbers[3],
+                seconds=time.perf_counter() - t,
+            )
+        )
+    return rows
 
 
 def check_scen(
@@ -68,6 +229,12 @@ def check_scen(
     backend: str | BackendConfig = "exact",
     schedule: str | None = None,
     cache_dir: str | None = None,
+    jobs: int = 1,
+    out: str | Path | None = None,
+    resume: bool = False,
+    overwrite: bool = False,
+    progress: bool = False,
+    report: Callable[[str], None] | None = None,
 ) -> ScenReport:
     """Solve the problems of a ``.scen`` file with A* and compare with the published optima.
 
@@ -77,68 +244,214 @@ def check_scen(
     inadmissible heuristic need not match, so read ``mean_ratio`` and ``worst_ratio``.
     ``cache_dir`` holds the QAOA parameters (and a named backend's transpiled templates).
 
+    ``jobs > 1`` plans in that many worker processes (each builds the graph once). With
+    ``out`` (a file), each problem's row is appended and flushed as it completes; the file's
+    first line records what produced the rows. A file that holds an earlier run is refused
+    unless ``resume`` (its rows are reused where they belong to this run: same map, ``.scen``
+    file, graph, planner, backend, schedule and package version; a row that does not parse or
+    disagrees with its problem is planned again, and ``report`` receives one line saying how
+    many) or ``overwrite`` (it is replaced). ``progress`` shows a progress bar on stderr.
+
     A problem whose start or goal is no vertex of the graph is refused as ``FILE:LINE``; one our
     graph finds no path for is reported in ``unsolved`` (a mismatch), and the run goes on.
     """
     t0 = time.perf_counter()
-    kind = GraphKind.parse(graph, "--graph")
+    kind = GraphKind.parse(graph, "graph")
     if kind is GraphKind.VERTICES:
-        raise ValueError("scen compares grid paths; use --graph grid8 or knn.")
-    problems = load_movingai_scen(scen_path)
+        raise ValueError("check_scen() compares grid paths; use graph='grid8' or 'knn'.")
+    jobs = check_int(jobs, "jobs", low=1, high=256)
+    for flag, name in ((resume, "resume"), (overwrite, "overwrite"), (progress, "progress")):
+        check_flag(flag, name)
+    if resume and overwrite:
+        raise ValueError("resume=True and overwrite=True contradict each other: choose one.")
+    if (resume or overwrite) and out is None:
+        raise ValueError("resume and overwrite need out=, the file of an earlier run's rows.")
+    problems = every = load_movingai_scen(scen_path)
     if not problems:
         raise ValueError(f"{scen_path} holds no problems.")
     if limit is not None:
-        limit = check_int(limit, "--limit", low=1)
+        limit = check_int(limit, "limit", low=1)
         if limit < len(problems):
             pick = np.unique(np.linspace(0, len(problems) - 1, limit).round().astype(int))
             problems = [problems[i] for i in pick]
-    env = load_movingai_map(map_path)
-    base = build_graph(env, GraphConfig(kind=kind))
     name = planner if planner is not None else ("octile" if kind is GraphKind.GRID8 else "euclidean")
-    get_planner(name)
-    worst, matched, expansions, evaluations, jobs = 0.0, 0, 0, 0, 0
-    ratios: list[float] = []
-    unsolved: list[int] = []
-    for prob in problems:
-        where = f"{scen_path}:{prob.line}"
-        try:
-            g = base.with_endpoints(prob.start, prob.goal)
-        except (GraphError, EnvironmentError_) as exc:
-            raise ValueError(f"{where}: {exc}") from None
-        published = References(optimal_length=prob.optimal_length, exact_length=None, seconds=0.0)
-        try:
-            r = plan(
-                g.env,
-                planner=name,
-                graph=g,
-                refs=published,
-                backend=backend,
-                schedule=schedule,
-                cache_dir=cache_dir,
-            )
-        except NoPathError:
-            unsolved.append(prob.line)
-            continue
-        diff = abs(r.length - prob.optimal_length)
-        worst = max(worst, diff)
-        matched += diff <= tolerance
-        ratios.append(r.ratio)
-        expansions += r.expansions
-        evaluations += r.heuristic_evaluations
-        jobs += r.jobs
+    spec = get_planner(name)
+    task = _Task(str(map_path), kind.value, name, backend, schedule, cache_dir)
+    load_movingai_map(map_path)  # a bad map fails here, with its own message, before any worker
+    produced_by = {
+        "map_sha256": _sha256(map_path),
+        "scen_sha256": _sha256(scen_path),
+        "graph": kind.value,
+        "planner": name,
+        "config": spec.make_config("default").to_dict() if spec.quantum else None,
+        "backend": _backend_record(backend) if spec.quantum else None,
+        "schedule": schedule,
+        "version": __version__,
+    }
+    rows: dict[int, ScenRow] = {}
+    sink = _RowFile(Path(out), produced_by, every, resume, overwrite, report) if out is not None else None
+    if sink is not None:  # rows of the file's other problems (another limit) are kept, not used
+        rows.update(sink.stored)
+    reused = sum(p.line in rows for p in problems)
+    todo = [p for p in problems if p.line not in rows]
+    bar = None
+    if progress and todo:
+        from tqdm import tqdm
+
+        bar = tqdm(total=len(todo), desc="problems", unit="problem", file=sys.stderr)
+    try:
+        for batch in _run(task, todo, str(scen_path), jobs):
+            for row in batch:
+                rows[row.line] = row
+                if sink is not None:
+                    sink.append(row)
+            if bar is not None:
+                bar.update(len(batch))
+    finally:
+        if bar is not None:
+            bar.close()
+        if sink is not None:
+            sink.close()
+    return _summary(map_path, kind, name, problems, rows, tolerance, reused, time.perf_counter() - t0)
+
+
+def _run(task: _Task, todo: list[ScenarioProblem], scen_path: str, jobs: int) -> Iterator[list[ScenRow]]:
+    """Rows as they complete: here in order, or from ``jobs`` processes in chunks of :data:`CHUNK`."""
+    if jobs == 1 or len(todo) <= CHUNK:
+        for prob in todo:
+            yield _solve(task, [prob], scen_path)
+        return
+    pool = worker_pool(jobs)
+    try:
+        chunks = [todo[i : i + CHUNK] for i in range(0, len(todo), CHUNK)]
+        futures = [pool.submit(_solve, task, chunk, scen_path) for chunk in chunks]
+        for fut in as_completed(futures):
+            yield fut.result()
+    except BaseException:
+        stop_workers(pool)  # the rows written so far stay
+        raise
+    pool.shutdown(wait=True)
+
+
+def _summary(
+    map_path: str | Path,
+    kind: GraphKind,
+    name: str,
+    problems: Iterable[ScenarioProblem],
+    rows: dict[int, ScenRow],
+    tolerance: float,
+    reused: int,
+    seconds: float,
+) -> ScenReport:
+    mine = [rows[p.line] for p in problems]
+    solved = [r for r in mine if r.length is not None]
+    diffs = [abs(r.length - r.published) for r in solved]  # type: ignore[operator]
+    ratios = [r.length / r.published if r.published > 0 else 1.0 for r in solved]  # type: ignore[operator]
     return ScenReport(
         map=Path(map_path).name,
         graph=kind.value,
         planner=name,
-        problems=len(problems),
-        matched=matched,
-        worst_difference=worst,
+        problems=len(mine),
+        matched=sum(d <= tolerance for d in diffs),
+        worst_difference=max(diffs, default=0.0),
         mean_ratio=float(np.mean(ratios)) if ratios else None,
         worst_ratio=float(np.max(ratios)) if ratios else None,
         tolerance=tolerance,
-        expansions=expansions,
-        heuristic_evaluations=evaluations,
-        jobs=jobs,
-        seconds=time.perf_counter() - t0,
-        unsolved=tuple(unsolved),
+        expansions=sum(r.expansions for r in mine),
+        heuristic_evaluations=sum(r.heuristic_evaluations for r in mine),
+        jobs=sum(r.jobs for r in mine),
+        seconds=seconds,
+        unsolved=tuple(r.line for r in mine if r.length is None),
+        reused=reused,
     )
+
+
+def _backend_record(backend: str | BackendConfig) -> dict[str, Any]:
+    return backend_record(backend if isinstance(backend, BackendConfig) else BackendConfig(name=backend))
+
+
+def _sha256(path: str | Path) -> str:
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+
+
+class _RowFile:
+    """The ``out`` file: a header line (what produced the rows), then one JSON row per problem,
+    each appended and flushed as it completes. An interrupted write leaves at most a
+    partial last line, which a resumed run ignores (and plans that problem again).
+    """
+
+    def __init__(
+        self,
+        path: Path,
+        produced_by: dict[str, Any],
+        problems: list[ScenarioProblem],
+        resume: bool,
+        overwrite: bool,
+        report: Callable[[str], None] | None,
+    ) -> None:
+        self.path = path
+        self.stored: dict[int, ScenRow] = {}
+        if path.exists() and not (resume or overwrite):
+            raise ValueError(
+                f"{path} holds an earlier run's rows; pass resume=True to continue it, overwrite=True "
+                "to replace it, or choose another file."
+            )
+        if path.exists() and resume:
+            self.stored = self._read(produced_by, problems, report)
+        header = json.dumps({"produced_by": produced_by}, sort_keys=True)
+        text = "".join(json.dumps(r.to_dict()) + "\n" for r in self.stored.values())
+        atomic_write_text(path, header + "\n" + text)  # the valid rows only, then appended to
+        self._fh = path.open("a", encoding="utf-8")
+        self._synced = time.monotonic()
+
+    def _read(
+        self,
+        produced_by: dict[str, Any],
+        problems: list[ScenarioProblem],
+        report: Callable[[str], None] | None,
+    ) -> dict[int, ScenRow]:
+        lines = self.path.read_text(encoding="utf-8").split("\n")
+        try:
+            header = json.loads(lines[0])["produced_by"]
+        except (ValueError, KeyError, TypeError):
+            raise ValueError(f"{self.path} is not a scen rows file (its first line is no header).") from None
+        if header != produced_by:
+            differ = sorted(k for k in set(header) | set(produced_by) if header.get(k) != produced_by.get(k))
+            raise ValueError(
+                f"{self.path} holds rows of another run (its {', '.join(differ)} differ from this run's); "
+                "pass overwrite=True to replace them, or choose another file."
+            )
+        by_line = {p.line: p for p in problems}
+        stored: dict[int, ScenRow] = {}
+        bad = 0
+        for text in lines[1:]:
+            if not text.strip():
+                continue
+            try:
+                data = json.loads(text)
+                line = data.get("line") if isinstance(data, dict) else None
+                if not isinstance(line, int) or line not in by_line:
+                    raise ValueError("no problem of the .scen file has its line")
+                stored[line] = ScenRow.from_dict(data, by_line[line])
+            except ValueError:
+                bad += 1
+        if bad and report is not None:
+            report(
+                f"resume: planning again {bad} stored row(s) that do not parse or disagree with their problem"
+            )
+        return stored
+
+    def append(self, row: ScenRow) -> None:
+        """Append ``row``: flushed at once (a killed process loses nothing written), synced to
+        disk at most once a second (an OS crash loses at most that second's rows).
+        """
+        self._fh.write(json.dumps(row.to_dict()) + "\n")
+        self._fh.flush()
+        if time.monotonic() - self._synced > 1.0:
+            os.fsync(self._fh.fileno())
+            self._synced = time.monotonic()
+
+    def close(self) -> None:
+        self._fh.flush()
+        os.fsync(self._fh.fileno())
+        self._fh.close()

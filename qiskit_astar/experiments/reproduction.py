@@ -14,12 +14,10 @@ import dataclasses
 import itertools
 import json
 import math
-import os
-import signal
 import sys
 import time
 from collections.abc import Callable, Iterator, Mapping, Sequence
-from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures import as_completed
 from dataclasses import MISSING, asdict, dataclass, field, fields
 from pathlib import Path
 from typing import Any
@@ -37,6 +35,7 @@ from ..planner import get_planner, plan
 from ..result import references
 from ..scenarios import SCENARIOS, generate_scenario
 from ..search import Schedule, astar
+from ._pool import stop_workers, worker_pool
 
 __all__ = [
     "CONTROLS",
@@ -544,18 +543,6 @@ def _run_files(out: Path) -> list[Path]:
     return found
 
 
-def _worker_init() -> None:
-    """Workers die with the parent: on Linux the kernel signals them when it goes."""
-    signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent handles ^C and shuts the pool down
-    if sys.platform.startswith("linux"):
-        import ctypes
-
-        libc = ctypes.CDLL("libc.so.6", use_errno=True)
-        libc.prctl(1, signal.SIGTERM)  # PR_SET_PDEATHSIG
-        if os.getppid() == 1:  # the parent died before prctl took effect
-            os._exit(1)
-
-
 def reproduce(
     settings: ReproductionSettings,
     *,
@@ -641,7 +628,7 @@ def reproduce(
                 if bar is not None:
                     bar.update()
         else:
-            pool = ProcessPoolExecutor(max_workers=jobs, initializer=_worker_init)
+            pool = worker_pool(jobs)
             futures = []
             try:
                 futures = [pool.submit(run_cell, sc, sd, settings) for sc, sd in todo]
@@ -656,10 +643,7 @@ def reproduce(
                         cell = fut.result()
                         if (cell.scenario, cell.seed) not in done:
                             finish(cell)
-                workers = list(getattr(pool, "_processes", {}).values())
-                pool.shutdown(wait=False, cancel_futures=True)
-                for proc in workers:
-                    proc.terminate()
+                stop_workers(pool)
                 raise
             pool.shutdown(wait=True)
     finally:
