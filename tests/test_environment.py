@@ -99,3 +99,31 @@ def test_near_xy_holds_every_point_within_the_distance(squares):
     assert near[truth].all()  # no point within the distance is missed
     assert (near & ~truth).sum() <= 0.02 * truth.sum() + 5  # and few beyond it
     assert (env.blocked_xy(pts) == shapely.intersects(shapely.points(pts), env.union)).all()
+
+
+def test_fingerprint_text_and_replace_with_new_endpoints(movingai):
+    """The fingerprint hashes json.dumps of the whole geometry (the cache keys' text, unchanged);
+    replace() with new endpoints shares the geometry's caches and still checks the endpoints."""
+    import hashlib
+    import json
+
+    from shapely.geometry import mapping
+
+    from qiskit_astar import load_movingai_map
+
+    env = load_movingai_map(movingai / "arena.map")
+    union = env.union  # computed before: shared by the environments replace() makes
+    moved = env.replace(start=(3.0, 3.0), goal=(45.0, 40.0))
+    for e in (env, moved, generate_scenario("30-35", seed=2)):
+        data = {
+            "bounds": e.bounds,
+            "obstacles": [mapping(ob) for ob in e.obstacles],
+            "start": e.start,
+            "goal": e.goal,
+            "origin": e.origin,
+        }
+        text = json.dumps(data, sort_keys=True, separators=(",", ":"))
+        assert e.fingerprint() == hashlib.sha256(text.encode()).hexdigest()
+    assert moved.union is union and moved.density == env.density
+    with pytest.raises(EnvironmentError_, match="start .* is inside or on an obstacle"):
+        env.replace(start=(0.0, 0.0))
