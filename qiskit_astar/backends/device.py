@@ -12,19 +12,29 @@ AQT, Braket ...). Expectation values of I/Z observables come from the same bitst
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
 from qiskit import QuantumCircuit
 from qiskit.primitives import BackendSamplerV2
+from qiskit.quantum_info import SparsePauliOp
 from qiskit.transpiler import generate_preset_pass_manager
 
 from .._validate import check_int
 from ..exceptions import BackendError
 from .base import Estimate, Runner, bind_columns
+from .mitigation import (
+    CALIBRATION_SHOTS,
+    Mitigation,
+    assignment_matrices,
+    calibration_circuits,
+    fold_two_qubit_gates,
+    mitigated,
+)
 from .provenance import provenance, target_fingerprint
 from .resources import estimated_success
-from .sampling import MAX_SHOTS, SampledExpectations, sampled_estimate
+from .sampling import MAX_SHOTS, SampledExpectations, diagonal_expectations, sampled_estimate
 
 __all__ = ["DD_SEQUENCES", "DeviceBackend", "is_runtime_backend"]
 
@@ -51,6 +61,9 @@ class DeviceBackend(SampledExpectations, Runner):
         seed: transpiler seed, and the simulator seed where the backend simulates.
         twirling, dd: gate and measurement twirling, dynamical decoupling (qiskit-ibm-runtime
             backends only: ``BackendSamplerV2`` has neither).
+        mitigation: ``readout`` (M3), ``zne`` (two-qubit gate folding at scales 1, 3, 5 and
+            Richardson extrapolation), ``both``, or None (:mod:`.mitigation`); its circuits
+            and shots are counted in :attr:`usage` like the heuristic's.
         **kwargs: as :class:`~qiskit_astar.backends.base.Runner`.
 
     """
@@ -64,10 +77,13 @@ class DeviceBackend(SampledExpectations, Runner):
         seed: int | None = 0,
         twirling: bool = False,
         dd: str | None = None,
+        mitigation: str | None = None,
         **kwargs: Any,
     ) -> None:
         super().__init__(**kwargs)
         self.shots = check_int(shots, "shots", low=1, high=MAX_SHOTS)
+        self.mitigation = Mitigation.parse(mitigation)
+        self._calibrations: dict[int, tuple[QuantumCircuit, list[np.ndarray]]] = {}
         self.optimization_level = check_int(optimization_level, "optimization_level", low=0, high=3)
         if dd is not None and dd not in DD_SEQUENCES:
             raise ValueError(f"dd must be one of {', '.join(DD_SEQUENCES)}, got {dd!r}.")
@@ -185,7 +201,42 @@ class DeviceBackend(SampledExpectations, Runner):
         return result
 
     def _probabilities(self, template: QuantumCircuit, rows: np.ndarray) -> Estimate:
+        """The sampled probabilities, mitigated as :attr:`mitigation` says."""
+        if self.mitigation.kind is None:
+            return self._sample(template, rows, 1)
+        return mitigated(self.mitigation, self._sampler_of(template, rows), lambda: self._readout(template))
+
+    def _expectation_values(
+        self, template: QuantumCircuit, rows: np.ndarray, observables: list[SparsePauliOp]
+    ) -> Estimate:
+        """I/Z expectation values from the sampled probabilities; with ZNE, extrapolated from
+        each scale's expectation values, so that their standard errors propagate.
+        """
+        if self.mitigation.kind is None:
+            return super()._expectation_values(template, rows, observables)
+
+        def reduce(est: Estimate) -> Estimate:
+            values = diagonal_expectations(est.values, observables, est.shots)
+            return Estimate(values.values, values.stderr, est.shots)
+
+        calibrate = lambda: self._readout(template)  # noqa: E731
+        return mitigated(self.mitigation, self._sampler_of(template, rows), calibrate, reduce)
+
+    def _sampler_of(self, template: QuantumCircuit, rows: np.ndarray) -> Callable[[int], Estimate]:
+        return lambda scale: self._sample(template, rows, scale)
+
+    def _isa(self, template: QuantumCircuit, scale: int) -> QuantumCircuit:
+        """The measured ISA circuit, its two-qubit gates folded to noise ``scale``."""
         isa = self.transpiled(template, measured=True)
+        if scale == 1:
+            return isa
+        return self._prepare(
+            template, f"folded-{scale}", lambda: fold_two_qubit_gates(isa, scale, self.target)
+        )
+
+    def _sample(self, template: QuantumCircuit, rows: np.ndarray, scale: int) -> Estimate:
+        """One sampler job of ``rows`` at noise ``scale``."""
+        isa = self._isa(template, scale)
         values = bind_columns(template, isa, rows)
         t = time.perf_counter()
         bits = self._run(self._sampler(), [(isa, values)])[0].data.meas
@@ -193,9 +244,42 @@ class DeviceBackend(SampledExpectations, Runner):
         self._account(rows, time.perf_counter() - t, est.shots)
         return est
 
+    def _readout(self, template: QuantumCircuit) -> list[np.ndarray]:
+        """The assignment matrices of the template's measured qubits, calibrated once (one job
+        of two circuits, :data:`~.mitigation.CALIBRATION_SHOTS` shots each).
+        """
+        held = self._calibrations.get(id(template))
+        if held is None or held[0] is not template:
+            zeros, ones = calibration_circuits(self.transpiled(template, measured=True))
+            t = time.perf_counter()
+            probs = self._calibration_probabilities(zeros, ones, template.num_qubits)
+            u = self.usage  # one job of two circuits; no parameter rows
+            u.jobs, u.pubs, u.circuits = u.jobs + 1, u.pubs + 2, u.circuits + 2
+            u.shots += 2 * CALIBRATION_SHOTS
+            u.run_seconds += time.perf_counter() - t
+            held = (template, assignment_matrices(*probs))
+            self._calibrations[id(template)] = held
+        return held[1]
+
+    def _calibration_probabilities(
+        self, zeros: QuantumCircuit, ones: QuantumCircuit, num_bits: int
+    ) -> tuple[np.ndarray, np.ndarray]:
+        result = self._run(
+            self._sampler(), [(zeros, None, CALIBRATION_SHOTS), (ones, None, CALIBRATION_SHOTS)]
+        )
+        out = []
+        for pub in result:
+            est = sampled_estimate(pub.data.meas, 1, num_bits)
+            out.append(est.values[0])
+        return out[0], out[1]
+
     def describe(self) -> dict[str, Any]:
         dev = self.device
-        mitigation = {k: v for k, v in {"twirling": self.twirling, "dd": self.dd}.items() if v}
+        mitigation: dict[str, Any] = {
+            k: v for k, v in {"twirling": self.twirling, "dd": self.dd}.items() if v
+        }
+        if self.mitigation.kind is not None:
+            mitigation["estimates"] = self.mitigation.to_dict()
         return {
             **super().describe(),
             "device": dev.name,

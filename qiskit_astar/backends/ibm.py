@@ -25,8 +25,9 @@ from qiskit.quantum_info import SparsePauliOp
 from .._validate import check_real
 from ..exceptions import BackendError
 from .base import Estimate, bind_columns
-from .compact import compact
+from .compact import Compacted, compact
 from .device import DD_SEQUENCES, DeviceBackend
+from .mitigation import CALIBRATION_SHOTS
 from .sampling import counts_estimate
 
 __all__ = [
@@ -139,27 +140,49 @@ class FakeDeviceBackend(DeviceBackend):
     def describe(self) -> dict[str, Any]:
         return {**super().describe(), "noise_scale": self.noise_scale}
 
-    def _probabilities(self, template: QuantumCircuit, rows: np.ndarray) -> Estimate:
-        """Without twirling or DD: the ISA circuit compacted onto its active qubits with the
-        device's noise restricted to them (:mod:`.compact`), one Aer run for all rows; the same
-        distribution as local testing mode. With them: the runtime's own path.
+    def _sample(self, template: QuantumCircuit, rows: np.ndarray, scale: int) -> Estimate:
+        """Without twirling or DD: the ISA circuit (folded to noise ``scale``) compacted onto its
+        active qubits with the device's noise restricted to them (:mod:`.compact`), one Aer run
+        for all rows; the same distribution as local testing mode. With them: the runtime's.
         """
-        if self.twirling or self.dd:
-            return super()._probabilities(template, rows)
-        isa = self.transpiled(template, measured=True)
-        compacted = self._prepare(
-            template, "compacted", lambda: compact(isa, self.target, self.name, self.noise_scale)
-        )
-        if compacted is None:  # delays in the circuit: relaxation is the runtime's to add
-            return super()._probabilities(template, rows)
+        compacted = self._compacted(template, scale)
+        if compacted is None:
+            return super()._sample(template, rows, scale)
         values = bind_columns(template, compacted.circuit, rows)
         t = time.perf_counter()
-        try:
-            counts = compacted.counts(values, shots=self.shots, seed=self.seed)
-        except Exception as exc:
-            raise BackendError(f"{self.name}: the noisy simulation failed: {exc}") from exc
+        counts = self._simulate(compacted, values, int(self.shots or 0))
         self._account(rows, time.perf_counter() - t, self.shots)
         return counts_estimate(counts, template.num_qubits, int(self.shots or 0))
+
+    def _compacted(self, template: QuantumCircuit, scale: int) -> Compacted | None:
+        """The compacted form of the (folded) ISA circuit; None on the runtime's path (twirling,
+        DD, or delays in the circuit: relaxation during them is the runtime's to add).
+        """
+        if self.twirling or self.dd:
+            return None
+        isa = self._isa(template, scale)
+        return self._prepare(  # type: ignore[return-value]
+            template, f"compacted-{scale}", lambda: compact(isa, self.target, self.name, self.noise_scale)
+        )
+
+    def _simulate(self, compacted: Compacted, values: np.ndarray, shots: int) -> list[dict[str, int]]:
+        try:
+            return compacted.counts(values, shots=shots, seed=self.seed)
+        except Exception as exc:
+            raise BackendError(f"{self.name}: the noisy simulation failed: {exc}") from exc
+
+    def _calibration_probabilities(
+        self, zeros: QuantumCircuit, ones: QuantumCircuit, num_bits: int
+    ) -> tuple[np.ndarray, np.ndarray]:
+        if self.twirling or self.dd:
+            return super()._calibration_probabilities(zeros, ones, num_bits)
+        out = []
+        for circ in (zeros, ones):
+            compacted = compact(circ, self.target, self.name, self.noise_scale)
+            assert compacted is not None  # measurements and X gates only: no delays
+            counts = self._simulate(compacted, np.empty((1, 0)), CALIBRATION_SHOTS)
+            out.append(counts_estimate(counts, num_bits, CALIBRATION_SHOTS).values[0])
+        return out[0], out[1]
 
 
 class IBMBackend(DeviceBackend):

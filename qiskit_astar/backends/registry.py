@@ -34,6 +34,7 @@ from .checkpoint import JobCheckpoints
 from .device import DeviceBackend, is_runtime_backend
 from .exact import ExactBackend, Reference
 from .ibm import FakeDeviceBackend, IBMBackend, credentials_source, fake_device_names
+from .mitigation import Mitigation
 from .sampling import MAX_SHOTS
 
 __all__ = [
@@ -96,6 +97,9 @@ class BackendConfig:
     noise_scale: float = 1.0
     """``fake:NAME`` only: every error rate of the device's noise model times this, and T1,
     T2 divided by it (0: no noise; 2: a device twice as noisy), in [0, 10]."""
+    mitigation: str | None = None
+    """Devices only: ``readout`` (M3), ``zne`` (two-qubit gate folding, scales 1, 3, 5,
+    Richardson extrapolation), ``both``, or None / ``none``: see :mod:`.mitigation`."""
 
     def __post_init__(self) -> None:
         if not isinstance(self.name, str):
@@ -116,10 +120,14 @@ class BackendConfig:
             check_flag(getattr(self, flag), f"BackendConfig.{flag}")
         # an option that changes nothing is an error, naming it and why
         ibm = self.name == "ibm" or self.name.startswith("ibm:")
+        object.__setattr__(
+            self, "mitigation", Mitigation.parse(self.mitigation, "BackendConfig.mitigation").name
+        )
         device_only = {
             "optimization_level": self.optimization_level,
             "twirling": self.twirling,
             "dd": self.dd,
+            "mitigation": self.mitigation,
         }
         for what, value in device_only.items():
             if value not in (None, False) and not self.is_device:
@@ -228,11 +236,12 @@ def _from_object(obj: Any, settings: dict[str, Any]) -> Runner:
         "optimization_level": level,
         "twirling": bool(settings.get("twirling", False)),
         "dd": settings.get("dd"),
+        "mitigation": settings.get("mitigation"),
     }
     if not is_runtime_backend(obj):
         _refuse(
             settings,
-            _COMMON | {"shots", "seed", "optimization_level"},
+            _COMMON | {"shots", "seed", "optimization_level", "mitigation"},
             f"{obj.name} ({type(obj).__name__})",
             "it runs through BackendSamplerV2, which has no runtime options",
         )
@@ -240,7 +249,7 @@ def _from_object(obj: Any, settings: dict[str, Any]) -> Runner:
     if type(obj).__module__.startswith("qiskit_ibm_runtime.fake_provider"):
         _refuse(
             settings,
-            _COMMON | {"shots", "seed", "optimization_level", "twirling", "dd", "noise_scale"},
+            _COMMON | {"shots", "seed", "optimization_level", "twirling", "dd", "noise_scale", "mitigation"},
             f"the fake device {type(obj).__name__}",
             "it runs in local testing mode from sampler bitstrings",
         )
@@ -332,6 +341,7 @@ def get_backend(config: Any = "aer", *, reference: Reference | None = None, **se
             twirling=c.twirling,
             dd=c.dd,
             noise_scale=c.noise_scale,
+            mitigation=c.mitigation,
             **common,
         )
     return IBMBackend(
@@ -343,6 +353,7 @@ def get_backend(config: Any = "aer", *, reference: Reference | None = None, **se
         resilience_level=c.resilience_level,
         twirling=c.twirling,
         dd=c.dd,
+        mitigation=c.mitigation,
         **common,
     )
 

@@ -10,6 +10,7 @@ from typing import Any
 from qiskit import QuantumCircuit
 
 from .base import Runner
+from .mitigation import CALIBRATION_SHOTS, Mitigation, fold_two_qubit_gates
 
 __all__ = ["JobPlan", "device_report", "estimated_success", "job_plan", "resource_counts", "template_report"]
 
@@ -128,7 +129,7 @@ class JobPlan:
     """Shots per row."""
     shot_seconds: float | None
     """Duration of one shot: the ISA circuit's schedule plus the repetition delay (None: the
-    Target has no durations)."""
+    Target has no durations); with ZNE, one shot of each folded circuit as well."""
     estimated_qpu_seconds: float | None
     """rows x shots x shot_seconds; the service's overheads come on top."""
     max_qpu_seconds: float | None
@@ -139,6 +140,16 @@ class JobPlan:
     """Two-qubit gates of the ISA circuit."""
     unknown: str = ""
     """What the Target does not tell, in words ("" when it tells everything)."""
+    mitigation: str | None = None
+    """The runner's mitigation of its estimates: readout, zne, both, or None."""
+    circuits_per_row: int = 1
+    """Circuits each row runs (ZNE: one per noise scale, in as many jobs per batch)."""
+    calibration_circuits: int = 0
+    """Readout calibration circuits (one job, once per ISA circuit)."""
+    calibration_shots: int = 0
+    """Shots of all calibration circuits."""
+    total_shots: int = 0
+    """Every shot the plan submits: rows x circuits per row x shots, plus the calibration's."""
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready form."""
@@ -177,13 +188,22 @@ def job_plan(
     bound = setup_jobs + (rows if max_rows is None else max_rows)
     shots = int(backend.shots_per_row() or 0)
     shot = report["shot_seconds"]
+    mitigation = getattr(backend, "mitigation", None) or Mitigation()
+    if len(mitigation.scales) > 1 and shot is not None:  # the folded circuits run longer
+        isa, target = backend.transpiled(template, measured=True), backend.target
+        rep = shot - float(isa.estimate_duration(target, unit="s"))  # the repetition delay
+        shot += sum(
+            float(fold_two_qubit_gates(isa, s, target).estimate_duration(target, unit="s")) + rep
+            for s in mitigation.scales[1:]
+        )  # one shot at every scale, per row
+    cal_shots = mitigation.calibration_circuits * CALIBRATION_SHOTS
     return JobPlan(
         backend=backend.name,
         device=report["device"],
         setup_jobs=setup_jobs,
         setup=setup,
         schedule=schedule,
-        heuristic_jobs=heuristic_jobs,
+        heuristic_jobs=heuristic_jobs * len(mitigation.scales) + (1 if mitigation.readout else 0),
         pubs_per_job=1,
         rows=total,
         max_rows=bound,
@@ -194,4 +214,9 @@ def job_plan(
         estimated_success=report["estimated_success"],
         two_qubit_gates=report["two_qubit_gates"],
         unknown=report["unknown"],
+        mitigation=mitigation.name,
+        circuits_per_row=len(mitigation.scales),
+        calibration_circuits=mitigation.calibration_circuits,
+        calibration_shots=cal_shots,
+        total_shots=total * len(mitigation.scales) * shots + cal_shots,
     )

@@ -90,6 +90,7 @@ def _backend_config(args: argparse.Namespace, **extra: Any) -> BackendConfig:
         dd=getattr(args, "dd", None),
         session=getattr(args, "session", False),
         noise_scale=1.0 if getattr(args, "noise_scale", None) is None else args.noise_scale,
+        mitigation=getattr(args, "mitigation", None),
         cache_dir=args.cache_dir,
         **extra,
     )
@@ -118,7 +119,14 @@ def _confirm_submission(plans: list[JobPlan], args: argparse.Namespace, *, repea
         print(
             f"job plan on {jp.backend} ({jp.device}): {times}{jp.setup_jobs} set-up jobs "
             f"({jp.setup or 'none'}), {jp.schedule} schedule: {jp.heuristic_jobs} heuristic jobs, "
-            f"1 PUB each, {jp.rows} rows (at most {jp.max_rows}) x {jp.shots_per_row} shots; "
+            f"1 PUB each, {jp.rows} rows (at most {jp.max_rows}) x {jp.shots_per_row} shots"
+            + (
+                f" x {jp.circuits_per_row} circuits ({jp.mitigation}; {jp.calibration_circuits} "
+                f"calibration circuits, {jp.calibration_shots} shots), {jp.total_shots} shots in all"
+                if jp.mitigation
+                else ""
+            )
+            + "; "
             f"estimated QPU time {_number(jp.estimated_qpu_seconds, '.1f')} s (at most "
             f"{_number(jp.max_qpu_seconds, '.1f')} s; estimated success per shot "
             f"{_number(jp.estimated_success, '.3g')})" + (f"; {jp.unknown}" if jp.unknown else ""),

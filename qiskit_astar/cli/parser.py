@@ -69,6 +69,7 @@ GRID_KINDS: dict[str, type] = {
     **{opt.field: opt.kind for spec in PLANNERS.values() for opt in spec.options},
     "shots": int,
     "noise": float,
+    "mitigation": str,
 }
 """The settings ``reproduce --grid`` sweeps, with their value types."""
 
@@ -152,6 +153,12 @@ def _add_backend_options(
         "--noise-scale",
         type=_real,
         help="fake:NAME: every error rate of the device's noise model times this, 0-10 (default 1)",
+    )
+    group.add_argument(
+        "--mitigation",
+        choices=["none", "readout", "zne", "both"],
+        help="devices: readout (M3), zne (two-qubit gate folding at 1, 3, 5 and Richardson "
+        "extrapolation) or both, on the sampled estimates; their circuits and shots are reported",
     )
     group.add_argument("--cache-dir", help="cache folder (default $QISKIT_ASTAR_CACHE_DIR or the user cache)")
 

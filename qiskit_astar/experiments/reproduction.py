@@ -64,10 +64,10 @@ CONTROLS: dict[str, tuple[str, ...]] = {"qaoa": ("weighted", "qaoa-gamma0"), "cq
 DASK_CONNECT_SECONDS = 5
 """How long ``dask=ADDRESS`` waits for the scheduler before giving up."""
 
-GRID_BACKEND_KEYS = {"shots": "shots", "noise": "noise_scale"}
+GRID_BACKEND_KEYS = {"shots": "shots", "noise": "noise_scale", "mitigation": "mitigation"}
 """``--grid`` keys that are backend settings rather than planner settings, and the
 :class:`~qiskit_astar.backends.BackendConfig` field each sets (``noise``: scale every error
-rate of a fake device's noise model)."""
+rate of a fake device's noise model; ``mitigation``: none, readout, zne or both)."""
 
 
 @dataclass(frozen=True, kw_only=True)
