@@ -1,9 +1,12 @@
 """``plan``: one call from an environment to a :class:`PlanResult`, and the ONE
-registry of planners that the CLI, the job plan and the reproduction read.
+registry of planners that the CLI, the job plan, the reproduction and the reports read.
 
-Each :class:`Planner` declares its heuristic, and for the quantum planners its config class,
-its model, its CLI options, its presets and what its job plan needs, so nothing else in the
-package branches on a planner's name.
+Each :class:`Planner` declares its heuristic, its report label, and for the quantum planners
+its config class, its model, its CLI options, its presets, what its job plan needs and its
+classical controls, so nothing else in the package branches on a planner's name. Planners
+from other packages join the registry through the ``qiskit_astar.planners`` entry-point group
+(each entry point names a :class:`Planner`, or a function returning one): they appear in
+``plan``, the CLI, the reproduction, the job plan and ``qiskit-astar planners``.
 """
 
 from __future__ import annotations
@@ -11,15 +14,18 @@ from __future__ import annotations
 import contextlib
 import dataclasses
 import time
-from collections.abc import Callable, Mapping
+import warnings
+from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass, field
+from importlib.metadata import entry_points
 from typing import Any
 
 from .backends import BackendConfig, ExactBackend, Runner, get_backend, is_backend_object
 from .backends.resources import JobPlan, job_plan
 from .environment import Environment
-from .graph import Graph, GraphConfig, build_graph
+from .graph import Graph, GraphConfig, GraphKind, build_graph
 from .heuristics import (
+    AffineHeuristic,
     CQRWHeuristic,
     EuclideanHeuristic,
     Heuristic,
@@ -38,7 +44,24 @@ from .models.qaoa import OptimizeOn
 from .result import PlanResult, References, Timings, references
 from .search import DEFAULT_BATCH_ROWS, Schedule, astar
 
-__all__ = ["PLANNERS", "Option", "Planner", "get_planner", "plan"]
+__all__ = [
+    "PAPER_PLANNERS",
+    "PLANNERS",
+    "PLUGIN_GROUP",
+    "REFERENCE_PLANNER",
+    "Control",
+    "Option",
+    "Planner",
+    "admissible_planner",
+    "find_control",
+    "get_planner",
+    "label_of",
+    "plan",
+    "weighted_control",
+]
+
+PLUGIN_GROUP = "qiskit_astar.planners"
+"""The entry-point group through which other packages add planners."""
 
 
 @dataclass(frozen=True)
@@ -56,6 +79,43 @@ class Option:
 
 
 Build = Callable[..., Heuristic]
+
+
+@dataclass(frozen=True, kw_only=True)
+class Control:
+    """A classical control of a quantum planner: a row run beside it on the same graph
+    (``reproduce --controls``), to tell guidance from the heuristic's mere shape.
+
+    Either ``settings`` (a variant of the planner itself, e.g. its cost layer off) or
+    ``closed_form`` (a closed-form heuristic made from the planner's run on the same graph).
+    """
+
+    name: str
+    """The row's name in cells and reports (unique in the registry)."""
+    label: str
+    """The row's label in reports."""
+    settings: Mapping[str, Any] = field(default_factory=dict)
+    """Config settings over the planner's (a quantum control)."""
+    closed_form: Callable[[Graph, PlanResult], tuple[Heuristic, float | None]] | None = None
+    """``closed_form(graph, run)``: the heuristic and its constant, from the planner's ``run``."""
+    constant: str = ""
+    """What the closed form's constant is, for reports (``w``, ``mean p_goal``)."""
+
+
+def weighted_control(name: str, of: str) -> Control:
+    """The generic control of any quantum planner: weighted A*, ``h = w d(n, g)`` with ``w``
+    the planner's mean ``h / d`` over the nodes its run evaluated (the same average strength).
+    """
+
+    def build(graph: Graph, run: PlanResult) -> tuple[Heuristic, float | None]:
+        w = run.mean_h_over_d
+        if w is None:
+            raise ValueError(f"the {name} control needs the mean h/d of a run that evaluated nodes.")
+        return AffineHeuristic(graph, weight=w, name=name), w
+
+    return Control(
+        name=name, label=f"control: weighted A* (w = {of}'s mean h/d)", closed_form=build, constant="w"
+    )
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -82,6 +142,20 @@ class Planner:
     setup: Callable[[Any], tuple[int, str]] = lambda config: (0, "")
     """``setup(config)``: the jobs the build step may submit before the heuristic's first (at
     most), and what they are for."""
+    label: str = ""
+    """The planner's name in reports ("" : its name)."""
+    controls: tuple[Control, ...] | None = None
+    """Its classical controls; None: the generic :func:`weighted_control` for a quantum planner,
+    none for a classical one."""
+    origin: str = "qiskit-astar"
+    """The distribution that provides it (a plugin's own)."""
+
+    def __post_init__(self) -> None:
+        if not self.label:
+            object.__setattr__(self, "label", self.name)
+        if self.controls is None:
+            generic = (weighted_control(f"{self.name}-weighted", self.label),) if self.quantum else ()
+            object.__setattr__(self, "controls", generic)
 
     @property
     def default_schedule(self) -> str:
@@ -176,9 +250,17 @@ def _build_cqrw(model: CQRWModel, backend: Runner, *, seed: int, cache: Paramete
     return CQRWHeuristic(model, backend)
 
 
+def _cqrw_flat(graph: Graph, run: PlanResult) -> tuple[Heuristic, float | None]:
+    """CQRW-A* with every node's ``p_goal`` replaced by its mean over the run's nodes."""
+    alpha = run.extra["cqrw"]["alpha"]
+    p_goal = run.extra["mean_p_goal"]
+    offset = alpha / p_goal if p_goal is not None else 0.0
+    return AffineHeuristic(graph, weight=1 - alpha, offset=offset, name="cqrw-flat"), p_goal
+
+
 _ALPHA = Option("alpha", "--alpha", float, "weight of the quantum term (qaoa 0.1, cqrw 0.2)")
 
-PLANNERS: dict[str, Planner] = {
+_BUILTIN: dict[str, Planner] = {
     p.name: p
     for p in (
         Planner(name="zero", summary="h = 0: Dijkstra", heuristic=ZeroHeuristic, build=ZeroHeuristic),
@@ -187,6 +269,7 @@ PLANNERS: dict[str, Planner] = {
             summary="straight-line distance (eq 11): optimal",
             heuristic=EuclideanHeuristic,
             build=EuclideanHeuristic,
+            label="A* euclidean (optimal)",
         ),
         Planner(
             name="octile",
@@ -199,6 +282,7 @@ PLANNERS: dict[str, Planner] = {
             summary="the paper's Classical-A* (eq 12-13): not admissible",
             heuristic=InfluenceHeuristic,
             build=InfluenceHeuristic,
+            label="Classical-A* (influence)",
         ),
         Planner(
             name="qaoa",
@@ -222,6 +306,15 @@ PLANNERS: dict[str, Planner] = {
             # against 608 for the gray synthesis; estimated success 0.53 (qiskit-astar circuits).
             presets={"default": {}, "hardware": {"p": 1, "synthesis": "flag"}},
             setup=_qaoa_setup,
+            label="QAOA-A*",
+            controls=(
+                weighted_control("weighted", "QAOA-A*"),
+                Control(
+                    name="qaoa-gamma0",
+                    label="control: QAOA-A* with gamma = 0",
+                    settings={"cost_layer": False},
+                ),
+            ),
         ),
         Planner(
             name="cqrw",
@@ -245,10 +338,88 @@ PLANNERS: dict[str, Planner] = {
                 "default": {},
                 "hardware": {"qubits": 2, "steps": 1, "formula": "lie", "rotations": "ladder"},
             },
+            label="CQRW-A*",
+            controls=(
+                Control(
+                    name="cqrw-flat",
+                    label="control: CQRW-A* with mean p_goal",
+                    closed_form=_cqrw_flat,
+                    constant="mean p_goal",
+                ),
+            ),
         ),
     )
 }
-"""Every planner by name."""
+
+
+class _Registry(Mapping[str, Planner]):
+    """The planners by name: the built-ins, then the plugins of :data:`PLUGIN_GROUP`, loaded
+    on first use. A plugin that fails to load gives one warning naming it and its error.
+    """
+
+    def __init__(self, builtins: dict[str, Planner]) -> None:
+        self._planners = dict(builtins)
+        self._builtins = dict(builtins)
+        self._loaded = False
+
+    def _load(self) -> dict[str, Planner]:
+        if not self._loaded:
+            self._loaded = True
+            for ep in entry_points(group=PLUGIN_GROUP):
+                try:
+                    found = ep.load()
+                    planner = found if isinstance(found, Planner) else found()
+                    if not isinstance(planner, Planner):
+                        raise TypeError(f"it gives a {type(planner).__name__}, not a qiskit_astar Planner")
+                    if planner.name in self._planners:
+                        raise ValueError(f"the name {planner.name!r} is taken")
+                    taken = {c.name for p in self._planners.values() for c in p.controls or ()}
+                    clash = sorted(
+                        taken & {c.name for c in planner.controls or ()} | (taken & {planner.name})
+                    )
+                    if clash:
+                        raise ValueError(f"control name {clash[0]!r} is taken")
+                except Exception as exc:  # a broken plugin must not break the package
+                    warnings.warn(
+                        f"qiskit-astar: planner plugin {ep.name!r} ({ep.value}) was not loaded: "
+                        f"{type(exc).__name__}: {exc}",
+                        stacklevel=3,
+                    )
+                    continue
+                origin = ep.dist.name if ep.dist is not None else ep.value
+                self._planners[planner.name] = dataclasses.replace(planner, origin=origin)
+        return self._planners
+
+    def reload(self) -> None:
+        """Forget the plugins and look for them again (after installing one in this process)."""
+        self._planners, self._loaded = dict(self._builtins), False
+
+    def __getitem__(self, name: str) -> Planner:
+        return self._load()[name]
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._load())
+
+    def __len__(self) -> int:
+        return len(self._load())
+
+
+PLANNERS: _Registry = _Registry(_BUILTIN)
+"""Every planner by name: the built-ins and the installed plugins."""
+
+REFERENCE_PLANNER = "euclidean"
+"""The admissible planner the reports measure expansions against (its path is the optimum)."""
+
+PAPER_PLANNERS = ("influence", "euclidean", "qaoa", "cqrw")
+"""The planners of the reproduction: the paper's three, and A* with the admissible Euclidean
+heuristic, which gives the optimum on the same graph."""
+
+
+def admissible_planner(kind: GraphKind | str) -> str:
+    """The closed-form planner whose paths are optimal on graphs of ``kind`` (the Moving AI
+    check's default): octile on ``grid8``, euclidean elsewhere.
+    """
+    return "octile" if GraphKind.parse(kind, "graph") is GraphKind.GRID8 else "euclidean"
 
 
 def get_planner(name: str) -> Planner:
@@ -258,6 +429,28 @@ def get_planner(name: str) -> Planner:
     if name not in PLANNERS:
         raise ValueError(f"unknown planner {name!r}; choose one of {', '.join(PLANNERS)}.")
     return PLANNERS[name]
+
+
+def find_control(name: str) -> tuple[Planner, Control] | None:
+    """The planner that declares the control ``name``, and the control; None if none does."""
+    for planner in PLANNERS.values():
+        for control in planner.controls or ():
+            if control.name == name:
+                return planner, control
+    return None
+
+
+def label_of(row: str) -> str:
+    """A report row's label: ``qaoa[alpha=0.05]`` -> ``QAOA-A* [alpha=0.05]``; a control's
+    name -> its label; anything else as it is.
+    """
+    base, sep, rest = row.partition("[")
+    if base in PLANNERS:
+        text = PLANNERS[base].label
+    else:
+        found = find_control(base)
+        text = found[1].label if found is not None else base
+    return text + (f" [{rest}" if sep else "")
 
 
 def _backend_context(
@@ -423,6 +616,7 @@ def plan(
         circuits=stats.circuits,
         shots=stats.shots,
         extra=stats.extra(),
+        mean_h_over_d=result.mean_h_over_d(g),
     )
 
 

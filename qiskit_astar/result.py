@@ -127,6 +127,9 @@ class PlanResult:
     """Backend name for quantum heuristics."""
     extra: dict[str, Any] = field(default_factory=dict)
     """Planner-specific numbers (cache, optimiser evaluations, Trotter error, ...)."""
+    mean_h_over_d: float | None = None
+    """Mean ``h(n) / d(n, g)`` over the nodes the heuristic evaluated, the goal excluded: its
+    average strength (the weight of the weighted-A* control)."""
 
     @property
     def ratio(self) -> float:

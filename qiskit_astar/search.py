@@ -23,7 +23,7 @@ same path; they differ only in batches (jobs) and evaluated nodes (rows).
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -86,6 +86,18 @@ class SearchResult:
     """Sum of the edge weights along the path."""
     stats: SearchStats
     """Counts and timings."""
+    values: np.ndarray | None = field(default=None, compare=False, repr=False)
+    """The heuristic value of every node the search evaluated (NaN for the others)."""
+
+    def mean_h_over_d(self, graph: Graph) -> float | None:
+        """Mean ``h(n) / d(n, g)`` over the evaluated nodes off the goal: the heuristic's
+        average strength, the weight of a weighted-A* control; None if none was evaluated.
+        """
+        if self.values is None:
+            return None
+        d = graph.distances_to_goal()
+        keep = ~np.isnan(self.values) & (d > 0)
+        return float(np.mean(self.values[keep] / d[keep])) if keep.any() else None
 
 
 class _Memo:
@@ -222,7 +234,7 @@ def astar(
         heuristic_seconds=memo.seconds,
         search_seconds=elapsed - memo.seconds,
     )
-    return SearchResult(path=tuple(path), cost=float(g[goal]), stats=stats)
+    return SearchResult(path=tuple(path), cost=float(g[goal]), stats=stats, values=h)
 
 
 class _Heap:

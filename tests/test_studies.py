@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from scipy.stats import binomtest
 
-from qiskit_astar import build_graph, generate_scenario, plan
+from qiskit_astar import astar, build_graph, generate_scenario, plan
 from qiskit_astar.backends import ExactBackend
 from qiskit_astar.cli import main
 from qiskit_astar.experiments import ReproductionSettings, reproduce
@@ -51,14 +51,27 @@ def test_weighted_control_is_weighted_astar_with_the_mean_h_over_d(control_cells
 
 
 def test_mean_h_over_d_is_over_the_evaluated_nodes():
+    """The weighted control's weight: the mean h / d over exactly the nodes the search asked
+    the heuristic for (the goal excluded), whatever the planner."""
     g = build_graph(generate_scenario("20-17", seed=0))
     model = QAOAModel(g, QAOAConfig())
     params, _ = find_parameters(model, ExactBackend(model))
-    h = QAOAHeuristic(model, ExactBackend(model), params)
-    assert h.mean_h_over_d() is None
-    nodes = np.array([g.start, 5, 40, 77])
-    values = h.evaluate(nodes)
-    assert h.mean_h_over_d() == pytest.approx(np.mean(values / g.distances_to_goal(nodes)))
+    seen: dict[int, float] = {}
+
+    class Recording(QAOAHeuristic):
+        def evaluate(self, nodes):
+            values = super().evaluate(nodes)
+            seen.update(zip((int(v) for v in nodes), values.tolist(), strict=True))
+            return values
+
+    r = astar(g, Recording(model, ExactBackend(model), params), schedule="lazy")
+    ratios = [h / g.distances_to_goal([v])[0] for v, h in seen.items() if v != g.goal]
+    assert len(ratios) == r.stats.heuristic_evaluations - (g.goal in seen)
+    assert r.mean_h_over_d(g) == pytest.approx(np.mean(ratios), rel=1e-12)
+    lazy = plan(generate_scenario("20-17", seed=0), planner="qaoa", backend="exact", schedule="lazy")
+    assert lazy.mean_h_over_d == (
+        pytest.approx(np.mean(ratios), rel=1e-12)
+    )
 
 
 def test_gamma0_control_optimises_beta_only():

@@ -6,6 +6,7 @@ import argparse
 import re
 import sys
 import traceback
+import warnings
 from collections.abc import Sequence
 
 from ..exceptions import NoPathError, QiskitAStarError
@@ -52,6 +53,17 @@ def main(argv: Sequence[str] | None = None) -> int:
     (one line on stderr, also when stdout is closed), 3 no path, 70 an internal error (a bug:
     its traceback on stderr), 130 interrupted.
     """
+    with warnings.catch_warnings():
+        warnings.showwarning = _one_line_warning
+        return _main(argv)
+
+
+def _one_line_warning(message: Warning | str, category: type[Warning], *_: object, **__: object) -> None:
+    """Warnings as one line on stderr, as the CLI's errors are (no file, line or source)."""
+    print(f"qiskit-astar: warning: {str(message).removeprefix('qiskit-astar: ')}", file=sys.stderr)
+
+
+def _main(argv: Sequence[str] | None) -> int:
     parser = build_parser()
     try:
         args = parser.parse_args(argv)

@@ -294,7 +294,8 @@ def _cmd_circuits(args: argparse.Namespace) -> int:
     graph = build_graph(generate_scenario(args.scenario, seed=0))
     model = spec.model(graph, config)  # type: ignore[misc]
     template = model.template
-    extra = model.circuit_diagnostics()
+    diagnostics = getattr(model, "circuit_diagnostics", None)  # optional: what the counts leave out
+    extra = diagnostics() if callable(diagnostics) else {}
     names = [f"fake:{n}" for n in ALL_FAKES] if args.all_fakes else [args.backend]
     reports = []
     for name in names:
@@ -311,8 +312,8 @@ def _cmd_circuits(args: argparse.Namespace) -> int:
     if args.json:
         print(_dumps(reports if args.all_fakes else reports[0], indent=1))
         return 0
-    trotter = f", Trotter error {extra['trotter_error']:.4f} (max TVD on {args.scenario})" if extra else ""
-    print(f"{args.planner} {config.to_dict()}{trotter}")
+    notes = "".join(f", {k.replace('_', ' ')} {v:.4g}" for k, v in extra.items())
+    print(f"{args.planner} {config.to_dict()}{notes}" + (f" (on {args.scenario})" if notes else ""))
     for i, report in enumerate(reports):
         parts = ["logical"] if i == 0 else []
         parts += ["transpiled"] if "transpiled" in report else []
@@ -406,8 +407,31 @@ def _cmd_backends(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_planners(args: argparse.Namespace) -> int:
+    rows = [
+        {
+            "name": name,
+            "kind": "quantum" if spec.quantum else "classical",
+            "origin": spec.origin,
+            "label": spec.label,
+            "summary": spec.summary,
+            "controls": [c.name for c in spec.controls or ()],
+            "presets": list(spec.presets) if spec.quantum else [],
+        }
+        for name, spec in PLANNERS.items()
+    ]
+    if args.json:
+        print(_dumps(rows, indent=1))
+    else:
+        for r in rows:
+            controls = f"; controls: {', '.join(r['controls'])}" if r["controls"] else ""
+            print(f"{r['name']:<12} {r['kind']:<9} {r['origin']:<24} {r['summary']}{controls}")
+    return 0
+
+
 COMMANDS = {
     "plan": _cmd_plan,
+    "planners": _cmd_planners,
     "scen": _cmd_scen,
     "backends": _cmd_backends,
     "reproduce": _cmd_reproduce,

@@ -65,13 +65,17 @@ def _real(text: str) -> float:
 
 _TYPES: dict[type, Callable[[str], object]] = {int: _int(1), float: _real, str: str}
 
-GRID_KINDS: dict[str, type] = {
-    **{opt.field: opt.kind for spec in PLANNERS.values() for opt in spec.options},
-    "shots": int,
-    "noise": float,
-    "mitigation": str,
-}
-"""The settings ``reproduce --grid`` sweeps, with their value types."""
+
+def grid_kinds() -> dict[str, type]:
+    """The settings ``reproduce --grid`` sweeps, with their value types (the installed planners'
+    options, plugins included, and the backend's).
+    """
+    return {
+        **{opt.field: opt.kind for spec in PLANNERS.values() for opt in spec.options},
+        "shots": int,
+        "noise": float,
+        "mitigation": str,
+    }
 
 
 def _grid(text: str) -> tuple[str, tuple[object, ...]]:
@@ -80,11 +84,10 @@ def _grid(text: str) -> tuple[str, tuple[object, ...]]:
     key = key.strip().replace("-", "_")
     if not sep or not values.strip():
         raise argparse.ArgumentTypeError(f"expected KEY=V1,V2,..., got {text!r}")
-    if key not in GRID_KINDS:
-        raise argparse.ArgumentTypeError(
-            f"unknown setting {key!r}; choose one of {', '.join(sorted(GRID_KINDS))}"
-        )
-    convert = _TYPES[GRID_KINDS[key]]
+    kinds = grid_kinds()
+    if key not in kinds:
+        raise argparse.ArgumentTypeError(f"unknown setting {key!r}; choose one of {', '.join(sorted(kinds))}")
+    convert = _TYPES[kinds[key]]
     return key, tuple(convert(v.strip()) for v in values.split(","))
 
 
@@ -200,7 +203,8 @@ def build_parser() -> argparse.ArgumentParser:
     pl.add_argument("--save-env", metavar="FILE.geojson", help="write the environment as GeoJSON")
 
     ci = sub.add_parser("circuits", help="resource counts of a planner's template (logical and ISA)")
-    ci.add_argument("--planner", default="qaoa", help="a quantum planner: qaoa or cqrw")
+    quantum = [n for n, spec in PLANNERS.items() if spec.quantum]
+    ci.add_argument("--planner", default="qaoa", help=f"a quantum planner: {', '.join(quantum)}")
     ci.add_argument(
         "--scenario", choices=list(SCENARIOS), default="30-35", help="scenario whose graph sizes it"
     )
@@ -237,7 +241,8 @@ def build_parser() -> argparse.ArgumentParser:
     st.add_argument(
         "--controls",
         action="store_true",
-        help="add each quantum planner's classical controls: weighted (qaoa), qaoa-gamma0, cqrw-flat",
+        help="add each quantum planner's classical controls: "
+        + ", ".join(f"{c.name} ({n})" for n, spec in PLANNERS.items() for c in spec.controls or ()),
     )
     st.add_argument(
         "--grid",
@@ -257,6 +262,9 @@ def build_parser() -> argparse.ArgumentParser:
 
     bk = sub.add_parser("backends", help="list the backends usable here and why others are not")
     bk.add_argument("--json", action="store_true")
+
+    pn = sub.add_parser("planners", help="list the planners installed here (built-in and plugins)")
+    pn.add_argument("--json", action="store_true")
 
     sc = sub.add_parser("scen", help="check our optimal lengths against a Moving AI .scen file")
     sc.add_argument("map", metavar="FILE.map")

@@ -3,13 +3,12 @@
 from __future__ import annotations
 
 from .conformance import ScenReport, check_scen
-from .report import PAPER_RESULTS, PLANNER_LABELS, SummaryRow, markdown_report, summarize, write_outputs
+from .report import PAPER_RESULTS, SummaryRow, markdown_report, summarize, write_outputs
 from .reproduction import PAPER_PLANNERS, Cell, PlannerCell, ReproductionSettings, reproduce, run_cell
 
 __all__ = [
     "PAPER_PLANNERS",
     "PAPER_RESULTS",
-    "PLANNER_LABELS",
     "Cell",
     "PlannerCell",
     "ReproductionSettings",

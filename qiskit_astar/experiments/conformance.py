@@ -31,7 +31,7 @@ from ..backends import BackendConfig, backend_record
 from ..exceptions import EnvironmentError_, GraphError, NoPathError
 from ..graph import Graph, GraphConfig, GraphKind, build_graph
 from ..io.movingai import ScenarioProblem, load_movingai_map, load_movingai_scen
-from ..planner import get_planner, plan
+from ..planner import admissible_planner, get_planner, plan
 from ..result import References
 from ._pool import stop_workers, worker_pool
 
@@ -274,7 +274,7 @@ def check_scen(
         if limit < len(problems):
             pick = np.unique(np.linspace(0, len(problems) - 1, limit).round().astype(int))
             problems = [problems[i] for i in pick]
-    name = planner if planner is not None else ("octile" if kind is GraphKind.GRID8 else "euclidean")
+    name = planner if planner is not None else admissible_planner(kind)
     spec = get_planner(name)
     task = _Task(str(map_path), kind.value, name, backend, schedule, cache_dir)
     load_movingai_map(map_path)  # a bad map fails here, with its own message, before any worker

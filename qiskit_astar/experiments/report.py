@@ -19,12 +19,11 @@ from ..backends import get_backend
 from ..backends.resources import device_report
 from ..graph import build_graph
 from ..io.geojson import environment_from_geojson
-from ..planner import get_planner
+from ..planner import PLANNERS, REFERENCE_PLANNER, find_control, get_planner, label_of
 from .reproduction import Cell, ReproductionSettings
 
 __all__ = [
     "PAPER_RESULTS",
-    "PLANNER_LABELS",
     "ControlComparison",
     "DeviceRow",
     "SummaryRow",
@@ -35,16 +34,6 @@ __all__ = [
     "write_outputs",
 ]
 
-PLANNER_LABELS = {
-    "influence": "Classical-A* (influence)",
-    "euclidean": "A* euclidean (optimal)",
-    "qaoa": "QAOA-A*",
-    "cqrw": "CQRW-A*",
-    "weighted": "control: weighted A* (w = QAOA-A*'s mean h/d)",
-    "qaoa-gamma0": "control: QAOA-A* with gamma = 0",
-    "cqrw-flat": "control: CQRW-A* with mean p_goal",
-}
-
 
 def _table_head(*columns: str) -> list[str]:
     """A Markdown table's header and rule."""
@@ -53,8 +42,7 @@ def _table_head(*columns: str) -> list[str]:
 
 def display_label(label: str) -> str:
     """A row's name in the report: ``qaoa[alpha=0.05]`` -> ``QAOA-A* [alpha=0.05]``."""
-    base, sep, rest = label.partition("[")
-    return PLANNER_LABELS.get(base, base) + (f" [{rest}" if sep else "")
+    return label_of(label)
 
 
 PAPER_RESULTS: dict[tuple[str, str], tuple[float, float]] = {
@@ -247,25 +235,28 @@ def markdown_report(
     )
     by = {(r.scenario, r.planner): r for r in rows}
     for (scenario, name), (length, _) in PAPER_RESULTS.items():
-        ref = by.get((scenario, "euclidean")) or by.get((scenario, name))
+        ref = next((r for r in rows if r.scenario == scenario), None)  # one graph per scenario
         if ref is None:
             continue
         straight = ref.straight_line
         lines.append(
-            f"| {scenario} | {straight:.2f} | {PLANNER_LABELS[name]} | {length:.2f} | "
+            f"| {scenario} | {straight:.2f} | {label_of(name)} | {length:.2f} | "
             f"{'**yes: no path is that short**' if length < straight - 1e-9 else 'no'} | "
             f"{length / ref.optimal_length:.3f} | {length / ref.exact_length:.3f} |"
         )
-    lines += ["", *_table_head("scenario", "planner", "expanded", "/ euclidean", "/ perfect heuristic")]
+    lines += [
+        "",
+        *_table_head("scenario", "planner", "expanded", f"/ {REFERENCE_PLANNER}", "/ perfect heuristic"),
+    ]
     for r in rows:
-        base = by.get((r.scenario, "euclidean"))
+        base = by.get((r.scenario, REFERENCE_PLANNER))
         vs_e = f"{r.expansions / base.expansions:.2f}" if base else "-"
         lines.append(
             f"| {r.scenario} | {display_label(r.planner)} | "
             f"{r.expansions:.0f} | {vs_e} | "
             f"{r.expansions / r.perfect_expansions:.2f} |"
         )
-    quantum = sum(r.seconds for r in rows if r.planner in ("qaoa", "cqrw"))
+    quantum = sum(r.seconds for r in rows if r.planner in PLANNERS and PLANNERS[r.planner].quantum)
     if settings.controls and cells:
         lines += ["", *controls_markdown(compare_controls(cells, settings))]
     devices = device_rows(cells, settings) if cells else []
@@ -430,7 +421,8 @@ def controls_markdown(comparisons: Sequence[ControlComparison]) -> list[str]:
     for c in comparisons:
         if c.scenario == "all":
             what = "length ratio" if c.measure == "ratio" else "expansions"
-            name = "w" if c.control.startswith("weighted") else "mean p_goal"
+            found = find_control(c.control.partition("[")[0])
+            name = found[1].constant if found is not None else "constant"
             value = (
                 ""
                 if c.control_values is None
@@ -489,7 +481,7 @@ def device_rows(cells: Sequence[Cell], settings: ReproductionSettings) -> list[D
             graph = build_graph(environment_from_geojson(cell.environment))
             for v in settings.variants():
                 spec = get_planner(v.planner)
-                if not spec.quantum or v.control in ("weighted", "cqrw-flat"):
+                if not spec.quantum or v.closed_form() is not None:
                     continue
                 model = spec.model(graph, spec.make_config(settings.preset, **v.settings))  # type: ignore[misc]
                 report = device_report(model.template, backend)

@@ -29,16 +29,15 @@ from .._validate import check_flag, check_int
 from .._version import __version__
 from ..backends import BackendConfig, Runner, backend_record, get_backend, is_backend_object
 from ..graph import build_graph
-from ..heuristics import AffineHeuristic, EuclideanHeuristic
+from ..heuristics import EuclideanHeuristic
 from ..io.geojson import environment_to_geojson
-from ..planner import get_planner, plan
+from ..planner import PAPER_PLANNERS, PLANNERS, Control, get_planner, plan
 from ..result import references
 from ..scenarios import SCENARIOS, generate_scenario
 from ..search import Schedule, astar
 from ._pool import stop_workers, worker_pool
 
 __all__ = [
-    "CONTROLS",
     "PAPER_PLANNERS",
     "Cell",
     "PlannerCell",
@@ -47,19 +46,6 @@ __all__ = [
     "reproduce",
     "run_cell",
 ]
-
-PAPER_PLANNERS = ("influence", "euclidean", "qaoa", "cqrw")
-"""The planners of the reproduction: the paper's three, and A* with the admissible Euclidean
-heuristic, which gives the optimum on the same graph."""
-
-CONTROLS: dict[str, tuple[str, ...]] = {"qaoa": ("weighted", "qaoa-gamma0"), "cqrw": ("cqrw-flat",)}
-"""The classical controls of each quantum planner (``--controls``), on the same graph:
-
-- ``weighted``: A* with ``h = w d(n, g)``, ``w`` = the QAOA-A* run's mean ``h / d`` over the
-  nodes it evaluated (a weighted A* of the same average strength);
-- ``qaoa-gamma0``: QAOA-A* with its cost layer off (gamma = 0, beta still optimised);
-- ``cqrw-flat``: CQRW-A* with ``p_goal`` replaced by its mean over the nodes the run evaluated.
-"""
 
 DASK_CONNECT_SECONDS = 5
 """How long ``dask=ADDRESS`` waits for the scheduler before giving up."""
@@ -77,17 +63,24 @@ class Variant:
     label: str
     """Key in :attr:`Cell.planners` and the report's planner column."""
     planner: str
-    """The registry name whose heuristic runs (``weighted`` and ``cqrw-flat`` run closed forms)."""
+    """The registry name of the planner (of a control: the planner it controls)."""
     settings: Mapping[str, Any] = field(default_factory=dict)
-    """Settings over the preset's (a ``--grid`` combination; ``cost_layer`` for qaoa-gamma0)."""
+    """Settings over the preset's (a ``--grid`` combination, and a quantum control's own)."""
     backend: Mapping[str, Any] = field(default_factory=dict)
     """Backend settings over the run's (``shots``, ``noise_scale``), when a ``--grid`` sets them."""
     control: str | None = None
-    """The control this row is (one of :data:`CONTROLS`), or None."""
+    """The name of the control this row is (one of its planner's ``controls``), or None."""
     base: str | None = None
     """The label of the quantum row a control is derived from."""
     swept: Mapping[str, Any] = field(default_factory=dict)
     """The ``--grid`` values of this row (empty off the grid)."""
+
+    def closed_form(self) -> Control | None:
+        """The control this row is, when it runs a closed form made from its base row's run."""
+        if self.control is None:
+            return None
+        control = next(c for c in get_planner(self.planner).controls or () if c.name == self.control)
+        return control if control.closed_form is not None else None
 
 
 def _suffix(swept: Mapping[str, Any]) -> str:
@@ -115,7 +108,7 @@ class ReproductionSettings:
     batch_rows: int | None = None
     """Rows of a frontier batch (None: the backend's ``frontier_rows``)."""
     controls: bool = False
-    """Add each quantum planner's classical controls (:data:`CONTROLS`) to every cell."""
+    """Add each quantum planner's classical controls (its ``Planner.controls``) to every cell."""
     grid: Sequence[tuple[str, Sequence[Any]]] = ()
     """``(setting, values)`` pairs: every combination runs as extra rows of the planners it
     applies to (planner settings such as ``alpha``, ``p``, ``qubits``, or ``shots``)."""
@@ -156,7 +149,8 @@ class ReproductionSettings:
         object.__setattr__(self, "_variants", variants)
         if self.controls and not any(v.control for v in variants):
             raise ValueError(
-                f"--controls needs a quantum planner with controls ({', '.join(CONTROLS)}) among "
+                f"--controls needs a quantum planner with controls "
+                f"({', '.join(n for n, p in PLANNERS.items() if p.controls)}) among "
                 f"the planners, got {', '.join(self.planners)}."
             )
 
@@ -213,14 +207,13 @@ class ReproductionSettings:
         label = name + _suffix(swept)
         yield Variant(label=label, planner=name, settings=settings, backend=backend, swept=swept)
         if self.controls:
-            for control in CONTROLS.get(name, ()):
-                extra = {"cost_layer": False} if control == "qaoa-gamma0" else {}
+            for control in spec.controls or ():
                 yield Variant(
-                    label=control + _suffix(swept),
+                    label=control.name + _suffix(swept),
                     planner=name,
-                    settings={**settings, **extra},
+                    settings={**settings, **control.settings},
                     backend=backend,
-                    control=control,
+                    control=control.name,
                     base=label,
                     swept=swept,
                 )
@@ -414,17 +407,6 @@ def _parse(cls: type, data: Any, where: str) -> dict[str, Any]:
     return out
 
 
-def _control_heuristic(v: Variant, base: Any, graph: Any) -> tuple[AffineHeuristic, float | None]:
-    """The closed-form control ``v`` of the quantum run ``base`` (a PlanResult), and its constant."""
-    if v.control == "weighted":
-        w = base.extra["mean_h_over_d"]
-        return AffineHeuristic(graph, weight=w, name="weighted"), w
-    alpha = base.extra["cqrw"]["alpha"]
-    p_goal = base.extra["mean_p_goal"]
-    offset = alpha / p_goal if p_goal is not None else 0.0
-    return AffineHeuristic(graph, weight=1 - alpha, offset=offset, name="cqrw-flat"), p_goal
-
-
 def run_cell(scenario: str, seed: int, settings: ReproductionSettings) -> Cell:
     """All planners (grid combinations and controls included) on one generated scene and one graph."""
     env = generate_scenario(scenario, seed=seed)
@@ -437,8 +419,9 @@ def run_cell(scenario: str, seed: int, settings: ReproductionSettings) -> Cell:
     common = dict(graph=graph, refs=refs, schedule=settings.schedule, batch_rows=settings.batch_rows)
     for v in settings.variants():
         value = None
-        if v.control in ("weighted", "cqrw-flat"):
-            h, value = _control_heuristic(v, runs[v.base], graph)  # type: ignore[index]
+        control = v.closed_form()
+        if control is not None:
+            h, value = control.closed_form(graph, runs[v.base])  # type: ignore[index, misc]
             r = plan(env, planner=h, **common)  # type: ignore[arg-type]
         else:
             config = get_planner(v.planner).make_config(settings.preset, **v.settings)

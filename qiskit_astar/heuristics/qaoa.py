@@ -35,8 +35,6 @@ class QAOAStats(QuantumStats):
     """``1 + 8 alpha``: h / d(n, g) and the path's ratio to the optimum are at most this."""
     device_error: dict[str, float] | None
     """``{max, mean}`` of ``|h_backend - h_exact| / d(n, g)`` over the evaluated nodes; None on exact."""
-    mean_h_over_d: float | None
-    """Mean ``h / d(n, g)`` over the evaluated nodes (the weighted-A* control's weight)."""
 
 
 class QAOAHeuristic:
@@ -106,16 +104,6 @@ class QAOAHeuristic:
 
         return self._evaluated.summarise("device_error", against_exact, None)
 
-    def mean_h_over_d(self) -> float | None:
-        """Mean ``h(n) / d(n, g)`` over the nodes evaluated so far (the goal excluded): the
-        weight of the weighted-A* control; None before the first evaluation.
-        """
-
-        def mean(nodes: np.ndarray, rows: np.ndarray, values: np.ndarray) -> float:
-            return float(np.mean(values / self.graph.distances_to_goal(nodes)))
-
-        return self._evaluated.summarise("mean_h_over_d", mean, None)
-
     def stats(self) -> QAOAStats:
         made_here = self.provenance in ("miss", "off")
         return QAOAStats(
@@ -128,5 +116,4 @@ class QAOAHeuristic:
             qaoa_beta=list(self.parameters.beta),
             bound=self.config.bound,
             device_error=None if (e := self.device_error()) is None else e.to_dict(),
-            mean_h_over_d=self.mean_h_over_d(),
         )

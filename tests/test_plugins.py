@@ -1,0 +1,131 @@
+"""A planner from another distribution (``tests/plugins``: its own metadata and entry point)
+appears and runs everywhere a built-in one does; a plugin that fails to load gives one
+warning naming it and its error, and everything else works."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+import warnings
+from pathlib import Path
+
+import networkx as nx
+import numpy as np
+import pytest
+from qiskit.quantum_info import SparsePauliOp, Statevector
+
+from qiskit_astar import build_graph, generate_scenario, plan
+from qiskit_astar.backends import ExactBackend, get_backend
+from qiskit_astar.cli import main
+from qiskit_astar.experiments import ReproductionSettings, check_scen, reproduce
+from qiskit_astar.planner import PLANNERS, get_planner
+
+PLUGINS = Path(__file__).resolve().parent / "plugins"
+
+
+@pytest.fixture
+def coin(monkeypatch):
+    """The plugin distributions on the path, the registry reloaded; both undone after."""
+    monkeypatch.syspath_prepend(str(PLUGINS))
+    PLANNERS.reload()
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        spec = get_planner("coin")
+    yield spec, caught
+    monkeypatch.undo()
+    PLANNERS.reload()
+
+
+def test_plugin_is_registered_with_its_origin_and_the_broken_one_warns(coin):
+    spec, caught = coin
+    assert spec.origin == "qiskit-astar-coin" and spec.quantum and spec.label == "Coin-A*"
+    assert [c.name for c in spec.controls] == ["coin-weighted"]  # the generic control
+    messages = [str(w.message) for w in caught]
+    assert len(messages) == 1 and "planner plugin 'broken'" in messages[0]
+    assert "ModuleNotFoundError" in messages[0] and "qiskit_astar_no_such_module" in messages[0]
+    assert {"zero", "euclidean", "octile", "influence", "qaoa", "cqrw", "coin"} <= set(PLANNERS)
+
+
+def test_plugin_heuristic_on_exact_and_aer_against_statevector(coin):
+    spec, _ = coin
+    g = build_graph(generate_scenario("20-17", seed=0))
+    config = spec.make_config("default", coin_scale=0.5)
+    model = spec.model(g, config)
+    nodes = np.arange(0, g.num_nodes, 37)
+    rows = model.rows(nodes)
+    z = np.array([Statevector(model.template.assign_parameters(r)).expectation_value(SparsePauliOp("Z")).real for r in rows])
+    expected = g.distances_to_goal(nodes) * (1 + 0.1 * (1 - z) / 2)  # the oracle
+    exact = spec.build(model, ExactBackend(model), seed=0, cache=None).evaluate(nodes)
+    np.testing.assert_allclose(exact, expected, atol=1e-12)
+    env = generate_scenario("20-17", seed=0)
+    on_exact = plan(env, planner="coin", graph=g, config=config, backend="exact")
+    on_aer = plan(env, planner="coin", graph=g, config=config, backend="aer")
+    assert on_exact.path == on_aer.path and on_aer.jobs == on_aer.heuristic_batches > 0
+    assert on_exact.optimal_length <= on_exact.length <= 1.1 * on_exact.optimal_length  # h <= 1.1 d
+
+
+def test_plugin_in_the_reproduction_with_grid_and_generic_control(coin):
+    settings = ReproductionSettings(
+        scenarios=("20-17",),
+        seeds=(0,),
+        planners=("euclidean", "coin"),
+        backend="exact",
+        controls=True,
+        grid=(("coin_scale", (0.5, 2.0)),),
+    )
+    labels = settings.labels()
+    assert labels == (
+        "euclidean",
+        "coin[coin_scale=0.5]",
+        "coin-weighted[coin_scale=0.5]",
+        "coin[coin_scale=2.0]",
+        "coin-weighted[coin_scale=2.0]",
+    )
+    (cell,) = reproduce(settings)
+    row = cell.planners["coin-weighted[coin_scale=0.5]"]
+    w = row.control_value
+    g = build_graph(generate_scenario("20-17", seed=0))
+    goal = g.points[g.goal]
+
+    def h(u, _v):  # networkx's A* with the same weighted heuristic: the oracle
+        return 0.0 if u == g.goal else w * float(np.hypot(*(g.points[u] - goal)))
+
+    assert row.length == pytest.approx(nx.astar_path_length(g.to_networkx(), g.start, g.goal, h, "weight"))
+    assert 1.0 <= w <= 1.1
+
+
+def test_plugin_in_the_cli_circuits_job_plan_and_scen(coin, capsys, movingai):
+    code = main(["circuits", "--planner", "coin", "--json"])
+    d = json.loads(capsys.readouterr().out)
+    assert code == 0 and d["logical"]["qubits"] == 1 and d["logical"]["parameters"] == 1
+    spec, _ = coin
+    g = build_graph(generate_scenario("20-17", seed=0))
+    with get_backend("fake:FakeFez", shots=100) as be:
+        jp = spec.job_plan(g, spec.make_config(), be, schedule="eager")
+    assert jp.rows == len(g.reachable) - 1 and jp.two_qubit_gates == 0
+    arena = movingai / "arena.map"
+    report = check_scen(arena, f"{arena}.scen", planner="coin", limit=4)
+    assert report.problems == 4 and 1.0 <= report.mean_ratio <= report.worst_ratio <= 1.1
+    code = main(
+        ["plan", "--scenario", "20-17", "--planner", "coin", "--coin-scale", "0.5", "--backend", "exact"]
+    )
+    assert code == 0 and "coin" in capsys.readouterr().out
+
+
+def test_plugins_listed_by_the_cli_in_a_fresh_process():
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(PLUGINS), os.environ.get("PYTHONPATH", "")])}
+    proc = subprocess.run(
+        [sys.executable, "-m", "qiskit_astar.cli", "planners", "--json"],
+        capture_output=True,
+        text=True,
+        env=env,
+        check=False,
+    )
+    assert proc.returncode == 0, proc.stderr
+    rows = {r["name"]: r for r in json.loads(proc.stdout)}
+    assert rows["coin"]["origin"] == "qiskit-astar-coin" and rows["coin"]["kind"] == "quantum"
+    assert rows["qaoa"]["controls"] == ["weighted", "qaoa-gamma0"]
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("qiskit-astar: warning: planner plugin 'broken'")
