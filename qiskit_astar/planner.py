@@ -51,7 +51,9 @@ __all__ = [
     "REFERENCE_PLANNER",
     "Control",
     "Option",
+    "config_options",
     "Planner",
+    "QuantumPlanner",
     "admissible_planner",
     "find_control",
     "get_planner",
@@ -66,7 +68,7 @@ PLUGIN_GROUP = "qiskit_astar.planners"
 
 @dataclass(frozen=True)
 class Option:
-    """A planner setting the CLI offers as ``--flag``."""
+    """A planner setting the CLI offers as ``--flag`` (made from its config field's metadata)."""
 
     field: str
     """The config field it sets."""
@@ -75,7 +77,27 @@ class Option:
     kind: type
     """The value's type: int, float or str."""
     help: str
-    """One line for ``--help``."""
+    """One line for ``--help`` (the field's ``metadata["cli"]``)."""
+    default: Any = None
+    """The field's default, shown in ``--help``."""
+
+
+def config_options(config: type) -> tuple[Option, ...]:
+    """The CLI options of a config dataclass: one per field with ``metadata["cli"]`` (its help
+    text), the flag from the field's name and the type and default from the field's default.
+    """
+    out = []
+    for f in dataclasses.fields(config):
+        text = f.metadata.get("cli")
+        if text is None:
+            continue
+        default = f.default
+        number = isinstance(default, int | float) and not isinstance(default, bool)
+        shown = getattr(default, "value", default)  # a Choice's value
+        out.append(
+            Option(f.name, "--" + f.name.replace("_", "-"), type(default) if number else str, text, shown)
+        )
+    return tuple(out)
 
 
 Build = Callable[..., Heuristic]
@@ -120,52 +142,82 @@ def weighted_control(name: str, of: str) -> Control:
 
 @dataclass(frozen=True, kw_only=True)
 class Planner:
-    """One planner: how to build its heuristic and, for a quantum one, its model and settings."""
+    """A classical planner: a closed-form heuristic built from the graph alone."""
 
     name: str
     """The name ``plan(planner=...)`` and ``--planner`` take."""
     summary: str
     """One line for listings."""
     heuristic: type
-    """The heuristic's class."""
+    """The heuristic's class (its ``default_schedule`` is the planner's)."""
     build: Build
-    """Classical: ``build(graph)``. Quantum: ``build(model, backend, *, seed, cache)``; it may run
-    set-up jobs (QAOA's parameter optimisation) before returning the heuristic."""
-    config: type | None = None
-    """The frozen config class of a quantum planner (None: closed-form heuristic)."""
-    model: Callable[[Graph, Any], Any] | None = None
-    """``model(graph, config)``: the planner's model, with ``.template``."""
-    options: tuple[Option, ...] = ()
-    """Settings the CLI offers."""
-    presets: Mapping[str, Mapping[str, Any]] = field(default_factory=lambda: {"default": {}})
-    """Named settings; ``hardware`` keeps ISA circuits small."""
-    setup: Callable[[Any], tuple[int, str]] = lambda config: (0, "")
-    """``setup(config)``: the jobs the build step may submit before the heuristic's first (at
-    most), and what they are for."""
+    """``build(graph)``: the heuristic."""
     label: str = ""
-    """The planner's name in reports ("" : its name)."""
-    controls: tuple[Control, ...] | None = None
-    """Its classical controls; None: the generic :func:`weighted_control` for a quantum planner,
-    none for a classical one."""
+    """The planner's name in reports ("": its name)."""
     origin: str = "qiskit-astar"
     """The distribution that provides it (a plugin's own)."""
+    options: tuple[Option, ...] = ()
+    """Settings the CLI offers (none for a closed form)."""
+    presets: Mapping[str, Mapping[str, Any]] = field(default_factory=lambda: {"default": {}})
+    """Named settings (a closed form has only its one)."""
+    controls: tuple[Control, ...] = ()
+    """Classical controls run beside it (``reproduce --controls``)."""
 
     def __post_init__(self) -> None:
         if not self.label:
             object.__setattr__(self, "label", self.name)
-        if self.controls is None:
-            generic = (weighted_control(f"{self.name}-weighted", self.label),) if self.quantum else ()
-            object.__setattr__(self, "controls", generic)
 
     @property
     def default_schedule(self) -> str:
         """When A* asks this planner's heuristic for values unless told otherwise."""
-        return str(self.heuristic.default_schedule)  # type: ignore[attr-defined]
+        return str(getattr(self.heuristic, "default_schedule", "eager"))
 
     @property
     def quantum(self) -> bool:
         """Whether the planner runs circuits on a backend."""
-        return self.config is not None
+        return False
+
+    def make_config(self, preset: str = "default", **settings: Any) -> Any:
+        """None: a closed form takes no settings.
+
+        Raises:
+            ValueError: settings were given.
+
+        """
+        if settings:
+            raise ValueError(f"planner {self.name!r} takes no settings, got {', '.join(settings)}.")
+        return None
+
+
+@dataclass(frozen=True, kw_only=True)
+class QuantumPlanner(Planner):
+    """A quantum planner: a config, a model that maps nodes to parameter rows of a template,
+    and a heuristic that runs the rows on a backend.
+    """
+
+    build: Build
+    """``build(model, backend, *, seed, cache)``: the heuristic; it may run set-up jobs (QAOA's
+    parameter optimisation) before returning it."""
+    config: type
+    """The frozen config dataclass (its fields with ``metadata["cli"]`` become CLI options)."""
+    model: Callable[[Graph, Any], Any]
+    """``model(graph, config)``: the planner's model, with ``.template``, ``.rows(nodes)`` and
+    ``.reference_probabilities(rows)`` (the exact backend's numpy reference)."""
+    setup: Callable[[Any], tuple[int, str]] = lambda config: (0, "")
+    """``setup(config)``: the jobs the build step may submit before the heuristic's first (at
+    most), and what they are for."""
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        if not self.options:  # from the config's field metadata
+            object.__setattr__(self, "options", config_options(self.config))
+        if not self.controls:  # the generic one
+            object.__setattr__(self, "controls", (weighted_control(f"{self.name}-weighted", self.label),))
+
+    @property
+    def quantum(self) -> bool:
+        """Whether the planner runs circuits on a backend."""
+        return True
 
     def make_config(self, preset: str = "default", **settings: Any) -> Any:
         """The config of ``preset`` with ``settings`` on top.
@@ -174,10 +226,6 @@ class Planner:
             ValueError: the preset is unknown, or a setting is not one of this planner's.
 
         """
-        if self.config is None:
-            if settings:
-                raise ValueError(f"planner {self.name!r} takes no settings, got {', '.join(settings)}.")
-            return None
         if preset not in self.presets:
             raise ValueError(
                 f"{self.name} has no preset {preset!r}; choose one of {', '.join(self.presets)}."
@@ -207,8 +255,6 @@ class Planner:
         first (numpy, no circuits) and reports its batches and rows: exact when the device's
         values order the nodes as the ideal ones do. The upper bound is every reachable node.
         """
-        if self.model is None:
-            raise ValueError(f"job_plan is for quantum planners, got {self.name!r}.")
         model = self.model(graph, config)
         reachable = max(len(graph.reachable) - 1, 0)
         mode = Schedule.parse(schedule, "schedule")
@@ -258,8 +304,6 @@ def _cqrw_flat(graph: Graph, run: PlanResult) -> tuple[Heuristic, float | None]:
     return AffineHeuristic(graph, weight=1 - alpha, offset=offset, name="cqrw-flat"), p_goal
 
 
-_ALPHA = Option("alpha", "--alpha", float, "weight of the quantum term (qaoa 0.1, cqrw 0.2)")
-
 _BUILTIN: dict[str, Planner] = {
     p.name: p
     for p in (
@@ -284,24 +328,13 @@ _BUILTIN: dict[str, Planner] = {
             build=InfluenceHeuristic,
             label="Classical-A* (influence)",
         ),
-        Planner(
+        QuantumPlanner(
             name="qaoa",
             summary="QAOA-A* (eq 25): 8-qubit QAOA state per node",
             heuristic=QAOAHeuristic,
             build=_build_qaoa,
             config=QAOAConfig,
             model=QAOAModel,
-            options=(
-                Option("p", "--p", int, "QAOA layers (default 1)"),
-                _ALPHA,
-                Option(
-                    "optimize_on",
-                    "--optimize-on",
-                    str,
-                    "qaoa: optimise (gamma, beta) on exact (default) or backend",
-                ),
-                Option("synthesis", "--synthesis", str, "qaoa: exp(-i gamma H_P) as flag (default) or gray"),
-            ),
             # p = 1 and the flag synthesis of eq 15: 162 two-qubit gates on FakeFez (30-35, m = 5)
             # against 608 for the gray synthesis; estimated success 0.53 (qiskit-astar circuits).
             presets={"default": {}, "hardware": {"p": 1, "synthesis": "flag"}},
@@ -316,21 +349,13 @@ _BUILTIN: dict[str, Planner] = {
                 ),
             ),
         ),
-        Planner(
+        QuantumPlanner(
             name="cqrw",
             summary="CQRW-A* (Alg. 2): Trotterised walk on the 2^q-node local subgraph",
             heuristic=CQRWHeuristic,
             build=_build_cqrw,
             config=CQRWConfig,
             model=CQRWModel,
-            options=(
-                Option("qubits", "--qubits", int, "cqrw: 2**Q local nodes (default 4)"),
-                Option("time", "--time", float, "cqrw: walk time T (default 1)"),
-                Option("steps", "--steps", int, "cqrw: Trotter steps N (default 3)"),
-                Option("formula", "--formula", str, "cqrw: lie or suzuki2 (default)"),
-                Option("rotations", "--rotations", str, "cqrw: Pauli rotations as ppr (default) or ladder"),
-                _ALPHA,
-            ),
             # Four local nodes, one Lie-Trotter step: 7 two-qubit gates on FakeFez, estimated
             # success about 0.97, at a Trotter error (max TVD) of 0.014 on 30-35 seed 0.
             # Ladders beat PauliProductRotationGate there (7 against 8); ppr wins for the default.
@@ -373,10 +398,8 @@ class _Registry(Mapping[str, Planner]):
                         raise TypeError(f"it gives a {type(planner).__name__}, not a qiskit_astar Planner")
                     if planner.name in self._planners:
                         raise ValueError(f"the name {planner.name!r} is taken")
-                    taken = {c.name for p in self._planners.values() for c in p.controls or ()}
-                    clash = sorted(
-                        taken & {c.name for c in planner.controls or ()} | (taken & {planner.name})
-                    )
+                    taken = {c.name for p in self._planners.values() for c in p.controls}
+                    clash = sorted(taken & {c.name for c in planner.controls} | (taken & {planner.name}))
                     if clash:
                         raise ValueError(f"control name {clash[0]!r} is taken")
                 except Exception as exc:  # a broken plugin must not break the package
@@ -434,7 +457,7 @@ def get_planner(name: str) -> Planner:
 def find_control(name: str) -> tuple[Planner, Control] | None:
     """The planner that declares the control ``name``, and the control; None if none does."""
     for planner in PLANNERS.values():
-        for control in planner.controls or ():
+        for control in planner.controls:
             if control.name == name:
                 return planner, control
     return None
@@ -556,15 +579,15 @@ def plan(
             "plan() refs were computed on another graph (another environment or graph settings): "
             "pass refs=references(graph) of the graph planned on, or leave refs out."
         )
-    if spec is not None and spec.quantum:
+    if isinstance(spec, QuantumPlanner):
         if config is None or isinstance(config, Mapping):
             config = spec.make_config(preset, **dict(config or {}))
-        elif not isinstance(config, spec.config):  # type: ignore[arg-type]
+        elif not isinstance(config, spec.config):
             raise TypeError(
-                f"plan() config of {planner} must be a {spec.config.__name__} or a mapping, "  # type: ignore[union-attr]
+                f"plan() config of {planner} must be a {spec.config.__name__} or a mapping, "
                 f"got {type(config).__name__}."
             )
-        model = spec.model(g, config)  # type: ignore[misc]
+        model = spec.model(g, config)
         cache = ParameterCache(cache_dir) if use_cache else None
         with _backend_context(backend, model, cache_dir) as be:
             before = be.usage.copy()  # a runner used before reports only this plan's share

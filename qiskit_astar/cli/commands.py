@@ -22,7 +22,7 @@ from ..experiments import (
 )
 from ..graph import GraphConfig, GraphKind, build_graph
 from ..io import load_geojson, load_movingai_map, save_geojson
-from ..planner import PLANNERS, Planner, get_planner, plan
+from ..planner import PLANNERS, Planner, QuantumPlanner, get_planner, plan
 from ..result import format_table, references
 from ..scenarios import SCENARIOS, generate_scenario
 
@@ -171,20 +171,18 @@ def _cmd_plan(args: argparse.Namespace) -> int:
     refs = references(graph)
     on_ibm = args.backend.startswith("ibm")
     with contextlib.ExitStack() as stack:  # the CLI made these backends: it closes them
+        quantum = {s.name: s for s in specs if isinstance(s, QuantumPlanner)}
         backends = {
-            s.name: stack.enter_context(
-                get_backend(backend_config, reference=s.model(graph, configs[s.name]))  # type: ignore[misc]
-            )
-            for s in specs
-            if s.quantum
+            name: stack.enter_context(get_backend(backend_config, reference=s.model(graph, configs[name])))
+            for name, s in quantum.items()
         }
         if on_ibm and backends:
             plans = [
-                get_planner(n).job_plan(
+                quantum[n].job_plan(
                     graph,
                     configs[n],
                     b,
-                    schedule=args.schedule or get_planner(n).default_schedule,
+                    schedule=args.schedule or quantum[n].default_schedule,
                     batch_rows=args.batch_rows,
                 )
                 for n, b in backends.items()
@@ -282,7 +280,7 @@ def _cmd_scen(args: argparse.Namespace) -> int:
 
 def _cmd_circuits(args: argparse.Namespace) -> int:
     spec = get_planner(args.planner)
-    if not spec.quantum:
+    if not isinstance(spec, QuantumPlanner):
         raise ValueError(f"circuits is for the quantum planners, got {args.planner!r}.")
     if args.noise_scale is not None:
         raise ValueError(
@@ -292,7 +290,7 @@ def _cmd_circuits(args: argparse.Namespace) -> int:
         raise ValueError(f"--all-fakes reports its own set of fake devices; drop --backend {args.backend}.")
     config = _planner_configs([spec], args)[spec.name]
     graph = build_graph(generate_scenario(args.scenario, seed=0))
-    model = spec.model(graph, config)  # type: ignore[misc]
+    model = spec.model(graph, config)
     template = model.template
     diagnostics = getattr(model, "circuit_diagnostics", None)  # optional: what the counts leave out
     extra = diagnostics() if callable(diagnostics) else {}
@@ -359,7 +357,7 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
         controls=args.controls,
         grid=_grid_settings(args.grid),
     )
-    quantum = [get_planner(p) for p in settings.planners if get_planner(p).quantum]
+    quantum = [s for s in map(get_planner, settings.planners) if isinstance(s, QuantumPlanner)]
     if args.backend.startswith("ibm") and quantum:
         graph = build_graph(generate_scenario(scenarios[-1], seed=0))
         with get_backend(settings.backend) as backend:
@@ -415,7 +413,7 @@ def _cmd_planners(args: argparse.Namespace) -> int:
             "origin": spec.origin,
             "label": spec.label,
             "summary": spec.summary,
-            "controls": [c.name for c in spec.controls or ()],
+            "controls": [c.name for c in spec.controls],
             "presets": list(spec.presets) if spec.quantum else [],
         }
         for name, spec in PLANNERS.items()

@@ -13,7 +13,7 @@ from typing import NoReturn
 
 from .._version import __version__
 from ..backends import BACKEND_NAMES
-from ..planner import PLANNERS
+from ..planner import PLANNERS, Option
 from ..scenarios import SCENARIOS
 from ..search import DEFAULT_BATCH_ROWS
 
@@ -94,14 +94,15 @@ def _grid(text: str) -> tuple[str, tuple[object, ...]]:
 def _add_planner_options(parser: argparse.ArgumentParser) -> None:
     """The quantum planners' settings, each flag once (shared flags such as --alpha merged)."""
     group = parser.add_argument_group("quantum planner settings (default: the preset's)")
-    seen: set[str] = set()
-    for spec in PLANNERS.values():
+    flags: dict[str, list[tuple[str, Option]]] = {}
+    for name, spec in PLANNERS.items():
         for opt in spec.options:
-            if opt.flag not in seen:
-                seen.add(opt.flag)
-                group.add_argument(
-                    opt.flag, dest=opt.field, type=_TYPES[opt.kind], default=None, help=opt.help
-                )
+            flags.setdefault(opt.flag, []).append((name, opt))
+    for flag, users in flags.items():  # one flag per setting; its help names each planner's default
+        opt = users[0][1]
+        defaults = ", ".join(f"{name} {o.default}" for name, o in users)
+        help_text = f"{opt.help} (default: {defaults})"
+        group.add_argument(flag, dest=opt.field, type=_TYPES[opt.kind], default=None, help=help_text)
     presets = sorted({name for spec in PLANNERS.values() for name in spec.presets})
     group.add_argument(
         "--preset",
@@ -242,7 +243,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--controls",
         action="store_true",
         help="add each quantum planner's classical controls: "
-        + ", ".join(f"{c.name} ({n})" for n, spec in PLANNERS.items() for c in spec.controls or ()),
+        + ", ".join(f"{c.name} ({n})" for n, spec in PLANNERS.items() for c in spec.controls),
     )
     st.add_argument(
         "--grid",

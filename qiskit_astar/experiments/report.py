@@ -19,7 +19,7 @@ from ..backends import get_backend
 from ..backends.resources import device_report
 from ..graph import build_graph
 from ..io.geojson import environment_from_geojson
-from ..planner import PLANNERS, REFERENCE_PLANNER, find_control, get_planner, label_of
+from ..planner import PLANNERS, REFERENCE_PLANNER, QuantumPlanner, find_control, get_planner, label_of
 from .reproduction import Cell, ReproductionSettings
 
 __all__ = [
@@ -481,9 +481,9 @@ def device_rows(cells: Sequence[Cell], settings: ReproductionSettings) -> list[D
             graph = build_graph(environment_from_geojson(cell.environment))
             for v in settings.variants():
                 spec = get_planner(v.planner)
-                if not spec.quantum or v.closed_form() is not None:
+                if not isinstance(spec, QuantumPlanner) or v.closed_form() is not None:
                     continue
-                model = spec.model(graph, spec.make_config(settings.preset, **v.settings))  # type: ignore[misc]
+                model = spec.model(graph, spec.make_config(settings.preset, **v.settings))
                 report = device_report(model.template, backend)
                 r = cell.planners[v.label]
                 out.append(

@@ -31,7 +31,7 @@ from ..backends import BackendConfig, Runner, backend_record, get_backend, is_ba
 from ..graph import build_graph
 from ..heuristics import EuclideanHeuristic
 from ..io.geojson import environment_to_geojson
-from ..planner import PAPER_PLANNERS, PLANNERS, Control, get_planner, plan
+from ..planner import PAPER_PLANNERS, PLANNERS, Control, QuantumPlanner, get_planner, plan
 from ..result import references
 from ..scenarios import SCENARIOS, generate_scenario
 from ..search import Schedule, astar
@@ -79,7 +79,7 @@ class Variant:
         """The control this row is, when it runs a closed form made from its base row's run."""
         if self.control is None:
             return None
-        control = next(c for c in get_planner(self.planner).controls or () if c.name == self.control)
+        control = next(c for c in get_planner(self.planner).controls if c.name == self.control)
         return control if control.closed_form is not None else None
 
 
@@ -157,7 +157,7 @@ class ReproductionSettings:
     def _keys(self, name: str) -> set[str]:
         """The ``grid`` settings that apply to planner ``name``."""
         spec = get_planner(name)
-        if spec.config is None:
+        if not isinstance(spec, QuantumPlanner):
             return set()
         return {f.name for f in fields(spec.config)} | set(GRID_BACKEND_KEYS)
 
@@ -207,7 +207,7 @@ class ReproductionSettings:
         label = name + _suffix(swept)
         yield Variant(label=label, planner=name, settings=settings, backend=backend, swept=swept)
         if self.controls:
-            for control in spec.controls or ():
+            for control in spec.controls:
                 yield Variant(
                     label=control.name + _suffix(swept),
                     planner=name,

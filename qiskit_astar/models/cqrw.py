@@ -23,7 +23,7 @@ from __future__ import annotations
 
 from collections import deque
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import cache, cached_property
 
 import numpy as np
@@ -53,23 +53,23 @@ class CQRWConfig:
     the paper's six scenarios (tests/test_cqrw.py measures it).
     """
 
-    qubits: int = 4
+    qubits: int = field(default=4, metadata={"cli": "2**Q local nodes"})
     """q: the local subgraph has 2**q nodes; in [1, 6]."""
     gamma: float = 0.25
     """Coupling constant of H = -gamma L (eq 30); > 0."""
-    time: float = 1.0
+    time: float = field(default=1.0, metadata={"cli": "walk time T"})
     """Total evolution time T; > 0."""
-    steps: int = 3
+    steps: int = field(default=3, metadata={"cli": "Trotter steps N"})
     """Product-formula steps N (eq 31); in [1, 64]."""
-    formula: Formula = Formula.SUZUKI2
+    formula: Formula = field(default=Formula.SUZUKI2, metadata={"cli": "product formula: lie or suzuki2"})
     """Product formula."""
     beta: float = 1.0
     """Goal-bias weight in the adjacency; >= 0."""
     lam: float = 1.0
     """Obstacle-penalty weight lambda in the adjacency; >= 0."""
-    alpha: float = 0.2
+    alpha: float = field(default=0.2, metadata={"cli": "weight of the quantum term"})
     """Weight of ``1/p_goal`` in ``h = alpha/p_goal + (1 - alpha) d(n, g)``; in [0, 1]."""
-    rotations: Rotations = Rotations.PPR
+    rotations: Rotations = field(default=Rotations.PPR, metadata={"cli": "Pauli rotations as ppr or ladder"})
     """How each Pauli rotation is written: ``ppr`` (default: 1,774 instead of 3,258 two-qubit
     gates on FakeFez for the default walk) or ``ladder`` (smaller for the hardware preset: 7
     instead of 8); the same unitary either way."""

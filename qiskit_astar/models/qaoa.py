@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import cache, cached_property
 
 import numpy as np
@@ -54,15 +54,19 @@ MAX_LAYERS = 16
 class QAOAConfig:
     """Settings of the QAOA heuristic."""
 
-    p: int = 1
+    p: int = field(default=1, metadata={"cli": "QAOA layers"})
     """Number of QAOA layers (eq 14); in [1, 16]."""
-    alpha: float = 0.1
+    alpha: float = field(default=0.1, metadata={"cli": "weight of the quantum term"})
     """Weight of the quantum term in eq 25; in [0, 10]. h <= (1 + 8 alpha) d(n, g)."""
     weights: tuple[float, float, float] = (1.0, 1.0, 1.0)
     """``(w1, w2, w3)`` of eq 16: goal distance, obstacle influence, step length; >= 0."""
-    optimize_on: OptimizeOn = OptimizeOn.EXACT
+    optimize_on: OptimizeOn = field(
+        default=OptimizeOn.EXACT, metadata={"cli": "where (gamma, beta) are optimised: exact or backend"}
+    )
     """Where ``(gamma, beta)`` are optimised: ``exact`` (default) or ``backend``."""
-    synthesis: Synthesis = Synthesis.FLAG
+    synthesis: Synthesis = field(
+        default=Synthesis.FLAG, metadata={"cli": "exp(-i gamma H_P) as flag or gray"}
+    )
     """How ``exp(-i gamma H_P)`` is built: ``flag`` (default: fewer gates, 7 - m ancillas; a whole
     30-35 plan on Aer 1.1-1.5x faster, benchmarks/bench_synthesis.py) or ``gray`` (8 qubits); the
     same unitary on the model qubits, so the same heuristic values."""

@@ -9,20 +9,20 @@ backend needs), a heuristic and its registry entry, as a plugin author would wri
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, field
 
 import numpy as np
 from qiskit import QuantumCircuit
 from qiskit.circuit import Parameter
 
 from qiskit_astar.heuristics import QuantumStats
-from qiskit_astar.planner import Option, Planner
+from qiskit_astar.planner import QuantumPlanner
 
 
 @dataclass(frozen=True, kw_only=True)
 class CoinConfig:
     alpha: float = 0.1
-    coin_scale: float = 1.0
+    coin_scale: float = field(default=1.0, metadata={"cli": "influence at which the coin is flipped"})
 
     def __post_init__(self):
         if not self.coin_scale > 0:
@@ -66,16 +66,13 @@ class CoinHeuristic:
 
 
 def planner():
-    return Planner(
+    return QuantumPlanner(
         name="coin",
         summary="a one-qubit coin turned by the obstacle influence (a plugin)",
         heuristic=CoinHeuristic,
         build=lambda model, backend, *, seed, cache: CoinHeuristic(model, backend),
         config=CoinConfig,
         model=CoinModel,
-        options=(
-            Option("coin_scale", "--coin-scale", float, "coin: influence at which the coin is flipped"),
-        ),
         presets={"default": {}, "hardware": {}},
         label="Coin-A*",
     )
