@@ -1,4 +1,4 @@
-"""Performance to the floor (issue 15): each figure of the issue's table next to its target and,
+"""Performance to the floor: each figure of the performance table next to its target and,
 for the quantum planners, the exact backend's time for the same plan (the floor for simulating
 the same heuristic); then a scaling series of square-obstacle scenes with the fitted exponent
 of each stage (graph, references, heuristic, search) in the number of graph nodes.

@@ -1,4 +1,4 @@
-"""The three schedules side by side (issue 13): jobs, rows, seconds and length ratio of
+"""The three schedules side by side: jobs, rows, seconds and length ratio of
 QAOA-A* and CQRW-A* with lazy, eager and frontier, on exact and aer, on 30-35 seed 0 and on
 three maze512-32-9 problems of increasing length.
 
@@ -17,7 +17,7 @@ from qiskit_astar import GraphConfig, build_graph, generate_scenario, load_movin
 from qiskit_astar.result import References, references
 
 MAZE = Path(__file__).resolve().parents[1] / "tests" / "data" / "movingai" / "maze512-32-9.map"
-PROBLEMS = {  # (start, goal, published optimum) from maze512-32-9.map.scen; the last is issue 13's
+PROBLEMS = {  # (start, goal, published optimum) from maze512-32-9.map.scen; the last: the README maze problem
     "maze 95": ((469, 19), (487, 91), 95.11269836),
     "maze 300": ((454, 327), (303, 393), 299.73506470),
     "maze 700": ((417, 203), (452, 413), 700.28636329),

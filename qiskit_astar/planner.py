@@ -27,6 +27,7 @@ from .graph import Graph, GraphConfig, GraphKind, build_graph
 from .heuristics import (
     AffineHeuristic,
     CQRWHeuristic,
+    CQRWStats,
     EuclideanHeuristic,
     Heuristic,
     InfluenceHeuristic,
@@ -298,8 +299,10 @@ def _build_cqrw(model: CQRWModel, backend: Runner, *, seed: int, cache: Paramete
 
 def _cqrw_flat(graph: Graph, run: PlanResult) -> tuple[Heuristic, float | None]:
     """CQRW-A* with every node's ``p_goal`` replaced by its mean over the run's nodes."""
-    alpha = run.extra["cqrw"]["alpha"]
-    p_goal = run.extra["mean_p_goal"]
+    stats = run.stats
+    if not isinstance(stats, CQRWStats):
+        raise TypeError(f"the cqrw-flat control needs a CQRW-A* run, got {type(stats).__name__}.")
+    alpha, p_goal = stats.cqrw["alpha"], stats.mean_p_goal
     offset = alpha / p_goal if p_goal is not None else 0.0
     return AffineHeuristic(graph, weight=1 - alpha, offset=offset, name="cqrw-flat"), p_goal
 
@@ -595,11 +598,13 @@ def plan(
             rows = be.frontier_rows if batch_rows is None else batch_rows
             result = astar(g, h, schedule=schedule, batch_rows=rows)
             stats = h.stats()
+            usage = be.usage.since(before)
             if isinstance(stats, QuantumStats):
-                stats = dataclasses.replace(stats, **QuantumStats.usage_fields(be.usage.since(before)))
+                stats = dataclasses.replace(stats, **QuantumStats.usage_fields(usage))
     else:
         if config is not None:
             raise ValueError(f"planner {planner!r} takes no config, got {config!r}.")
+        usage = None
         h = _maybe_bounded(planner if spec is None else spec.build(g), bound, g)  # type: ignore[arg-type]
         rows = DEFAULT_BATCH_ROWS if batch_rows is None else batch_rows
         result = astar(g, h, schedule=schedule, batch_rows=rows)
@@ -640,6 +645,8 @@ def plan(
         shots=stats.shots,
         extra=stats.extra(),
         mean_h_over_d=result.mean_h_over_d(g),
+        stats=stats,
+        usage=usage,
     )
 
 

@@ -10,8 +10,10 @@ from typing import Any
 
 import numpy as np
 
+from .backends import Usage
 from .exceptions import GraphError
 from .graph import Graph, GraphKind
+from .heuristics import HeuristicStats
 from .visibility import exact_shortest_path
 
 __all__ = ["PlanResult", "References", "Timings", "format_table", "references"]
@@ -130,6 +132,12 @@ class PlanResult:
     mean_h_over_d: float | None = None
     """Mean ``h(n) / d(n, g)`` over the nodes the heuristic evaluated, the goal excluded: its
     average strength (the weight of the weighted-A* control)."""
+    stats: HeuristicStats = field(default_factory=HeuristicStats, compare=False, repr=False)
+    """The heuristic's own statistics, as its typed object (``QAOAStats``, ``CQRWStats``, a
+    plugin's class); ``extra`` and ``to_dict()`` hold the same numbers as plain values."""
+    usage: Usage | None = field(default=None, compare=False, repr=False)
+    """What this plan ran on its backend (jobs, circuits, shots, transpiles, QPU seconds);
+    None for a closed-form heuristic."""
 
     @property
     def ratio(self) -> float:
@@ -141,6 +149,7 @@ class PlanResult:
     def to_dict(self) -> dict[str, Any]:
         """A JSON-ready dictionary (the ``plan --json`` object)."""
         d = asdict(self)
+        del d["stats"], d["usage"]  # typed views of numbers the dictionary holds already
         d["path"] = [list(p) for p in self.path]
         d["path_nodes"] = list(self.path_nodes)
         d["start"], d["goal"] = list(self.start), list(self.goal)

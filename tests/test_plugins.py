@@ -55,7 +55,12 @@ def test_plugin_heuristic_on_exact_and_aer_against_statevector(coin):
     model = spec.model(g, config)
     nodes = np.arange(0, g.num_nodes, 37)
     rows = model.rows(nodes)
-    z = np.array([Statevector(model.template.assign_parameters(r)).expectation_value(SparsePauliOp("Z")).real for r in rows])
+    z = np.array(
+        [
+            Statevector(model.template.assign_parameters(r)).expectation_value(SparsePauliOp("Z")).real
+            for r in rows
+        ]
+    )
     expected = g.distances_to_goal(nodes) * (1 + 0.1 * (1 - z) / 2)  # the oracle
     exact = spec.build(model, ExactBackend(model), seed=0, cache=None).evaluate(nodes)
     np.testing.assert_allclose(exact, expected, atol=1e-12)

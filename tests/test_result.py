@@ -41,3 +41,17 @@ def test_table_shows_the_numbers():
     assert lines[0].split()[:5] == ["planner", "length", "optimal", "exact", "ratio"]
     assert row[0] == "euclidean" and float(row[1]) == pytest.approx(r.length, abs=1e-3)
     assert float(row[3]) == pytest.approx(EXACT, abs=1e-3) and row[4] == "1.000"
+
+
+def test_plan_result_carries_typed_stats_and_usage():
+    from qiskit_astar import generate_scenario, plan
+    from qiskit_astar.heuristics import HeuristicStats, QAOAStats
+
+    r = plan(generate_scenario("20-17", seed=0), planner="qaoa", backend="aer")
+    assert isinstance(r.stats, QAOAStats) and list(r.stats.qaoa_gamma) == r.extra["qaoa_gamma"]
+    assert (r.usage.jobs, r.usage.circuits, r.usage.shots) == (r.jobs, r.circuits, r.shots)
+    assert r.usage.jobs == r.heuristic_batches  # one job per batch on aer
+    d = r.to_dict()
+    assert "stats" not in d and "usage" not in d and d["qaoa_gamma"] == list(r.stats.qaoa_gamma)
+    c = plan(generate_scenario("20-17", seed=0), planner="euclidean")
+    assert type(c.stats) is HeuristicStats and c.usage is None

@@ -69,9 +69,7 @@ def test_mean_h_over_d_is_over_the_evaluated_nodes():
     assert len(ratios) == r.stats.heuristic_evaluations - (g.goal in seen)
     assert r.mean_h_over_d(g) == pytest.approx(np.mean(ratios), rel=1e-12)
     lazy = plan(generate_scenario("20-17", seed=0), planner="qaoa", backend="exact", schedule="lazy")
-    assert lazy.mean_h_over_d == (
-        pytest.approx(np.mean(ratios), rel=1e-12)
-    )
+    assert lazy.mean_h_over_d == (pytest.approx(np.mean(ratios), rel=1e-12))
 
 
 def test_gamma0_control_optimises_beta_only():
@@ -153,10 +151,13 @@ def test_grid_runs_every_combination_as_rows():
     [
         (dict(planners=("euclidean",), grid={"alpha": (0.1,)}), "no setting of euclidean"),
         (dict(planners=("qaoa",), grid={"qubits": (2,)}), "no setting of qaoa; theirs are"),
-        (dict(planners=("qaoa",), grid={"p": (1, 99)}), r"qaoa \(--grid p=99\): QAOAConfig.p"),
+        (
+            dict(planners=("qaoa",), grid={"p": (1, 99)}),
+            r"qaoa \(ReproductionSettings.grid p=99\): QAOAConfig.p",
+        ),
         (dict(planners=("qaoa",), grid={"shots": (100,)}), "computes exact values"),
         (dict(planners=("qaoa",), grid={"alpha": (0.1, 0.1)}), "distinct values"),
-        (dict(planners=("euclidean",), controls=True), "--controls needs a quantum planner"),
+        (dict(planners=("euclidean",), controls=True), "controls=True needs a quantum planner"),
     ],
 )
 def test_grid_and_controls_refuse_what_does_not_apply(kwargs, match):
@@ -188,7 +189,9 @@ def test_cli_grid_and_controls(capsys, tmp_path):
     assert "unknown setting 'colour'" in capsys.readouterr().err
     assert main(["reproduce", "--planners", "euclidean", "--grid", "alpha=0.1", "--backend", "exact"]) == 2
     err = capsys.readouterr().err
-    assert err.count("\n") == 1 and "no setting of euclidean" in err
+    assert err.count("\n") == 1 and "--grid alpha is no setting of euclidean" in err
+    assert main(["reproduce", "--planners", "euclidean", "--controls", "--backend", "exact"]) == 2
+    assert "error: --controls needs a quantum planner" in capsys.readouterr().err
 
 
 def test_dask_local_cluster_gives_the_serial_results(tmp_path):

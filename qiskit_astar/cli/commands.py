@@ -206,9 +206,9 @@ def _cmd_plan(args: argparse.Namespace) -> int:
         ]
     if on_ibm:
         for r in results:
-            if r.backend:
+            if r.backend and r.usage is not None:
                 print(
-                    f"{r.planner}: QPU time used {r.extra['qpu_seconds']:.1f} s (the service's "
+                    f"{r.planner}: QPU time used {r.usage.qpu_seconds:.1f} s (the service's "
                     "job.usage()), against the estimate above",
                     file=sys.stderr,
                 )

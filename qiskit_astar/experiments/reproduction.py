@@ -142,14 +142,16 @@ class ReproductionSettings:
             raise ValueError("ReproductionSettings.grid names a setting twice.")
         for key, values in grid:
             if not values or len(set(map(repr, values))) != len(values):
-                raise ValueError(f"--grid {key} needs distinct values, got {list(values)!r}.")
+                raise ValueError(
+                    f"ReproductionSettings.grid {key} needs distinct values, got {list(values)!r}."
+                )
         object.__setattr__(self, "grid", grid)
         check_flag(self.controls, "ReproductionSettings.controls")
         variants = self._expand()  # every combination's config is checked here, before any run
         object.__setattr__(self, "_variants", variants)
         if self.controls and not any(v.control for v in variants):
             raise ValueError(
-                f"--controls needs a quantum planner with controls "
+                f"controls=True needs a quantum planner with controls "
                 f"({', '.join(n for n, p in PLANNERS.items() if p.controls)}) among "
                 f"the planners, got {', '.join(self.planners)}."
             )
@@ -179,7 +181,7 @@ class ReproductionSettings:
             if not any(key in self._keys(n) for n in self.planners):
                 known = {k for n in self.planners for k in self._keys(n)}
                 raise ValueError(
-                    f"--grid {key} is no setting of {', '.join(self.planners)}"
+                    f"ReproductionSettings.grid {key} is no setting of {', '.join(self.planners)}"
                     + (f"; theirs are {', '.join(sorted(known))}." if known else " (no quantum planner).")
                 )
         out: list[Variant] = []
@@ -195,7 +197,7 @@ class ReproductionSettings:
         backend = {GRID_BACKEND_KEYS[k]: v for k, v in swept.items() if k in GRID_BACKEND_KEYS}
         spec = get_planner(name)
         if spec.quantum:
-            where = f" (--grid {_suffix(swept)[1:-1]})" if swept else ""
+            where = f" (ReproductionSettings.grid {_suffix(swept)[1:-1]})" if swept else ""
             try:
                 spec.make_config(self.preset, **settings)
                 if backend:
