@@ -19,6 +19,7 @@ from .classical import (
 from .cqrw import CQRWHeuristic, CQRWStats
 from .qaoa import QAOAHeuristic, QAOAStats
 from .qaoa_parameters import OptimizedParameters, ParameterCache, find_parameters, optimize_qaoa
+from .quantum import QuantumHeuristic
 
 __all__ = [
     "AffineHeuristic",
@@ -34,6 +35,7 @@ __all__ = [
     "ParameterCache",
     "QAOAHeuristic",
     "QAOAStats",
+    "QuantumHeuristic",
     "QuantumStats",
     "ZeroHeuristic",
     "bounded",

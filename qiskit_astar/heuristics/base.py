@@ -112,6 +112,9 @@ class QuantumStats(HeuristicStats):
     """Quantum time the service reported (0 locally)."""
     backend_settings: dict[str, Any]
     """The backend's own description (what produced the numbers)."""
+    device_error: dict[str, float] | None = None
+    """``{max, mean}`` of ``|h_backend - h_exact| / d(n, g)`` over the evaluated nodes, h_exact
+    from the model's numpy reference; None on the exact backend."""
 
     @staticmethod
     def backend_fields(backend: Runner) -> dict[str, Any]:

@@ -2,15 +2,14 @@
 
 from __future__ import annotations
 
-from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
-from ..backends import Runner
 from ..models.cqrw import CQRWModel
-from .base import DeviceError, Evaluations, QuantumStats
+from .base import QuantumStats
+from .quantum import QuantumHeuristic
 
 __all__ = ["CQRWHeuristic", "CQRWStats"]
 
@@ -22,16 +21,13 @@ class CQRWStats(QuantumStats):
     trotter_error: float
     """Largest total variation distance, over the evaluated nodes, between the product
     formula's and the ideal walk's distributions (numpy, exact)."""
-    device_error: dict[str, float] | None
-    """``{max, mean}`` of ``|h_backend - h_exact| / d(n, g)`` over the evaluated nodes, h_exact from
-    the exact product formula; None on the exact backend."""
     mean_p_goal: float | None
     """Mean ``p_goal`` over the evaluated nodes (the ``cqrw-flat`` control's constant)."""
     cqrw: dict[str, Any]
     """The walk's settings."""
 
 
-class CQRWHeuristic:
+class CQRWHeuristic(QuantumHeuristic):
     """The CQRW-A* heuristic of Alg. 2 line 28: ``alpha / p_goal + (1 - alpha) * d(n, g)``.
 
     ``p_goal`` is the walk's probability at the goal when the goal is in the node's local
@@ -49,28 +45,27 @@ class CQRWHeuristic:
     name = "cqrw"
     default_schedule = "frontier"  # few jobs, rows close to lazy's (benchmarks/bench_schedules.py)
 
-    def __init__(self, model: CQRWModel, backend: Runner) -> None:
-        if not isinstance(model, CQRWModel):
-            raise TypeError(f"CQRWHeuristic() model must be a CQRWModel, got {type(model).__name__}.")
-        if not isinstance(backend, Runner):
-            raise TypeError(f"CQRWHeuristic() backend must be a Runner, got {type(backend).__name__}.")
-        self.model, self.backend = model, backend
-        self.graph, self.config = model.graph, model.config
-        self._evaluated = Evaluations()
+    model_type = CQRWModel
+    stats_type = CQRWStats
 
-    def evaluate(self, nodes: Sequence[int] | np.ndarray) -> np.ndarray:
-        g, model = self.graph, self.model
-        nodes_arr = np.asarray(nodes, dtype=np.intp)
-        out = np.zeros(len(nodes_arr))
-        todo = np.flatnonzero(nodes_arr != g.goal)
-        if len(todo) == 0:
-            return out
-        batch = nodes_arr[todo]
-        rows = model.rows(batch)
-        est = self.backend.probabilities(model.template, rows)
-        out[todo] = self._values(batch, est.values, est.shots)
-        self._evaluated.add(batch, rows, out[todo])
-        return out
+    def rows(self, nodes: np.ndarray) -> np.ndarray:
+        return self.model.rows(nodes)
+
+    def values(self, nodes: np.ndarray, rows: np.ndarray) -> np.ndarray:
+        est = self.backend.probabilities(self.model.template, rows)
+        return self._values(nodes, est.values, est.shots)
+
+    def exact_values(self, nodes: np.ndarray, rows: np.ndarray) -> np.ndarray:
+        """From the exact product formula (what the circuit computes), so that the device error
+        and the Trotter error never mix.
+        """
+        return self._values(nodes, self._product_formula(), None)
+
+    def _product_formula(self) -> np.ndarray:
+        """The product formula's probabilities of every row evaluated so far (numpy, once)."""
+        return self.summarise(  # type: ignore[no-any-return]
+            "product", lambda nodes, rows, values: self.model.product_formula_probabilities(rows), None
+        )
 
     def _values(self, batch: np.ndarray, probs: np.ndarray, shots: int | None) -> np.ndarray:
         """Alg. 2 line 28 for each node of ``batch`` from its walk's probabilities."""
@@ -86,24 +81,16 @@ class CQRWHeuristic:
             out[r] = cfg.alpha / max(p_goal, floor) + (1 - cfg.alpha) * dgoal[n]
         return out
 
-    def diagnostics(self) -> tuple[float, DeviceError | None]:
-        """Over the nodes evaluated so far: the Trotter error (max TVD between the product
-        formula and the ideal walk) and, for a circuit backend, the device error against the
-        exact product formula (so that the two never mix). Computed once, in numpy.
+    def trotter_error(self) -> float:
+        """Over the nodes evaluated so far, the largest total variation distance between the
+        product formula's and the ideal walk's distributions (numpy, computed once).
         """
 
-        def errors(
-            nodes: np.ndarray, rows: np.ndarray, values: np.ndarray
-        ) -> tuple[float, DeviceError | None]:
-            product = self.model.product_formula_probabilities(rows)
+        def tvd(nodes: np.ndarray, rows: np.ndarray, values: np.ndarray) -> float:
             ideal = self.model.reference_probabilities(rows)
-            trotter = float((0.5 * np.abs(product - ideal).sum(axis=1)).max())
-            if not self.backend.runs_circuits:
-                return trotter, None
-            return trotter, DeviceError.between(values, self._values(nodes, product, None), self.graph, nodes)
+            return float((0.5 * np.abs(self._product_formula() - ideal).sum(axis=1)).max())
 
-        nothing_yet: tuple[float, DeviceError | None] = (0.0, None)
-        return self._evaluated.summarise("diagnostics", errors, nothing_yet)
+        return self.summarise("trotter_error", tvd, 0.0)  # type: ignore[no-any-return]
 
     def mean_p_goal(self) -> float | None:
         """Mean ``p_goal`` (as used, floor included) over the nodes evaluated so far: what the
@@ -118,14 +105,11 @@ class CQRWHeuristic:
             walk = values - (1 - alpha) * self.graph.distances_to_goal(nodes)  # alpha / p_goal
             return float(np.mean(alpha / walk))
 
-        return self._evaluated.summarise("mean_p_goal", mean, None)
+        return self.summarise("mean_p_goal", mean, None)  # type: ignore[no-any-return]
 
-    def stats(self) -> CQRWStats:
-        trotter, device = self.diagnostics()
-        return CQRWStats(
-            **QuantumStats.backend_fields(self.backend),
-            trotter_error=trotter,
-            device_error=None if device is None else device.to_dict(),
-            mean_p_goal=self.mean_p_goal(),
-            cqrw=self.config.to_dict(),
-        )
+    def stats_fields(self) -> dict[str, Any]:
+        return {
+            "trotter_error": self.trotter_error(),
+            "mean_p_goal": self.mean_p_goal(),
+            "cqrw": self.config.to_dict(),
+        }

@@ -2,15 +2,16 @@
 
 from __future__ import annotations
 
-from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
 from ..backends import Runner
 from ..models.qaoa import QAOAModel
-from .base import DeviceError, Evaluations, QuantumStats
+from .base import QuantumStats
 from .qaoa_parameters import OptimizedParameters
+from .quantum import QuantumHeuristic
 
 __all__ = ["QAOAHeuristic", "QAOAStats"]
 
@@ -33,11 +34,9 @@ class QAOAStats(QuantumStats):
     """Mixer angles."""
     bound: float
     """``1 + 8 alpha``: h / d(n, g) and the path's ratio to the optimum are at most this."""
-    device_error: dict[str, float] | None
-    """``{max, mean}`` of ``|h_backend - h_exact| / d(n, g)`` over the evaluated nodes; None on exact."""
 
 
-class QAOAHeuristic:
+class QAOAHeuristic(QuantumHeuristic):
     """The QAOA-A* heuristic of eq 25: ``(1 + alpha * sum_j |<Z_j>|) * d(n, g)``; ``h(goal) = 0``.
 
     ``<Z_j>`` come from the 8-qubit QAOA state of the node (:mod:`qiskit_astar.models.qaoa`)
@@ -56,7 +55,8 @@ class QAOAHeuristic:
     """
 
     name = "qaoa"
-    default_schedule = "frontier"  # few jobs, rows close to lazy's (benchmarks/bench_schedules.py)
+    model_type = QAOAModel
+    stats_type = QAOAStats
 
     def __init__(
         self,
@@ -66,54 +66,34 @@ class QAOAHeuristic:
         *,
         provenance: str = "given",
     ) -> None:
-        if not isinstance(model, QAOAModel):
-            raise TypeError(f"QAOAHeuristic() model must be a QAOAModel, got {type(model).__name__}.")
-        if not isinstance(backend, Runner):
-            raise TypeError(f"QAOAHeuristic() backend must be a Runner, got {type(backend).__name__}.")
+        super().__init__(model, backend)
         p = model.config.p
         if len(parameters.gamma) != p or len(parameters.beta) != p:
             raise ValueError(f"QAOAHeuristic() parameters must have {p} gamma and {p} beta values.")
-        self.model, self.backend, self.parameters = model, backend, parameters
-        self.graph, self.config = model.graph, model.config
-        self.provenance = provenance
-        self._evaluated = Evaluations()
+        self.parameters, self.provenance = parameters, provenance
 
-    def evaluate(self, nodes: Sequence[int] | np.ndarray) -> np.ndarray:
-        nodes_arr = np.asarray(nodes, dtype=np.intp)
-        d = self.graph.distances_to_goal(nodes_arr)
-        out = np.zeros(len(nodes_arr))
-        todo = nodes_arr != self.graph.goal
-        if todo.any():
-            rows = self.model.rows(nodes_arr[todo], self.parameters.gamma, self.parameters.beta)
-            z = self.backend.expectation_values(self.model.template, rows, self.model.observables).values
-            out[todo] = (1 + self.config.alpha * np.abs(z).sum(axis=1)) * d[todo]
-            self._evaluated.add(nodes_arr[todo], rows, out[todo])
-        return out
+    def rows(self, nodes: np.ndarray) -> np.ndarray:
+        return self.model.rows(nodes, self.parameters.gamma, self.parameters.beta)
 
-    def device_error(self) -> DeviceError | None:
-        """For a circuit backend, ``|h_backend - h_exact| / d(n, g)`` over the nodes evaluated so
-        far, h_exact from the model's numpy statevectors (microseconds a node); computed once.
-        """
-        if not self.backend.runs_circuits:
-            return None
+    def values(self, nodes: np.ndarray, rows: np.ndarray) -> np.ndarray:
+        z = self.backend.expectation_values(self.model.template, rows, self.model.observables).values
+        return self._h(nodes, z)
 
-        def against_exact(nodes: np.ndarray, rows: np.ndarray, values: np.ndarray) -> DeviceError:
-            z = self.model.exact_z(rows)
-            exact = (1 + self.config.alpha * np.abs(z).sum(axis=1)) * self.graph.distances_to_goal(nodes)
-            return DeviceError.between(values, exact, self.graph, nodes)
+    def exact_values(self, nodes: np.ndarray, rows: np.ndarray) -> np.ndarray:
+        """From the model's numpy statevectors (microseconds a node)."""
+        return self._h(nodes, self.model.exact_z(rows))
 
-        return self._evaluated.summarise("device_error", against_exact, None)
+    def _h(self, nodes: np.ndarray, z: np.ndarray) -> np.ndarray:
+        return (1 + self.config.alpha * np.abs(z).sum(axis=1)) * self.graph.distances_to_goal(nodes)
 
-    def stats(self) -> QAOAStats:
+    def stats_fields(self) -> dict[str, Any]:
         made_here = self.provenance in ("miss", "off")
-        return QAOAStats(
-            **QuantumStats.backend_fields(self.backend),
-            cache=self.provenance,
-            optimized_on=self.config.optimize_on.value,
-            optimizer_evaluations=self.parameters.evaluations if made_here else 0,
-            qaoa_energy=self.parameters.energy,
-            qaoa_gamma=list(self.parameters.gamma),
-            qaoa_beta=list(self.parameters.beta),
-            bound=self.config.bound,
-            device_error=None if (e := self.device_error()) is None else e.to_dict(),
-        )
+        return {
+            "cache": self.provenance,
+            "optimized_on": self.config.optimize_on.value,
+            "optimizer_evaluations": self.parameters.evaluations if made_here else 0,
+            "qaoa_energy": self.parameters.energy,
+            "qaoa_gamma": list(self.parameters.gamma),
+            "qaoa_beta": list(self.parameters.beta),
+            "bound": self.config.bound,
+        }

@@ -15,7 +15,7 @@ import numpy as np
 from qiskit import QuantumCircuit
 from qiskit.circuit import Parameter
 
-from qiskit_astar.heuristics import QuantumStats
+from qiskit_astar.heuristics import QuantumHeuristic
 from qiskit_astar.planner import QuantumPlanner
 
 
@@ -48,21 +48,23 @@ class CoinModel:
         return np.column_stack((np.cos(half) ** 2, np.sin(half) ** 2))
 
 
-class CoinHeuristic:
+class CoinHeuristic(QuantumHeuristic):
     name = "coin"
-    default_schedule = "frontier"
+    model_type = CoinModel
 
-    def __init__(self, model, backend):
-        self.model, self.backend = model, backend
+    def rows(self, nodes):
+        return self.model.rows(nodes)
 
-    def evaluate(self, nodes):
-        nodes = np.asarray(nodes, dtype=np.intp)
-        z = self.backend.expectation_values(self.model.template, self.model.rows(nodes), ["Z"]).values[:, 0]
-        d = self.model.graph.distances_to_goal(nodes)
-        return d * (1 + self.model.config.alpha * (1 - z) / 2)
+    def values(self, nodes, rows):
+        z = self.backend.expectation_values(self.model.template, rows, ["Z"]).values[:, 0]
+        return self._h(nodes, z)
 
-    def stats(self):
-        return QuantumStats(**QuantumStats.backend_fields(self.backend))
+    def exact_values(self, nodes, rows):
+        p = self.model.reference_probabilities(rows)
+        return self._h(nodes, p[:, 0] - p[:, 1])
+
+    def _h(self, nodes, z):
+        return self.graph.distances_to_goal(nodes) * (1 + self.config.alpha * (1 - z) / 2)
 
 
 def planner():
