@@ -380,6 +380,14 @@ _BUILTIN: dict[str, Planner] = {
 }
 
 
+def _check_free(planner: Planner, planners: Mapping[str, Planner]) -> None:
+    """Refuse ``planner`` if its name or a control's name is a planner's or a control's already."""
+    taken = set(planners) | {c.name for p in planners.values() for c in p.controls}
+    for name in (planner.name, *(c.name for c in planner.controls)):
+        if name in taken:
+            raise ValueError(f"the planner or control name {name!r} is taken; choose another.")
+
+
 class _Registry(Mapping[str, Planner]):
     """The planners by name: the built-ins, then the plugins of :data:`PLUGIN_GROUP`, loaded
     on first use. A plugin that fails to load gives one warning naming it and its error.
@@ -399,12 +407,7 @@ class _Registry(Mapping[str, Planner]):
                     planner = found if isinstance(found, Planner) else found()
                     if not isinstance(planner, Planner):
                         raise TypeError(f"it gives a {type(planner).__name__}, not a qiskit_astar Planner")
-                    if planner.name in self._planners:
-                        raise ValueError(f"the name {planner.name!r} is taken")
-                    taken = {c.name for p in self._planners.values() for c in p.controls}
-                    clash = sorted(taken & {c.name for c in planner.controls} | (taken & {planner.name}))
-                    if clash:
-                        raise ValueError(f"control name {clash[0]!r} is taken")
+                    _check_free(planner, self._planners)
                 except Exception as exc:  # a broken plugin must not break the package
                     warnings.warn(
                         f"qiskit-astar: planner plugin {ep.name!r} ({ep.value}) was not loaded: "
@@ -415,6 +418,21 @@ class _Registry(Mapping[str, Planner]):
                 origin = ep.dist.name if ep.dist is not None else ep.value
                 self._planners[planner.name] = dataclasses.replace(planner, origin=origin)
         return self._planners
+
+    def register(self, planner: Planner) -> None:
+        """Add ``planner`` in this process (what an installed plugin's entry point does for every
+        process): for a notebook or a script.
+
+        Raises:
+            TypeError: it is not a :class:`Planner`.
+            ValueError: its name, or one of its controls' names, is taken.
+
+        """
+        if not isinstance(planner, Planner):
+            raise TypeError(f"register() takes a Planner or QuantumPlanner, got {type(planner).__name__}.")
+        planners = self._load()
+        _check_free(planner, planners)
+        planners[planner.name] = planner
 
     def reload(self) -> None:
         """Forget the plugins and look for them again (after installing one in this process)."""
