@@ -7,6 +7,7 @@ import sys
 import networkx as nx
 import pytest
 from _contract import PLAN_JSON_KEYS
+from _figures import assert_figure
 
 from qiskit_astar import GraphConfig, build_graph, generate_scenario, load_movingai_map
 from qiskit_astar.cli import main
@@ -39,7 +40,8 @@ def test_plan_json(capsys, tmp_path):
         "--save-env",
         str(tmp_path / "e.geojson"),
     )
-    assert code == 0 and png.stat().st_size > 1000
+    assert code == 0
+    assert_figure(png)
     d = json.loads(out)
     assert set(PLAN_JSON_KEYS) <= set(d)
     assert d["length"] == pytest.approx(d["optimal_length"])
@@ -272,7 +274,7 @@ def test_circuits_report(capsys, tmp_path, monkeypatch):
     d = json.loads(out)
     assert code == 0 and d["logical"]["qubits"] == 8 and d["logical"]["two_qubit_gates"] == 2**8 - 2
     assert d["transpiled"]["two_qubit_gates"] > 0 and d["transpiled"]["qubits"] == 8
-    assert png.stat().st_size > 0
+    assert_figure(png)
 
 
 def test_plan_cqrw_json(capsys):

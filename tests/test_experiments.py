@@ -6,6 +6,7 @@ import math
 import numpy as np
 import pytest
 import shapely
+from _figures import assert_figure
 
 from qiskit_astar import SCENARIOS, experiments
 from qiskit_astar.cli import main
@@ -140,7 +141,7 @@ def test_cli_reproduce(capsys, tmp_path):
     out, _ = capsys.readouterr()
     rows = json.loads(out)
     assert code == 0 and [r["planner"] for r in rows] == ["influence", "euclidean"]
-    assert (tmp_path / "summary.png").exists()
+    assert_figure(tmp_path / "summary.png")
     code = main(["reproduce", "--scenarios", "99-9"])
     assert code == 2 and "unknown scenario '99-9'" in capsys.readouterr().err
     assert main(["reproduce", "--resume"]) == 2

@@ -115,17 +115,20 @@ def test_costs_scaled_with_empty_slots_at_one(model):
     assert np.all(costs[low, degrees[low] :] == 1)
 
 
+@pytest.mark.parametrize("alpha", [0.1, 0.5])
 @pytest.mark.parametrize("name", sorted(SCENARIOS))
-def test_path_within_the_bound_on_six_scenarios(name, tmp_path):
+def test_path_within_the_bound_on_six_scenarios(name, alpha, tmp_path):
+    """d <= h <= (1 + 8 alpha) d at every node, so the path is within 1 + 8 alpha of Dijkstra's."""
     env = generate_scenario(name, seed=0)
-    r = plan(env, planner="qaoa", backend="exact", cache_dir=str(tmp_path), config={"alpha": 0.5})
-    assert r.length <= (1 + 0.5 * 8) * r.optimal_length + 1e-9
+    r = plan(env, planner="qaoa", backend="exact", cache_dir=str(tmp_path), config={"alpha": alpha})
+    assert r.length <= (1 + 8 * alpha) * r.optimal_length + 1e-9 and r.stats.bound == 1 + 8 * alpha
+    assert 1 - 1e-12 <= r.mean_h_over_d <= 1 + 8 * alpha
     G = build_graph(env).to_networkx()
     g = build_graph(env)
     dijkstra = nx.dijkstra_path_length(G, g.start, g.goal)
     assert r.optimal_length == pytest.approx(dijkstra) and r.length >= dijkstra - 1e-9
     clipped = plan(
-        env, planner="qaoa", backend="exact", cache_dir=str(tmp_path), config={"alpha": 0.5}, bound=1
+        env, planner="qaoa", backend="exact", cache_dir=str(tmp_path), config={"alpha": alpha}, bound=1
     )
     assert clipped.length == pytest.approx(dijkstra)  # bounded(h, 1) is admissible
 

@@ -8,6 +8,7 @@ import json
 import networkx as nx
 import numpy as np
 import pytest
+from _figures import assert_figure
 from scipy.stats import binomtest
 
 from qiskit_astar import astar, build_graph, generate_scenario, plan
@@ -184,7 +185,7 @@ def test_cli_grid_and_controls(capsys, tmp_path):
     )
     rows = json.loads(capsys.readouterr().out)
     assert code == 0 and [r["planner"] for r in rows] == ["qaoa[alpha=0.05]", "qaoa[alpha=0.2]"]
-    assert (tmp_path / "grid-alpha.png").exists()
+    assert_figure(tmp_path / "grid-alpha.png")
     assert main(["reproduce", "--grid", "colour=1,2"]) == 2
     assert "unknown setting 'colour'" in capsys.readouterr().err
     assert main(["reproduce", "--planners", "euclidean", "--grid", "alpha=0.1", "--backend", "exact"]) == 2
