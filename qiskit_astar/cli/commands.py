@@ -282,10 +282,11 @@ def _cmd_circuits(args: argparse.Namespace) -> int:
     spec = get_planner(args.planner)
     if not isinstance(spec, QuantumPlanner):
         raise ValueError(f"circuits is for the quantum planners, got {args.planner!r}.")
-    if args.noise_scale is not None:
-        raise ValueError(
-            "--noise-scale changes simulated shots; circuits runs none (its counts do not depend on it)."
-        )
+    for flag, value in (("--noise-scale", args.noise_scale), ("--mitigation", args.mitigation)):
+        if value is not None:
+            raise ValueError(
+                f"{flag} changes sampled estimates; circuits runs none (its counts do not depend on it)."
+            )
     if args.all_fakes and args.backend is not None:
         raise ValueError(f"--all-fakes reports its own set of fake devices; drop --backend {args.backend}.")
     config = _planner_configs([spec], args)[spec.name]
