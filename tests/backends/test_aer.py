@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
-from _oracles import Z8, statevector_values
+from _circuits import Z8, statevector_values
 
 from qiskit_astar.backends import get_backend
 

@@ -9,7 +9,7 @@ import sys
 import warnings
 
 import pytest
-from _oracles import random_template
+from _circuits import random_template
 
 from qiskit_astar.backends import TranspileCache, get_backend
 from qiskit_astar.backends import base as backends_base
@@ -17,7 +17,7 @@ from qiskit_astar.backends import base as backends_base
 _REUSE = """
 import json, sys
 sys.path.insert(0, {tests!r})
-from _oracles import random_template
+from _circuits import random_template
 from qiskit_astar.backends import get_backend
 b = get_backend("fake:FakeManilaV2", cache_dir={cache!r})
 b.transpiled(random_template(4, 6))
@@ -26,7 +26,7 @@ print(json.dumps(b.usage.to_dict()))
 
 
 def test_second_process_reuses_disk_cache(tmp_path):
-    code = _REUSE.format(tests=os.path.dirname(__file__), cache=str(tmp_path))
+    code = _REUSE.format(tests=os.path.dirname(os.path.dirname(__file__)), cache=str(tmp_path))
     runs = [
         json.loads(
             subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout

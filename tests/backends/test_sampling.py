@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from _oracles import Z8, statevector_values
+from _circuits import Z8, statevector_values
 
 from qiskit_astar import BackendError
 from qiskit_astar.backends import get_backend
