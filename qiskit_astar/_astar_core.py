@@ -30,8 +30,8 @@ SIZE, COUNTER, EXPANSIONS, REOPENINGS, PENDING = 0, 1, 2, 3, 4
 
 
 @njit(cache=True, nogil=True)
-def _push(hf, hc, size, f, c):  # type: ignore[no-untyped-def]
-    i = size
+def _sift_up(hf, hc, i, f, c):  # type: ignore[no-untyped-def]
+    """Put key ``(f, c)`` in the hole at ``i``, moving larger parents down."""
     while i > 0:
         p = (i - 1) >> 1
         if f < hf[p] or (f == hf[p] and c < hc[p]):
@@ -40,6 +40,11 @@ def _push(hf, hc, size, f, c):  # type: ignore[no-untyped-def]
         else:
             break
     hf[i], hc[i] = f, c
+
+
+@njit(cache=True, nogil=True)
+def _push(hf, hc, size, f, c):  # type: ignore[no-untyped-def]
+    _sift_up(hf, hc, size, f, c)
     return size + 1
 
 
@@ -52,24 +57,14 @@ def _pop(hf, hc, size):  # type: ignore[no-untyped-def]
     size -= 1
     if size == 0:
         return 0
-    f, c = hf[size], hc[size]
-    i = 0
-    child = 1
+    i, child = 0, 1
     while child < size:
         right = child + 1
         if right < size and (hf[right] < hf[child] or (hf[right] == hf[child] and hc[right] < hc[child])):
             child = right
         hf[i], hc[i] = hf[child], hc[child]
-        i = child
-        child = 2 * i + 1
-    while i > 0:
-        p = (i - 1) >> 1
-        if f < hf[p] or (f == hf[p] and c < hc[p]):
-            hf[i], hc[i] = hf[p], hc[p]
-            i = p
-        else:
-            break
-    hf[i], hc[i] = f, c
+        i, child = child, 2 * child + 1
+    _sift_up(hf, hc, i, hf[size], hc[size])
     return size
 
 
