@@ -120,6 +120,18 @@ def test_plugin_in_the_cli_circuits_job_plan_and_scen(coin, capsys, movingai):
         ["plan", "--scenario", "20-17", "--planner", "coin", "--coin-scale", "0.5", "--backend", "exact"]
     )
     assert code == 0 and "coin" in capsys.readouterr().out
+    argv = ["reproduce", "--planners", "coin", "--controls", "--grid", "coin_scale=0.5,2", "--scenarios"]
+    code = main([*argv, "20-17", "--seeds", "1", "--backend", "exact", "--json"])
+    rows = json.loads(capsys.readouterr().out)
+    assert code == 0 and [r["planner"] for r in rows] == [
+        "coin[coin_scale=0.5]",
+        "coin-weighted[coin_scale=0.5]",
+        "coin[coin_scale=2.0]",
+        "coin-weighted[coin_scale=2.0]",
+    ]
+    code = main(["scen", str(arena), f"{arena}.scen", "--planner", "coin", "--limit", "3", "--json"])
+    d = json.loads(capsys.readouterr().out)
+    assert code == 0 and d["planner"] == "coin" and d["problems"] == 3
 
 
 def test_plugins_listed_by_the_cli_in_a_fresh_process():
