@@ -186,6 +186,9 @@ def test_cli_grid_and_controls(capsys, tmp_path):
     rows = json.loads(capsys.readouterr().out)
     assert code == 0 and [r["planner"] for r in rows] == ["qaoa[alpha=0.05]", "qaoa[alpha=0.2]"]
     assert_figure(tmp_path / "grid-alpha.png")
+    md = (tmp_path / "reproduction.md").read_text()
+    seconds = sum(r["seconds"] for r in rows)  # the grid rows are QAOA-A*'s: they count as quantum
+    assert f"Quantum planners' total time, averaged over seeds: {seconds:.1f} s" in md
     assert main(["reproduce", "--grid", "colour=1,2"]) == 2
     assert "unknown setting 'colour'" in capsys.readouterr().err
     assert main(["reproduce", "--planners", "euclidean", "--grid", "alpha=0.1", "--backend", "exact"]) == 2

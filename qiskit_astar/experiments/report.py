@@ -256,17 +256,21 @@ def markdown_report(
             f"{r.expansions:.0f} | {vs_e} | "
             f"{r.expansions / r.perfect_expansions:.2f} |"
         )
-    quantum = sum(r.seconds for r in rows if r.planner in PLANNERS and PLANNERS[r.planner].quantum)
+    bases = [r.planner.partition("[")[0] for r in rows]  # a grid row counts as its planner
+    quantum = sum(
+        r.seconds for r, b in zip(rows, bases, strict=True) if b in PLANNERS and PLANNERS[b].quantum
+    )
     if settings.controls and cells:
         lines += ["", *controls_markdown(compare_controls(cells, settings))]
     devices = device_rows(cells, settings) if cells else []
     if devices:
         lines += ["", *devices_markdown(devices, settings.backend_summary()[0])]
-    lines += [
-        "",
-        f"Quantum planners' total time, averaged over seeds: {quantum:.1f} s against "
-        f"the paper's {PAPER_QUANTUM_SECONDS} s ({PAPER_QUANTUM_SECONDS / max(quantum, 1e-9):.0f}x).",
-    ]
+    if quantum > 0:
+        lines += [
+            "",
+            f"Quantum planners' total time, averaged over seeds: {quantum:.1f} s against "
+            f"the paper's {PAPER_QUANTUM_SECONDS} s ({PAPER_QUANTUM_SECONDS / quantum:.0f}x).",
+        ]
     return "\n".join(lines) + "\n"
 
 
