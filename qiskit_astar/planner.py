@@ -30,6 +30,7 @@ from .heuristics import (
     CQRWStats,
     EuclideanHeuristic,
     Heuristic,
+    HeuristicStats,
     InfluenceHeuristic,
     OctileHeuristic,
     ParameterCache,
@@ -177,6 +178,11 @@ class Planner:
     def quantum(self) -> bool:
         """Whether the planner runs circuits on a backend."""
         return False
+
+    @property
+    def stats_type(self) -> type:
+        """The class of the statistics its heuristic reports (``PlanResult.stats``)."""
+        return getattr(self.heuristic, "stats_type", HeuristicStats)  # type: ignore[no-any-return]
 
     def make_config(self, preset: str = "default", **settings: Any) -> Any:
         """None: a closed form takes no settings.

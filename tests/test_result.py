@@ -55,3 +55,9 @@ def test_plan_result_carries_typed_stats_and_usage():
     assert "stats" not in d and "usage" not in d and d["qaoa_gamma"] == list(r.stats.qaoa_gamma)
     c = plan(generate_scenario("20-17", seed=0), planner="euclidean")
     assert type(c.stats) is HeuristicStats and c.usage is None
+    from qiskit_astar.planner import get_planner  # the registry says which type each reports
+
+    assert (
+        type(r.stats) is get_planner("qaoa").stats_type
+        and get_planner("euclidean").stats_type is HeuristicStats
+    )

@@ -415,6 +415,7 @@ def _cmd_planners(args: argparse.Namespace) -> int:
             "label": spec.label,
             "summary": spec.summary,
             "controls": [c.name for c in spec.controls],
+            "stats": spec.stats_type.__name__,
             "presets": list(spec.presets) if spec.quantum else [],
         }
         for name, spec in PLANNERS.items()
