@@ -287,9 +287,14 @@ def test_flag_and_gray_syntheses_are_one_unitary(graph):
     assert flag.template.num_qubits == 8 + 7 - m and gray.template.num_qubits == 8
     for node in (g.start, 11):
         ug = Operator(gray.template.assign_parameters(gray.rows([node], GAMMA, BETA)[0])).data
-        uf = Operator(flag.template.assign_parameters(flag.rows([node], GAMMA, BETA)[0])).data
-        assert np.abs(uf[256:, :256]).max() < 1e-12  # an input with |0> ancillas leaves them |0>
-        block = uf[:256, :256]
+        bound = flag.template.assign_parameters(flag.rows([node], GAMMA, BETA)[0])
+        if bound.num_qubits <= 10:
+            uf = Operator(bound).data[:, :256]
+        else:  # its columns for the 256 inputs with |0> ancillas: the whole Operator took a minute
+            dim = 2**bound.num_qubits
+            uf = np.column_stack([Statevector.from_int(i, dim).evolve(bound).data for i in range(256)])
+        assert np.abs(uf[256:, :]).max() < 1e-12  # an input with |0> ancillas leaves them |0>
+        block = uf[:256, :]
         phase = np.vdot(block.ravel(), ug.ravel()) / 256
         assert abs(abs(phase) - 1) < 1e-10
         np.testing.assert_allclose(ug, phase * block, atol=1e-10)
