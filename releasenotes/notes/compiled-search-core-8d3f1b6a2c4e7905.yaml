@@ -10,7 +10,7 @@ features:
     contents are those of the former pure-Python engine, which the tests keep as the reference
     (a property test compares every batch on random graphs with ties, inconsistent and
     inadmissible values). On maze512 (253,792 nodes, 200,000-250,000 expansions) a search takes
-    0.06-0.09 s: 18-29x faster than networkx's ``astar_path`` and 2.4-2.7x pyastar2d's time per
+    0.05-0.06 s: 22-24x faster than networkx's ``astar_path`` and 2.1-2.2x pyastar2d's time per
     expansion (``benchmarks/bench_search.py``, which also runs rustworkx).
   - |
     ``qiskit-astar scen`` takes ``--jobs N`` (worker processes, each building the map's graph
@@ -34,7 +34,8 @@ upgrade:
     qiskit-astar depends on numba (wheels for Linux, macOS and Windows, Python 3.10-3.14):
     63.5 MB to download and 208 MB installed with llvmlite, 0.35 s to import. The compiled
     code is built on first use after installing (about 5 s once) and loaded from numba's cache
-    after that: the first plan of a new process pays about 0.35 s for it.
+    after that: the first plan of a new process pays about 0.3 s for it (0.6 s in all, with
+    the import, over the previous release).
   - |
     :attr:`~qiskit_astar.graph.Graph.reachable` lists the reachable vertices in increasing
     index order (it was breadth-first order), so the ``eager`` schedule's one batch lists its
