@@ -30,11 +30,17 @@ SIZE, COUNTER, EXPANSIONS, REOPENINGS, PENDING = 0, 1, 2, 3, 4
 
 
 @njit(cache=True, nogil=True)
+def _less2(f1, c1, f2, c2):  # type: ignore[no-untyped-def]
+    """The open list's key order: ``(f, counter)`` tuples, as Python compares them."""
+    return f1 < f2 or (f1 == f2 and c1 < c2)
+
+
+@njit(cache=True, nogil=True)
 def _sift_up(hf, hc, i, f, c):  # type: ignore[no-untyped-def]
     """Put key ``(f, c)`` in the hole at ``i``, moving larger parents down."""
     while i > 0:
         p = (i - 1) >> 1
-        if f < hf[p] or (f == hf[p] and c < hc[p]):
+        if _less2(f, c, hf[p], hc[p]):
             hf[i], hc[i] = hf[p], hc[p]
             i = p
         else:
@@ -60,7 +66,7 @@ def _pop(hf, hc, size):  # type: ignore[no-untyped-def]
     i, child = 0, 1
     while child < size:
         right = child + 1
-        if right < size and (hf[right] < hf[child] or (hf[right] == hf[child] and hc[right] < hc[child])):
+        if right < size and _less2(hf[right], hc[right], hf[child], hc[child]):
             child = right
         hf[i], hc[i] = hf[child], hc[child]
         i, child = child, 2 * child + 1
@@ -243,7 +249,7 @@ def _index_push(hf, hc, cand, n, x):  # type: ignore[no-untyped-def]
     while i > 0:
         p = (i - 1) >> 1
         q = cand[p]
-        if hf[x] < hf[q] or (hf[x] == hf[q] and hc[x] < hc[q]):
+        if _less2(hf[x], hc[x], hf[q], hc[q]):
             cand[i] = q
             i = p
         else:
@@ -264,9 +270,9 @@ def _index_pop(hf, hc, cand, n):  # type: ignore[no-untyped-def]
         if child >= n:
             break
         a, b = cand[child], cand[child + 1] if child + 1 < n else -1
-        if b >= 0 and (hf[b] < hf[a] or (hf[b] == hf[a] and hc[b] < hc[a])):
+        if b >= 0 and _less2(hf[b], hc[b], hf[a], hc[a]):
             child, a = child + 1, b
-        if hf[a] < hf[x] or (hf[a] == hf[x] and hc[a] < hc[x]):
+        if _less2(hf[a], hc[a], hf[x], hc[x]):
             cand[i] = a
             i = child
         else:
@@ -306,7 +312,7 @@ def _sift_down4(lf, ln, lg, ls, i, size):  # type: ignore[no-untyped-def]
         right = child + 1
         if right < size and _less4(
             lf[right], ln[right], lg[right], ls[right], lf[child], ln[child], lg[child], ls[child]
-        ):  # noqa: E501
+        ):
             child = right
         if _less4(lf[child], ln[child], lg[child], ls[child], a0, a1, a2, a3):
             lf[i], ln[i], lg[i], ls[i] = lf[child], ln[child], lg[child], ls[child]

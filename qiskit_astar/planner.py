@@ -427,7 +427,8 @@ class _Registry(Mapping[str, Planner]):
 
     def register(self, planner: Planner) -> None:
         """Add ``planner`` in this process (what an installed plugin's entry point does for every
-        process): for a notebook or a script.
+        process): for a notebook or a script. Worker processes (``jobs > 1``, Dask) started
+        afresh do not see it; install the plugin for them.
 
         Raises:
             TypeError: it is not a :class:`Planner`.

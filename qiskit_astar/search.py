@@ -209,7 +209,10 @@ def astar(
         heap.size = int(istate[SIZE])
         if status == NEED_VALUES:
             todo = missing[:m].copy()
-            memo.fill(todo) if look is None else memo.fill(look.batch(todo, memo, heap), look.dgoal)
+            if look is None:
+                memo.fill(todo)
+            else:
+                memo.fill(look.batch(todo, memo, heap), look.dgoal)
         elif status == HEAP_FULL:
             heap.grow(int(istate[COUNTER]), len(missing))
         else:

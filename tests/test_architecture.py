@@ -1,5 +1,6 @@
-"""The architecture contract (STYLE.md): imports run one way, none imports the package root,
-and function-local imports of the package's own modules stay a commented handful.
+"""The architecture contract: imports run one way (the layers of ``[tool.importlinter]`` in
+pyproject.toml, from environment up to cli), none imports the package root, and
+function-local imports of the package's own modules stay a commented handful.
 """
 
 from __future__ import annotations

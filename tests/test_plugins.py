@@ -117,9 +117,25 @@ def test_plugin_in_the_cli_circuits_job_plan_and_scen(coin, capsys, movingai):
     report = check_scen(arena, f"{arena}.scen", planner="coin", limit=4)
     assert report.problems == 4 and 1.0 <= report.mean_ratio <= report.worst_ratio <= 1.1
     code = main(
-        ["plan", "--scenario", "20-17", "--planner", "coin", "--coin-scale", "0.5", "--backend", "exact"]
+        [
+            "plan",
+            "--scenario",
+            "20-17",
+            "--planner",
+            "coin",
+            "--coin-scale",
+            "0.5",
+            "--backend",
+            "exact",
+            "--json",
+        ]
     )
-    assert code == 0 and "coin" in capsys.readouterr().out
+    d = json.loads(capsys.readouterr().out)
+    assert (
+        code == 0
+        and d["planner"] == "coin"
+        and d["optimal_length"] <= d["length"] <= 1.1 * d["optimal_length"]
+    )
     argv = ["reproduce", "--planners", "coin", "--controls", "--grid", "coin_scale=0.5,2", "--scenarios"]
     code = main([*argv, "20-17", "--seeds", "1", "--backend", "exact", "--json"])
     rows = json.loads(capsys.readouterr().out)

@@ -20,7 +20,7 @@ import time
 from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass, fields, replace
 from types import TracebackType
-from typing import Any
+from typing import Any, TypeVar
 
 import numpy as np
 from qiskit import QuantumCircuit
@@ -41,6 +41,8 @@ share one template object per settings, so a new backend for the same target (on
 is never reused while its entry lives; the oldest entries go beyond ``_TRANSPILED_MAX``."""
 
 _TRANSPILED_MAX = 32
+
+_T = TypeVar("_T")
 
 
 @dataclass
@@ -160,7 +162,7 @@ class Runner(abc.ABC):
         self.max_rows = None if max_rows is None else check_int(max_rows, "max_rows", low=1)
         self.usage = Usage()
         # per template object: (template kept alive so its id stays unique, prepared circuit)
-        self._prepared: dict[tuple[int, str], tuple[QuantumCircuit, QuantumCircuit]] = {}
+        self._prepared: dict[tuple[int, str], tuple[QuantumCircuit, Any]] = {}
 
     def __enter__(self) -> Runner:
         return self
@@ -248,14 +250,14 @@ class Runner(abc.ABC):
     def _check_width(self, template: QuantumCircuit) -> None:  # noqa: B027 - optional hook
         """Raise when the template is wider than the target (devices override this)."""
 
-    def _prepare(
-        self, template: QuantumCircuit, variant: str, build: Callable[[], QuantumCircuit]
-    ) -> QuantumCircuit:
-        """``build()`` once per template object and variant; later calls reuse it for free."""
+    def _prepare(self, template: QuantumCircuit, variant: str, build: Callable[[], _T]) -> _T:
+        """``build()`` once per template object and variant (a transpiled or folded circuit, a
+        compacted simulation, a calibration); later calls reuse it for free.
+        """
         key = (id(template), variant)
         if key not in self._prepared or self._prepared[key][0] is not template:
             self._prepared[key] = (template, build())
-        return self._prepared[key][1]
+        return self._prepared[key][1]  # type: ignore[no-any-return]
 
     def _transpiled(self, template: QuantumCircuit, measured: bool) -> QuantumCircuit:
         self._check_width(template)

@@ -83,7 +83,6 @@ class DeviceBackend(SampledExpectations, Runner):
         super().__init__(**kwargs)
         self.shots = check_int(shots, "shots", low=1, high=MAX_SHOTS)
         self.mitigation = Mitigation.parse(mitigation)
-        self._calibrations: dict[int, tuple[QuantumCircuit, list[np.ndarray]]] = {}
         self.optimization_level = check_int(optimization_level, "optimization_level", low=0, high=3)
         if dd is not None and dd not in DD_SEQUENCES:
             raise ValueError(f"dd must be one of {', '.join(DD_SEQUENCES)}, got {dd!r}.")
@@ -248,18 +247,17 @@ class DeviceBackend(SampledExpectations, Runner):
         """The assignment matrices of the template's measured qubits, calibrated once (one job
         of two circuits, :data:`~.mitigation.CALIBRATION_SHOTS` shots each).
         """
-        held = self._calibrations.get(id(template))
-        if held is None or held[0] is not template:
-            zeros, ones = calibration_circuits(self.transpiled(template, measured=True))
-            t = time.perf_counter()
-            probs = self._calibration_probabilities(zeros, ones, template.num_qubits)
-            u = self.usage  # one job of two circuits; no parameter rows
-            u.jobs, u.pubs, u.circuits = u.jobs + 1, u.pubs + 2, u.circuits + 2
-            u.shots += 2 * CALIBRATION_SHOTS
-            u.run_seconds += time.perf_counter() - t
-            held = (template, assignment_matrices(*probs))
-            self._calibrations[id(template)] = held
-        return held[1]
+        return self._prepare(template, "readout", lambda: self._calibrate(template))
+
+    def _calibrate(self, template: QuantumCircuit) -> list[np.ndarray]:
+        zeros, ones = calibration_circuits(self.transpiled(template, measured=True))
+        t = time.perf_counter()
+        probs = self._calibration_probabilities(zeros, ones, template.num_qubits)
+        u = self.usage  # one job of two circuits; no parameter rows
+        u.jobs, u.pubs, u.circuits = u.jobs + 1, u.pubs + 2, u.circuits + 2
+        u.shots += 2 * CALIBRATION_SHOTS
+        u.run_seconds += time.perf_counter() - t
+        return assignment_matrices(*probs)
 
     def _calibration_probabilities(
         self, zeros: QuantumCircuit, ones: QuantumCircuit, num_bits: int

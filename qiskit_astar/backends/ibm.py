@@ -161,7 +161,7 @@ class FakeDeviceBackend(DeviceBackend):
         if self.twirling or self.dd:
             return None
         isa = self._isa(template, scale)
-        return self._prepare(  # type: ignore[return-value]
+        return self._prepare(
             template, f"compacted-{scale}", lambda: compact(isa, self.target, self.name, self.noise_scale)
         )
 

@@ -34,10 +34,14 @@ __all__ = [
     "ZNE_SCALES",
     "Mitigation",
     "MitigationKind",
+    "assignment_matrices",
     "calibration_circuits",
     "fold_two_qubit_gates",
+    "measured_qubits",
+    "mitigated",
     "readout_corrected",
     "richardson",
+    "richardson_weights",
 ]
 
 ZNE_SCALES = (1, 3, 5)

@@ -80,6 +80,11 @@ def _planner_configs(specs: list[Planner], args: argparse.Namespace) -> dict[str
     return configs
 
 
+def _on_stderr() -> dict[str, Any]:
+    """A study's progress bar (on a terminal) and its one-line reports, both on stderr."""
+    return {"progress": sys.stderr.isatty(), "report": lambda line: print(line, file=sys.stderr)}
+
+
 def _backend_config(args: argparse.Namespace, **extra: Any) -> BackendConfig:
     return BackendConfig(
         name=args.backend,
@@ -245,8 +250,7 @@ def _cmd_scen(args: argparse.Namespace) -> int:
         out=args.out,
         resume=args.resume,
         overwrite=args.overwrite,
-        progress=sys.stderr.isatty(),
-        report=lambda line: print(line, file=sys.stderr),
+        **_on_stderr(),
     )
     if args.json:
         print(_dumps(report.to_dict(), indent=1))
@@ -375,8 +379,7 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
         jobs=args.jobs,
         resume=args.resume,
         overwrite=args.overwrite,
-        progress=sys.stderr.isatty(),
-        report=lambda line: print(line, file=sys.stderr),
+        **_on_stderr(),
         dask=args.dask,
     )
     rows = summarize(cells, settings.labels())

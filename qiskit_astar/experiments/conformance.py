@@ -244,7 +244,8 @@ def check_scen(
     inadmissible heuristic need not match, so read ``mean_ratio`` and ``worst_ratio``.
     ``cache_dir`` holds the QAOA parameters (and a named backend's transpiled templates).
 
-    ``jobs > 1`` plans in that many worker processes (each builds the graph once). With
+    ``jobs > 1`` plans in that many worker processes (forked ones share this process's graph;
+    others build it once each). With
     ``out`` (a file), each problem's row is appended and flushed as it completes; the file's
     first line records what produced the rows. A file that holds an earlier run is refused
     unless ``resume`` (its rows are reused where they belong to this run: same map, ``.scen``
@@ -277,7 +278,9 @@ def check_scen(
     name = planner if planner is not None else admissible_planner(kind)
     spec = get_planner(name)
     task = _Task(str(map_path), kind.value, name, backend, schedule, cache_dir)
-    load_movingai_map(map_path)  # a bad map fails here, with its own message, before any worker
+    # built here: a bad map fails with its own message before any worker, and forked workers
+    # inherit the graph instead of building their own
+    _base_graph(str(map_path), kind.value)
     produced_by = {
         "map_sha256": _sha256(map_path),
         "scen_sha256": _sha256(scen_path),

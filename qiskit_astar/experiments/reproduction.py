@@ -31,7 +31,7 @@ from ..backends import BackendConfig, Runner, backend_record, get_backend, is_ba
 from ..graph import build_graph
 from ..heuristics import EuclideanHeuristic
 from ..io.geojson import environment_to_geojson
-from ..planner import PAPER_PLANNERS, PLANNERS, Control, QuantumPlanner, get_planner, plan
+from ..planner import PAPER_PLANNERS, PLANNERS, Control, QuantumPlanner, find_control, get_planner, plan
 from ..result import references
 from ..scenarios import SCENARIOS, generate_scenario
 from ..search import Schedule, astar
@@ -77,10 +77,8 @@ class Variant:
 
     def closed_form(self) -> Control | None:
         """The control this row is, when it runs a closed form made from its base row's run."""
-        if self.control is None:
-            return None
-        control = next(c for c in get_planner(self.planner).controls if c.name == self.control)
-        return control if control.closed_form is not None else None
+        found = None if self.control is None else find_control(self.control)
+        return found[1] if found is not None and found[1].closed_form is not None else None
 
 
 def _suffix(swept: Mapping[str, Any]) -> str:

@@ -13,8 +13,8 @@ features:
     0.05-0.06 s: 22-24x faster than networkx's ``astar_path`` and 2.1-2.2x pyastar2d's time per
     expansion (``benchmarks/bench_search.py``, which also runs rustworkx).
   - |
-    ``qiskit-astar scen`` takes ``--jobs N`` (worker processes, each building the map's graph
-    once), ``--out FILE.jsonl`` (each problem's row appended as it completes, after a first
+    ``qiskit-astar scen`` takes ``--jobs N`` (worker processes that share the map's
+    graph), ``--out FILE.jsonl`` (each problem's row appended as it completes, after a first
     line that records the map and ``.scen`` contents, graph, planner, backend, schedule and
     package version) and ``--resume`` / ``--overwrite``; :func:`~qiskit_astar.experiments.check_scen`
     takes ``jobs``, ``out``, ``resume``, ``overwrite``, ``progress`` and ``report``. A resumed
@@ -33,7 +33,7 @@ upgrade:
   - |
     qiskit-astar depends on numba (wheels for Linux, macOS and Windows, Python 3.10-3.14):
     63.5 MB to download and 208 MB installed with llvmlite, 0.35 s to import. The compiled
-    code is built on first use after installing (about 5 s once) and loaded from numba's cache
+    code is built on first use after installing (5-7 s once here) and loaded from numba's cache
     after that: the first plan of a new process pays about 0.3 s for it (0.6 s in all, with
     the import, over the previous release).
   - |

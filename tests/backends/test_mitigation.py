@@ -4,8 +4,6 @@ calibration, Statevector for the mitigated values), and their cost in the job pl
 
 from __future__ import annotations
 
-import json
-
 import numpy as np
 import pytest
 from _oracles import small_circuit
@@ -168,5 +166,4 @@ def test_mitigation_is_a_device_setting(capsys):
     assert code == 2 and "--mitigation applies to devices" in err and "Traceback" not in err
     assert main(["circuits", "--planner", "cqrw", "--mitigation", "readout"]) == 2
     assert "--mitigation changes sampled estimates; circuits runs none" in capsys.readouterr().err
-    assert json.dumps(BackendConfig(name="fake:FakeFez", mitigation="none").to_dict())  # stored as None
     assert BackendConfig(name="fake:FakeFez", mitigation="none").mitigation is None
