@@ -175,10 +175,7 @@ def lookahead(  # type: ignore[no-untyped-def]
     out = np.empty(max(budget, len(missing)), dtype=np.int64)
     count = 0
     for v in missing:
-        if mark[v] != stamp:
-            mark[v] = stamp
-            out[count] = v
-            count += 1
+        count = _add_once(out, count, mark, stamp, v)
     if count >= budget:
         return out[:count]
     # The budget best heap entries in (f, counter) order: a best-first walk of the heap tree.
@@ -225,12 +222,9 @@ def lookahead(  # type: ignore[no-untyped-def]
                 continue
             hw = h[w]
             if np.isnan(hw):
-                if mark[w] != stamp:
-                    mark[w] = stamp
-                    out[count] = w
-                    count += 1
-                    if count >= budget:
-                        return out[:count]
+                count = _add_once(out, count, mark, stamp, w)
+                if count >= budget:
+                    return out[:count]
                 hw, sw = scale * dgoal[w], scale  # the parent's h / d, carried forward
             else:
                 sw = hw / dgoal[w] if dgoal[w] > 0 else scale
@@ -240,6 +234,16 @@ def lookahead(  # type: ignore[no-untyped-def]
             _push4(lf, ln, lg, ls, nlocal, gw + hw, w, gw, sw)
             nlocal += 1
     return out[:count]
+
+
+@njit(cache=True, nogil=True)
+def _add_once(out, count, mark, stamp, v):  # type: ignore[no-untyped-def]
+    """Append node ``v`` to the batch ``out[:count]`` unless this call marked it already."""
+    if mark[v] != stamp:
+        mark[v] = stamp
+        out[count] = v
+        count += 1
+    return count
 
 
 @njit(cache=True, nogil=True)
