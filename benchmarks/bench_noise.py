@@ -22,7 +22,7 @@ from scipy.stats import chi2
 from qiskit_astar import build_graph, generate_scenario
 from qiskit_astar.backends import TranspileCache
 from qiskit_astar.backends.base import bind_columns
-from qiskit_astar.backends.compact import compact
+from qiskit_astar.backends.compact import AER_OPTIONS, compact
 from qiskit_astar.backends.ibm import FakeDeviceBackend, IBMBackend
 from qiskit_astar.planner import PLANNERS
 
@@ -70,22 +70,28 @@ def main():
     print(f"compacted fast path  {fast_s:8.2f} s")
     print(f"ratio                {runtime_s / fast_s:8.2f}x")
     print(f"agreement: chi-square {stat:.1f} on {dof} degrees of freedom, p = {chi2.sf(stat, dof):.3f}")
-    # the compacted circuit on each of Aer's methods (what Compacted.method chooses between)
+    # the compacted circuit on each of Aer's methods, with Aer's defaults, with fusion alone (the
+    # previous choice) and with the options Compacted uses
     compacted = compact(isa, fast.target, fast.name)
     values = bind_columns(model.template, compacted.circuit, rows)
     binds = [{p: values[:, j] for j, p in enumerate(compacted.circuit.parameters)}]
-    for method, options in (
-        ("statevector", {"fusion_threshold": 1}),
-        ("statevector", {}),
-        ("density_matrix", {}),
-    ):
-        sim = AerSimulator(noise_model=compacted.noise_model, method=method, **options)
+    for method in ("statevector", "density_matrix"):
+        seconds = {}
+        for label, options in (
+            ("Aer's defaults", {}),
+            ("fusion from 1 qubit", {"fusion_threshold": 1}),
+            ("Compacted's options", AER_OPTIONS[method]),
+        ):
+            sim = AerSimulator(noise_model=compacted.noise_model, method=method, **options)
+            for shots in sorted({args.shots, 1024}):
+                t = time.perf_counter()
+                sim.run(compacted.circuit, parameter_binds=binds, shots=shots, seed_simulator=0).result()
+                seconds[label, shots] = per_row = (time.perf_counter() - t) / len(rows)
+                what = f"{len(compacted.qubits)} qubits, {method}, {label}, {shots} shots"
+                print(f"  {what}: {per_row:.4f} s a row")
         for shots in sorted({args.shots, 1024}):
-            t = time.perf_counter()
-            sim.run(compacted.circuit, parameter_binds=binds, shots=shots, seed_simulator=0).result()
-            per_row = (time.perf_counter() - t) / len(rows)
-            what = f"{len(compacted.qubits)} qubits, {method} {options or ''}, {shots} shots"
-            print(f"  {what}: {per_row:.4f} s a row")
+            ratio = seconds["fusion from 1 qubit", shots] / seconds["Compacted's options", shots]
+            print(f"  {method}, {shots} shots: Compacted's options {ratio:.2f}x faster than fusion alone")
     print(f"  chosen at {args.shots} shots: {compacted.method(args.shots)}")
 
 

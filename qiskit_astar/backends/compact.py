@@ -94,6 +94,16 @@ def _noise_model(device_key: str, qubits: tuple[int, ...], target: Any, scale: f
     return NoiseModel.from_backend(device)
 
 
+_FAST = {"fusion_threshold": 1, "max_parallel_experiments": 0}
+AER_OPTIONS = {"statevector": {**_FAST, "fusion_max_qubit": 3}, "density_matrix": _FAST}
+"""Aer's options per method, chosen by ``benchmarks/bench_noise.py`` (QAOA-A*'s 10- and 11-qubit
+FakeFez circuits, 48 rows): gate fusion from one qubit up (Aer fuses only from 14 qubits by
+default: 3x slower unfused); rows, not shots, across the threads (a row's shots run on one
+thread: 1.2-1.4x, on either method); statevector trajectories fuse gates and their noise into
+Kraus channels of at most 3 qubits (1.1-1.3x against Aer's 2 for a noisy circuit; 4 is 1.5x
+slower, and so is 3 on the density matrix)."""
+
+
 class Compacted:
     """An ISA circuit on its active qubits and the noise model of those qubits, made once."""
 
@@ -134,9 +144,7 @@ class Compacted:
         if method not in self._simulators:
             from qiskit_aer import AerSimulator  # Aer only where a fake device is simulated
 
-            # gate fusion from one qubit up: Aer fuses only from 14 qubits by default, so a
-            # 10-qubit circuit was never fused (3x slower)
-            sim = AerSimulator(noise_model=self.noise_model, method=method, fusion_threshold=1)
+            sim = AerSimulator(noise_model=self.noise_model, method=method, **AER_OPTIONS[method])
             self._simulators[method] = sim
         params = self.circuit.parameters
         binds = [{p: values[:, j] for j, p in enumerate(params)}] if values.shape[1] else None
