@@ -13,6 +13,7 @@ from ._io import atomic_write_bytes
 from .environment import Environment
 from .exceptions import GraphError
 from .experiments import Cell, SummaryRow, summarize
+from .experiments.report import mean_of_known
 from .experiments.reproduction import ReproductionSettings
 from .io.geojson import environment_from_geojson
 from .result import PlanResult
@@ -192,16 +193,19 @@ def plot_summary(rows: Sequence[SummaryRow]) -> Figure:
 
 def plot_grid(rows: Sequence[SummaryRow], settings: ReproductionSettings, key: str) -> Figure:
     """Length ratio and expansions against the ``--grid`` setting ``key``, one line per planner
-    (means over scenarios, seeds and the other grid settings).
+    (means over scenarios, seeds and the other grid settings); on a circuit backend also the
+    device error (max over the evaluated nodes) beside the exact heuristic's h/d spread (dashed),
+    the variation it must stay below.
     """
     import matplotlib.pyplot as plt
 
     values = dict(settings.grid)[key]
-    fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4))
     by_label = {v.label: v for v in settings.variants()}
     planners = dict.fromkeys(v.planner for v in by_label.values() if key in v.swept and v.control is None)
-    for i, name in enumerate(planners):
-        ratio, expansions = [], []
+    series: dict[str, dict[str, list[float | None]]] = {}
+    keys = ("ratio", "expansions", "device_error", "spread")
+    for name in planners:
+        cols: dict[str, list[float | None]] = {k: [] for k in keys}
         for value in values:
             sel = [
                 r
@@ -210,18 +214,32 @@ def plot_grid(rows: Sequence[SummaryRow], settings: ReproductionSettings, key: s
                 and v.control is None
                 and v.swept.get(key) == value
             ]
-            ratio.append(float(np.mean([r.ratio for r in sel])))
-            expansions.append(float(np.mean([r.expansions for r in sel])))
-        x = np.arange(len(values))
-        style = dict(marker="o", color=_COLOURS[i % len(_COLOURS)], label=name)
-        a1.plot(x, ratio, **style)  # type: ignore[arg-type]
-        a2.plot(x, expansions, **style)  # type: ignore[arg-type]
-    for ax in (a1, a2):
-        ax.set_xticks(np.arange(len(values)), [str(v) for v in values])
+            cols["ratio"].append(float(np.mean([r.ratio for r in sel])))
+            cols["expansions"].append(float(np.mean([r.expansions for r in sel])))
+            cols["device_error"].append(mean_of_known([r.device_error for r in sel]))
+            cols["spread"].append(mean_of_known([r.exact_spread for r in sel]))
+        series[name] = cols
+    noisy = any(e is not None for cols in series.values() for e in cols["device_error"])
+    fig, axes = plt.subplots(1, 3 if noisy else 2, figsize=(16 if noisy else 11, 4))
+    x = np.arange(len(values))
+    for i, (name, cols) in enumerate(series.items()):
+        colour = _COLOURS[i % len(_COLOURS)]
+        style = dict(marker="o", color=colour, label=name)
+        axes[0].plot(x, cols["ratio"], **style)  # type: ignore[arg-type]
+        axes[1].plot(x, cols["expansions"], **style)  # type: ignore[arg-type]
+        if noisy:
+            errors = [np.nan if e is None else e for e in cols["device_error"]]
+            spread = [np.nan if e is None else e for e in cols["spread"]]
+            axes[2].plot(x, errors, **style)  # type: ignore[arg-type]
+            axes[2].plot(x, spread, linestyle="--", color=colour, label=f"{name}: exact h/d spread")
+    for ax in axes:
+        ax.set_xticks(x, [str(v) for v in values])
         ax.set_xlabel(key)
         ax.legend(fontsize=8)
-    a1.set_ylabel("path length / optimum on the graph (mean)")
-    a2.set_ylabel("expansions (mean)")
+    axes[0].set_ylabel("path length / optimum on the graph (mean)")
+    axes[1].set_ylabel("expansions (mean)")
+    if noisy:
+        axes[2].set_ylabel("device error, max |h - h_exact| / d (mean)")
     fig.tight_layout()
     return fig
 

@@ -83,6 +83,7 @@ def test_audit_flags_the_impossible_paper_length():
                 "heuristic_evaluations": 1,
                 "seeds": 1,
                 "device_error": None,
+                "exact_spread": None,
                 "jobs": 0,
                 "circuits": 0,
                 "shots": 0,

@@ -325,6 +325,7 @@ def test_reproduce_on_a_fake_device_reports_the_isa_cost(tmp_path):
     assert row.qpu_seconds == pytest.approx(cell.shots * shot)
     assert row.rows == cell.circuits and cell.shots == 64 * cell.circuits
     assert 0 < row.estimated_success < 1 and row.device_error == cell.device_error
-    assert "On the device: `fake:FakeManilaV2`" in markdown_report(
-        summarize(cells, settings.labels()), settings, cells
-    )
+    assert row.exact_spread == cell.exact_spread and row.shots == cell.shots
+    md = markdown_report(summarize(cells, settings.labels()), settings, cells)
+    assert "On the device: `fake:FakeManilaV2`" in md
+    assert f"| {cell.device_error:.3f} | {cell.exact_spread:.3f} | {row.two_qubit_gates} |" in md

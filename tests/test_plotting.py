@@ -61,3 +61,24 @@ def test_summary_bars_are_the_ratios(tmp_path):
     )
     written = write_figures(cells, settings, tmp_path)
     assert [p.name for p in written] == ["scenario-20-17.png", "summary.png"]
+
+
+def test_grid_figure_puts_the_device_error_beside_the_exact_spread():
+    from qiskit_astar.plotting import plot_grid
+
+    settings = ReproductionSettings(
+        scenarios=("20-17",),
+        seeds=(0,),
+        planners=("cqrw",),
+        backend="aer-shots",
+        grid={"shots": (32, 512)},
+    )
+    rows = summarize(reproduce(settings), settings.labels())
+    assert [r.planner for r in rows] == ["cqrw[shots=32]", "cqrw[shots=512]"]
+    fig = plot_grid(rows, settings, "shots")
+    assert len(fig.axes) == 3
+    error, spread = fig.axes[2].get_lines()
+    assert list(error.get_ydata()) == pytest.approx([r.device_error for r in rows])
+    assert list(spread.get_ydata()) == pytest.approx([r.exact_spread for r in rows])
+    assert spread.get_linestyle() == "--" and spread.get_label() == "cqrw: exact h/d spread"
+    assert all(r.device_error > 0 and r.exact_spread > 0 for r in rows)  # sampled, not exact

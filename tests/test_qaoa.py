@@ -273,7 +273,9 @@ def test_device_error_against_the_exact_backend(planner):
     values = noisy.evaluate(nodes)
     d = g.distances_to_goal(nodes)
     err = np.abs(values - exact)[d > 0] / d[d > 0]
-    assert noisy.stats().device_error == pytest.approx({"max": err.max(), "mean": err.mean()})
+    spread = np.std(exact[d > 0] / d[d > 0])  # the exact heuristic's own variation
+    expected = {"max": err.max(), "mean": err.mean(), "spread": spread}
+    assert noisy.stats().device_error == pytest.approx(expected)
     assert err.max() > 0
 
 

@@ -115,6 +115,8 @@ class SummaryRow:
     """Start-goal distance."""
     device_error: float | None
     """Mean over seeds of the largest |h_backend - h_exact| / d (None: exact or classical)."""
+    exact_spread: float | None
+    """Mean over seeds of the standard deviation of h_exact / d over the same nodes."""
     paper_length: float | None
     """The paper's length for this scenario and planner."""
     paper_seconds: float | None
@@ -138,7 +140,8 @@ _MEANS = (
 )
 
 
-def _mean_or_none(values: list[float | None]) -> float | None:
+def mean_of_known(values: Sequence[float | None]) -> float | None:
+    """The mean of the values that are not None (None: none is)."""
     known = [v for v in values if v is not None]
     return float(np.mean(known)) if known else None
 
@@ -167,7 +170,8 @@ def summarize(cells: Sequence[Cell], planners: tuple[str, ...]) -> list[SummaryR
                     **{key: float(np.mean([getattr(r, key) for r in rs])) for key in _MEANS},
                     perfect_expansions=float(np.mean([c.perfect_expansions for c in group])),
                     straight_line=float(np.mean([c.straight_line for c in group])),
-                    device_error=_mean_or_none([r.device_error for r in rs]),
+                    device_error=mean_of_known([r.device_error for r in rs]),
+                    exact_spread=mean_of_known([r.exact_spread for r in rs]),
                     paper_length=paper[0] if paper else None,
                     paper_seconds=paper[1] if paper else None,
                 )
@@ -456,6 +460,9 @@ class DeviceRow:
     """A* expansions."""
     device_error: float | None
     """Largest ``|h_device - h_exact| / d`` over the evaluated nodes."""
+    exact_spread: float | None
+    """Standard deviation of ``h_exact / d`` over the same nodes: the heuristic's variation,
+    which a larger device error washes out."""
     two_qubit_gates: int
     """Two-qubit gates of the ISA circuit."""
     estimated_success: float | None
@@ -463,6 +470,8 @@ class DeviceRow:
     data (None: its Target has no error rates)."""
     rows: int
     """Circuits run (one per evaluated node)."""
+    shots: int
+    """Shots in all (mitigation's extra circuits and calibration included)."""
     qpu_seconds: float | None
     """Estimated QPU time: rows x shots x (the ISA circuit's duration + repetition delay)
     (None: its Target has no durations)."""
@@ -498,9 +507,11 @@ def device_rows(cells: Sequence[Cell], settings: ReproductionSettings) -> list[D
                         ratio=r.ratio,
                         expansions=r.expansions,
                         device_error=r.device_error,
+                        exact_spread=r.exact_spread,
                         two_qubit_gates=int(report["two_qubit_gates"]),
                         estimated_success=report["estimated_success"],
                         rows=r.circuits,
+                        shots=r.shots,
                         qpu_seconds=None
                         if report["shot_seconds"] is None
                         else r.shots * report["shot_seconds"],
@@ -521,18 +532,21 @@ def devices_markdown(rows: Sequence[DeviceRow], device: str) -> list[str]:
             "ratio",
             "expanded",
             "device error (max)",
+            "h/d spread (exact)",
             "two-qubit gates",
             "estimated success",
             "circuits",
+            "shots",
             "estimated QPU s",
         ),
     ]
     for d in rows:
         err = "-" if d.device_error is None else f"{d.device_error:.3f}"
+        spread = "-" if d.exact_spread is None else f"{d.exact_spread:.3f}"
         success = "unknown" if d.estimated_success is None else f"{d.estimated_success:.3f}"
         qpu = "unknown" if d.qpu_seconds is None else f"{d.qpu_seconds:.1f}"
         lines.append(
             f"| {d.scenario} | {d.seed} | {display_label(d.planner)} | {d.ratio:.3f} | {d.expansions} | "
-            f"{err} | {d.two_qubit_gates} | {success} | {d.rows} | {qpu} |"
+            f"{err} | {spread} | {d.two_qubit_gates} | {success} | {d.rows} | {d.shots:,} | {qpu} |"
         )
     return lines

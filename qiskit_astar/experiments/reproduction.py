@@ -306,6 +306,9 @@ class PlannerCell:
     """CQRW's Trotter error (None for other planners)."""
     device_error: float | None = None
     """Largest |h_backend - h_exact| / d(n, g) of a quantum planner on a circuit backend."""
+    exact_spread: float | None = None
+    """Standard deviation of h_exact / d(n, g) over the same nodes (the variation the device
+    error is measured against)."""
     cache: str | None = None
     """QAOA: where the parameters came from (a cached optimum skips the optimisation time)."""
     control_value: float | None = None
@@ -453,6 +456,7 @@ def run_cell(scenario: str, seed: int, settings: ReproductionSettings) -> Cell:
             path=[list(p) for p in r.path],
             trotter_error=r.extra.get("trotter_error"),
             device_error=(r.extra.get("device_error") or {}).get("max"),
+            exact_spread=(r.extra.get("device_error") or {}).get("spread"),
             cache=r.extra.get("cache"),
             control_value=value,
         )

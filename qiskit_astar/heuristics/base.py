@@ -48,25 +48,32 @@ class Evaluations:
 @dataclass(frozen=True, kw_only=True)
 class DeviceError:
     """How far a backend's heuristic values are from the exact ones, in units of the
-    distance to the goal: ``|h_backend - h_exact| / d(n, g)`` over the evaluated nodes.
+    distance to the goal: ``|h_backend - h_exact| / d(n, g)`` over the evaluated nodes, beside
+    the spread of ``h_exact / d(n, g)`` over the same nodes: the heuristic's own variation from
+    node to node, which a larger device error washes out.
     """
 
     max: float
     """Largest over the nodes."""
     mean: float
     """Mean over the nodes."""
+    spread: float
+    """Standard deviation of ``h_exact / d(n, g)`` over the nodes."""
 
     @classmethod
     def between(cls, values: np.ndarray, exact: np.ndarray, graph: Any, nodes: np.ndarray) -> DeviceError:
         """The error of ``values`` against ``exact`` at ``nodes`` (the goal excluded)."""
         d = graph.distances_to_goal(nodes)
         keep = d > 0
-        err = np.abs(np.asarray(values) - np.asarray(exact))[keep] / d[keep]
-        return cls(max=float(err.max(initial=0.0)), mean=float(err.mean()) if err.size else 0.0)
+        exact = np.asarray(exact)
+        err = np.abs(np.asarray(values) - exact)[keep] / d[keep]
+        if not err.size:
+            return cls(max=0.0, mean=0.0, spread=0.0)
+        return cls(max=float(err.max()), mean=float(err.mean()), spread=float(np.std(exact[keep] / d[keep])))
 
     def to_dict(self) -> dict[str, float]:
         """JSON-ready form."""
-        return {"max": self.max, "mean": self.mean}
+        return {"max": self.max, "mean": self.mean, "spread": self.spread}
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -114,7 +121,8 @@ class QuantumStats(HeuristicStats):
     """The backend's own description (what produced the numbers)."""
     device_error: dict[str, float] | None = None
     """``{max, mean}`` of ``|h_backend - h_exact| / d(n, g)`` over the evaluated nodes, h_exact
-    from the model's numpy reference; None on the exact backend."""
+    from the model's numpy reference, and ``spread``, the standard deviation of
+    ``h_exact / d(n, g)`` over them; None on the exact backend."""
 
     @staticmethod
     def backend_fields(backend: Runner) -> dict[str, Any]:
