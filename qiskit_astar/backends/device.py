@@ -1,7 +1,8 @@
 """Any ``qiskit.providers.BackendV2`` as a runner: ISA circuits for its ``Target``, sampled.
 
 The template is transpiled with the preset pass manager at ``optimization_level`` for the
-backend, once per template and Target *content* (the transpile cache key holds a fingerprint
+backend (where the Target has error rates, the best of several seeds by estimated success),
+once per template and Target *content* (the transpile cache key holds a fingerprint
 of the Target's instructions, qubits, errors and durations, not only the backend's name).
 Circuits run through qiskit-ibm-runtime's client-side ``Sampler`` for IBM backends and their
 fakes (where twirling and dynamical decoupling apply) and through Qiskit's
@@ -41,9 +42,12 @@ __all__ = ["DD_SEQUENCES", "DeviceBackend", "is_runtime_backend"]
 DD_SEQUENCES = ("XX", "XpXm", "XY4")
 """Dynamical-decoupling sequences of qiskit-ibm-runtime."""
 
-SUCCESS_SEEDS = 4
+SUCCESS_SEEDS = 16
 """Transpiler seeds tried where the Target has error rates: the ISA circuit with the highest
-estimated success is kept (seed, seed + 1, ...)."""
+estimated success is kept (seed, seed + 1, ...). On FakeFez, QAOA-A*'s hardware circuit of
+20-17 and 30-35 at level 2: 166 two-qubit gates and success 0.534 as the best of 4 seeds, 160
+and 0.547 as the best of 16; about 0.05-0.09 s a transpile, once per template and Target
+(cached)."""
 
 
 def is_runtime_backend(device: Any) -> bool:

@@ -125,24 +125,26 @@ def test_settings_that_do_not_apply_to_a_backend_are_refused():
         get_backend(FakeManilaV2(), resilience_level=1)
 
 
-def test_the_isa_circuit_kept_has_the_best_estimated_success_of_the_seeds_tried():
+def test_the_isa_circuit_kept_has_the_best_estimated_success_of_the_seeds_tried_at_its_level():
     template = PLANNERS["qaoa"].model(GRAPH, PLANNERS["qaoa"].make_config("hardware")).template
     measured = template.copy()
     measured.measure_all()
     device = GenericBackendV2(num_qubits=16, seed=5)  # error rates that differ qubit to qubit
-    with get_backend(device) as runner:
-        report = template_report(template, runner)["transpiled"]
-    each = [
-        estimated_success(
-            generate_preset_pass_manager(optimization_level=2, backend=device, seed_transpiler=s).run(
-                measured
-            ),
-            device.target,
-        )
-        for s in range(SUCCESS_SEEDS)
-    ]
-    assert report["seeds_tried"] == SUCCESS_SEEDS and report["estimated_success"] == pytest.approx(max(each))
-    assert each[report["transpile_seed"]] == pytest.approx(max(each))
+    for level in (2, 3):
+        with get_backend(device, optimization_level=level) as runner:
+            report = template_report(template, runner)["transpiled"]
+        each = [
+            estimated_success(
+                generate_preset_pass_manager(optimization_level=level, backend=device, seed_transpiler=s).run(
+                    measured
+                ),
+                device.target,
+            )
+            for s in range(SUCCESS_SEEDS)
+        ]
+        assert report["seeds_tried"] == SUCCESS_SEEDS
+        assert report["estimated_success"] == pytest.approx(max(each))
+        assert each[report["transpile_seed"]] == pytest.approx(max(each))
 
 
 def test_a_target_with_fractional_rzz_gates_is_accepted_and_reported():
