@@ -133,10 +133,11 @@ class Compacted:
         """Aer's method for ``shots`` per row: the density matrix (its cost does not grow with
         shots) for a few qubits or many shots, else statevector trajectories with fusion.
         ``benchmarks/bench_noise.py`` on FakeFez, per row: 2 qubits, 1024 shots, 1.5 ms against
-        238 ms; 10 qubits, 256 shots, 1.5 s against 0.34 s, 1024 shots about equal (1.2 s).
+        238 ms; 10 qubits (with :data:`AER_OPTIONS`, a busy machine), 256 shots, 3.0 s against
+        0.42 s, 1024 shots 3.1 s against 1.5 s: about equal near 2,000 shots.
         """
         n = len(self.qubits)
-        return "density_matrix" if n <= 6 or (n <= 12 and shots >= 1500) else "statevector"
+        return "density_matrix" if n <= 6 or (n <= 12 and shots >= 2000) else "statevector"
 
     def counts(self, values: np.ndarray, *, shots: int, seed: int | None) -> list[dict[str, int]]:
         """Counts of each row of ``values`` (columns as ``self.circuit.parameters``), one Aer job."""
