@@ -25,7 +25,7 @@ html_title = f"{project} {release}"
 
 # Results stay in docs/results (written by `qiskit-astar reproduce --out docs/results`) and are
 # included by reproducing.md, not rendered as pages of their own.
-exclude_patterns = ["_build", "results/*.md", "tutorials/.ipynb_checkpoints"]
+exclude_patterns = ["_build", "results/*.md", "results/*/*.md", "tutorials/.ipynb_checkpoints"]
 source_suffix = {".rst": "restructuredtext", ".md": "myst-nb", ".ipynb": "myst-nb"}
 
 # The notebooks are executed by `make test` (nbmake) and stored with their outputs; the docs
