@@ -96,12 +96,12 @@ def _noise_model(device_key: str, qubits: tuple[int, ...], target: Any, scale: f
 
 _FAST = {"fusion_threshold": 1, "max_parallel_experiments": 0}
 AER_OPTIONS = {"statevector": {**_FAST, "fusion_max_qubit": 3}, "density_matrix": _FAST}
-"""Aer's options per method, chosen by ``benchmarks/bench_noise.py`` (QAOA-A*'s 10- and 11-qubit
-FakeFez circuits, 48 rows): gate fusion from one qubit up (Aer fuses only from 14 qubits by
-default: 3x slower unfused); rows, not shots, across the threads (a row's shots run on one
-thread: 1.2-1.4x, on either method); statevector trajectories fuse gates and their noise into
-Kraus channels of at most 3 qubits (1.1-1.3x against Aer's 2 for a noisy circuit; 4 is 1.5x
-slower, and so is 3 on the density matrix)."""
+"""Aer's options per method: gate fusion from one qubit up (Aer fuses only from 14 qubits by
+default, 4x slower per row), rows rather than shots across the threads (a row's shots run on
+one thread) and, for statevector trajectories, gates fused with their noise into Kraus
+channels of at most 3 qubits. ``benchmarks/bench_noise.py`` prints them against fusion alone:
+on QAOA-A*'s 10-qubit FakeFez circuit 1.67x faster a row at 256 shots and 1.44x at 1,024 on
+statevector, 1.14-1.16x on the density matrix."""
 
 
 class Compacted:

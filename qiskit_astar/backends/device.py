@@ -13,7 +13,7 @@ AQT, Braket ...). Expectation values of I/Z observables come from the same bitst
 from __future__ import annotations
 
 import time
-from collections.abc import Callable
+from functools import partial
 from typing import Any
 
 import numpy as np
@@ -46,8 +46,8 @@ SUCCESS_SEEDS = 16
 """Transpiler seeds tried where the Target has error rates: the ISA circuit with the highest
 estimated success is kept (seed, seed + 1, ...). On FakeFez, QAOA-A*'s hardware circuit of
 20-17 and 30-35 at level 2: 166 two-qubit gates and success 0.534 as the best of 4 seeds, 160
-and 0.547 as the best of 16; about 0.05-0.09 s a transpile, once per template and Target
-(cached)."""
+and 0.547 as the best of 16 (``qiskit-astar circuits --backend fake:FakeFez --json``); once per
+template and Target (cached)."""
 
 
 def is_runtime_backend(device: Any) -> bool:
@@ -207,7 +207,8 @@ class DeviceBackend(SampledExpectations, Runner):
         """The sampled probabilities, mitigated as :attr:`mitigation` says."""
         if self.mitigation.kind is None:
             return self._sample(template, rows, 1)
-        return mitigated(self.mitigation, self._sampler_of(template, rows), lambda: self._readout(template))
+        sample, calibrate = partial(self._sample, template, rows), partial(self._readout, template)
+        return mitigated(self.mitigation, sample, calibrate)
 
     def _expectation_values(
         self, template: QuantumCircuit, rows: np.ndarray, observables: list[SparsePauliOp]
@@ -222,11 +223,8 @@ class DeviceBackend(SampledExpectations, Runner):
             values = diagonal_expectations(est.values, observables, est.shots)
             return Estimate(values.values, values.stderr, est.shots)
 
-        calibrate = lambda: self._readout(template)  # noqa: E731
-        return mitigated(self.mitigation, self._sampler_of(template, rows), calibrate, reduce)
-
-    def _sampler_of(self, template: QuantumCircuit, rows: np.ndarray) -> Callable[[int], Estimate]:
-        return lambda scale: self._sample(template, rows, scale)
+        sample, calibrate = partial(self._sample, template, rows), partial(self._readout, template)
+        return mitigated(self.mitigation, sample, calibrate, reduce)
 
     def _isa(self, template: QuantumCircuit, scale: int) -> QuantumCircuit:
         """The measured ISA circuit, its two-qubit gates folded to noise ``scale``."""

@@ -99,7 +99,7 @@ class Mitigation:
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready form, for descriptions, reports and cache keys."""
         return {
-            "kind": None if self.kind is None else self.kind.value,
+            "kind": self.name,
             "zne_scales": list(self.scales) if len(self.scales) > 1 else None,
             "calibration_circuits": self.calibration_circuits,
             "calibration_shots": CALIBRATION_SHOTS if self.readout else 0,
