@@ -43,7 +43,6 @@ class CQRWHeuristic(QuantumHeuristic):
     """
 
     name = "cqrw"
-    default_schedule = "frontier"  # few jobs, rows close to lazy's (benchmarks/bench_schedules.py)
 
     model_type = CQRWModel
     stats_type = CQRWStats
