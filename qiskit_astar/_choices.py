@@ -5,6 +5,8 @@ from __future__ import annotations
 import enum
 from typing import TypeVar
 
+from .exceptions import InvalidValue
+
 __all__ = ["Choice"]
 
 _C = TypeVar("_C", bound="Choice")
@@ -13,6 +15,9 @@ _C = TypeVar("_C", bound="Choice")
 class Choice(str, enum.Enum):
     """A string enum whose :meth:`parse` names the setting and the valid choices on error."""
 
+    def __str__(self) -> str:
+        return str(self.value)
+
     @classmethod
     def parse(cls: type[_C], value: str | _C, setting: str) -> _C:
         """The member named ``value``; ``ValueError("<setting> must be one of ..., got ...")``."""
@@ -20,4 +25,4 @@ class Choice(str, enum.Enum):
             return cls(value)
         except ValueError:
             valid = ", ".join(m.value for m in cls)
-            raise ValueError(f"{setting} must be one of {valid}, got {value!r}.") from None
+            raise InvalidValue(f"{setting} must be one of {valid}, got {value!r}.") from None

@@ -21,7 +21,7 @@ import shapely.affinity
 from shapely.geometry import MultiPolygon, Point, Polygon, box, mapping
 
 from ._geometry_core import rectangle_distances
-from .exceptions import EnvironmentError_
+from .exceptions import EnvironmentError_, InvalidType
 
 __all__ = ["Environment", "Obstacle", "as_point"]
 
@@ -274,7 +274,7 @@ def _checked_obstacles(given: Any) -> tuple[Obstacle, ...]:
     try:
         obstacles = tuple(given)
     except TypeError:
-        raise TypeError(
+        raise InvalidType(
             f"Environment.obstacles must be a sequence of shapely Polygons, got {type(given).__name__}."
         ) from None
     for i, ob in enumerate(obstacles):

@@ -25,6 +25,7 @@ from scipy.spatial import cKDTree
 from ._choices import Choice
 from .environment import Environment
 from .exceptions import GraphError
+from .params import Context, Scope, check_fields, setting
 from .visibility import free_space, visible_pairs
 
 if TYPE_CHECKING:
@@ -53,26 +54,23 @@ class GraphKind(Choice):
 class GraphConfig:
     """How to build a graph over an environment."""
 
-    kind: GraphKind = GraphKind.KNN
+    kind: GraphKind = setting(GraphKind.KNN, help="knn (default), grid8 or vertices")
     """Which construction."""
-    k: int = 8
-    """Nearest neighbours per vertex for ``knn`` (the paper's "moving direction 8"); >= 1."""
-    resolution: float = 1.0
-    """Lattice spacing delta (eq 4; the paper's "step size 1"); > 0."""
-    max_points: int = 1_000_000
+    k: int = setting(8, low=1, high=4096, applies=Scope(graphs={"knn"}), help="neighbours for knn")
+    """Nearest neighbours per vertex for ``knn`` (the paper's "moving direction 8"); in [1, 4096]."""
+    resolution: float = setting(
+        1.0, low=0, low_open=True, high=1e6, applies=Scope(graphs={"knn", "grid8"}), help="lattice spacing"
+    )
+    """Lattice spacing delta (eq 4; the paper's "step size 1") of ``knn`` and ``grid8``; > 0."""
+    max_points: int = setting(1_000_000, low=1, high=100_000_000, cli=False, help="largest lattice built")
     """Largest number of lattice points allowed before building (a 1M-point knn graph already
     takes minutes; maze512 has 262,144)."""
-    max_corners: int = 3000
+    max_corners: int = setting(3000, low=1, high=1_000_000, cli=False, help="largest corner set of vertices")
     """Largest number of corners for ``vertices`` (all corner pairs are tested)."""
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "kind", GraphKind.parse(self.kind, "GraphConfig.kind"))
-        if isinstance(self.k, bool) or not isinstance(self.k, int | np.integer) or self.k < 1:
-            raise ValueError(f"GraphConfig.k must be an integer >= 1, got {self.k!r}.")
-        if not (isinstance(self.resolution, int | float) and math.isfinite(self.resolution)):
-            raise ValueError(f"GraphConfig.resolution must be a number, got {self.resolution!r}.")
-        if not self.resolution > 0:
-            raise ValueError(f"GraphConfig.resolution must be > 0, got {self.resolution!r}.")
+        check_fields(self, Context(graph=self.kind.value))
 
     def to_dict(self) -> dict[str, object]:
         """The settings that define the graph, for reports and cache keys."""

@@ -13,7 +13,9 @@ from __future__ import annotations
 
 import contextlib
 import dataclasses
+import re
 import time
+import traceback
 import warnings
 from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass, field
@@ -21,8 +23,10 @@ from importlib.metadata import entry_points
 from typing import Any
 
 from .backends import BackendConfig, ExactBackend, Runner, get_backend, is_backend_object
+from .backends.names import parse_backend
 from .backends.resources import JobPlan, job_plan
 from .environment import Environment
+from .exceptions import HeuristicError, InvalidType, InvalidValue, NoPathError, PluginError
 from .graph import Graph, GraphConfig, GraphKind, build_graph
 from .heuristics import (
     AffineHeuristic,
@@ -43,6 +47,16 @@ from .heuristics import (
 from .heuristics.qaoa_parameters import DEFAULT_MAXITER
 from .models import CQRWConfig, CQRWModel, QAOAConfig, QAOAModel
 from .models.qaoa import OptimizeOn
+from .params import (
+    Context,
+    Param,
+    ParamError,
+    Scope,
+    declared,
+    given_arguments,
+    refuse_inapplicable,
+    register_owner,
+)
 from .result import PlanResult, References, Timings, references
 from .search import DEFAULT_BATCH_ROWS, Schedule, astar
 
@@ -51,9 +65,8 @@ __all__ = [
     "PLANNERS",
     "PLUGIN_GROUP",
     "REFERENCE_PLANNER",
+    "PLAN_PARAMS",
     "Control",
-    "Option",
-    "config_options",
     "Planner",
     "QuantumPlanner",
     "admissible_planner",
@@ -67,39 +80,63 @@ __all__ = [
 PLUGIN_GROUP = "qiskit_astar.planners"
 """The entry-point group through which other packages add planners."""
 
-
-@dataclass(frozen=True)
-class Option:
-    """A planner setting the CLI offers as ``--flag`` (made from its config field's metadata)."""
-
-    field: str
-    """The config field it sets."""
-    flag: str
-    """The command-line flag."""
-    kind: type
-    """The value's type: int, float or str."""
-    help: str
-    """One line for ``--help`` (the field's ``metadata["cli"]``)."""
-    default: Any = None
-    """The field's default, shown in ``--help``."""
+_NAME = r"[A-Za-z][A-Za-z0-9_.-]*"
+"""What a planner or control name may be: it sits in ``--planner a,b`` lists, grid labels
+(``qaoa[alpha=0.1]``) and file names."""
 
 
-def config_options(config: type) -> tuple[Option, ...]:
-    """The CLI options of a config dataclass: one per field with ``metadata["cli"]`` (its help
-    text), the flag from the field's name and the type and default from the field's default.
-    """
-    out = []
-    for f in dataclasses.fields(config):
-        text = f.metadata.get("cli")
-        if text is None:
-            continue
-        default = f.default
-        number = isinstance(default, int | float) and not isinstance(default, bool)
-        shown = getattr(default, "value", default)  # a Choice's value
-        out.append(
-            Option(f.name, "--" + f.name.replace("_", "-"), type(default) if number else str, text, shown)
+def _check_name(name: Any, what: str) -> None:
+    if not isinstance(name, str):
+        raise InvalidType(f"{what} must be a str, got {type(name).__name__} {name!r}.")
+    if re.fullmatch(_NAME, name) is None:
+        raise InvalidValue(
+            f"{what} must be a letter then letters, digits, '_', '-' or '.', got {name!r} (it is "
+            "written in --planner lists, grid labels and file names)."
         )
-    return tuple(out)
+
+
+def _plugin_packages(planner: Planner) -> frozenset[str]:
+    """The top-level packages a plugin planner's code lives in (never ours)."""
+    parts = [
+        planner.build,
+        planner.heuristic,
+        getattr(planner, "config", None),
+        getattr(planner, "model", None),
+    ]
+    found = {getattr(p, "__module__", None) or "" for p in parts}
+    return frozenset(m.split(".")[0] for m in found if m) - {"qiskit_astar", "builtins"}
+
+
+def _raised_in(exc: BaseException, packages: frozenset[str]) -> bool:
+    for frame, _ in traceback.walk_tb(exc.__traceback__):
+        if str(frame.f_globals.get("__name__", "")).split(".")[0] in packages:
+            return True
+    return False
+
+
+@contextlib.contextmanager
+def blame(planner: Planner | None) -> Iterator[None]:
+    """Report what a plugin planner's own code raises as :class:`PluginError`, naming the plugin
+    and its distribution: its failure is not our internal error, and not the user's input.
+
+    A declared check refusing the user's value, no path, or an interruption pass as they are;
+    so does anything that did not pass through the plugin's code. Our own planners pass
+    everything through.
+    """
+    if planner is None or planner.origin == "qiskit-astar":
+        yield
+        return
+    try:
+        yield
+    except (NoPathError, KeyboardInterrupt, ParamError, PluginError):
+        raise
+    except (Exception, SystemExit) as exc:
+        if isinstance(exc, HeuristicError) or _raised_in(exc, _plugin_packages(planner)):
+            raise PluginError(
+                f"planner plugin {planner.name!r} (from {planner.origin}) failed: "
+                f"{type(exc).__name__}: {str(exc) or 'no message'}"
+            ) from exc
+        raise
 
 
 Build = Callable[..., Heuristic]
@@ -134,7 +171,7 @@ def weighted_control(name: str, of: str) -> Control:
     def build(graph: Graph, run: PlanResult) -> tuple[Heuristic, float | None]:
         w = run.mean_h_over_d
         if w is None:
-            raise ValueError(f"the {name} control needs the mean h/d of a run that evaluated nodes.")
+            raise InvalidValue(f"the {name} control needs the mean h/d of a run that evaluated nodes.")
         return AffineHeuristic(graph, weight=w, name=name), w
 
     return Control(
@@ -158,16 +195,31 @@ class Planner:
     """The planner's name in reports ("": its name)."""
     origin: str = "qiskit-astar"
     """The distribution that provides it (a plugin's own)."""
-    options: tuple[Option, ...] = ()
-    """Settings the CLI offers (none for a closed form)."""
+    options: tuple[Param, ...] = ()
+    """Its settings, declared (its config's fields; none for a closed form)."""
     presets: Mapping[str, Mapping[str, Any]] = field(default_factory=lambda: {"default": {}})
     """Named settings (a closed form has only its one)."""
     controls: tuple[Control, ...] = ()
     """Classical controls run beside it (``reproduce --controls``)."""
 
+    seeded: bool = False
+    """Whether its build draws random numbers of its own (``plan(seed=...)`` applies)."""
+
     def __post_init__(self) -> None:
+        _check_name(self.name, "Planner.name")
+        for control in self.controls:
+            if not isinstance(control, Control):
+                raise InvalidType(
+                    f"planner {self.name!r}: controls must be Control objects, got {control!r}."
+                )
+            _check_name(control.name, f"planner {self.name!r}: Control.name")
         if not self.label:
             object.__setattr__(self, "label", self.name)
+
+    @property
+    def properties(self) -> frozenset[str]:
+        """What scopes may ask of it: ``quantum``, ``seeded``."""
+        return frozenset(n for n, v in (("quantum", self.quantum), ("seeded", self.seeded)) if v)
 
     @property
     def default_schedule(self) -> str:
@@ -192,7 +244,7 @@ class Planner:
 
         """
         if settings:
-            raise ValueError(f"planner {self.name!r} takes no settings, got {', '.join(settings)}.")
+            raise InvalidValue(f"planner {self.name!r} takes no settings, got {', '.join(settings)}.")
         return None
 
 
@@ -213,11 +265,15 @@ class QuantumPlanner(Planner):
     setup: Callable[[Any], tuple[int, str]] = lambda config: (0, "")
     """``setup(config)``: the jobs the build step may submit before the heuristic's first (at
     most), and what they are for."""
+    seeded: bool = True
+    """Whether its build draws random numbers (QAOA's optimiser start): ``plan(seed=...)``."""
 
     def __post_init__(self) -> None:
         super().__post_init__()
-        if not self.options:  # from the config's field metadata
-            object.__setattr__(self, "options", config_options(self.config))
+        if not isinstance(self.config, type):
+            raise InvalidType(f"planner {self.name!r}: config must be a dataclass, got {self.config!r}.")
+        if not self.options:  # the config's declared fields
+            object.__setattr__(self, "options", declared(self.config))
         if not self.controls:  # the generic one
             object.__setattr__(self, "controls", (weighted_control(f"{self.name}-weighted", self.label),))
 
@@ -234,17 +290,18 @@ class QuantumPlanner(Planner):
 
         """
         if preset not in self.presets:
-            raise ValueError(
+            raise InvalidValue(
                 f"{self.name} has no preset {preset!r}; choose one of {', '.join(self.presets)}."
             )
         known = {f.name for f in dataclasses.fields(self.config)}
         unknown = sorted(set(settings) - known)
         if unknown:
-            raise ValueError(
+            raise InvalidValue(
                 f"{', '.join(unknown)} {'is' if len(unknown) == 1 else 'are'} no setting of {self.name}; "
                 f"its settings are {', '.join(sorted(known))}."
             )
-        return self.config(**{**self.presets[preset], **settings})
+        with blame(self):
+            return self.config(**{**self.presets[preset], **settings})
 
     def job_plan(
         self,
@@ -307,7 +364,7 @@ def _cqrw_flat(graph: Graph, run: PlanResult) -> tuple[Heuristic, float | None]:
     """CQRW-A* with every node's ``p_goal`` replaced by its mean over the run's nodes."""
     stats = run.stats
     if not isinstance(stats, CQRWStats):
-        raise TypeError(f"the cqrw-flat control needs a CQRW-A* run, got {type(stats).__name__}.")
+        raise InvalidType(f"the cqrw-flat control needs a CQRW-A* run, got {type(stats).__name__}.")
     alpha, p_goal = stats.cqrw["alpha"], stats.mean_p_goal
     offset = alpha / p_goal if p_goal is not None else 0.0
     return AffineHeuristic(graph, weight=1 - alpha, offset=offset, name="cqrw-flat"), p_goal
@@ -373,6 +430,7 @@ _BUILTIN: dict[str, Planner] = {
                 "hardware": {"qubits": 2, "steps": 1, "formula": "lie", "rotations": "ladder"},
             },
             label="CQRW-A*",
+            seeded=False,  # the walk draws no random numbers (a sampling backend has its own seed)
             controls=(
                 Control(
                     name="cqrw-flat",
@@ -387,16 +445,32 @@ _BUILTIN: dict[str, Planner] = {
 
 
 def _check_free(planner: Planner, planners: Mapping[str, Planner]) -> None:
-    """Refuse ``planner`` if its name or a control's name is a planner's or a control's already."""
-    taken = set(planners) | {c.name for p in planners.values() for c in p.controls}
+    """Refuse ``planner`` if its name or a control's name is another planner's or control's."""
+    taken = {n for n, p in planners.items() if n != planner.name}
+    taken |= {c.name for p in planners.values() if p.name != planner.name for c in p.controls}
     for name in (planner.name, *(c.name for c in planner.controls)):
         if name in taken:
-            raise ValueError(f"the planner or control name {name!r} is taken; choose another.")
+            raise InvalidValue(f"the planner or control name {name!r} is taken; choose another.")
+
+
+def _definition(planner: Planner) -> tuple[str, ...]:
+    """What a planner is made of, by name: equal for the same code run twice (a notebook cell
+    re-run makes new classes of the same names).
+    """
+    parts = [
+        planner.heuristic,
+        planner.build,
+        getattr(planner, "config", None),
+        getattr(planner, "model", None),
+    ]
+    names = [f"{getattr(x, '__module__', '')}.{getattr(x, '__qualname__', repr(x))}" for x in parts]
+    return (type(planner).__name__, planner.name, planner.origin, *names)
 
 
 class _Registry(Mapping[str, Planner]):
     """The planners by name: the built-ins, then the plugins of :data:`PLUGIN_GROUP`, loaded
-    on first use. A plugin that fails to load gives one warning naming it and its error.
+    on first use. A plugin that fails to load gives one warning naming it and its error, and
+    the rest keeps working.
     """
 
     def __init__(self, builtins: dict[str, Planner]) -> None:
@@ -412,37 +486,54 @@ class _Registry(Mapping[str, Planner]):
                     found = ep.load()
                     planner = found if isinstance(found, Planner) else found()
                     if not isinstance(planner, Planner):
-                        raise TypeError(f"it gives a {type(planner).__name__}, not a qiskit_astar Planner")
+                        raise InvalidType(f"it gives a {type(planner).__name__}, not a qiskit_astar Planner")
+                    origin = ep.dist.name if ep.dist is not None else ep.value
+                    planner = dataclasses.replace(planner, origin=origin)
+                    if planner.name in self._planners:
+                        raise InvalidValue(f"the planner name {planner.name!r} is taken")
                     _check_free(planner, self._planners)
-                except Exception as exc:  # a broken plugin must not break the package
+                except (Exception, SystemExit) as exc:  # a broken plugin must not break the package
+                    what = f"it exited with status {exc.code}" if isinstance(exc, SystemExit) else str(exc)
                     warnings.warn(
                         f"qiskit-astar: planner plugin {ep.name!r} ({ep.value}) was not loaded: "
-                        f"{type(exc).__name__}: {exc}",
+                        f"{type(exc).__name__}: {what}",
                         stacklevel=3,
                     )
                     continue
-                origin = ep.dist.name if ep.dist is not None else ep.value
-                self._planners[planner.name] = dataclasses.replace(planner, origin=origin)
+                self._planners[planner.name] = planner
         return self._planners
 
-    def register(self, planner: Planner) -> None:
+    def register(self, planner: Planner, *, replace: bool = False) -> None:
         """Add ``planner`` in this process (what an installed plugin's entry point does for every
-        process): for a notebook or a script. Worker processes (``jobs > 1``, Dask) started
-        afresh do not see it; install the plugin for them.
+        process): for a notebook or a script. Registering the same planner again (a notebook
+        cell run twice) replaces it with the newer definition; another planner of a taken name
+        is refused unless ``replace=True``. Built-in planners are never replaced. Worker
+        processes (``jobs > 1``, Dask) started afresh do not see it; install the plugin for them.
 
         Raises:
-            TypeError: it is not a :class:`Planner`.
-            ValueError: its name, or one of its controls' names, is taken.
+            InvalidType: it is not a :class:`Planner`.
+            InvalidValue: its name, or one of its controls' names, is taken.
 
         """
         if not isinstance(planner, Planner):
-            raise TypeError(f"register() takes a Planner or QuantumPlanner, got {type(planner).__name__}.")
+            raise InvalidType(f"register() takes a Planner or QuantumPlanner, got {type(planner).__name__}.")
         planners = self._load()
+        old = planners.get(planner.name)
+        if old is not None:
+            if planner.name in self._builtins:
+                raise InvalidValue(f"{planner.name!r} is a built-in planner; choose another name.")
+            if not (replace or _definition(old) == _definition(planner)):
+                raise InvalidValue(
+                    f"the planner name {planner.name!r} is taken (by {old.origin}); choose another, "
+                    "or pass replace=True."
+                )
         _check_free(planner, planners)
         planners[planner.name] = planner
 
     def reload(self) -> None:
-        """Forget the plugins and look for them again (after installing one in this process)."""
+        """Forget the plugins and registered planners and look for the plugins again (after
+        installing one in this process).
+        """
         self._planners, self._loaded = dict(self._builtins), False
 
     def __getitem__(self, name: str) -> Planner:
@@ -476,9 +567,9 @@ def admissible_planner(kind: GraphKind | str) -> str:
 def get_planner(name: str) -> Planner:
     """The planner called ``name``; the error lists the known names."""
     if not isinstance(name, str):
-        raise TypeError(f"planner must be a str, got {type(name).__name__}.")
+        raise InvalidType(f"planner must be a str, got {type(name).__name__}.")
     if name not in PLANNERS:
-        raise ValueError(f"unknown planner {name!r}; choose one of {', '.join(PLANNERS)}.")
+        raise InvalidValue(f"unknown planner {name!r}; choose one of {', '.join(PLANNERS)}.")
     return PLANNERS[name]
 
 
@@ -516,13 +607,83 @@ def _backend_context(
     if is_backend_object(backend):
         return get_backend(backend, cache_dir=cache_dir)
     if isinstance(backend, str):
-        backend = BackendConfig(name=backend, cache_dir=cache_dir)
+        runs_circuits = parse_backend(backend, "plan() backend").kind != "exact"
+        backend = BackendConfig(name=backend, cache_dir=cache_dir if runs_circuits else None)
     if not isinstance(backend, BackendConfig):
-        raise TypeError(
+        raise InvalidType(
             "plan() backend must be a name, a BackendConfig, a Runner, a BackendV2, a BaseSamplerV2 "
             f"or a BaseEstimatorV2, got {type(backend).__name__}."
         )
     return get_backend(backend, reference=model)
+
+
+_QUANTUM = Scope(planner="quantum")
+
+PLAN_PARAMS = register_owner(
+    "plan()",
+    (
+        Param(
+            name="preset",
+            kind="text",
+            default="default",
+            applies=_QUANTUM,
+            help="named settings of a quantum planner (hardware: small circuits for current devices)",
+        ),
+        Param(name="config", kind="object", applies=_QUANTUM, help="a quantum planner's settings"),
+        Param(name="backend", kind="object", applies=_QUANTUM, help="where a quantum planner's circuits run"),
+        Param(
+            name="bound",
+            kind="real",
+            low=1,
+            high=1e12,
+            optional=True,
+            help="clip the heuristic to W * d(n, g): a path within W times the optimum",
+        ),
+        Param(
+            name="schedule",
+            kind="choice",
+            enum=Schedule,
+            optional=True,
+            help="when A* asks for heuristic values: lazy, eager or frontier",
+        ),
+        Param(
+            name="batch_rows",
+            kind="int",
+            low=1,
+            high=1_000_000,
+            optional=True,
+            applies=Scope(schedules={"frontier"}),
+            help="the most nodes in one frontier batch",
+        ),
+        Param(
+            name="seed",
+            kind="int",
+            low=0,
+            high=2**32 - 1,
+            optional=True,
+            applies=Scope(planner="seeded"),
+            help="seed of the planner's own random numbers (QAOA's optimiser start; default 0)",
+        ),
+        Param(
+            name="cache_dir",
+            kind="path",
+            optional=True,
+            applies=_QUANTUM,
+            help="cache folder of QAOA parameters and transpiled templates",
+        ),
+        Param(
+            name="use_cache",
+            kind="flag",
+            default=True,
+            applies=_QUANTUM,
+            help="read and write the QAOA parameter cache",
+        ),
+    ),
+)
+"""The declared parameters of :func:`plan` (its other arguments are objects: the environment,
+the planner, a graph, references)."""
+
+_PLAN = {p.name: p for p in PLAN_PARAMS}
 
 
 def plan(
@@ -532,16 +693,20 @@ def plan(
     graph: Graph | GraphConfig | None = None,
     config: Any = None,
     preset: str = "default",
-    backend: Any = "aer",
+    backend: Any = None,
     bound: float | None = None,
     schedule: str | None = None,
     batch_rows: int | None = None,
     refs: References | None = None,
-    seed: int = 0,
+    seed: int | None = None,
     cache_dir: str | None = None,
     use_cache: bool = True,
 ) -> PlanResult:
     """Plan a path from ``env.start`` to ``env.goal`` with A* and the named heuristic.
+
+    Every argument is checked against its declaration (:data:`PLAN_PARAMS`), and one that does
+    not apply to the planner (a backend for a closed-form heuristic, ``batch_rows`` off the
+    frontier schedule, ``seed`` for a planner that draws no random numbers) is refused.
 
     Args:
         env: the environment.
@@ -553,11 +718,12 @@ def plan(
         config: a quantum planner's settings: its config object (``QAOAConfig``,
             ``CQRWConfig``), or a mapping of settings put over ``preset``; None: the preset.
         preset: named settings of a quantum planner (``default``, ``hardware``).
-        backend: where a quantum planner's circuits run: a name or a :class:`BackendConfig`
-            (made and closed here), a :class:`~qiskit_astar.backends.Runner` (left open for
-            its creator), or a Qiskit object: any ``BackendV2`` (ISA circuits for its
-            Target), a ``BaseSamplerV2`` or a ``BaseEstimatorV2`` you configured (wrapped
-            here; never closed, its options never changed).
+        backend: where a quantum planner's circuits run (None: ``aer``): a name or a
+            :class:`BackendConfig` (made and closed here), a
+            :class:`~qiskit_astar.backends.Runner` (left open for its creator), or a Qiskit
+            object: any ``BackendV2`` (ISA circuits for its Target), a ``BaseSamplerV2`` or a
+            ``BaseEstimatorV2`` you configured (wrapped here; never closed, its options never
+            changed).
         bound: if given, clip the heuristic to ``bound * d(n, g)`` (path cost <= bound * optimum).
         schedule: when A* asks for heuristic values: ``lazy`` (one batch per expansion,
             Algorithm 1), ``eager`` (every reachable node in one batch) or ``frontier`` (missing
@@ -566,14 +732,15 @@ def plan(
         batch_rows: the most nodes in one frontier batch; None: the backend's
             ``frontier_rows`` (48 on devices, 256 on simulators), 48 for closed forms.
         refs: precomputed :class:`References` for this graph (computed when None).
-        seed: seed of QAOA's optimiser start (and of a backend made from a name).
+        seed: seed of a seeded planner's own random numbers (QAOA's optimiser start); None: 0.
         cache_dir: cache folder (QAOA parameters; transpiled templates of a backend made from
             a name); None: ``$QISKIT_ASTAR_CACHE_DIR`` or the user cache.
         use_cache: read and write the QAOA parameter cache.
 
     Raises:
         NoPathError: start and goal are not connected.
-        ValueError: an unknown planner, preset or setting.
+        InvalidValue: an unknown planner, preset or setting, or one that does not apply.
+        PluginError: a plugin planner's code failed (its name in the message).
 
     Example:
         >>> from qiskit_astar.scenarios import generate_scenario
@@ -583,16 +750,77 @@ def plan(
 
     """
     if not isinstance(env, Environment):
-        raise TypeError(f"plan() env must be an Environment, got {type(env).__name__}.")
+        raise InvalidType(f"plan() env must be an Environment, got {type(env).__name__}.")
     spec = get_planner(planner) if isinstance(planner, str) else None  # None: a heuristic object
     if spec is None:
         if not callable(getattr(planner, "evaluate", None)):
-            raise TypeError(f"plan() planner must be a str, got {type(planner).__name__}.")
+            raise InvalidType(f"plan() planner must be a str, got {type(planner).__name__}.")
         if getattr(planner, "graph", None) is not graph:
-            raise TypeError(
+            raise InvalidType(
                 f"plan() planner {type(planner).__name__} must be a heuristic built for the Graph "
                 "passed as graph=."
             )
+    arguments = {
+        "preset": preset,
+        "config": config,
+        "backend": backend,
+        "bound": bound,
+        "schedule": schedule,
+        "batch_rows": batch_rows,
+        "seed": seed,
+        "cache_dir": cache_dir,
+        "use_cache": use_cache,
+    }
+    checked = given = given_arguments(PLAN_PARAMS, arguments)
+    default_schedule = spec.default_schedule if spec is not None else str(planner.default_schedule)  # type: ignore[union-attr]
+    mode = Schedule.parse(checked.get("schedule", default_schedule), "plan() schedule")
+    name = spec.name if spec is not None else str(getattr(planner, "name", type(planner).__name__))
+    whose = "given" if schedule is not None else f"{name}'s default"
+    refuse_inapplicable(
+        PLAN_PARAMS,
+        Context(
+            planners={name: spec.properties if spec is not None else frozenset()},
+            schedules=frozenset({mode.value}),
+            schedule_text=f"{mode.value} ({whose})",
+            given=frozenset(given),
+        ),
+    )
+    with blame(spec):
+        return _plan(
+            env,
+            spec,
+            planner,
+            graph,
+            config,
+            preset,
+            backend,
+            checked.get("bound"),
+            mode,
+            batch_rows,
+            refs,
+            0 if seed is None else checked["seed"],
+            cache_dir,
+            use_cache,
+        )
+
+
+def _plan(
+    env: Environment,
+    spec: Planner | None,
+    planner: Any,
+    graph: Graph | GraphConfig | None,
+    config: Any,
+    preset: str,
+    backend: Any,
+    bound: float | None,
+    mode: Schedule,
+    batch_rows: int | None,
+    refs: References | None,
+    seed: int,
+    cache_dir: str | None,
+    use_cache: bool,
+) -> PlanResult:
+    """:func:`plan` once its arguments are checked."""
     t0 = time.perf_counter()
     if isinstance(graph, Graph):
         _check_same_environment(graph.env, env)
@@ -601,9 +829,11 @@ def plan(
         g = build_graph(env, graph)
         graph_seconds = time.perf_counter() - t0
     else:
-        raise TypeError(f"plan() graph must be a Graph or GraphConfig, got {type(graph).__name__}.")
+        raise InvalidType(f"plan() graph must be a Graph or GraphConfig, got {type(graph).__name__}.")
+    if refs is not None and not isinstance(refs, References):
+        raise InvalidType(f"plan() refs must be References, got {type(refs).__name__}.")
     if refs is not None and refs.graph is not None and refs.graph != g.fingerprint:
-        raise ValueError(
+        raise InvalidValue(
             "plan() refs were computed on another graph (another environment or graph settings): "
             "pass refs=references(graph) of the graph planned on, or leave refs out."
         )
@@ -611,30 +841,27 @@ def plan(
         if config is None or isinstance(config, Mapping):
             config = spec.make_config(preset, **dict(config or {}))
         elif not isinstance(config, spec.config):
-            raise TypeError(
-                f"plan() config of {planner} must be a {spec.config.__name__} or a mapping, "
+            raise InvalidType(
+                f"plan() config of {spec.name} must be a {spec.config.__name__} or a mapping, "
                 f"got {type(config).__name__}."
             )
         model = spec.model(g, config)
         cache = ParameterCache(cache_dir) if use_cache else None
-        with _backend_context(backend, model, cache_dir) as be:
+        with _backend_context("aer" if backend is None else backend, model, cache_dir) as be:
             before = be.usage.copy()  # a runner used before reports only this plan's share
             h = _maybe_bounded(spec.build(model, be, seed=seed, cache=cache), bound, g)
             rows = be.frontier_rows if batch_rows is None else batch_rows
-            result = astar(g, h, schedule=schedule, batch_rows=rows)
+            result = astar(g, h, schedule=mode, batch_rows=rows)
             stats = h.stats()
             usage = be.usage.since(before)
             if isinstance(stats, QuantumStats):
                 stats = dataclasses.replace(stats, **QuantumStats.usage_fields(usage))
     else:
-        if config is not None:
-            raise ValueError(f"planner {planner!r} takes no config, got {config!r}.")
         usage = None
-        h = _maybe_bounded(planner if spec is None else spec.build(g), bound, g)  # type: ignore[arg-type]
+        h = _maybe_bounded(planner if spec is None else spec.build(g), bound, g)
         rows = DEFAULT_BATCH_ROWS if batch_rows is None else batch_rows
-        result = astar(g, h, schedule=schedule, batch_rows=rows)
+        result = astar(g, h, schedule=mode, batch_rows=rows)
         stats = h.stats()
-    mode = Schedule.parse(h.default_schedule if schedule is None else schedule, "schedule")
     ref = refs if refs is not None else references(g)
     s = result.stats
     return PlanResult(
@@ -687,7 +914,7 @@ def _check_same_environment(built_for: Environment, env: Environment) -> None:
         "lattice origin": built_for.origin != env.origin,
     }
     differ = ", ".join(k for k, v in parts.items() if v) or "geometry"
-    raise ValueError(
+    raise InvalidValue(
         f"plan() graph was built for another environment (its {differ} differ from env's): build it "
         "from env with build_graph(env), or pass graph=GraphConfig(...)."
     )

@@ -119,7 +119,7 @@ def _draw_scene(ax: Axes, env: Environment, paths: Sequence[tuple[str, Any]], ti
     ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0, fontsize=8)
 
 
-def save_figure(fig: Figure, path: str | Path) -> None:
+def save_figure(fig: Figure, path: str | Path, *, dpi: int = 120) -> None:
     """Save ``fig`` (PNG, PDF or SVG by suffix) and close it. The file is replaced whole or not
     at all: a full disk or an interrupt leaves the old figure, never a truncated one.
     """
@@ -128,7 +128,7 @@ def save_figure(fig: Figure, path: str | Path) -> None:
     path = Path(path)
     buf = io.BytesIO()
     try:
-        fig.savefig(buf, format=path.suffix.lstrip(".").lower() or "png", dpi=120, bbox_inches="tight")
+        fig.savefig(buf, format=path.suffix.lstrip(".").lower() or "png", dpi=dpi, bbox_inches="tight")
     finally:
         plt.close(fig)
     atomic_write_bytes(path, buf.getvalue())

@@ -10,11 +10,12 @@ import shapely
 import shapely.affinity
 from shapely.geometry import Point, Polygon, box
 
-from ._validate import check_int
 from .environment import Environment
+from .exceptions import InvalidValue
 from .graph import GraphConfig, build_graph
+from .params import Param, register_owner
 
-__all__ = ["SCENARIOS", "Scenario", "generate_scenario"]
+__all__ = ["SCENARIOS", "SCENARIO_PARAMS", "Scenario", "generate_scenario"]
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -48,6 +49,29 @@ SCENARIOS: dict[str, Scenario] = {
 }
 """The paper's six scenarios by name."""
 
+SCENARIO_PARAMS = register_owner(
+    "generate_scenario()",
+    (
+        Param(
+            name="name",
+            kind="choice",
+            choices=tuple(SCENARIOS),
+            default="30-35",
+            help="one of the paper's scenarios: grid size and obstacle density in percent",
+        ),
+        Param(name="seed", kind="int", low=0, high=2**32 - 1, default=0, help="the scene's seed"),
+        Param(
+            name="max_attempts",
+            kind="int",
+            low=1,
+            high=100_000,
+            default=500,
+            help="layouts tried before giving up",
+        ),
+    ),
+)
+"""The declared parameters of :func:`generate_scenario`."""
+
 _DENSITY_TOLERANCE = 0.001  # the generator aims well inside the promised one point
 
 
@@ -74,15 +98,11 @@ def generate_scenario(name: str, *, seed: int = 0, max_attempts: int = 500) -> E
         (True, 8)
 
     Raises:
-        ValueError: the name is not one of :data:`SCENARIOS`, or no layout was found.
+        InvalidValue: the name is not one of :data:`SCENARIOS`, or no layout was found.
 
     """
-    if not isinstance(name, str):
-        raise TypeError(f"generate_scenario() name must be a str, got {type(name).__name__}.")
-    seed = check_int(seed, "generate_scenario() seed", low=0)
-    max_attempts = check_int(max_attempts, "generate_scenario() max_attempts", low=1, high=100_000)
-    if name not in SCENARIOS:
-        raise ValueError(f"unknown scenario {name!r}; choose one of {', '.join(SCENARIOS)}.")
+    spec_name, spec_seed, spec_attempts = SCENARIO_PARAMS
+    name, seed, max_attempts = spec_name.check(name), spec_seed.check(seed), spec_attempts.check(max_attempts)
     sc = SCENARIOS[name]
     rng = np.random.default_rng([seed, sc.size, round(sc.density * 100), sc.obstacles])
     domain = box(0, 0, sc.size, sc.size)
@@ -127,4 +147,4 @@ def generate_scenario(name: str, *, seed: int = 0, max_attempts: int = 500) -> E
         graph = build_graph(env, GraphConfig())
         if graph.connected():
             return env
-    raise ValueError(f"no layout for scenario {name!r} with seed {seed} in {max_attempts} attempts.")
+    raise InvalidValue(f"no layout for scenario {name!r} with seed {seed} in {max_attempts} attempts.")

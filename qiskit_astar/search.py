@@ -31,10 +31,10 @@ from ._astar_core import COUNTER, EXPANSIONS, FOUND, HEAP_FULL, NEED_VALUES, REO
 from ._astar_core import lookahead as _lookahead_loop
 from ._astar_core import run as _search_loop
 from ._choices import Choice
-from ._validate import check_int
-from .exceptions import NoPathError
+from .exceptions import InvalidValue, NoPathError
 from .graph import Graph
 from .heuristics.base import Heuristic
+from .params import Param, register_owner
 
 __all__ = ["DEFAULT_BATCH_ROWS", "Schedule", "SearchResult", "SearchStats", "astar"]
 
@@ -52,6 +52,20 @@ class Schedule(Choice):
     FRONTIER = "frontier"
     """Missing values plus the next best open nodes' neighbours, up to ``batch_rows``."""
 
+
+(_BATCH_ROWS,) = register_owner(
+    "astar()",
+    (
+        Param(
+            name="batch_rows",
+            kind="int",
+            low=1,
+            high=1_000_000,
+            default=DEFAULT_BATCH_ROWS,
+            help="the most nodes in one frontier batch",
+        ),
+    ),
+)
 
 _REOPEN_TOL = 1e-12
 
@@ -118,11 +132,11 @@ class _Memo:
         out = np.asarray(self.heuristic.evaluate(nodes), dtype=np.float64)
         self.seconds += time.perf_counter() - t
         if out.shape != (len(nodes),):
-            raise ValueError(
+            raise InvalidValue(
                 f"heuristic {self.heuristic.name!r} returned shape {out.shape} for {len(nodes)} nodes."
             )
         if np.isnan(out).any():
-            raise ValueError(f"heuristic {self.heuristic.name!r} returned NaN.")
+            raise InvalidValue(f"heuristic {self.heuristic.name!r} returned NaN.")
         self.batches += 1
         self.evaluations += len(nodes)
         self.values[nodes] = out
@@ -179,7 +193,7 @@ def astar(
     """
     t0 = time.perf_counter()
     mode = Schedule.parse(heuristic.default_schedule if schedule is None else schedule, "schedule")
-    budget = check_int(batch_rows, "batch_rows", low=1)
+    budget = _BATCH_ROWS.check(batch_rows)
     indptr, indices, data = graph.csr
     n, start, goal = graph.num_nodes, graph.start, graph.goal
     memo = _Memo(heuristic, n)

@@ -15,7 +15,6 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from qiskit_astar._validate import check_int
 from qiskit_astar.exceptions import NoPathError
 from qiskit_astar.graph import Graph
 from qiskit_astar.heuristics.base import Heuristic
@@ -83,7 +82,7 @@ def reference_astar(
     indptr, indices, data = a.indptr.tolist(), a.indices.tolist(), a.data.tolist()
     start, goal = graph.start, graph.goal
     mode = Schedule.parse(heuristic.default_schedule if schedule is None else schedule, "schedule")
-    budget = check_int(batch_rows, "batch_rows", low=1)
+    budget = int(batch_rows)
     eager, frontier = mode is Schedule.EAGER, mode is Schedule.FRONTIER
     memo = _Memo(heuristic, n, eager=eager)
     inf = math.inf

@@ -96,22 +96,35 @@ def test_plan_map(capsys, movingai):
             ["plan", "--scenario", "20-30", "--start", "5,-3"],
             "start (5.0, -3.0) is outside the domain",
         ),
-        (["plan", "--scenario", "99-1"], "argument --scenario: invalid choice: '99-1'"),
-        (["plan", "--scenario", "20-30", "--shots", "0"], "argument --shots: must be in [1, 1000000], got 0"),
-        (["plan", "--scenario", "20-30", "--seed", "-1"], "argument --seed: must be >= 0, got -1"),
-        (["plan", "--scenario", "20-30", "--bound", "nan"], "argument --bound: expected a finite number"),
-        (["plan", "--scenario", "20-30", "--planner", "euclidean,euclidean"], "names one twice"),
+        (
+            ["plan", "--scenario", "99-1"],
+            "--scenario must be one of 20-17, 20-30, 20-35, 30-17, 30-30, 30-35, got '99-1'",
+        ),
+        (
+            ["plan", "--scenario", "20-30", "--planner", "cqrw", "--backend", "aer-shots", "--shots", "0"],
+            "--shots must be an integer in [1, 1000000], got 0",
+        ),
+        (
+            ["plan", "--scenario", "20-30", "--shots", "10"],
+            "--shots applies to quantum planners, not to euclidean",
+        ),
+        (
+            ["plan", "--scenario", "20-30", "--seed", "-1"],
+            "--seed must be an integer in [0, 4294967295], got -1",
+        ),
+        (["plan", "--scenario", "20-30", "--bound", "nan"], "--bound must be in [1, 1e+12], got nan"),
+        (["plan", "--scenario", "20-30", "--planner", "euclidean,euclidean"], "must name distinct planners"),
         (
             ["plan", "--scenario", "20-30", "--p", "2"],
-            "--p applies to none of the planners chosen (euclidean)",
+            "--p applies to qaoa, not to euclidean",
         ),
         (
             ["plan", "--scenario", "20-30", "--planner", "cqrw", "--p", "2"],
-            "--p applies to none of the planners",
+            "--p applies to qaoa, not to cqrw",
         ),
         (["plan", "--scenario", "20-30", "--planner", "nope"], "unknown planner 'nope'"),
-        (["plan", "--scenario", "20-30", "--resolution", "0"], "resolution must be > 0, got 0.0"),
-        (["plan", "--scenario", "20-30", "--k", "0"], "argument --k: must be in [1, 256], got 0"),
+        (["plan", "--scenario", "20-30", "--resolution", "0"], "--resolution must be in (0, 1e+06], got 0.0"),
+        (["plan", "--scenario", "20-30", "--k", "0"], "--k must be an integer in [1, 4096], got 0"),
         (["plan", "--scenario", "20-30", "--resolution", "0.001"], "exceeds the limit"),
         (
             ["plan", "--scenario", "20-30", "--graph", "hex"],
@@ -234,7 +247,7 @@ def test_plan_qaoa_json_and_cache(capsys, tmp_path):
     [
         (
             ["plan", "--scenario", "20-17", "--planner", "qaoa", "--p", "0"],
-            "argument --p: must be >= 1, got 0",
+            "--p must be an integer in [1, 16], got 0",
         ),
         (
             ["plan", "--scenario", "20-17", "--planner", "qaoa", "--p", "99"],
@@ -242,7 +255,7 @@ def test_plan_qaoa_json_and_cache(capsys, tmp_path):
         ),
         (
             ["plan", "--scenario", "20-17", "--planner", "qaoa", "--alpha", "12"],
-            "alpha must be in [0, 10]",
+            "--alpha must be in [0, 10], got 12.0",
         ),
         (
             ["plan", "--scenario", "20-17", "--planner", "qaoa", "--backend", "nope"],

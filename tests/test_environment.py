@@ -74,9 +74,9 @@ def test_wrong_types_in_the_python_api_name_the_argument():
         TypeError, match="Environment.obstacles must be a sequence of shapely Polygons, got int"
     ):
         _env(obstacles=5)
-    with pytest.raises(TypeError, match="generate_scenario\\(\\) name must be a str, got int"):
+    with pytest.raises(TypeError, match="generate_scenario\\(\\) name must be one of 20-17, .*got int"):
         generate_scenario(2017)
-    with pytest.raises(TypeError, match="generate_scenario\\(\\) seed must be an integer >= 0, got str"):
+    with pytest.raises(TypeError, match="generate_scenario\\(\\) seed must be an integer in .*got str"):
         generate_scenario("20-17", seed="0")
 
 

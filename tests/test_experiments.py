@@ -144,7 +144,11 @@ def test_cli_reproduce(capsys, tmp_path):
     assert code == 0 and [r["planner"] for r in rows] == ["influence", "euclidean"]
     assert_figure(tmp_path / "summary.png")
     code = main(["reproduce", "--scenarios", "99-9"])
-    assert code == 2 and "unknown scenario '99-9'" in capsys.readouterr().err
+    assert (
+        code == 2
+        and "--scenarios must be one of 20-17, 20-30, 20-35, 30-17, 30-30, 30-35, got '99-9'"
+        in capsys.readouterr().err
+    )
     assert main(["reproduce", "--resume"]) == 2
 
 
@@ -199,10 +203,11 @@ def test_resume_recomputes_a_cell_of_the_wrong_shape(tmp_path, content):
 @pytest.mark.parametrize(
     ("argv", "message"),
     [
-        (["--seeds", "0"], "argument --seeds: must be in [1, 10000], got 0"),
-        (["--seeds", "-1"], "argument --seeds: must be in [1, 10000], got -1"),
-        (["--scenarios", ""], "--scenarios has an empty name in ''"),
-        (["--planners", "euclidean,,qaoa"], "--planners has an empty name"),
+        (["--seeds", "0"], "--seeds must be an integer in [1, 10000], got 0"),
+        (["--seeds", "-1"], "--seeds must be an integer in [1, 10000], got -1"),
+        (["--scenarios", ""], "--scenarios must be one of 20-17, "),
+        (["--scenarios", "20-17,20-17"], "--scenarios must be one or more distinct values"),
+        (["--planners", "euclidean,,qaoa"], "--planners must be a non-empty string, got ''"),
         (["--planners", "dijkstra"], "unknown planner 'dijkstra'"),
     ],
 )

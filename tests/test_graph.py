@@ -85,9 +85,9 @@ def test_exact_is_a_lower_bound(seed):
 @pytest.mark.parametrize(
     ("kwargs", "match"),
     [
-        ({"k": 0}, r"GraphConfig.k must be an integer >= 1, got 0"),
-        ({"resolution": 0}, r"GraphConfig.resolution must be > 0, got 0"),
-        ({"resolution": -1.0}, r"GraphConfig.resolution must be > 0, got -1.0"),
+        ({"k": 0}, r"GraphConfig.k must be an integer in \[1, 4096\], got 0"),
+        ({"resolution": 0}, r"GraphConfig.resolution must be in \(0, 1e\+06\], got 0"),
+        ({"resolution": -1.0}, r"GraphConfig.resolution must be in \(0, 1e\+06\], got -1.0"),
         ({"kind": "hex"}, r"GraphConfig.kind must be one of knn, grid8, vertices, got 'hex'"),
     ],
 )

@@ -191,7 +191,7 @@ def test_twirled_plan_on_a_fake_device_takes_the_shots_it_returns(capsys):
     assert per_row >= 1000 and per_row == int(per_row)  # what came back, not what was asked
     assert d["device_error"]["mean"] < 0.5
     code = main([*argv, "--resilience-level", "1"])
-    assert code == 2 and "--resilience-level is an Estimator option" in capsys.readouterr().err
+    assert code == 2 and "--resilience-level applies to IBM Quantum" in capsys.readouterr().err
 
 
 def test_run_dir_needs_resume(tmp_path, capsys):

@@ -145,6 +145,8 @@ def test_a_reused_runner_reports_each_plans_own_usage():
 # 6. and 7. tracebacks and hangs
 def test_extreme_numbers_give_one_line_errors(capsys, tmp_path):
     code, _, err = run(capsys, "plan", "--scenario", "20-17", "--resolution", "1e-310")
+    assert code == 2 and "--resolution must be in (0, 1e+06] (0, or at least" in err and err.count("\n") == 1
+    code, _, err = run(capsys, "plan", "--scenario", "20-17", "--resolution", "0.001")
     assert code == 2 and "exceeds the limit" in err and err.count("\n") == 1
     env = {"type": "FeatureCollection", "bbox": [-1e308, -1e308, 1e308, 1e308], "features": []}
     (tmp_path / "huge.geojson").write_text(json.dumps(env))
@@ -216,18 +218,50 @@ def test_ctrl_c_with_jobs_keeps_the_finished_cells_and_stops_at_once(tmp_path, m
 @pytest.mark.parametrize(
     "argv,message",
     [
-        (["plan", "--backend", "aer", "--twirling"], "--twirling applies to devices"),
-        (["plan", "--backend", "exact", "--dd", "XX"], "--dd applies to devices"),
-        (["plan", "--backend", "aer", "--resilience-level", "1"], "--resilience-level applies to ibm"),
-        (["plan", "--backend", "aer", "--session"], "--session applies to ibm"),
         (
-            ["plan", "--backend", "aer", "--optimization-level", "1"],
+            ["plan", "--planner", "cqrw", "--backend", "aer", "--twirling"],
+            "--twirling applies to qiskit-ibm-runtime devices",
+        ),
+        (
+            ["plan", "--planner", "cqrw", "--backend", "exact", "--dd", "XX"],
+            "--dd applies to qiskit-ibm-runtime devices",
+        ),
+        (
+            ["plan", "--planner", "cqrw", "--backend", "aer", "--resilience-level", "1"],
+            "--resilience-level applies to IBM Quantum",
+        ),
+        (
+            ["plan", "--planner", "cqrw", "--backend", "fake:FakeManilaV2", "--session"],
+            "--session applies to IBM Quantum",
+        ),
+        (
+            ["plan", "--planner", "cqrw", "--backend", "aer", "--optimization-level", "1"],
             "--optimization-level applies to devices",
         ),
-        (["plan", "--backend", "aer", "--yes"], "--yes confirms IBM Quantum submissions"),
-        (["plan", "--show-graph"], "--show-graph draws the graph into --plot's figure"),
-        (["circuits", "--all-fakes", "--backend", "aer"], "drop --backend aer"),
-        (["reproduce", "--backend", "exact", "--yes"], "--yes confirms IBM Quantum submissions"),
+        (["plan", "--planner", "cqrw", "--backend", "aer", "--yes"], "--yes applies to IBM Quantum"),
+        (
+            ["plan", "--backend", "aer", "--twirling"],
+            "--backend applies to quantum planners, not to euclidean",
+        ),
+        (["plan", "--show-graph"], "--show-graph applies with --plot, which is not given"),
+        (["circuits", "--all-fakes", "--backend", "aer"], "--all-fakes applies without --backend"),
+        (
+            ["circuits", "--optimization-level", "1"],
+            "--optimization-level applies with --backend or --all-fakes",
+        ),
+        (
+            ["reproduce", "--backend", "exact", "--yes"],
+            "--yes applies to IBM Quantum (ibm[:NAME]), not to backend 'exact'",
+        ),
+        (["reproduce", "--overwrite"], "--overwrite applies with --out, which is not given"),
+        (
+            ["reproduce", "--planners", "euclidean", "--backend", "aer"],
+            "--backend applies to quantum planners",
+        ),
+        (
+            ["plan", "--planner", "euclidean", "--lazy", "--batch-rows", "8"],
+            "--batch-rows applies to the frontier schedule",
+        ),
     ],
 )
 def test_an_option_that_changes_nothing_is_refused(capsys, argv, message):
@@ -238,7 +272,7 @@ def test_an_option_that_changes_nothing_is_refused(capsys, argv, message):
 
 
 def test_backend_config_refuses_device_options_off_devices():
-    with pytest.raises(ValueError, match="BackendConfig.twirling applies to devices"):
+    with pytest.raises(ValueError, match="BackendConfig.twirling applies to qiskit-ibm-runtime devices"):
         BackendConfig(name="aer", twirling=True)
     assert BackendConfig(name="fake:FakeFez", twirling=True, optimization_level=1).is_device
 

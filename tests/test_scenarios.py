@@ -24,5 +24,7 @@ def test_scenarios_are_reproducible_and_seeded():
 
 
 def test_unknown_scenario():
-    with pytest.raises(ValueError, match="unknown scenario '40-10'; choose one of 20-17"):
+    with pytest.raises(
+        ValueError, match="generate_scenario\\(\\) name must be one of 20-17, .*, got '40-10'"
+    ):
         generate_scenario("40-10")

@@ -38,7 +38,7 @@ def test_frontier_searches_as_lazy_does(name, planner, tmp_path):
             graph=graph,
             backend="exact",
             schedule=s,
-            batch_rows=48,
+            batch_rows=48 if s == "frontier" else None,
             cache_dir=str(tmp_path),
         )
         for s in ("lazy", "frontier", "eager")

@@ -150,20 +150,29 @@ def test_grid_runs_every_combination_as_rows():
 @pytest.mark.parametrize(
     ("kwargs", "match"),
     [
-        (dict(planners=("euclidean",), grid={"alpha": (0.1,)}), "no setting of euclidean"),
-        (dict(planners=("qaoa",), grid={"qubits": (2,)}), "no setting of qaoa; theirs are"),
         (
-            dict(planners=("qaoa",), grid={"p": (1, 99)}),
-            r"qaoa \(ReproductionSettings.grid p=99\): QAOAConfig.p",
+            dict(planners=("euclidean",), grid={"alpha": (0.1,)}),
+            "grid applies to quantum planners, not to euclidean",
         ),
-        (dict(planners=("qaoa",), grid={"shots": (100,)}), "computes exact values"),
+        (dict(planners=("qaoa",), grid={"qubits": (2,)}), "no setting of qaoa; theirs are"),
+        (dict(planners=("qaoa",), grid={"p": (1, 99)}), r"grid p must be an integer in \[1, 16\], got 99"),
+        (dict(planners=("qaoa",), grid={"shots": (100,)}), "grid shots applies to sampling backends"),
         (dict(planners=("qaoa",), grid={"alpha": (0.1, 0.1)}), "distinct values"),
-        (dict(planners=("euclidean",), controls=True), "controls=True needs a quantum planner"),
+        (dict(planners=("qaoa",), grid={"alpha": "0.1"}), "a string is not read one character at a time"),
+        (dict(planners=("qaoa",), grid={"alpha": ("0.1",)}), "grid alpha must be a number"),
+        (
+            dict(planners=("euclidean",), controls=True),
+            "controls applies to quantum planners, not to euclidean",
+        ),
+        (dict(planners=("euclidean",), batch_rows=8), "batch_rows applies to the frontier schedule"),
     ],
 )
 def test_grid_and_controls_refuse_what_does_not_apply(kwargs, match):
-    with pytest.raises(ValueError, match=match):
-        ReproductionSettings(scenarios=("20-17",), seeds=(0,), backend="exact", **kwargs)
+    quantum = "qaoa" in kwargs["planners"]
+    with pytest.raises((ValueError, TypeError), match=match):
+        ReproductionSettings(
+            scenarios=("20-17",), seeds=(0,), **({"backend": "exact"} if quantum else {}), **kwargs
+        )
 
 
 def test_cli_grid_and_controls(capsys, tmp_path):
@@ -190,12 +199,33 @@ def test_cli_grid_and_controls(capsys, tmp_path):
     seconds = sum(r["seconds"] for r in rows)  # the grid rows are QAOA-A*'s: they count as quantum
     assert f"Quantum planners' total time, averaged over seeds: {seconds:.1f} s" in md
     assert main(["reproduce", "--grid", "colour=1,2"]) == 2
-    assert "unknown setting 'colour'" in capsys.readouterr().err
-    assert main(["reproduce", "--planners", "euclidean", "--grid", "alpha=0.1", "--backend", "exact"]) == 2
+    assert "--grid colour is no setting; choose one of alpha, " in capsys.readouterr().err
+    assert main(["reproduce", "--planners", "euclidean", "--grid", "alpha=0.1"]) == 2
     err = capsys.readouterr().err
-    assert err.count("\n") == 1 and "--grid alpha is no setting of euclidean" in err
-    assert main(["reproduce", "--planners", "euclidean", "--controls", "--backend", "exact"]) == 2
-    assert "error: --controls needs a quantum planner" in capsys.readouterr().err
+    assert err.count("\n") == 1 and "--grid applies to quantum planners, not to euclidean" in err
+    assert main(["reproduce", "--planners", "euclidean", "--controls"]) == 2
+    assert "error: --controls applies to quantum planners, not to euclidean" in capsys.readouterr().err
+    for conflict in (["--alpha", "0.3"], ["--noise-scale", "0.5"]):  # one would override the other
+        grid = "alpha=0.1,0.2" if conflict[0] == "--alpha" else "noise=0,1"
+        argv = [
+            "reproduce",
+            "--planners",
+            "qaoa",
+            "--backend",
+            "fake:FakeManilaV2",
+            *conflict,
+            "--grid",
+            grid,
+        ]
+        assert main(argv) == 2
+        assert "both set" in capsys.readouterr().err
+    assert (
+        main(["reproduce", "--planners", "qaoa", "--backend", "fake:FakeManilaV2", "--grid", "noise=0,-0"])
+        == 2
+    )
+    assert "distinct values" in capsys.readouterr().err
+    assert main(["reproduce", "--planners", "qaoa", "--grid", "noise=1"]) == 2  # on aer: no noise to scale
+    assert "--grid noise applies to fake devices" in capsys.readouterr().err
 
 
 def test_dask_local_cluster_gives_the_serial_results(tmp_path):

@@ -16,10 +16,10 @@ from qiskit_aer import AerSimulator
 from qiskit_aer.primitives import EstimatorV2 as AerEstimator
 from qiskit_aer.primitives import SamplerV2 as AerSampler
 
-from .._validate import check_int
-from ..exceptions import BackendError
+from ..exceptions import BackendError, InvalidValue
 from .base import Estimate, Runner, bind_columns
-from .sampling import MAX_SHOTS, SampledExpectations, sampled_estimate
+from .config import SETTING
+from .sampling import SampledExpectations, sampled_estimate
 
 __all__ = ["AerBackend", "AerShotsBackend", "aer_pass_manager", "aer_target_key"]
 
@@ -46,7 +46,7 @@ class _AerBase(Runner):
     def __init__(self, *, device: str = "CPU", **kwargs: Any) -> None:
         super().__init__(**kwargs)
         if device not in ("CPU", "GPU"):
-            raise ValueError(f"Aer device must be one of CPU, GPU, got {device!r}.")
+            raise InvalidValue(f"Aer device must be one of CPU, GPU, got {device!r}.")
         self.simulator_device = device
         self._sim = AerSimulator(method="statevector", device=device, **_OPTIONS)
 
@@ -128,7 +128,7 @@ class AerShotsBackend(SampledExpectations, _AerBase):
         **kwargs: Any,
     ) -> None:
         super().__init__(device=device, **kwargs)
-        self.shots = check_int(shots, "shots", low=1, high=MAX_SHOTS)
+        self.shots = SETTING["shots"].check(shots, label="shots")
         self.seed = seed
         self._sampler = AerSampler(
             default_shots=shots,

@@ -26,10 +26,10 @@ import numpy as np
 from qiskit import QuantumCircuit
 from qiskit.quantum_info import SparsePauliOp
 
-from .._validate import check_int
-from ..exceptions import BackendError
+from ..exceptions import BackendError, InvalidValue
 from .cache import TranspileCache, template_structure
 from .checkpoint import JobCheckpoints
+from .config import SETTING
 from .estimate import Estimate
 
 __all__ = ["Estimate", "Runner", "Usage", "bind_columns"]
@@ -91,15 +91,15 @@ def _check_rows(template: QuantumCircuit, rows: np.ndarray) -> np.ndarray:
         rows = rows.reshape(-1, 0)
     p = template.num_parameters
     if rows.ndim != 2 or rows.shape[1] != p:
-        raise ValueError(
+        raise InvalidValue(
             f"rows must have shape (N, {p}) for the template's {p} parameters, got {rows.shape}."
         )
     if len(rows) == 0:
-        raise ValueError("rows is empty: pass at least one row of parameter values.")
+        raise InvalidValue("rows is empty: pass at least one row of parameter values.")
     bad = np.argwhere(~np.isfinite(rows))
     if len(bad):
         r, c = bad[0]
-        raise ValueError(
+        raise InvalidValue(
             f"rows[{r}, {c}] (parameter {template.parameters[c].name!r}) is {rows[r, c]}, "
             "not a finite number."
         )
@@ -111,7 +111,9 @@ def _as_observables(observables: Sequence[Any], num_qubits: int) -> list[SparseP
     for k, obs in enumerate(observables):
         op = obs if isinstance(obs, SparsePauliOp) else SparsePauliOp(obs)
         if op.num_qubits != num_qubits:
-            raise ValueError(f"observable {k} acts on {op.num_qubits} qubits, the template has {num_qubits}.")
+            raise InvalidValue(
+                f"observable {k} acts on {op.num_qubits} qubits, the template has {num_qubits}."
+            )
         out.append(op)
     return out
 
@@ -159,7 +161,7 @@ class Runner(abc.ABC):
     ) -> None:
         self.cache = cache if cache is not None else TranspileCache()
         self.checkpoints = checkpoints
-        self.max_rows = None if max_rows is None else check_int(max_rows, "max_rows", low=1)
+        self.max_rows = None if max_rows is None else SETTING["max_rows"].check(max_rows, label="max_rows")
         self.usage = Usage()
         # per template object: (template kept alive so its id stays unique, prepared circuit)
         self._prepared: dict[tuple[int, str], tuple[QuantumCircuit, Any]] = {}
@@ -180,7 +182,7 @@ class Runner(abc.ABC):
         """Basis-state probabilities ``(N, 2**n)`` of ``template`` bound to each row."""
         rows = _check_rows(template, rows)
         if template.num_qubits > 20:
-            raise ValueError(f"probabilities of {template.num_qubits} qubits would not fit in memory.")
+            raise InvalidValue(f"probabilities of {template.num_qubits} qubits would not fit in memory.")
         return self._chunked(
             lambda r: self._probabilities(template, r),
             rows,

@@ -19,6 +19,7 @@ from typing import Any
 import numpy as np
 
 from .._io import atomic_write_bytes
+from ..exceptions import InvalidValue
 from .estimate import Estimate
 
 __all__ = ["JobCheckpoints"]
@@ -48,14 +49,14 @@ class JobCheckpoints:
         try:
             with np.load(path, allow_pickle=False) as data:
                 if str(data["key"]) != key:
-                    raise ValueError("the file records another job")
+                    raise InvalidValue("the file records another job")
                 values = np.array(data["values"], dtype=float)
                 stderr = np.array(data["stderr"], dtype=float) if "stderr" in data else None
                 shots = int(data["shots"]) if "shots" in data else None
             if values.shape != shape or (stderr is not None and stderr.shape != shape):
-                raise ValueError(f"arrays of shape {values.shape}, expected {shape}")
+                raise InvalidValue(f"arrays of shape {values.shape}, expected {shape}")
             if not np.isfinite(values).all() or (stderr is not None and not np.isfinite(stderr).all()):
-                raise ValueError("non-finite values")
+                raise InvalidValue("non-finite values")
         except Exception as exc:  # truncated zip, EOF, foreign file: recompute, never fail
             if key not in self._reported:
                 self._reported.add(key)

@@ -22,9 +22,9 @@ from qiskit.primitives import BackendSamplerV2
 from qiskit.quantum_info import SparsePauliOp
 from qiskit.transpiler import generate_preset_pass_manager
 
-from .._validate import check_int
-from ..exceptions import BackendError
+from ..exceptions import BackendError, InvalidValue
 from .base import Estimate, Runner, bind_columns
+from .config import SETTING
 from .mitigation import (
     CALIBRATION_SHOTS,
     Mitigation,
@@ -35,7 +35,7 @@ from .mitigation import (
 )
 from .provenance import provenance, target_fingerprint
 from .resources import estimated_success
-from .sampling import MAX_SHOTS, SampledExpectations, diagonal_expectations, sampled_estimate
+from .sampling import SampledExpectations, diagonal_expectations, sampled_estimate
 
 __all__ = ["DD_SEQUENCES", "DeviceBackend", "is_runtime_backend"]
 
@@ -85,11 +85,13 @@ class DeviceBackend(SampledExpectations, Runner):
         **kwargs: Any,
     ) -> None:
         super().__init__(**kwargs)
-        self.shots = check_int(shots, "shots", low=1, high=MAX_SHOTS)
+        self.shots = SETTING["shots"].check(shots, label="shots")
         self.mitigation = Mitigation.parse(mitigation)
-        self.optimization_level = check_int(optimization_level, "optimization_level", low=0, high=3)
+        self.optimization_level = SETTING["optimization_level"].check(
+            optimization_level, label="optimization_level"
+        )
         if dd is not None and dd not in DD_SEQUENCES:
-            raise ValueError(f"dd must be one of {', '.join(DD_SEQUENCES)}, got {dd!r}.")
+            raise InvalidValue(f"dd must be one of {', '.join(DD_SEQUENCES)}, got {dd!r}.")
         self.twirling, self.dd = twirling, dd
         self.seed = seed
         self._device = device
@@ -98,7 +100,7 @@ class DeviceBackend(SampledExpectations, Runner):
         if device is not None:
             self.name = f"backend:{device.name}"
             if (twirling or dd) and not is_runtime_backend(device):
-                raise ValueError(
+                raise InvalidValue(
                     f"twirling and dd are qiskit-ibm-runtime options; {device.name} "
                     f"({type(device).__name__}) runs through BackendSamplerV2, which has neither."
                 )

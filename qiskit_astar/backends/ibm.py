@@ -22,10 +22,10 @@ import numpy as np
 from qiskit import QuantumCircuit
 from qiskit.quantum_info import SparsePauliOp
 
-from .._validate import check_real
-from ..exceptions import BackendError
+from ..exceptions import BackendError, InvalidValue
 from .base import Estimate, bind_columns
 from .compact import Compacted, compact
+from .config import SETTING
 from .device import DD_SEQUENCES, DeviceBackend
 from .mitigation import CALIBRATION_SHOTS
 from .sampling import counts_estimate
@@ -115,12 +115,12 @@ class FakeDeviceBackend(DeviceBackend):
         **kwargs: Any,
     ) -> None:
         if noise_scale != 1 and (twirling or dd):
-            raise ValueError(
+            raise InvalidValue(
                 "noise_scale scales the noise model of the compacted simulation, and twirling and dd "
                 "run through the runtime's local testing mode, whose noise model is the device's own."
             )
         if resilience_level is not None:
-            raise ValueError(
+            raise InvalidValue(
                 "resilience_level is an Estimator option, and fake:NAME estimates from sampler "
                 "bitstrings (the client-side Estimator simulates every qubit of the device); use "
                 "twirling / dd here, or ibm[:NAME] for resilience."
@@ -135,7 +135,7 @@ class FakeDeviceBackend(DeviceBackend):
             **kwargs,
         )
         self.name = f"fake:{type(self.device).__name__}"
-        self.noise_scale = check_real(noise_scale, "noise_scale", low=0, high=10)
+        self.noise_scale = SETTING["noise_scale"].check(noise_scale, label="noise_scale")
 
     def describe(self) -> dict[str, Any]:
         return {**super().describe(), "noise_scale": self.noise_scale}
@@ -218,7 +218,7 @@ class IBMBackend(DeviceBackend):
             **kwargs,
         )
         if resilience_level not in (None, 0, 1, 2):
-            raise ValueError(f"resilience_level must be 0, 1 or 2, got {resilience_level!r}.")
+            raise InvalidValue(f"resilience_level must be 0, 1 or 2, got {resilience_level!r}.")
         if device is None and credentials_source() is None:
             raise BackendError(f"ibm: no IBM Quantum credentials found; {HOW_TO_CONFIGURE}.")
         self.device_name = device_name

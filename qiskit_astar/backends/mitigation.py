@@ -26,7 +26,7 @@ import numpy as np
 from qiskit import QuantumCircuit
 
 from .._choices import Choice
-from ..exceptions import BackendError
+from ..exceptions import BackendError, InvalidValue, MissingDependency
 from .estimate import Estimate
 
 __all__ = [
@@ -116,7 +116,7 @@ def fold_two_qubit_gates(isa: QuantumCircuit, scale: int, target: Any = None) ->
 
     """
     if isinstance(scale, bool) or not isinstance(scale, int) or scale < 1 or scale % 2 == 0:
-        raise ValueError(f"a ZNE noise scale must be an odd integer >= 1, got {scale!r}.")
+        raise InvalidValue(f"a ZNE noise scale must be an odd integer >= 1, got {scale!r}.")
     out = isa.copy_empty_like()
     k = (scale - 1) // 2
     for inst in isa.data:
@@ -203,7 +203,9 @@ def _mthree() -> Any:
     try:
         import mthree  # the mitigation extra: only where readout mitigation is asked for
     except ImportError:
-        raise ImportError("readout mitigation uses mthree: pip install 'qiskit-astar[mitigation]'.") from None
+        raise MissingDependency(
+            "readout mitigation uses mthree: pip install 'qiskit-astar[mitigation]'."
+        ) from None
     return mthree
 
 

@@ -25,13 +25,13 @@ from qiskit.providers import BackendV2
 from qiskit.quantum_info import Pauli, SparsePauliOp
 from qiskit.transpiler import generate_preset_pass_manager
 
-from .._validate import check_int
 from ..exceptions import BackendError
 from .aer import aer_pass_manager, aer_target_key
 from .base import Estimate, Runner, bind_columns
+from .config import SETTING
 from .device import is_runtime_backend
 from .provenance import mitigation_of, object_options, provenance, target_fingerprint
-from .sampling import MAX_SHOTS, SampledExpectations, frequencies_estimate, sampled_estimate
+from .sampling import SampledExpectations, frequencies_estimate, sampled_estimate
 
 __all__ = ["ESTIMATOR_PROBABILITY_QUBITS", "EstimatorBackend", "SamplerBackend", "primitive_backend"]
 
@@ -146,7 +146,7 @@ class SamplerBackend(SampledExpectations, _PrimitiveRunner):
     def __init__(self, sampler: Any, *, shots: int | None = None, **kwargs: Any) -> None:
         super().__init__(sampler, **kwargs)
         if shots is not None:
-            shots = check_int(shots, "shots", low=1, high=MAX_SHOTS)
+            shots = SETTING["shots"].check(shots, label="shots")
         self.shots = shots
 
     def shots_per_row(self) -> int | None:

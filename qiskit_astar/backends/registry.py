@@ -19,23 +19,22 @@ another provider's backend), or a configured ``BaseSamplerV2`` / ``BaseEstimator
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass, fields
 from pathlib import Path
 from typing import Any
 
 from qiskit.primitives import BaseEstimatorV2, BaseSamplerV2
 from qiskit.providers import BackendV2
 
-from .._validate import check_flag, check_int, check_real
-from ..exceptions import BackendError
+from ..exceptions import BackendError, InvalidType, InvalidValue
+from ..params import BACKEND_KINDS, Context, refuse_inapplicable
 from .base import Runner
 from .cache import TranspileCache
 from .checkpoint import JobCheckpoints
-from .device import DeviceBackend, is_runtime_backend
+from .config import BACKEND_PARAMS, DEFAULT_SHOTS, BackendConfig
+from .device import DeviceBackend
 from .exact import ExactBackend, Reference
 from .ibm import FakeDeviceBackend, IBMBackend, credentials_source, fake_device_names
-from .mitigation import Mitigation
-from .sampling import MAX_SHOTS
+from .names import BACKEND_NAMES, kind_of
 
 __all__ = [
     "BACKEND_NAMES",
@@ -47,121 +46,8 @@ __all__ = [
     "is_backend_object",
 ]
 
-BACKEND_NAMES = "exact, aer, aer-shots, fake:NAME (e.g. fake:FakeFez), ibm or ibm:NAME"
-
 RUNTIME_SUPPORTED = "0.50-0.51"
 """qiskit-ibm-runtime versions the fake and ibm backends are tested with (client-side primitives)."""
-
-DEFAULT_SHOTS = 1024
-"""Shots per row on a sampling backend when none are given."""
-
-
-def _is_device(name: str) -> bool:
-    return name.startswith("fake:") or name == "ibm" or name.startswith("ibm:")
-
-
-def _is_sampling(name: str) -> bool:
-    return name == "aer-shots" or _is_device(name)
-
-
-@dataclass(frozen=True, kw_only=True)
-class BackendConfig:
-    """Which backend, with which settings: everything that produced a backend's numbers."""
-
-    name: str = "aer"
-    """One of :data:`BACKEND_NAMES`."""
-    shots: int | None = None
-    """Shots per row on sampling backends (default 1024); must be None for exact and aer."""
-    seed: int | None = 0
-    """Simulator and transpiler seed."""
-    optimization_level: int | None = None
-    """Transpiler level for devices, 0-3 (None: 2); must be None off devices."""
-    device: str = "CPU"
-    """Aer's device: CPU or GPU."""
-    resilience_level: int | None = None
-    """IBM Estimator resilience level 0-2."""
-    twirling: bool = False
-    """Gate and measurement twirling (IBM)."""
-    dd: str | None = None
-    """Dynamical decoupling sequence (IBM: XX, XpXm, XY4)."""
-    session: bool = False
-    """One IBM Session instead of a Batch."""
-    cache_dir: str | None = None
-    """Cache folder (transpiled templates go to its ``transpiled/``); None: the user cache."""
-    disk_cache: bool = True
-    """Keep transpiled templates on disk."""
-    checkpoint_dir: str | None = None
-    """Keep each finished job's results here (``--run-dir``)."""
-    max_rows: int | None = None
-    """Rows per job; larger batches become several jobs."""
-    noise_scale: float = 1.0
-    """``fake:NAME`` only: every error rate of the device's noise model times this, and T1,
-    T2 divided by it (0: no noise; 2: a device twice as noisy), in [0, 10]."""
-    mitigation: str | None = None
-    """Devices only: ``readout`` (M3), ``zne`` (two-qubit gate folding, scales 1, 3, 5,
-    Richardson extrapolation), ``both``, or None / ``none``: see :mod:`.mitigation`."""
-
-    def __post_init__(self) -> None:
-        if not isinstance(self.name, str):
-            raise TypeError(f"BackendConfig.name must be a str, got {type(self.name).__name__}.")
-        if self.shots is not None:
-            check_int(self.shots, "BackendConfig.shots", low=1, high=MAX_SHOTS)
-            if not _is_sampling(self.name):
-                raise ValueError(
-                    f"backend {self.name!r} computes exact values; use aer-shots for {self.shots} shots."
-                )
-        if self.seed is not None:
-            check_int(self.seed, "BackendConfig.seed", low=0)
-        if self.optimization_level is not None:
-            check_int(self.optimization_level, "BackendConfig.optimization_level", low=0, high=3)
-        if self.resilience_level is not None:
-            check_int(self.resilience_level, "BackendConfig.resilience_level", low=0, high=2)
-        for flag in ("twirling", "session", "disk_cache"):
-            check_flag(getattr(self, flag), f"BackendConfig.{flag}")
-        # an option that changes nothing is an error, naming it and why
-        ibm = self.name == "ibm" or self.name.startswith("ibm:")
-        object.__setattr__(
-            self, "mitigation", Mitigation.parse(self.mitigation, "BackendConfig.mitigation").name
-        )
-        device_only = {
-            "optimization_level": self.optimization_level,
-            "twirling": self.twirling,
-            "dd": self.dd,
-            "mitigation": self.mitigation,
-        }
-        for what, value in device_only.items():
-            if value not in (None, False) and not self.is_device:
-                raise ValueError(
-                    f"BackendConfig.{what} applies to devices (fake:NAME, ibm[:NAME]); backend "
-                    f"{self.name!r} runs no ISA circuits."
-                )
-        for what, value in {"session": self.session, "resilience_level": self.resilience_level}.items():
-            if value not in (None, False) and not ibm and not self.name.startswith("fake:"):
-                raise ValueError(f"BackendConfig.{what} applies to ibm[:NAME] only, not {self.name!r}.")
-        if self.max_rows is not None:
-            check_int(self.max_rows, "BackendConfig.max_rows", low=1)
-        check_real(self.noise_scale, "BackendConfig.noise_scale", low=0, high=10)
-        if self.noise_scale != 1 and not self.name.startswith("fake:"):
-            raise ValueError(
-                "BackendConfig.noise_scale scales a fake device's noise model; "
-                f"{self.name!r} has none to scale."
-            )
-
-    @property
-    def is_device(self) -> bool:
-        """Whether the name is a device: ``fake:NAME`` (its ISA and noise model) or ``ibm[:NAME]``."""
-        return _is_device(self.name)
-
-    @property
-    def sampled_shots(self) -> int | None:
-        """The shots a sampling backend takes per row (the default when none were given)."""
-        if not _is_sampling(self.name):
-            return None
-        return DEFAULT_SHOTS if self.shots is None else self.shots
-
-    def to_dict(self) -> dict[str, Any]:
-        """The settings, JSON-ready (reproduction cells record them)."""
-        return asdict(self)
 
 
 def is_backend_object(obj: Any) -> bool:
@@ -171,14 +57,10 @@ def is_backend_object(obj: Any) -> bool:
     return isinstance(obj, (BackendV2, BaseSamplerV2, BaseEstimatorV2))
 
 
-_COMMON = {"cache_dir", "disk_cache", "checkpoint_dir", "max_rows"}
-"""Settings of every runner: where its caches and checkpoints go, rows per job."""
-
-
 def _common(
     cache_dir: str | None, disk_cache: bool, checkpoint_dir: str | None, max_rows: int | None
 ) -> dict[str, Any]:
-    """The keyword arguments every runner takes, from the settings of :data:`_COMMON`."""
+    """The keyword arguments every runner takes: where its caches and checkpoints go, rows per job."""
     return {
         "cache": TranspileCache(
             False if not disk_cache else (None if cache_dir is None else Path(cache_dir) / "transpiled")
@@ -188,78 +70,62 @@ def _common(
     }
 
 
-def _refuse(given: dict[str, Any], allowed: set[str], what: str, why: str) -> None:
-    extra = sorted(k for k, v in given.items() if k not in allowed and v not in (None, False))
-    if extra:
-        raise ValueError(
-            f"{', '.join(extra)} {'does' if len(extra) == 1 else 'do'} not apply to {what}: {why}."
-        )
+_OBJECT_PARAMS = {p.name: p for p in BACKEND_PARAMS if p.name not in ("name", "device")}
+"""The settings :func:`get_backend` takes beside a Qiskit object: BackendConfig's, declared once."""
 
 
 def _from_object(obj: Any, settings: dict[str, Any]) -> Runner:
-    """The runner of a user's Qiskit object, with the settings that apply to it."""
-    known = {f.name for f in fields(BackendConfig)} - {"name", "device"}
-    unknown = sorted(set(settings) - known)
+    """The runner of a user's Qiskit object, with the settings given beside it (each checked by
+    its declaration, and refused where it does not apply to the object's kind).
+    """
+    unknown = sorted(set(settings) - set(_OBJECT_PARAMS))
     if unknown:
-        raise TypeError(
-            f"get_backend() got unknown settings {', '.join(unknown)}; known: {', '.join(sorted(known))}."
+        raise InvalidType(
+            f"get_backend() got unknown settings {', '.join(unknown)}; "
+            f"known: {', '.join(sorted(_OBJECT_PARAMS))}."
         )
-    common = _common(
-        settings.get("cache_dir"),
-        settings.get("disk_cache", True) is not False,
-        settings.get("checkpoint_dir"),
-        settings.get("max_rows"),
+    given = {k: _OBJECT_PARAMS[k].check(v, label=k) for k, v in settings.items() if v is not None}
+    kind = kind_of(obj)
+    what = f"{type(obj).__name__} ({BACKEND_KINDS[kind]})"
+    refuse_inapplicable(
+        [p for p in _OBJECT_PARAMS.values() if p.name in given],
+        Context(backend=kind, backend_text=what, given=frozenset(given)),
+        label=lambda p: p.name,
     )
-    level = settings.get("optimization_level")
-    level = 2 if level is None else check_int(level, "optimization_level", low=0, high=3)
-    if isinstance(obj, (BaseSamplerV2, BaseEstimatorV2)):
+    common = _common(
+        given.get("cache_dir"),
+        given.get("disk_cache", True),
+        given.get("checkpoint_dir"),
+        given.get("max_rows"),
+    )
+    level = given.get("optimization_level", 2)
+    if kind in ("sampler", "estimator"):
         from .primitives import EstimatorBackend, SamplerBackend, primitive_backend  # imports Aer
 
-        sampler = isinstance(obj, BaseSamplerV2)
-        what = f"a {type(obj).__name__} passed as the backend"
-        allowed = _COMMON | {"shots"} if sampler else set(_COMMON)
-        if primitive_backend(obj) is not None:
-            allowed |= {"optimization_level"}
-        why = (
-            "a primitive you configured keeps its own options (set twirling, dynamical decoupling, "
-            "resilience, precision or seeds on it)"
-        )
-        _refuse(settings, allowed, what, why)
-        if sampler:
-            return SamplerBackend(obj, shots=settings.get("shots"), optimization_level=level, **common)
+        if "optimization_level" in given and primitive_backend(obj) is None:
+            raise InvalidValue(
+                f"optimization_level applies to a primitive with a backend (ISA circuits for its "
+                f"Target); this {type(obj).__name__} has none."
+            )
+        if kind == "sampler":
+            return SamplerBackend(obj, shots=given.get("shots"), optimization_level=level, **common)
         return EstimatorBackend(obj, optimization_level=level, **common)
-    shots = settings.get("shots")
-    shots = DEFAULT_SHOTS if shots is None else check_int(shots, "shots", low=1, high=MAX_SHOTS)
     device_settings = {
-        "shots": shots,
-        "seed": settings.get("seed", 0),
+        "shots": given.get("shots", DEFAULT_SHOTS),
+        "seed": given.get("seed", 0),
         "optimization_level": level,
-        "twirling": bool(settings.get("twirling", False)),
-        "dd": settings.get("dd"),
-        "mitigation": settings.get("mitigation"),
+        "twirling": given.get("twirling", False),
+        "dd": given.get("dd"),
+        "mitigation": given.get("mitigation"),
     }
-    if not is_runtime_backend(obj):
-        _refuse(
-            settings,
-            _COMMON | {"shots", "seed", "optimization_level", "mitigation"},
-            f"{obj.name} ({type(obj).__name__})",
-            "it runs through BackendSamplerV2, which has no runtime options",
-        )
+    if kind == "backend":
         return DeviceBackend(obj, **device_settings, **common)
-    if type(obj).__module__.startswith("qiskit_ibm_runtime.fake_provider"):
-        _refuse(
-            settings,
-            _COMMON | {"shots", "seed", "optimization_level", "twirling", "dd", "noise_scale", "mitigation"},
-            f"the fake device {type(obj).__name__}",
-            "it runs in local testing mode from sampler bitstrings",
-        )
-        return FakeDeviceBackend(
-            obj, **device_settings, noise_scale=settings.get("noise_scale", 1.0), **common
-        )
+    if kind == "fake":
+        return FakeDeviceBackend(obj, **device_settings, noise_scale=given.get("noise_scale", 1.0), **common)
     return IBMBackend(
         device=obj,
-        resilience_level=settings.get("resilience_level"),
-        session=bool(settings.get("session", False)),
+        resilience_level=given.get("resilience_level"),
+        session=given.get("session", False),
         **device_settings,
         **common,
     )
@@ -296,9 +162,10 @@ def get_backend(config: Any = "aer", *, reference: Reference | None = None, **se
         ([1.0, -1.0], 1)
 
     Raises:
-        BackendError: the name is unknown, ``exact`` has no reference, or ``ibm`` has no
+        BackendError: ``exact`` has no reference, the fake device is unknown, or ``ibm`` has no
             credentials.
-        ValueError: a setting is out of range or does not suit the backend (shots on an exact one).
+        InvalidValue: the name is unknown, or a setting is out of range or does not apply to
+            the backend (shots on an exact one).
 
     """
     if is_backend_object(config):
@@ -306,38 +173,37 @@ def get_backend(config: Any = "aer", *, reference: Reference | None = None, **se
     if isinstance(config, str):
         config = BackendConfig(name=config, **settings)
     elif not isinstance(config, BackendConfig):
-        raise TypeError(
+        raise InvalidType(
             "get_backend() config must be a name, a BackendConfig, a BackendV2, a BaseSamplerV2 or a "
             f"BaseEstimatorV2, got {type(config).__name__}."
         )
     elif settings:
-        raise TypeError("get_backend() takes settings either in the BackendConfig or as keywords, not both.")
+        raise InvalidType(
+            "get_backend() takes settings either in the BackendConfig or as keywords, not both."
+        )
     c = config
     common = _common(c.cache_dir, c.disk_cache, c.checkpoint_dir, c.max_rows)
-    name, shots = c.name, c.sampled_shots
-    if name == "exact":
+    parsed, shots = c.parsed, c.sampled_shots
+    if parsed.kind == "exact":
         if reference is None:
             raise BackendError(
                 "the exact backend computes a model's numpy reference: pass reference=model; a bare "
                 "circuit can only run on a circuit backend such as 'aer'."
             )
         return ExactBackend(reference, **common)
-    if name in ("aer", "aer-shots"):
+    if parsed.kind in ("aer", "aer-shots"):
         from .aer import AerBackend, AerShotsBackend  # qiskit-aer is imported only when asked for
 
-        if name == "aer":
+        if parsed.kind == "aer":
             return AerBackend(device=c.device, **common)
         return AerShotsBackend(shots=shots or DEFAULT_SHOTS, seed=c.seed, device=c.device, **common)
-    if not _is_device(name):
-        raise BackendError(f"unknown backend {name!r}; choose {BACKEND_NAMES}.")
     level = 2 if c.optimization_level is None else c.optimization_level
-    if name.startswith("fake:"):
+    if parsed.kind == "fake":
         return FakeDeviceBackend(
-            name.removeprefix("fake:"),
+            parsed.device,
             shots=shots or DEFAULT_SHOTS,
             seed=c.seed,
             optimization_level=level,
-            resilience_level=c.resilience_level,
             twirling=c.twirling,
             dd=c.dd,
             noise_scale=c.noise_scale,
@@ -345,7 +211,7 @@ def get_backend(config: Any = "aer", *, reference: Reference | None = None, **se
             **common,
         )
     return IBMBackend(
-        name.removeprefix("ibm").removeprefix(":") or None,
+        parsed.device,
         shots=shots or DEFAULT_SHOTS,
         seed=c.seed,
         optimization_level=level,

@@ -9,6 +9,7 @@ from typing import Any
 
 from qiskit import QuantumCircuit
 
+from ..exceptions import InvalidValue
 from .base import Runner
 from .mitigation import CALIBRATION_SHOTS, Mitigation, fold_two_qubit_gates
 
@@ -75,7 +76,7 @@ def device_report(template: QuantumCircuit, backend: Runner) -> dict[str, Any]:
     isa = backend.transpiled(template, measured=True)
     target = backend.target
     if target is None:
-        raise ValueError(f"{backend.name} has no Target: it runs no ISA circuits.")
+        raise InvalidValue(f"{backend.name} has no Target: it runs no ISA circuits.")
     device = getattr(backend, "device", None)
     unknown = []
     success = estimated_success(isa, target)
@@ -179,7 +180,7 @@ def job_plan(
 
     """
     if backend.target is None:
-        raise ValueError(
+        raise InvalidValue(
             "job_plan needs a runner with a Target (fake:NAME, ibm[:NAME], a BackendV2); "
             f"{backend.name} has none."
         )

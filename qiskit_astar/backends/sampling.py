@@ -14,6 +14,7 @@ from qiskit import QuantumCircuit
 from qiskit.quantum_info import SparsePauliOp
 
 from ..exceptions import BackendError
+from .config import MAX_SHOTS
 from .estimate import Estimate
 
 __all__ = [
@@ -26,7 +27,6 @@ __all__ = [
     "sampled_estimate",
 ]
 
-MAX_SHOTS = 1_000_000
 """Largest shot count per row a backend accepts (IBM's own per-job limit is of this order)."""
 
 

@@ -21,6 +21,7 @@ from qiskit.circuit.library import RCCXGate
 from qiskit.quantum_info import SparsePauliOp
 
 from .._choices import Choice
+from ..exceptions import InvalidValue
 
 __all__ = [
     "NUM_QUBITS",
@@ -123,7 +124,7 @@ def qaoa_template(p: int, slots: int, synthesis: Synthesis | str = Synthesis.GRA
 
     """
     if not 1 <= slots <= 1 << NUM_QUBITS:
-        raise ValueError(f"slots must be in [1, {1 << NUM_QUBITS}], got {slots}.")
+        raise InvalidValue(f"slots must be in [1, {1 << NUM_QUBITS}], got {slots}.")
     flag = uses_flag(synthesis, slots)
     m = index_qubits(slots)
     terms = phase_terms(synthesis, slots)

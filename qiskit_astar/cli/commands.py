@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import argparse
 import contextlib
 import json
 import sys
@@ -10,8 +9,11 @@ from pathlib import Path
 from typing import Any
 
 from ..backends import BackendConfig, available_backends, get_backend
+from ..backends.config import BACKEND_PARAMS
+from ..backends.names import parse_backend
 from ..backends.resources import JobPlan, template_report
 from ..environment import Environment
+from ..exceptions import InvalidValue
 from ..experiments import (
     ReproductionSettings,
     check_scen,
@@ -20,11 +22,13 @@ from ..experiments import (
     summarize,
     write_outputs,
 )
-from ..graph import GraphConfig, GraphKind, build_graph
+from ..graph import GraphConfig, build_graph
 from ..io import load_geojson, load_movingai_map, save_geojson
-from ..planner import PLANNERS, Planner, QuantumPlanner, get_planner, plan
+from ..planner import PLANNERS, Planner, QuantumPlanner, plan
 from ..result import format_table, references
-from ..scenarios import SCENARIOS, generate_scenario
+from ..scenarios import generate_scenario
+from .options import planner_options
+from .parser import Values
 
 __all__ = ["COMMANDS", "EXIT_MISMATCH"]
 
@@ -48,60 +52,37 @@ def _dumps(obj: Any, **kwargs: Any) -> str:
     return json.dumps(obj, allow_nan=False, **kwargs)
 
 
-def _names(text: str, what: str) -> list[str]:
-    names = [n.strip() for n in text.split(",")]
-    if not all(names):
-        raise ValueError(f"--{what} has an empty name in {text!r}.")
-    if len(set(names)) != len(names):
-        raise ValueError(f"--{what} names one twice: {text!r}.")
-    return names
-
-
-def _planner_configs(specs: list[Planner], args: argparse.Namespace) -> dict[str, Any]:
-    """Each planner's config from the preset and the settings given on the command line; a
-    setting that none of the planners takes is refused.
-    """
-    given = {opt.field: getattr(args, opt.field) for s in PLANNERS.values() for opt in s.options}
-    given = {k: v for k, v in given.items() if v is not None}
-    used: set[str] = set()
-    configs = {}
-    for spec in specs:
-        mine = {o.field for o in spec.options}
-        used |= mine & set(given)
-        configs[spec.name] = (
-            spec.make_config(args.preset, **{k: v for k, v in given.items() if k in mine})
-            if spec.quantum
-            else None
-        )
-    unused = sorted(set(given) - used)
-    if unused:
-        names = ", ".join(s.name for s in specs)
-        raise ValueError(f"--{', --'.join(unused)} applies to none of the planners chosen ({names}).")
-    return configs
-
-
 def _on_stderr() -> dict[str, Any]:
     """A study's progress bar (on a terminal) and its one-line reports, both on stderr."""
     return {"progress": sys.stderr.isatty(), "report": lambda line: print(line, file=sys.stderr)}
 
 
-def _backend_config(args: argparse.Namespace, **extra: Any) -> BackendConfig:
-    return BackendConfig(
-        name=args.backend,
-        shots=getattr(args, "shots", None),
-        optimization_level=args.optimization_level,
-        resilience_level=getattr(args, "resilience_level", None),
-        twirling=getattr(args, "twirling", False),
-        dd=getattr(args, "dd", None),
-        session=getattr(args, "session", False),
-        noise_scale=1.0 if getattr(args, "noise_scale", None) is None else args.noise_scale,
-        mitigation=getattr(args, "mitigation", None),
-        cache_dir=args.cache_dir,
-        **extra,
-    )
+_BACKEND_OPTIONS = (
+    "shots",
+    "optimization_level",
+    "resilience_level",
+    "twirling",
+    "dd",
+    "session",
+    "noise_scale",
+    "mitigation",
+)
 
 
-def _environment(args: argparse.Namespace) -> Environment:
+def _backend_config(args: Values, **extra: Any) -> BackendConfig | None:
+    """The backend of the quantum planners, with the options given for it; None when no
+    quantum planner was chosen (a closed form runs on no backend). ``--cache-dir`` holds its
+    transpiled templates where it runs circuits.
+    """
+    if not any(p.quantum for p in args.planners):
+        return None
+    given = {k: args.values[k] for k in _BACKEND_OPTIONS if k in args.given}
+    if "cache_dir" in args.given and parse_backend(args.backend).kind != "exact":
+        given["cache_dir"] = args.cache_dir
+    return BackendConfig(name=args.backend, **given, **extra)
+
+
+def _environment(args: Values) -> Environment:
     if args.env:
         return load_geojson(args.env, start=args.start, goal=args.goal)
     if args.map:
@@ -117,7 +98,7 @@ def _number(value: float | None, spec: str) -> str:
     return "unknown" if value is None else format(value, spec)
 
 
-def _confirm_submission(plans: list[JobPlan], args: argparse.Namespace, *, repeat: int = 1) -> None:
+def _confirm_submission(plans: list[JobPlan], args: Values, *, repeat: int = 1) -> None:
     """Print the job plan of IBM submissions; go on only with --yes or a yes on a terminal."""
     for jp in plans:
         times = f"{repeat} plans, each: " if repeat > 1 else ""
@@ -143,38 +124,37 @@ def _confirm_submission(plans: list[JobPlan], args: argparse.Namespace, *, repea
         answer = input("submit these jobs to IBM Quantum? [y/N] ").strip().lower()
         if answer in ("y", "yes"):
             return
-    raise ValueError("nothing submitted: pass --yes to submit the jobs above.")
+    raise InvalidValue("nothing submitted: pass --yes to submit the jobs above.")
 
 
-def _refuse_yes_off_ibm(args: argparse.Namespace) -> None:
-    if args.yes and not args.backend.startswith("ibm"):
-        raise ValueError(f"--yes confirms IBM Quantum submissions; backend {args.backend!r} submits none.")
+def _quantum_arguments(args: Values) -> dict[str, Any]:
+    """``plan()``'s arguments that apply to quantum planners only, as given."""
+    out: dict[str, Any] = {}
+    if "cache_dir" in args.given:
+        out["cache_dir"] = args.cache_dir
+    if args.no_cache:
+        out["use_cache"] = False
+    return out
 
 
-def _cmd_plan(args: argparse.Namespace) -> int:
-    _refuse_yes_off_ibm(args)
-    if args.show_graph and not args.plot:
-        raise ValueError("--show-graph draws the graph into --plot's figure: pass --plot FILE.png too.")
+def _cmd_plan(args: Values) -> int:
     env = _environment(args)
     if args.save_env:
         save_geojson(env, args.save_env)
     jobs_dir = Path(args.run_dir, "jobs") if args.run_dir else None
     if jobs_dir is not None and not args.resume and jobs_dir.exists() and any(jobs_dir.iterdir()):
-        raise ValueError(
+        raise InvalidValue(
             f"run folder {args.run_dir} holds an earlier run's jobs; pass --resume "
             "to continue it, or choose another folder."
         )
-    if args.resume and not args.run_dir:
-        raise ValueError("--resume needs --run-dir DIR (the folder of the run to continue).")
-    specs = [get_planner(n) for n in _names(args.planner, "planner")]
-    configs = _planner_configs(specs, args)
-    backend_config = _backend_config(args, checkpoint_dir=None if jobs_dir is None else str(jobs_dir))
-    graph_config = GraphConfig(
-        kind=GraphKind.parse(args.graph, "--graph"), k=args.k, resolution=args.resolution
+    specs, configs = args.planners, args.configs
+    backend_config = _backend_config(
+        args, **({"checkpoint_dir": str(jobs_dir)} if jobs_dir is not None else {})
     )
+    graph_config = GraphConfig(kind=args.graph, k=args.k, resolution=args.resolution)
     graph = build_graph(env, graph_config)
     refs = references(graph)
-    on_ibm = args.backend.startswith("ibm")
+    on_ibm = backend_config is not None and backend_config.parsed.kind == "ibm"
     with contextlib.ExitStack() as stack:  # the CLI made these backends: it closes them
         quantum = {s.name: s for s in specs if isinstance(s, QuantumPlanner)}
         backends = {
@@ -187,7 +167,7 @@ def _cmd_plan(args: argparse.Namespace) -> int:
                     graph,
                     configs[n],
                     b,
-                    schedule=args.schedule or quantum[n].default_schedule,
+                    schedule=args.schedule.value if args.schedule else quantum[n].default_schedule,
                     batch_rows=args.batch_rows,
                 )
                 for n, b in backends.items()
@@ -199,13 +179,12 @@ def _cmd_plan(args: argparse.Namespace) -> int:
                 planner=s.name,
                 graph=graph,
                 config=configs[s.name],
-                backend=backends.get(s.name, backend_config),
+                backend=backends.get(s.name),
                 bound=args.bound,
                 schedule=args.schedule,
-                batch_rows=args.batch_rows,
+                batch_rows=args.batch_rows if _frontier(args, s) else None,
                 refs=refs,
-                cache_dir=args.cache_dir,
-                use_cache=not args.no_cache,
+                **(_quantum_arguments(args) if s.quantum else {}),
             )
             for s in specs
         ]
@@ -236,7 +215,13 @@ def _cmd_plan(args: argparse.Namespace) -> int:
     return 0
 
 
-def _cmd_scen(args: argparse.Namespace) -> int:
+def _frontier(args: Values, spec: Planner) -> bool:
+    """Whether ``spec`` runs on the frontier schedule here (where ``--batch-rows`` applies)."""
+    schedule = args.schedule.value if args.schedule is not None else spec.default_schedule
+    return schedule == "frontier"
+
+
+def _cmd_scen(args: Values) -> int:
     report = check_scen(
         args.map,
         args.scen,
@@ -245,7 +230,7 @@ def _cmd_scen(args: argparse.Namespace) -> int:
         planner=args.planner,
         backend=_backend_config(args),
         schedule=args.schedule,
-        cache_dir=args.cache_dir,
+        cache_dir=args.cache_dir if "cache_dir" in args.given else None,
         jobs=args.jobs,
         out=args.out,
         resume=args.resume,
@@ -282,18 +267,10 @@ def _cmd_scen(args: argparse.Namespace) -> int:
     return 0 if report.matched == report.problems else EXIT_MISMATCH
 
 
-def _cmd_circuits(args: argparse.Namespace) -> int:
-    spec = get_planner(args.planner)
-    if not isinstance(spec, QuantumPlanner):
-        raise ValueError(f"circuits is for the quantum planners, got {args.planner!r}.")
-    for flag, value in (("--noise-scale", args.noise_scale), ("--mitigation", args.mitigation)):
-        if value is not None:
-            raise ValueError(
-                f"{flag} changes sampled estimates; circuits runs none (its counts do not depend on it)."
-            )
-    if args.all_fakes and args.backend is not None:
-        raise ValueError(f"--all-fakes reports its own set of fake devices; drop --backend {args.backend}.")
-    config = _planner_configs([spec], args)[spec.name]
+def _cmd_circuits(args: Values) -> int:
+    (spec,) = args.planners
+    assert isinstance(spec, QuantumPlanner)  # the --planner choices are the quantum ones
+    config = args.configs[spec.name]
     graph = build_graph(generate_scenario(args.scenario, seed=0))
     model = spec.model(graph, config)
     template = model.template
@@ -305,13 +282,14 @@ def _cmd_circuits(args: argparse.Namespace) -> int:
         if name is None:  # the logical template alone
             report = template_report(template)
         else:
-            settings = {"optimization_level": args.optimization_level, "cache_dir": args.cache_dir}
+            settings = {k: args.values[k] for k in ("optimization_level", "cache_dir") if k in args.given}
             with get_backend(name, reference=model, **settings) as backend:
                 report = template_report(template, backend)
         reports.append({**report, **extra, "settings": config.to_dict()})
     if args.draw:
-        fig = template.draw(output="mpl", fold=60)
-        fig.savefig(args.draw, dpi=80, bbox_inches="tight")
+        from ..plotting import save_figure  # matplotlib only when a figure is asked for
+
+        save_figure(template.draw(output="mpl", fold=60), args.draw, dpi=80)
     if args.json:
         print(_dumps(reports if args.all_fakes else reports[0], indent=1))
         return 0
@@ -334,41 +312,66 @@ def _cmd_circuits(args: argparse.Namespace) -> int:
     return 0
 
 
-def _grid_settings(pairs: list[tuple[str, tuple[object, ...]]]) -> tuple[tuple[str, tuple[object, ...]], ...]:
-    keys = [k for k, _ in pairs]
-    twice = sorted({k for k in keys if keys.count(k) > 1})
-    if twice:
-        raise ValueError(f"--grid names {', '.join(twice)} more than once; give all values in one --grid.")
-    return tuple(pairs)
+_GRID_BACKEND_FLAGS = {"shots": "shots", "noise": "noise_scale", "mitigation": "mitigation"}
 
 
-def _cmd_reproduce(args: argparse.Namespace) -> int:
-    _refuse_yes_off_ibm(args)
-    scenarios = tuple(_names(args.scenarios, "scenarios"))
-    for name in scenarios:
-        if name not in SCENARIOS:
-            raise ValueError(f"unknown scenario {name!r}; choose one of {', '.join(SCENARIOS)}.")
-    if args.resume and not args.out:
-        raise ValueError("--resume needs --out DIR (the folder of an earlier run).")
+def _grid(args: Values) -> tuple[tuple[str, tuple[Any, ...]], ...]:
+    """``--grid KEY=V1,V2,...`` as (key, typed values): each value parsed by the declaration of
+    the setting it sets (a planner's field, or a backend setting's); a key whose flag is also
+    given is refused (one would silently override the other).
+    """
+    chosen = {p.name for p in args.planners}
+    by_key: dict[str, Any] = {}  # the first chosen planner's declaration of each key wins
+    for users in planner_options().values():
+        for o in sorted(users, key=lambda o: o.planner not in chosen):
+            by_key.setdefault(o.dest, o)
+    out = []
+    for text in args.grid or []:
+        key, sep, values = text.partition("=")
+        key = key.strip().replace("-", "_")
+        if not sep or not values.strip():
+            raise InvalidValue(f"--grid must be KEY=V1,V2,..., got {text!r}.")
+        if key in _GRID_BACKEND_FLAGS:
+            param = next(p for p in BACKEND_PARAMS if p.name == _GRID_BACKEND_FLAGS[key])
+            flag = param.flag
+            name = key
+        elif key in by_key:
+            option = by_key[key]
+            param, flag = option.param, option.flag
+            name = key if option.dest == option.param.name else f"{option.planner}.{option.param.name}"
+        else:
+            known = sorted(k.replace("_", "-") for k in set(by_key) | set(_GRID_BACKEND_FLAGS))
+            raise InvalidValue(f"--grid {key} is no setting; choose one of {', '.join(known)}.")
+        dest = _GRID_BACKEND_FLAGS.get(key) or by_key[key].dest
+        if dest in args.given or (key in by_key and args.raw_settings.get(by_key[key].dest) is not None):
+            raise InvalidValue(f"--grid {key} and {flag} both set {key}: give its values in one of them.")
+        out.append((name, tuple(param.parse(v.strip(), label=f"--grid {key}") for v in values.split(","))))
+    return tuple(out)
+
+
+def _cmd_reproduce(args: Values) -> int:
     settings = ReproductionSettings(
-        scenarios=scenarios,
+        scenarios=args.scenarios,
         seeds=tuple(range(args.seeds)),
-        planners=tuple(_names(args.planners, "planners")),
+        planners=tuple(p.name for p in args.planners),
         backend=_backend_config(args),
-        cache_dir=args.cache_dir,
+        cache_dir=args.cache_dir if "cache_dir" in args.given else None,
         preset=args.preset,
         schedule=args.schedule,
         batch_rows=args.batch_rows,
         controls=args.controls,
-        grid=_grid_settings(args.grid),
+        grid=_grid(args),
     )
-    quantum = [s for s in map(get_planner, settings.planners) if isinstance(s, QuantumPlanner)]
-    if args.backend.startswith("ibm") and quantum:
-        graph = build_graph(generate_scenario(scenarios[-1], seed=0))
+    quantum = [s for s in args.planners if isinstance(s, QuantumPlanner)]
+    if isinstance(settings.backend, BackendConfig) and settings.backend.parsed.kind == "ibm" and quantum:
+        graph = build_graph(generate_scenario(settings.scenarios[-1], seed=0))
         with get_backend(settings.backend) as backend:
             plans = [
                 s.job_plan(
-                    graph, s.make_config(args.preset), backend, schedule=args.schedule or s.default_schedule
+                    graph,
+                    s.make_config(args.preset),
+                    backend,
+                    schedule=args.schedule.value if args.schedule else s.default_schedule,
                 )
                 for s in quantum
             ]
@@ -399,7 +402,7 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
     return 0
 
 
-def _cmd_backends(args: argparse.Namespace) -> int:
+def _cmd_backends(args: Values) -> int:
     rows = available_backends()
     if args.json:
         print(_dumps(rows, indent=1))
@@ -409,7 +412,7 @@ def _cmd_backends(args: argparse.Namespace) -> int:
     return 0
 
 
-def _cmd_planners(args: argparse.Namespace) -> int:
+def _cmd_planners(args: Values) -> int:
     rows = [
         {
             "name": name,

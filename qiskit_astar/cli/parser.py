@@ -1,23 +1,30 @@
-"""The argument parser of ``qiskit-astar``, built from the planner registry.
+"""The argument parser of ``qiskit-astar``, generated from the declared options
+(:mod:`.options`), and the checks that follow parsing.
 
-Every numeric option has a checked range; a bad value ends the command with one line naming
-the option (exit 2), not a usage block.
+argparse only splits the command line: every value is then checked by its option's
+declaration (:meth:`~qiskit_astar.params.Param.parse`), and every option given where it does
+not apply (for the planners, backend, schedule, graph and source chosen) is refused with one
+message naming its flag. A bad value ends the command with one line (exit 2), not a usage block.
 """
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
+import re
 import sys
-from collections.abc import Callable
-from typing import NoReturn
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any, NoReturn
 
 from .._version import __version__
-from ..backends import BACKEND_NAMES
-from ..planner import PLANNERS, Option
-from ..scenarios import SCENARIOS
-from ..search import DEFAULT_BATCH_ROWS
+from ..backends.names import parse_backend
+from ..exceptions import InvalidValue
+from ..params import Context, Param, ParamError, refuse_inapplicable
+from ..planner import Planner, admissible_planner, get_planner
+from .options import Command, Option, commands, planner_options, source_of
 
-__all__ = ["EXIT_ERROR", "build_parser"]
+__all__ = ["EXIT_ERROR", "Values", "build_parser", "check_arguments", "flag_names"]
 
 EXIT_ERROR = 2
 
@@ -30,256 +37,263 @@ class _Parser(argparse.ArgumentParser):
         raise SystemExit(EXIT_ERROR)
 
 
-def _pair(text: str) -> tuple[float, float]:
-    try:
-        x, y = (float(v) for v in text.split(","))
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected X,Y (two numbers), got {text!r}") from None
-    return (x, y)
+def _help(param: Param, default: Any = None) -> str:
+    text = param.help or param.name
+    shown = param.default if default is None else default
+    if param.kind == "choice" and param.choices:
+        text += f" ({', '.join(param.choices)})"
+    if param.kind in ("int", "real") and (param.low is not None or param.high is not None):
+        text += f"; {param.rule().removeprefix('a number ').removeprefix('an integer ')}"
+    if shown not in (None, False, ()) and "default" not in text:
+        text += f" (default {getattr(shown, 'value', shown)})"
+    return text.replace("%", "%%")
 
 
-def _int(low: int, high: int | None = None) -> Callable[[str], int]:
-    def parse(text: str) -> int:
-        try:
-            value = int(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
-        if value < low or (high is not None and value > high):
-            rule = f"in [{low}, {high}]" if high is not None else f">= {low}"
-            raise argparse.ArgumentTypeError(f"must be {rule}, got {value}")
-        return value
-
-    parse.__name__ = "integer"
-    return parse
-
-
-def _real(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
-    if value != value or value in (float("inf"), float("-inf")):
-        raise argparse.ArgumentTypeError(f"expected a finite number, got {text!r}")
-    return value
-
-
-_TYPES: dict[type, Callable[[str], object]] = {int: _int(1), float: _real, str: str}
-
-
-def grid_kinds() -> dict[str, type]:
-    """The settings ``reproduce --grid`` sweeps, with their value types (the installed planners'
-    options, plugins included, and the backend's).
-    """
-    return {
-        **{opt.field: opt.kind for spec in PLANNERS.values() for opt in spec.options},
-        "shots": int,
-        "noise": float,
-        "mitigation": str,
-    }
-
-
-def _grid(text: str) -> tuple[str, tuple[object, ...]]:
-    """``KEY=V1,V2,...`` -> (key, typed values)."""
-    key, sep, values = text.partition("=")
-    key = key.strip().replace("-", "_")
-    if not sep or not values.strip():
-        raise argparse.ArgumentTypeError(f"expected KEY=V1,V2,..., got {text!r}")
-    kinds = grid_kinds()
-    if key not in kinds:
-        raise argparse.ArgumentTypeError(f"unknown setting {key!r}; choose one of {', '.join(sorted(kinds))}")
-    convert = _TYPES[kinds[key]]
-    return key, tuple(convert(v.strip()) for v in values.split(","))
-
-
-def _add_planner_options(parser: argparse.ArgumentParser) -> None:
-    """The quantum planners' settings, each flag once (shared flags such as --alpha merged)."""
-    group = parser.add_argument_group("quantum planner settings (default: the preset's)")
-    flags: dict[str, list[tuple[str, Option]]] = {}
-    for name, spec in PLANNERS.items():
-        for opt in spec.options:
-            flags.setdefault(opt.flag, []).append((name, opt))
-    for flag, users in flags.items():  # one flag per setting; its help names each planner's default
-        opt = users[0][1]
-        defaults = ", ".join(f"{name} {o.default}" for name, o in users)
-        help_text = f"{opt.help} (default: {defaults})"
-        group.add_argument(flag, dest=opt.field, type=_TYPES[opt.kind], default=None, help=help_text)
-    presets = sorted({name for spec in PLANNERS.values() for name in spec.presets})
-    group.add_argument(
-        "--preset",
-        choices=presets,
-        default="default",
-        help="hardware: small circuits for current devices (qiskit_astar.planner.PLANNERS presets)",
-    )
-
-
-def _add_schedule_options(parser: argparse.ArgumentParser) -> None:
-    group = parser.add_argument_group("schedule: when A* asks for heuristic values")
-    mode = group.add_mutually_exclusive_group()
-    mode.add_argument(
-        "--schedule",
-        choices=("lazy", "eager", "frontier"),
-        default=None,
-        help="lazy: one batch per expansion (Algorithm 1); eager: every reachable node in one batch; "
-        "frontier: missing values plus the next best open nodes' neighbours (default: eager for "
-        "classical planners, frontier for quantum ones)",
-    )
-    mode.add_argument(
-        "--eager", dest="schedule", action="store_const", const="eager", help="--schedule eager"
-    )
-    mode.add_argument("--lazy", dest="schedule", action="store_const", const="lazy", help="--schedule lazy")
-    group.add_argument(
-        "--batch-rows",
-        type=_int(1, 1_000_000),
-        default=None,
-        help=f"most nodes in one frontier batch (default 256 on simulators, {DEFAULT_BATCH_ROWS} on devices)",
-    )
-
-
-def _add_backend_options(
-    parser: argparse.ArgumentParser, *, default: str | None = "aer", shots: bool = True, ibm: bool = True
+def _add(
+    parser: argparse.ArgumentParser, option: Option, groups: dict[str, Any], exclusive: dict[str, Any]
 ) -> None:
-    group = parser.add_argument_group("backend")
-    group.add_argument("--backend", default=default, help=f"{BACKEND_NAMES} (default {default})")
-    if shots:
-        group.add_argument(
-            "--shots", type=_int(1, 1_000_000), help="shots per circuit on sampling backends (1024)"
+    target: Any = parser
+    if option.group:
+        target = groups.setdefault(option.group, parser.add_argument_group(option.group))
+    if option.exclusive:
+        target = exclusive.setdefault(option.exclusive, target.add_mutually_exclusive_group())
+    p = option.param
+    metavar = option.metavar or (
+        p.name.upper() if p.kind not in ("choice",) else "{" + ",".join(p.choices) + "}"
+    )
+    if option.positional:
+        target.add_argument(option.dest, metavar=option.metavar or p.name.upper(), help=_help(p))
+    elif option.const is not None:
+        target.add_argument(
+            *option.flags,
+            dest=option.dest,
+            action="store_const",
+            const=option.const,
+            default=None,
+            help=f"{p.flag} {option.const}",
         )
-    group.add_argument(
-        "--optimization-level", type=_int(0, 3), help="transpiler level for devices (default 2)"
-    )
-    if ibm:
-        group.add_argument("--resilience-level", type=_int(0, 2), help="ibm: Estimator resilience level 0-2")
-        group.add_argument("--twirling", action="store_true", help="ibm: gate and measurement twirling")
-        group.add_argument("--dd", metavar="SEQUENCE", help="ibm: dynamical decoupling (XX, XpXm, XY4)")
-        group.add_argument("--session", action="store_true", help="ibm: one Session instead of a Batch")
-        group.add_argument("--yes", action="store_true", help="ibm: submit without asking")
-    group.add_argument(
-        "--noise-scale",
-        type=_real,
-        help="fake:NAME: every error rate of the device's noise model times this, 0-10 (default 1)",
-    )
-    group.add_argument(
-        "--mitigation",
-        choices=["none", "readout", "zne", "both"],
-        help="devices: readout (M3), zne (two-qubit gate folding at 1, 3, 5 and Richardson "
-        "extrapolation) or both, on the sampled estimates; their circuits and shots are reported",
-    )
-    group.add_argument("--cache-dir", help="cache folder (default $QISKIT_ASTAR_CACHE_DIR or the user cache)")
+    elif p.kind == "flag" and not option.planner:
+        target.add_argument(
+            *option.flags, dest=option.dest, action="store_const", const="true", default=None, help=_help(p)
+        )
+    elif p.kind == "flag":
+        target.add_argument(
+            *option.flags,
+            dest=option.dest,
+            action=argparse.BooleanOptionalAction,
+            default=None,
+            help=_help(p),
+        )
+    else:
+        target.add_argument(
+            *option.flags,
+            dest=option.dest,
+            default=None,
+            metavar=metavar,
+            action="append" if option.repeat else "store",
+            help=_help(p),
+        )
 
 
 def build_parser() -> argparse.ArgumentParser:
-    """The ``qiskit-astar`` parser with its subcommands."""
+    """The ``qiskit-astar`` parser with its subcommands, generated from :func:`.options.commands`."""
     p = _Parser(prog="qiskit-astar", description="Quantum-heuristic A* path planning (QAOA-A*, CQRW-A*).")
     p.add_argument("--version", action="version", version=f"qiskit-astar {__version__}")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
-
-    pl = sub.add_parser("plan", help="plan a path and report it next to the optima")
-    src = pl.add_mutually_exclusive_group()
-    src.add_argument(
-        "--scenario", choices=list(SCENARIOS), help="one of the paper's scenarios (default 30-35)"
-    )
-    src.add_argument("--env", metavar="FILE.geojson", help="a GeoJSON environment")
-    src.add_argument("--map", metavar="FILE.map", help="a Moving AI map")
-    pl.add_argument("--seed", type=_int(0), default=0, help="scenario seed (default 0)")
-    pl.add_argument("--start", type=_pair, metavar="X,Y")
-    pl.add_argument("--goal", type=_pair, metavar="X,Y")
-    pl.add_argument("--graph", default="knn", help="knn (default), grid8 or vertices")
-    pl.add_argument("--k", type=_int(1, 256), default=8, help="neighbours for knn (default 8)")
-    pl.add_argument("--resolution", type=_real, default=1.0, help="lattice spacing (default 1)")
-    pl.add_argument(
-        "--planner",
-        default="euclidean",
-        help=f"heuristic, or several separated by commas: {', '.join(PLANNERS)}",
-    )
-    pl.add_argument("--bound", type=_real, metavar="W", help="clip h to W * d(n, g), W >= 1")
-    _add_schedule_options(pl)
-    _add_planner_options(pl)
-    _add_backend_options(pl)
-    pl.add_argument("--run-dir", metavar="DIR", help="write each finished job's results here")
-    pl.add_argument("--resume", action="store_true", help="continue the run in --run-dir")
-    pl.add_argument("--no-cache", action="store_true", help="do not read or write cached QAOA parameters")
-    pl.add_argument("--json", action="store_true", help="print JSON (a list for several planners)")
-    pl.add_argument("--plot", metavar="FILE.png", help="write a figure of the paths")
-    pl.add_argument("--show-graph", action="store_true", help="draw the graph's edges in --plot")
-    pl.add_argument("--save-env", metavar="FILE.geojson", help="write the environment as GeoJSON")
-
-    ci = sub.add_parser("circuits", help="resource counts of a planner's template (logical and ISA)")
-    quantum = [n for n, spec in PLANNERS.items() if spec.quantum]
-    ci.add_argument("--planner", default="qaoa", help=f"a quantum planner: {', '.join(quantum)}")
-    ci.add_argument(
-        "--scenario", choices=list(SCENARIOS), default="30-35", help="scenario whose graph sizes it"
-    )
-    _add_planner_options(ci)
-    _add_backend_options(ci, default=None, shots=False, ibm=False)
-    ci.add_argument(
-        "--all-fakes",
-        action="store_true",
-        help="report for a set of current fake devices (Heron and Eagle)",
-    )
-    ci.add_argument("--json", action="store_true")
-    ci.add_argument("--draw", metavar="FILE.png", help="draw the logical template (matplotlib)")
-
-    rp = sub.add_parser("reproduce", help="the paper's experiment: six scenarios x planners x seeds")
-    rp.add_argument("--seeds", type=_int(1, 10_000), default=1, help="seeds per scenario (default 1)")
-    rp.add_argument("--scenarios", default=",".join(SCENARIOS), help="comma-separated names")
-    rp.add_argument("--planners", default="influence,euclidean,qaoa,cqrw")
-    rp.add_argument(
-        "--preset",
-        choices=sorted({name for spec in PLANNERS.values() for name in spec.presets}),
-        default="default",
-        help="settings of the quantum planners (hardware: small ISA circuits)",
-    )
-    _add_schedule_options(rp)
-    _add_backend_options(rp)
-    rp.add_argument("--jobs", type=_int(1, 256), default=1, help="parallel processes (default 1)")
-    rp.add_argument("--out", metavar="DIR", help="write cells, CSV, JSON, Markdown and figures")
-    rp.add_argument("--resume", action="store_true", help="reuse the cells in --out that match this run")
-    rp.add_argument(
-        "--overwrite", action="store_true", help="replace an earlier run's cells, tables and figures in --out"
-    )
-    rp.add_argument("--json", action="store_true", help="print the summary rows as JSON")
-    st = rp.add_argument_group("studies: controls, a grid over settings, a Dask cluster")
-    st.add_argument(
-        "--controls",
-        action="store_true",
-        help="add each quantum planner's classical controls: "
-        + ", ".join(f"{c.name} ({n})" for n, spec in PLANNERS.items() for c in spec.controls),
-    )
-    st.add_argument(
-        "--grid",
-        action="append",
-        type=_grid,
-        default=[],
-        metavar="KEY=V1,V2",
-        help="run every combination of these planner settings (alpha, p, qubits, steps, synthesis, "
-        "shots, noise (a fake device's noise scale), ...) as extra rows; repeatable",
-    )
-    st.add_argument(
-        "--dask",
-        metavar="ADDRESS",
-        help="run the cells on a Dask cluster: a scheduler address, or local (a LocalCluster of "
-        "--jobs processes); needs the cluster extra",
-    )
-
-    bk = sub.add_parser("backends", help="list the backends usable here and why others are not")
-    bk.add_argument("--json", action="store_true")
-
-    pn = sub.add_parser("planners", help="list the planners installed here (built-in and plugins)")
-    pn.add_argument("--json", action="store_true")
-
-    sc = sub.add_parser("scen", help="check our optimal lengths against a Moving AI .scen file")
-    sc.add_argument("map", metavar="FILE.map")
-    sc.add_argument("scen", metavar="FILE.scen")
-    sc.add_argument("--graph", default="grid8", help="grid8 (default) or knn")
-    sc.add_argument("--limit", type=_int(1), help="check N problems spread over the file")
-    sc.add_argument("--planner", help="plan each problem with this planner (default: octile A*, admissible)")
-    _add_schedule_options(sc)
-    _add_backend_options(sc, default="exact", ibm=False)
-    sc.add_argument("--jobs", type=_int(1, 256), default=1, help="parallel processes (default 1)")
-    sc.add_argument(
-        "--out", metavar="FILE.jsonl", help="append each problem's row to this file as it completes"
-    )
-    sc.add_argument("--resume", action="store_true", help="reuse the rows in --out that match this run")
-    sc.add_argument("--overwrite", action="store_true", help="replace an earlier run's rows in --out")
-    sc.add_argument("--json", action="store_true")
+    settings = planner_options()
+    for command in commands().values():
+        cp = sub.add_parser(command.name, help=command.help)
+        groups: dict[str, Any] = {}
+        exclusive: dict[str, Any] = {}
+        for option in command.options:
+            _add(cp, option, groups, exclusive)
+        if command.planner_settings:
+            group = groups.setdefault(
+                "planner", cp.add_argument_group("quantum planner settings (default: the preset's)")
+            )
+            for users in settings.values():
+                defaults = ", ".join(
+                    f"{o.planner} {getattr(o.param.default, 'value', o.param.default)}" for o in users
+                )
+                first = users[0]
+                text = _help(first.param, default=None).split(" (default")[0] + f" (default: {defaults})"
+                helped = dataclasses.replace(
+                    first, param=dataclasses.replace(first.param, help=text, default=None)
+                )
+                _add(cp, helped, {"planner": group}, {})
     return p
+
+
+@dataclass
+class Values:
+    """The parsed command line: each option's value (checked, or its default), what was given,
+    and the chosen planners with their configs.
+    """
+
+    command: str
+    values: dict[str, Any]
+    given: frozenset[str]
+    planners: list[Planner] = field(default_factory=list)
+    configs: dict[str, Any] = field(default_factory=dict)
+    raw_settings: dict[str, Any] = field(default_factory=dict)
+    """The planner settings given, as written (by their option's dest)."""
+
+    def __getattr__(self, name: str) -> Any:
+        try:
+            return self.__dict__["values"][name]
+        except KeyError:
+            raise AttributeError(name) from None
+
+
+def flag_names(command: str) -> dict[str, str]:
+    """Parameter names -> the flag that sets them in ``command`` (library errors name
+    parameters, the command line names flags).
+    """
+    out: dict[str, str] = {}
+    for option in commands()[command].options:
+        if option.const is None:
+            out.setdefault(option.param.name, option.flag)
+            out.setdefault(option.dest, option.flag)
+    for flag, users in planner_options().items():
+        for o in users:
+            out.setdefault(o.param.name, flag)
+    return out
+
+
+def _planners(command: Command, values: Mapping[str, Any]) -> list[Planner]:
+    if command.name == "reproduce":
+        return [get_planner(n) for n in values["planners"]]
+    if command.name == "scen":
+        return [get_planner(values["planner"] or admissible_planner(values["graph"]))]
+    if command.name == "plan":
+        names = [n.strip() for n in str(values["planner"]).split(",")]
+        if not all(names) or len(set(names)) != len(names):
+            raise InvalidValue(
+                f"--planner must name distinct planners separated by commas, got {values['planner']!r}."
+            )
+        return [get_planner(n) for n in names]
+    if command.name == "circuits":
+        return [get_planner(values["planner"])]
+    return []
+
+
+def _context(
+    command: Command, values: Mapping[str, Any], given: set[str], planners: list[Planner]
+) -> Context:
+    name = values.get("backend") or command.backend_default
+    if command.name == "circuits" and values.get("all_fakes"):
+        name = "fake:FakeFez"
+    backend = None if name is None else parse_backend(name, "--backend")
+    schedule = values.get("schedule")
+    schedules: frozenset[str] | None
+    if schedule is not None:
+        schedules, text = frozenset({schedule.value}), f"{schedule.value} (--schedule)"
+    else:
+        schedules = frozenset(p.default_schedule for p in planners) or None
+        text = ", ".join(f"{p.default_schedule} ({p.name}'s default)" for p in planners)
+    graph = values.get("graph")
+    return Context(
+        planners={p.name: p.properties for p in planners} if planners else None,
+        backend=None if backend is None else backend.kind,
+        backend_text=f"backend {name!r}",
+        schedules=schedules,
+        schedule_text=text,
+        graph=getattr(graph, "value", graph)
+        if graph is not None
+        else ("knn" if command.name in ("plan", "reproduce", "circuits") else None),
+        source=source_of(values) if command.name == "plan" else None,
+        given=frozenset(given),
+    )
+
+
+def check_arguments(args: argparse.Namespace) -> Values:
+    """The parsed ``args`` checked: each value by its declaration, each option where it
+    applies, each planner setting for the planners that declare it.
+
+    Raises:
+        InvalidType, InvalidValue: naming the flag.
+
+    """
+    command = commands()[args.command]
+    values: dict[str, Any] = {}
+    given: set[str] = set()
+    for option in command.options:
+        raw = getattr(args, option.dest, None)
+        p = option.param
+        if option.dest in values and raw is None:
+            continue
+        if raw is None:
+            values[option.dest] = p.default
+            continue
+        given.add(p.name)
+        if option.repeat:
+            values[option.dest] = [str(r) for r in raw]
+        elif p.kind == "flag":
+            values[option.dest] = True
+        else:
+            values[option.dest] = p.parse(str(raw), label=option.flag)
+    planners = _planners(command, values)
+    labels = {o.param.name: o.flag for o in command.options if o.const is None}
+    refuse_inapplicable(
+        [o.param for o in command.options if o.const is None],
+        _context(command, values, given, planners),
+        label=lambda p: labels.get(p.name, p.flag),
+    )
+    out = Values(command=command.name, values=values, given=frozenset(given), planners=planners)
+    if command.planner_settings:
+        out.configs = _configs(args, values, planners)
+        out.raw_settings = {
+            users[0].dest: getattr(args, users[0].dest, None)
+            for users in planner_options().values()
+            if getattr(args, users[0].dest, None) is not None
+        }
+    return out
+
+
+def _configs(args: argparse.Namespace, values: Mapping[str, Any], planners: list[Planner]) -> dict[str, Any]:
+    """Each chosen quantum planner's config: its preset with the settings given for it."""
+    settings: dict[str, dict[str, Any]] = {p.name: {} for p in planners}
+    chosen = {p.name for p in planners}
+    for flag, users in planner_options().items():
+        raw = getattr(args, users[0].dest, None)
+        if raw is None:
+            continue
+        mine = [o for o in users if o.planner in chosen]
+        if not mine:
+            having = ", ".join(sorted({o.planner for o in users}))
+            raise InvalidValue(f"{flag} applies to {having}, not to {', '.join(sorted(chosen)) or 'none'}.")
+        for o in mine:
+            value = (
+                o.param.check(raw, label=flag)
+                if isinstance(raw, bool)
+                else o.param.parse(str(raw), label=flag)
+            )
+            settings[o.planner][o.param.name] = value
+    preset = values.get("preset") or "default"
+    return {p.name: p.make_config(preset, **settings[p.name]) if p.quantum else None for p in planners}
+
+
+def named(exc: BaseException, command: str) -> str:
+    """The message of ``exc`` with the parameters it names written as the flags that set them:
+    a declared check's own parameter exactly, other names (``BackendConfig.shots``,
+    ``batch_rows``, ``out=``) by pattern.
+    """
+    flags = flag_names(command)
+    if isinstance(exc, ParamError) and getattr(exc, "label", None) in (exc.param.label, exc.param.name):
+        return exc.named(flags.get(exc.param.name, exc.param.label))
+    if isinstance(exc, ParamError):
+        return _in_flags(str(exc), flags) if not str(getattr(exc, "label", "")).startswith("--") else str(exc)
+    return _in_flags(str(exc), flags)
+
+
+def _in_flags(message: str, flags: dict[str, str]) -> str:
+    """``message`` with the parameters the command line sets written as their flags: names
+    with an underscore (``batch_rows``, ``BackendConfig.optimization_level``), ``name=``, and
+    ``function() name``.
+    """
+    message = re.sub(
+        r"(?<![.\w])([a-z_]+)=(True|)(?=[\s,.;:)]|$)", lambda m: flags.get(m.group(1), m.group(0)), message
+    )
+    message = re.sub(r"\b[A-Z]\w*\.([a-z_]+)\b", lambda m: flags.get(m.group(1), m.group(0)), message)
+    message = re.sub(r"\b[a-z_]+\(\) ([a-z_]+)\b", lambda m: flags.get(m.group(1), m.group(0)), message)
+    return re.sub(r"(?<![.\w-])[a-z]+(?:_[a-z]+)+\b", lambda m: flags.get(m.group(0), m.group(0)), message)

@@ -25,14 +25,15 @@ from typing import Any
 import numpy as np
 
 from .._io import atomic_write_text
-from .._validate import check_flag, check_int
 from .._version import __version__
 from ..backends import BackendConfig, backend_record
-from ..exceptions import EnvironmentError_, GraphError, NoPathError
+from ..exceptions import EnvironmentError_, GraphError, InvalidValue, NoPathError
 from ..graph import Graph, GraphConfig, GraphKind, build_graph
 from ..io.movingai import ScenarioProblem, load_movingai_map, load_movingai_scen
+from ..params import Context, Param, Scope, given_arguments, refuse_inapplicable, register_owner
 from ..planner import admissible_planner, get_planner, plan
 from ..result import References
+from ..search import Schedule
 from ._pool import stop_workers, worker_pool
 
 __all__ = ["ScenReport", "ScenRow", "check_scen"]
@@ -80,14 +81,14 @@ class ScenRow:
         """
         names = {f.name for f in fields(cls)}
         if not isinstance(data, dict) or set(data) != names:
-            raise ValueError("not a row of this format")
+            raise InvalidValue("not a row of this format")
         ints = ("line", "bucket", "expansions", "heuristic_evaluations", "jobs")
         if any(isinstance(data[k], bool) or not isinstance(data[k], int) or data[k] < 0 for k in ints):
-            raise ValueError("a count is not a non-negative integer")
+            raise InvalidValue("a count is not a non-negative integer")
         if not all(_number(data[k]) for k in ("published", "seconds")) or not (
             data["length"] is None or _number(data["length"])
         ):
-            raise ValueError("a length or time is not a finite number")
+            raise InvalidValue("a length or time is not a finite number")
         row = cls(**{**data, "start": _point(data["start"]), "goal": _point(data["goal"])})
         if (row.line, row.bucket, row.start, row.goal, row.published) != (
             problem.line,
@@ -96,7 +97,7 @@ class ScenRow:
             problem.goal,
             problem.optimal_length,
         ):
-            raise ValueError("its problem differs from the .scen file's")
+            raise InvalidValue("its problem differs from the .scen file's")
         return row
 
 
@@ -106,7 +107,7 @@ def _number(x: Any) -> bool:
 
 def _point(p: Any) -> tuple[float, float]:
     if not (isinstance(p, list) and len(p) == 2 and all(_number(c) for c in p)):
-        raise ValueError("a start or goal is not a point")
+        raise InvalidValue("a start or goal is not a point")
     return (float(p[0]), float(p[1]))
 
 
@@ -157,7 +158,7 @@ class _Task:
     map_path: str
     kind: str
     planner: str
-    backend: str | BackendConfig
+    backend: str | BackendConfig | None
     schedule: str | None
     cache_dir: str | None
 
@@ -184,7 +185,7 @@ def _solve(task: _Task, problems: list[ScenarioProblem], scen_path: str) -> list
         try:
             g = base.with_endpoints(prob.start, prob.goal)
         except (GraphError, EnvironmentError_) as exc:
-            raise ValueError(f"{scen_path}:{prob.line}: {exc}") from None
+            raise InvalidValue(f"{scen_path}:{prob.line}: {exc}") from None
         published = References(optimal_length=prob.optimal_length, exact_length=None, seconds=0.0)
         t = time.perf_counter()
         numbers: tuple[float | None, int, int, int]
@@ -218,6 +219,71 @@ def _solve(task: _Task, problems: list[ScenarioProblem], scen_path: str) -> list
     return rows
 
 
+_QUANTUM = Scope(planner="quantum")
+
+SCEN_PARAMS = register_owner(
+    "check_scen()",
+    (
+        Param(
+            name="graph",
+            kind="choice",
+            choices=("grid8", "knn"),
+            default="grid8",
+            help="the graph the problems are solved on",
+        ),
+        Param(
+            name="limit",
+            kind="int",
+            low=1,
+            high=10_000_000,
+            optional=True,
+            help="check N problems spread over the file",
+        ),
+        Param(
+            name="tolerance",
+            kind="real",
+            low=0,
+            high=1e6,
+            default=1e-3,
+            help="largest difference from the published length that counts as a match",
+        ),
+        Param(
+            name="planner",
+            kind="text",
+            optional=True,
+            help="plan each problem with this planner (default: octile A*, admissible)",
+        ),
+        Param(
+            name="backend",
+            kind="object",
+            optional=True,
+            applies=_QUANTUM,
+            help="where a quantum planner's circuits run (default exact)",
+        ),
+        Param(name="schedule", kind="choice", enum=Schedule, optional=True, help="the search's schedule"),
+        Param(name="cache_dir", kind="path", optional=True, applies=_QUANTUM, help="cache folder"),
+        Param(name="jobs", kind="int", low=1, high=256, default=1, help="parallel processes"),
+        Param(name="out", kind="path", optional=True, help="append each problem's row to this file"),
+        Param(
+            name="resume",
+            kind="flag",
+            default=False,
+            applies=Scope(needs=("out",), excludes=("overwrite",)),
+            help="reuse the rows in out that match this run",
+        ),
+        Param(
+            name="overwrite",
+            kind="flag",
+            default=False,
+            applies=Scope(needs=("out",)),
+            help="replace an earlier run's rows in out",
+        ),
+        Param(name="progress", kind="flag", default=False, help="a progress bar on stderr"),
+    ),
+)
+"""The declared parameters of :func:`check_scen` (besides its two files)."""
+
+
 def check_scen(
     map_path: str | Path,
     scen_path: str | Path,
@@ -226,7 +292,7 @@ def check_scen(
     limit: int | None = None,
     tolerance: float = 1e-3,
     planner: str | None = None,
-    backend: str | BackendConfig = "exact",
+    backend: str | BackendConfig | None = None,
     schedule: str | None = None,
     cache_dir: str | None = None,
     jobs: int = 1,
@@ -257,26 +323,35 @@ def check_scen(
     graph finds no path for is reported in ``unsolved`` (a mismatch), and the run goes on.
     """
     t0 = time.perf_counter()
-    kind = GraphKind.parse(graph, "graph")
-    if kind is GraphKind.VERTICES:
-        raise ValueError("check_scen() compares grid paths; use graph='grid8' or 'knn'.")
-    jobs = check_int(jobs, "jobs", low=1, high=256)
-    for flag, name in ((resume, "resume"), (overwrite, "overwrite"), (progress, "progress")):
-        check_flag(flag, name)
-    if resume and overwrite:
-        raise ValueError("resume=True and overwrite=True contradict each other: choose one.")
-    if (resume or overwrite) and out is None:
-        raise ValueError("resume and overwrite need out=, the file of an earlier run's rows.")
+    arguments = {
+        "graph": graph,
+        "limit": limit,
+        "tolerance": tolerance,
+        "planner": planner,
+        "backend": backend,
+        "schedule": schedule,
+        "cache_dir": cache_dir,
+        "jobs": jobs,
+        "out": out,
+        "resume": resume,
+        "overwrite": overwrite,
+        "progress": progress,
+    }
+    given = given_arguments(SCEN_PARAMS, arguments)
+    kind = GraphKind.parse(given.get("graph", "grid8"), "graph")
+    name = given.get("planner") or admissible_planner(kind)
+    spec = get_planner(name)
+    refuse_inapplicable(SCEN_PARAMS, Context(planners={spec.name: spec.properties}, given=frozenset(given)))
+    jobs = given.get("jobs", 1)
+    tolerance = given.get("tolerance", 1e-3)
+    backend = (backend if backend is not None else "exact") if spec.quantum else None
     problems = every = load_movingai_scen(scen_path)
     if not problems:
-        raise ValueError(f"{scen_path} holds no problems.")
+        raise InvalidValue(f"{scen_path} holds no problems.")
     if limit is not None:
-        limit = check_int(limit, "limit", low=1)
         if limit < len(problems):
             pick = np.unique(np.linspace(0, len(problems) - 1, limit).round().astype(int))
             problems = [problems[i] for i in pick]
-    name = planner if planner is not None else admissible_planner(kind)
-    spec = get_planner(name)
     task = _Task(str(map_path), kind.value, name, backend, schedule, cache_dir)
     # built here: a bad map fails with its own message before any worker, and forked workers
     # inherit the graph instead of building their own
@@ -287,7 +362,7 @@ def check_scen(
         "graph": kind.value,
         "planner": name,
         "config": spec.make_config("default").to_dict() if spec.quantum else None,
-        "backend": _backend_record(backend) if spec.quantum else None,
+        "backend": _backend_record(backend) if backend is not None else None,
         "schedule": schedule,
         "version": __version__,
     }
@@ -369,7 +444,7 @@ def _summary(
     )
 
 
-def _backend_record(backend: str | BackendConfig) -> dict[str, Any]:
+def _backend_record(backend: str | BackendConfig) -> dict[str, Any]:  # noqa: D103
     return backend_record(backend if isinstance(backend, BackendConfig) else BackendConfig(name=backend))
 
 
@@ -395,7 +470,7 @@ class _RowFile:
         self.path = path
         self.stored: dict[int, ScenRow] = {}
         if path.exists() and not (resume or overwrite):
-            raise ValueError(
+            raise InvalidValue(
                 f"{path} holds an earlier run's rows; pass resume=True to continue it, overwrite=True "
                 "to replace it, or choose another file."
             )
@@ -417,10 +492,12 @@ class _RowFile:
         try:
             header = json.loads(lines[0])["produced_by"]
         except (ValueError, KeyError, TypeError):
-            raise ValueError(f"{self.path} is not a scen rows file (its first line is no header).") from None
+            raise InvalidValue(
+                f"{self.path} is not a scen rows file (its first line is no header)."
+            ) from None
         if header != produced_by:
             differ = sorted(k for k in set(header) | set(produced_by) if header.get(k) != produced_by.get(k))
-            raise ValueError(
+            raise InvalidValue(
                 f"{self.path} holds rows of another run (its {', '.join(differ)} differ from this run's); "
                 "pass overwrite=True to replace them, or choose another file."
             )
@@ -434,7 +511,7 @@ class _RowFile:
                 data = json.loads(text)
                 line = data.get("line") if isinstance(data, dict) else None
                 if not isinstance(line, int) or line not in by_line:
-                    raise ValueError("no problem of the .scen file has its line")
+                    raise InvalidValue("no problem of the .scen file has its line")
                 stored[line] = ScenRow.from_dict(data, by_line[line])
             except ValueError:
                 bad += 1

@@ -16,7 +16,7 @@ import json
 import math
 import sys
 import time
-from collections.abc import Callable, Iterator, Mapping, Sequence
+from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from concurrent.futures import as_completed
 from dataclasses import MISSING, asdict, dataclass, field, fields
 from pathlib import Path
@@ -25,12 +25,24 @@ from typing import Any
 import numpy as np
 
 from .._io import atomic_write_text
-from .._validate import check_flag, check_int
 from .._version import __version__
 from ..backends import BackendConfig, Runner, backend_record, get_backend, is_backend_object
+from ..backends.names import kind_of
+from ..exceptions import InputError, InvalidType, InvalidValue, MissingDependency
 from ..graph import build_graph
 from ..heuristics import EuclideanHeuristic
 from ..io.geojson import environment_to_geojson
+from ..params import (
+    Context,
+    Param,
+    Scope,
+    check_fields,
+    declared,
+    given_arguments,
+    refuse_inapplicable,
+    register_owner,
+    setting,
+)
 from ..planner import PAPER_PLANNERS, PLANNERS, Control, QuantumPlanner, find_control, get_planner, plan
 from ..result import references
 from ..scenarios import SCENARIOS, generate_scenario
@@ -85,78 +97,199 @@ def _suffix(swept: Mapping[str, Any]) -> str:
     return "[" + ",".join(f"{k}={v}" for k, v in swept.items()) + "]" if swept else ""
 
 
+def _constant(text: str) -> Callable[[Param], str]:
+    """A label function that names every parameter ``text``."""
+    return lambda _: text
+
+
+_QUANTUM = Scope(planner="quantum")
+
+
 @dataclass(frozen=True, kw_only=True)
 class ReproductionSettings:
-    """What a reproduction runs."""
+    """What a reproduction runs. Every field is declared (:mod:`qiskit_astar.params`): checked
+    when the settings are made, and refused where it does not apply (a backend, a preset, a
+    grid key or controls for classical planners only, ``batch_rows`` off the frontier schedule).
+    """
 
-    scenarios: tuple[str, ...]
+    scenarios: tuple[str, ...] = setting(
+        kind="seq",
+        item=Param(name="scenario", kind="choice", choices=tuple(SCENARIOS)),
+        distinct=True,
+        help="scenario names",
+    )
     """Scenario names."""
-    seeds: tuple[int, ...]
+    seeds: tuple[int, ...] = setting(
+        kind="seq",
+        item=Param(name="seed", kind="int", low=0, high=2**32 - 1),
+        distinct=True,
+        help="scenario seeds",
+    )
     """Scenario seeds."""
-    planners: tuple[str, ...] = PAPER_PLANNERS
+    planners: tuple[str, ...] = setting(
+        PAPER_PLANNERS,
+        kind="seq",
+        item=Param(name="planner", kind="text"),
+        distinct=True,
+        help="planner names",
+    )
     """Planner names."""
-    backend: BackendConfig = field(default_factory=BackendConfig)
-    """Runner of the quantum planners (a name is turned into a BackendConfig)."""
-    cache_dir: str | None = None
+    backend: Any = setting(
+        None,
+        kind="object",
+        optional=True,
+        applies=_QUANTUM,
+        help="runner of the quantum planners: a name, a BackendConfig or a Qiskit object (default aer)",
+    )
+    """Runner of the quantum planners (a name is turned into a BackendConfig; None: ``aer``)."""
+    cache_dir: str | None = setting(
+        None,
+        kind="path",
+        optional=True,
+        applies=_QUANTUM,
+        help="cache folder (transpiled templates, QAOA parameters)",
+    )
     """Cache folder (transpiled templates, QAOA parameters)."""
-    preset: str = "default"
+    preset: str = setting("default", kind="text", applies=_QUANTUM, help="settings of the quantum planners")
     """Settings of the quantum planners (``hardware``: small ISA circuits)."""
-    schedule: str | None = None
+    schedule: str | None = setting(
+        None,
+        kind="choice",
+        enum=Schedule,
+        optional=True,
+        help="the search's schedule (default: each planner's)",
+    )
     """The search's schedule (None: each planner's default)."""
-    batch_rows: int | None = None
+    batch_rows: int | None = setting(
+        None,
+        kind="int",
+        low=1,
+        high=1_000_000,
+        optional=True,
+        applies=Scope(schedules={"frontier"}),
+        help="rows of a frontier batch (default: the backend's frontier_rows)",
+    )
     """Rows of a frontier batch (None: the backend's ``frontier_rows``)."""
-    controls: bool = False
+    controls: bool = setting(False, applies=_QUANTUM, help="add each quantum planner's classical controls")
     """Add each quantum planner's classical controls (its ``Planner.controls``) to every cell."""
-    grid: Sequence[tuple[str, Sequence[Any]]] = ()
+    grid: Sequence[tuple[str, Sequence[Any]]] = setting(
+        (), kind="object", applies=_QUANTUM, help="(setting, values) pairs swept as extra rows"
+    )
     """``(setting, values)`` pairs: every combination runs as extra rows of the planners it
-    applies to (planner settings such as ``alpha``, ``p``, ``qubits``, or ``shots``)."""
+    applies to: a config field of theirs (``alpha``, ``p``, ``qubits``; ``coin.alpha`` for one
+    planner's only), or a backend setting (``shots``, ``noise``, ``mitigation``)."""
 
     def __post_init__(self) -> None:
-        if isinstance(self.backend, str):
+        if self.backend is None:
+            object.__setattr__(self, "backend", BackendConfig())
+        elif isinstance(self.backend, str):
             object.__setattr__(self, "backend", BackendConfig(name=self.backend, cache_dir=self.cache_dir))
         if not isinstance(self.backend, BackendConfig) and not is_backend_object(self.backend):
-            raise TypeError(
+            raise InvalidType(
                 "ReproductionSettings.backend must be a name, a BackendConfig, a BackendV2, a "
                 f"BaseSamplerV2 or a BaseEstimatorV2, got {type(self.backend).__name__}."
             )
-        object.__setattr__(self, "scenarios", tuple(self.scenarios))
-        object.__setattr__(self, "seeds", tuple(check_int(s, "seed", low=0) for s in self.seeds))
-        object.__setattr__(self, "planners", tuple(self.planners))
-        for what in ("scenarios", "seeds", "planners"):
-            values = getattr(self, what)
-            if not values:
-                raise ValueError(f"ReproductionSettings.{what} is empty: nothing to run.")
-            if len(set(values)) != len(values):
-                raise ValueError(f"ReproductionSettings.{what} names one twice: {values!r}.")
-        for name in self.scenarios:
-            if name not in SCENARIOS:
-                raise ValueError(f"unknown scenario {name!r}; choose one of {', '.join(SCENARIOS)}.")
-        for name in self.planners:
-            get_planner(name).make_config(self.preset) if get_planner(name).quantum else None
-        if self.schedule is not None:
-            Schedule.parse(self.schedule, "ReproductionSettings.schedule")
-        grid = tuple((str(k), tuple(v)) for k, v in dict(self.grid).items())
-        if len(grid) != len(self.grid):
-            raise ValueError("ReproductionSettings.grid names a setting twice.")
-        for key, values in grid:
-            if not values or len(set(map(repr, values))) != len(values):
-                raise ValueError(
-                    f"ReproductionSettings.grid {key} needs distinct values, got {list(values)!r}."
-                )
-        object.__setattr__(self, "grid", grid)
-        check_flag(self.controls, "ReproductionSettings.controls")
+        params = {p.name: p for p in declared(ReproductionSettings)}
+        planners = params["planners"].check(self.planners)
+        specs = [get_planner(n) for n in planners]
+        mode = None if self.schedule is None else params["schedule"].check(self.schedule)
+        kind = self.backend.parsed.kind if isinstance(self.backend, BackendConfig) else kind_of(self.backend)
+        given = {"backend"} if self.backend != BackendConfig() else set()
+        context = Context(
+            planners={p.name: p.properties for p in specs},
+            schedules=frozenset({mode.value} if mode is not None else {p.default_schedule for p in specs}),
+            schedule_text=mode.value if mode is not None else "each planner's default",
+            backend=kind,
+            backend_text=(
+                f"backend {self.backend.name!r}"
+                if isinstance(self.backend, BackendConfig)
+                else f"a {type(self.backend).__name__}"
+            ),
+            given=frozenset(given | ({"grid"} if self.grid else set())),
+        )
+        check_fields(self, context)
+        object.__setattr__(self, "grid", self._checked_grid(specs, context))
+        for spec in specs:
+            if spec.quantum:
+                spec.make_config(self.preset)
         variants = self._expand()  # every combination's config is checked here, before any run
         object.__setattr__(self, "_variants", variants)
         if self.controls and not any(v.control for v in variants):
-            raise ValueError(
+            raise InvalidValue(
                 f"controls=True needs a quantum planner with controls "
                 f"({', '.join(n for n, p in PLANNERS.items() if p.controls)}) among "
                 f"the planners, got {', '.join(self.planners)}."
             )
 
-    def _keys(self, name: str) -> set[str]:
-        """The ``grid`` settings that apply to planner ``name``."""
-        spec = get_planner(name)
+    def _checked_grid(self, specs: list[Any], context: Context) -> tuple[tuple[str, tuple[Any, ...]], ...]:
+        """The grid, each key known and applicable, each value checked by its declaration
+        (so ``-0.0`` is ``0.0``, and two values that are one are refused).
+        """
+        grid = list(self.grid.items()) if isinstance(self.grid, Mapping) else self.grid
+        if isinstance(grid, str | bytes) or not isinstance(grid, Sequence | tuple):
+            raise InvalidType(f"ReproductionSettings.grid must be (setting, values) pairs, got {grid!r}.")
+        out: list[tuple[str, tuple[Any, ...]]] = []
+        for pair in grid:
+            if isinstance(pair, str) or not isinstance(pair, Sequence) or len(pair) != 2:
+                raise InvalidType(
+                    f"ReproductionSettings.grid must hold (setting, values) pairs, got {pair!r}."
+                )
+            key, values = pair
+            if not isinstance(key, str):
+                raise InvalidType(f"ReproductionSettings.grid keys must be str, got {key!r}.")
+            if key in (k for k, _ in out):
+                raise InvalidValue(f"ReproductionSettings.grid names {key} twice; give all its values once.")
+            if isinstance(values, str | bytes) or not isinstance(values, Iterable):
+                raise InvalidType(
+                    f"ReproductionSettings.grid {key} needs a sequence of values, got "
+                    f"{type(values).__name__} {values!r} (a string is not read one character at a time)."
+                )
+            values = tuple(values)
+            params = self._grid_params(key, specs)
+            label = f"ReproductionSettings.grid {key}"
+            if not params:
+                known = sorted({k for spec in specs for k in self._keys(spec)})
+                raise InvalidValue(
+                    f"{label} is no setting of {', '.join(p.name for p in specs)}"
+                    + (f"; theirs are {', '.join(known)}." if known else " (no quantum planner).")
+                )
+            checked: tuple[Any, ...] = ()
+            for param in params:
+                checked = tuple(param.check(v, label=label) for v in values)
+                if key in GRID_BACKEND_KEYS:  # where a backend setting applies: the backend's kind
+                    refuse_inapplicable(
+                        [param],
+                        dataclasses.replace(context, given=frozenset({param.name})),
+                        label=_constant(label),
+                    )
+                    field_name = GRID_BACKEND_KEYS[key]
+                    current = getattr(self.backend, field_name, None)
+                    if isinstance(self.backend, BackendConfig) and current != param.default:
+                        raise InvalidValue(
+                            f"{label} and the backend's {field_name} ({current!r}) both set it; give one."
+                        )
+            plain = [getattr(v, "value", v) for v in checked]
+            if not checked or len(set(map(repr, plain))) != len(plain):
+                raise InvalidValue(f"{label} needs distinct values, got {list(values)!r}.")
+            out.append((key, tuple(plain)))
+        return tuple(out)
+
+    def _grid_params(self, key: str, specs: list[Any]) -> list[Param]:
+        """The declarations a grid key sets: a backend setting's, or the field of every chosen
+        quantum planner that has it (``PLANNER.FIELD``: that planner's only).
+        """
+        if key in GRID_BACKEND_KEYS:
+            name = GRID_BACKEND_KEYS[key]
+            return [p for p in declared(BackendConfig) if p.name == name]
+        owner, dot, name = key.rpartition(".")
+        found = []
+        for spec in specs:
+            if isinstance(spec, QuantumPlanner) and (not dot or spec.name == owner):
+                found += [p for p in declared(spec.config) if p.name == name]
+        return found
+
+    def _keys(self, spec: Any) -> set[str]:
+        """The ``grid`` settings that apply to planner ``spec``."""
         if not isinstance(spec, QuantumPlanner):
             return set()
         return {f.name for f in fields(spec.config)} | set(GRID_BACKEND_KEYS)
@@ -171,22 +304,16 @@ class ReproductionSettings:
         """:meth:`variants`, made and checked once, at construction.
 
         Raises:
-            ValueError: a grid setting applies to none of the planners, or a value is invalid
-                for a planner it applies to.
+            InvalidValue: a value is invalid for a planner it applies to.
 
         """
-        for key, _ in self.grid:
-            if not any(key in self._keys(n) for n in self.planners):
-                known = {k for n in self.planners for k in self._keys(n)}
-                raise ValueError(
-                    f"ReproductionSettings.grid {key} is no setting of {', '.join(self.planners)}"
-                    + (f"; theirs are {', '.join(sorted(known))}." if known else " (no quantum planner).")
-                )
         out: list[Variant] = []
         for name in self.planners:
-            keys = [(k, vs) for k, vs in self.grid if k in self._keys(name)]
+            spec = get_planner(name)
+            keys = [(k, vs) for k, vs in self.grid if self._grid_params(k, [spec]) or k in GRID_BACKEND_KEYS]
+            keys = keys if spec.quantum else []
             for combo in itertools.product(*(vs for _, vs in keys)) if keys else [()]:
-                swept = dict(zip((k for k, _ in keys), combo, strict=True))
+                swept = {k.rpartition(".")[2]: v for (k, _), v in zip(keys, combo, strict=True)}
                 out.extend(self._rows(name, swept))
         return tuple(out)
 
@@ -202,8 +329,8 @@ class ReproductionSettings:
                     made = self.backend_for(**backend)
                     if isinstance(made, Runner):
                         made.close()
-            except (TypeError, ValueError) as exc:
-                raise ValueError(f"{name}{where}: {exc}") from None
+            except InputError as exc:
+                raise InvalidValue(f"{name}{where}: {exc}") from None
         label = name + _suffix(swept)
         yield Variant(label=label, planner=name, settings=settings, backend=backend, swept=swept)
         if self.controls:
@@ -375,9 +502,9 @@ _TYPES: dict[str, tuple[type, ...]] = {
 
 def _check(value: Any, kind: type | tuple[type, ...], where: str) -> Any:
     if not isinstance(value, kind) or isinstance(value, bool):
-        raise ValueError(f"{where} has the wrong type ({type(value).__name__}).")
+        raise InvalidValue(f"{where} has the wrong type ({type(value).__name__}).")
     if isinstance(value, float) and not math.isfinite(value):
-        raise ValueError(f"{where} is not finite.")
+        raise InvalidValue(f"{where} is not finite.")
     return value
 
 
@@ -389,7 +516,7 @@ def _parse(cls: type, data: Any, where: str) -> dict[str, Any]:
     missing = sorted(required - set(data))
     extra = sorted(set(data) - set(names))
     if missing or extra:
-        raise ValueError(f"{where} lacks {missing} or has unknown keys {extra}.")
+        raise InvalidValue(f"{where} lacks {missing} or has unknown keys {extra}.")
     out = {}
     for name, typ in names.items():
         if name not in data:
@@ -401,7 +528,7 @@ def _parse(cls: type, data: Any, where: str) -> dict[str, Any]:
             _check(value, list, f"{where}.{name}")
             for i, xy in enumerate(value):
                 if not (isinstance(xy, list) and len(xy) == 2):
-                    raise ValueError(f"{where}.{name}[{i}] is not a point.")
+                    raise InvalidValue(f"{where}.{name}[{i}] is not a point.")
                 for v in xy:
                     _check(v, (int, float), f"{where}.{name}[{i}]")
         elif typ.startswith("dict"):
@@ -419,15 +546,22 @@ def run_cell(scenario: str, seed: int, settings: ReproductionSettings) -> Cell:
     refs = references(graph)
     runs: dict[str, Any] = {}
     results = {}
-    common = dict(graph=graph, refs=refs, schedule=settings.schedule, batch_rows=settings.batch_rows)
     for v in settings.variants():
+        spec = get_planner(v.planner)
+        schedule = settings.schedule if settings.schedule is not None else spec.default_schedule
+        common: dict[str, Any] = {"graph": graph, "refs": refs, "schedule": settings.schedule}
+        if str(schedule) == "frontier":
+            common["batch_rows"] = settings.batch_rows
         value = None
         control = v.closed_form()
         if control is not None:
             h, value = control.closed_form(graph, runs[v.base])  # type: ignore[index, misc]
-            r = plan(env, planner=h, **common)  # type: ignore[arg-type]
+            frontier = str(settings.schedule or h.default_schedule) == "frontier"
+            r = plan(env, planner=h, **{**common, "batch_rows": settings.batch_rows if frontier else None})
+        elif not spec.quantum:
+            r = plan(env, planner=v.planner, **common)
         else:
-            config = get_planner(v.planner).make_config(settings.preset, **v.settings)
+            config = spec.make_config(settings.preset, **v.settings)
             with contextlib.ExitStack() as stack:
                 backend = settings.backend_for(**v.backend)
                 if isinstance(backend, Runner):  # made for this row's settings: closed here
@@ -438,7 +572,7 @@ def run_cell(scenario: str, seed: int, settings: ReproductionSettings) -> Cell:
                     config=config,
                     backend=backend,
                     cache_dir=settings.cache_dir,
-                    **common,  # type: ignore[arg-type]
+                    **common,
                 )
         runs[v.label] = r
         results[v.label] = PlannerCell(
@@ -530,6 +664,39 @@ def _run_files(out: Path) -> list[Path]:
     return found
 
 
+REPRODUCE_PARAMS = register_owner(
+    "reproduce()",
+    (
+        Param(name="out", kind="path", optional=True, help="folder of the cells, tables and figures"),
+        Param(
+            name="jobs", kind="int", low=1, high=256, default=1, help="parallel processes (or Dask workers)"
+        ),
+        Param(
+            name="resume",
+            kind="flag",
+            default=False,
+            applies=Scope(needs=("out",), excludes=("overwrite",)),
+            help="reuse the cells in out that match this run",
+        ),
+        Param(
+            name="overwrite",
+            kind="flag",
+            default=False,
+            applies=Scope(needs=("out",)),
+            help="replace an earlier run's cells, tables and figures in out",
+        ),
+        Param(name="progress", kind="flag", default=False, help="a progress bar on stderr"),
+        Param(
+            name="dask",
+            kind="text",
+            optional=True,
+            help="a Dask scheduler address, or local (a LocalCluster of jobs processes)",
+        ),
+    ),
+)
+"""The declared parameters of :func:`reproduce` (besides its settings)."""
+
+
 def reproduce(
     settings: ReproductionSettings,
     *,
@@ -555,22 +722,30 @@ def reproduce(
     cells in report order.
     """
     if not isinstance(settings, ReproductionSettings):
-        raise TypeError(f"reproduce() settings must be ReproductionSettings, got {type(settings).__name__}.")
-    jobs = check_int(jobs, "jobs", low=1, high=256)
+        raise InvalidType(
+            f"reproduce() settings must be ReproductionSettings, got {type(settings).__name__}."
+        )
+    arguments = {
+        "out": out,
+        "jobs": jobs,
+        "resume": resume,
+        "overwrite": overwrite,
+        "progress": progress,
+        "dask": dask,
+    }
+    given = given_arguments(REPRODUCE_PARAMS, arguments)
+    refuse_inapplicable(REPRODUCE_PARAMS, Context(given=frozenset(given)))
+    jobs = given.get("jobs", 1)
     if (jobs > 1 or dask is not None) and not isinstance(settings.backend, BackendConfig):
-        raise ValueError(
+        raise InvalidValue(
             f"ReproductionSettings.backend is a {type(settings.backend).__name__} object: run it with "
             "jobs=1 and no dask (an object is not shared between processes)."
         )
     out_dir = Path(out) if out is not None else None
-    check_flag(resume, "resume")
-    check_flag(overwrite, "overwrite")
-    if resume and overwrite:
-        raise ValueError("resume=True and overwrite=True contradict each other: choose one.")
     if out_dir is not None and not resume:
         earlier = _run_files(out_dir)
         if earlier and not overwrite:
-            raise ValueError(
+            raise InvalidValue(
                 f"{out_dir} holds an earlier run ({len(earlier)} files such as {earlier[0].name}); pass "
                 "resume=True to continue it, overwrite=True to replace it, or choose another folder."
             )
@@ -651,7 +826,7 @@ def _probe_scheduler(address: str) -> None:
 
     found = asyncio.run(asyncio.wait_for(identity(), DASK_CONNECT_SECONDS))
     if not isinstance(found, dict) or found.get("type") != "Scheduler":
-        raise ValueError(
+        raise InvalidValue(
             f"it answers as {found.get('type') if isinstance(found, dict) else type(found).__name__}"
         )
 
@@ -664,11 +839,11 @@ def _on_dask(
         from distributed import Client, LocalCluster
         from distributed import as_completed as dask_completed
     except ImportError:
-        raise ImportError(
+        raise MissingDependency(
             "dask needs Dask's distributed scheduler: pip install 'qiskit-astar[cluster]'."
         ) from None
     if not isinstance(address, str) or not address:
-        raise ValueError(f"dask must be a scheduler address or 'local', got {address!r}.")
+        raise InvalidValue(f"dask must be a scheduler address or 'local', got {address!r}.")
     if address == "local":
         cluster: Any = LocalCluster(
             n_workers=jobs, threads_per_worker=1, processes=True, dashboard_address=None
@@ -683,7 +858,7 @@ def _on_dask(
             # refused, silent, or not a Dask scheduler at all (an HTTP server's reply read as a
             # frame length asks for exabytes): one line naming the address
             why = f"{type(exc).__name__}: {str(exc).splitlines()[0][:200]}" if str(exc) else "no answer"
-            raise ValueError(
+            raise InvalidValue(
                 f"dask: no Dask scheduler answers at {address!r} within {DASK_CONNECT_SECONDS} s ({why})."
             ) from None
     try:

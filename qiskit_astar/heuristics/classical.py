@@ -25,8 +25,9 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from .._validate import check_real
+from ..exceptions import InvalidType, InvalidValue
 from ..graph import Graph, GraphKind, check_influence_defined
+from ..params import Param, register_owner
 from .base import Heuristic, HeuristicStats
 
 __all__ = [
@@ -48,7 +49,7 @@ class _GraphHeuristic(abc.ABC):
 
     def __init__(self, graph: Graph) -> None:
         if not isinstance(graph, Graph):
-            raise TypeError(f"{type(self).__name__}() graph must be a Graph, got {type(graph).__name__}.")
+            raise InvalidType(f"{type(self).__name__}() graph must be a Graph, got {type(graph).__name__}.")
         self.graph = graph
 
     def evaluate(self, nodes: Sequence[int] | np.ndarray) -> np.ndarray:
@@ -88,7 +89,7 @@ class OctileHeuristic(_GraphHeuristic):
     def __init__(self, graph: Graph) -> None:
         super().__init__(graph)
         if graph.kind is not GraphKind.GRID8:
-            raise ValueError(
+            raise InvalidValue(
                 f"the octile heuristic is admissible on grid8 graphs only, got {graph.kind.value}; "
                 "use euclidean."
             )
@@ -116,6 +117,18 @@ class InfluenceHeuristic(_GraphHeuristic):
         return self.graph.distances_to_goal(nodes) * (1.0 + self.graph.influence_of(nodes))
 
 
+_AFFINE = {
+    p.name: p
+    for p in register_owner(
+        "AffineHeuristic",
+        (
+            Param(name="weight", kind="real", low=0, high=1e6, help="w of h = w d(n, g) + offset"),
+            Param(name="offset", kind="real", low=0, high=1e12, default=0.0, help="offset of h off the goal"),
+        ),
+    )
+}
+
+
 class AffineHeuristic(_GraphHeuristic):
     """``offset + weight * d(n, g)``, and 0 at the goal: weighted A* for ``offset = 0``.
 
@@ -134,8 +147,8 @@ class AffineHeuristic(_GraphHeuristic):
 
     def __init__(self, graph: Graph, *, weight: float, offset: float = 0.0, name: str = "affine") -> None:
         super().__init__(graph)
-        self.weight = check_real(weight, "AffineHeuristic.weight", low=0)
-        self.offset = check_real(offset, "AffineHeuristic.offset", low=0)
+        self.weight = _AFFINE["weight"].check(weight)
+        self.offset = _AFFINE["offset"].check(offset)
         self.name = name
 
     def _values(self, nodes: np.ndarray) -> np.ndarray:
@@ -152,7 +165,7 @@ class BoundedHeuristic:
 
     def __init__(self, base: Heuristic, w: float, graph: Graph) -> None:
         if isinstance(w, bool) or not (isinstance(w, int | float) and math.isfinite(w) and w >= 1):
-            raise ValueError(f"the bound w must be a number >= 1, got {w!r}.")
+            raise InvalidValue(f"the bound w must be a number >= 1, got {w!r}.")
         self.base, self.w, self.graph = base, float(w), graph
         self.name = f"bounded({base.name}, {w:g})"
         self.default_schedule = base.default_schedule
@@ -179,5 +192,5 @@ def bounded(h: Heuristic, w: float, graph: Graph | None = None) -> BoundedHeuris
     """
     graph = graph if graph is not None else getattr(h, "graph", None)
     if graph is None:
-        raise TypeError("bounded() needs the graph: pass graph= for a heuristic without .graph.")
+        raise InvalidType("bounded() needs the graph: pass graph= for a heuristic without .graph.")
     return BoundedHeuristic(h, w, graph)

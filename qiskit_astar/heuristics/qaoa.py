@@ -8,6 +8,7 @@ from typing import Any
 import numpy as np
 
 from ..backends import Runner
+from ..exceptions import InvalidValue
 from ..models.qaoa import QAOAModel
 from .base import QuantumStats
 from .qaoa_parameters import OptimizedParameters
@@ -69,7 +70,7 @@ class QAOAHeuristic(QuantumHeuristic):
         super().__init__(model, backend)
         p = model.config.p
         if len(parameters.gamma) != p or len(parameters.beta) != p:
-            raise ValueError(f"QAOAHeuristic() parameters must have {p} gamma and {p} beta values.")
+            raise InvalidValue(f"QAOAHeuristic() parameters must have {p} gamma and {p} beta values.")
         self.parameters, self.provenance = parameters, provenance
 
     def rows(self, nodes: np.ndarray) -> np.ndarray:

@@ -29,6 +29,7 @@ from scipy.optimize import minimize
 from .._io import atomic_write_text
 from .._version import __version__
 from ..backends import ExactBackend, Runner, default_cache_dir
+from ..exceptions import InvalidType, InvalidValue
 from ..models.qaoa import OptimizeOn, QAOAModel
 
 __all__ = [
@@ -141,9 +142,9 @@ class ParameterCache:
         try:
             data = json.loads(path.read_text(encoding="utf-8"))
             if not isinstance(data, dict):
-                raise TypeError("not a JSON object")
+                raise InvalidType("not a JSON object")
             if data.get("key_fields") != self._canonical(fields):
-                raise ValueError("it was written for another problem")
+                raise InvalidValue("it was written for another problem")
             params = OptimizedParameters(
                 gamma=tuple(float(v) for v in data["gamma"]),
                 beta=tuple(float(v) for v in data["beta"]),
@@ -152,11 +153,11 @@ class ParameterCache:
             )
             values = (*params.gamma, *params.beta, params.energy)
             if len(params.gamma) != p or len(params.beta) != p:
-                raise ValueError(
+                raise InvalidValue(
                     f"it holds {len(params.gamma)} + {len(params.beta)} angles, expected {p} + {p}"
                 )
             if not all(math.isfinite(v) for v in values):
-                raise ValueError("it holds non-finite numbers")
+                raise InvalidValue("it holds non-finite numbers")
             return params
         except (OSError, ValueError, KeyError, TypeError, RecursionError) as exc:
             if key not in self._reported:
@@ -196,7 +197,7 @@ def find_parameters(
         backend = ExactBackend(model)
     limit, width = backend.max_probability_qubits, model.template.num_qubits
     if limit is not None and width > limit:
-        raise ValueError(
+        raise InvalidValue(
             f"qaoa with optimize_on='backend' minimises <H_P> from the probabilities of its {width}-qubit "
             f"circuit, which {backend.name} gives for at most {limit} qubits: pass a BaseSamplerV2 or a "
             "BackendV2, or use optimize_on='exact'."

@@ -17,6 +17,7 @@ from typing import Any, ClassVar
 import numpy as np
 
 from ..backends import Runner
+from ..exceptions import InvalidType
 from .base import DeviceError, Evaluations, QuantumStats
 
 __all__ = ["QuantumHeuristic"]
@@ -43,11 +44,11 @@ class QuantumHeuristic(abc.ABC):
     def __init__(self, model: Any, backend: Runner) -> None:
         cls = type(self).__name__
         if not isinstance(model, self.model_type):
-            raise TypeError(
+            raise InvalidType(
                 f"{cls}() model must be a {self.model_type.__name__}, got {type(model).__name__}."
             )
         if not isinstance(backend, Runner):
-            raise TypeError(f"{cls}() backend must be a Runner, got {type(backend).__name__}.")
+            raise InvalidType(f"{cls}() backend must be a Runner, got {type(backend).__name__}.")
         self.model: Any = model
         self.backend: Runner = backend
         self.graph: Any = self.model.graph

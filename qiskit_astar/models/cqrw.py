@@ -23,16 +23,16 @@ from __future__ import annotations
 
 from collections import deque
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from functools import cache, cached_property
 
 import numpy as np
 from qiskit import QuantumCircuit
 from qiskit.quantum_info import Pauli
 
-from .._validate import check_int, check_real, fields_dict
 from ..circuits.cqrw import Formula, Rotations, cqrw_template, even_y_paulis, product_formula_schedule
 from ..graph import Graph, check_influence_defined
+from ..params import check_fields, fields_dict, setting
 
 __all__ = ["MAX_QUBITS", "MAX_STEPS", "CQRWConfig", "CQRWModel"]
 
@@ -53,41 +53,31 @@ class CQRWConfig:
     the paper's six scenarios (tests/test_cqrw.py measures it).
     """
 
-    qubits: int = field(default=4, metadata={"cli": "2**Q local nodes"})
+    qubits: int = setting(4, low=1, high=MAX_QUBITS, help="2**Q local nodes")
     """q: the local subgraph has 2**q nodes; in [1, 6]."""
-    gamma: float = 0.25
+    gamma: float = setting(
+        0.25, low=0, low_open=True, high=1e6, cli=False, help="coupling constant of H = -gamma L"
+    )
     """Coupling constant of H = -gamma L (eq 30); > 0."""
-    time: float = field(default=1.0, metadata={"cli": "walk time T"})
+    time: float = setting(1.0, low=0, low_open=True, high=1e6, help="walk time T")
     """Total evolution time T; > 0."""
-    steps: int = field(default=3, metadata={"cli": "Trotter steps N"})
+    steps: int = setting(3, low=1, high=MAX_STEPS, help="Trotter steps N")
     """Product-formula steps N (eq 31); in [1, 64]."""
-    formula: Formula = field(default=Formula.SUZUKI2, metadata={"cli": "product formula: lie or suzuki2"})
+    formula: Formula = setting(Formula.SUZUKI2, help="product formula: lie or suzuki2")
     """Product formula."""
-    beta: float = 1.0
+    beta: float = setting(1.0, low=0, high=1e6, cli=False, help="goal-bias weight of the adjacency")
     """Goal-bias weight in the adjacency; >= 0."""
-    lam: float = 1.0
+    lam: float = setting(1.0, low=0, high=1e6, cli=False, help="obstacle-penalty weight of the adjacency")
     """Obstacle-penalty weight lambda in the adjacency; >= 0."""
-    alpha: float = field(default=0.2, metadata={"cli": "weight of the quantum term"})
+    alpha: float = setting(0.2, low=0, high=1, help="weight of the quantum term")
     """Weight of ``1/p_goal`` in ``h = alpha/p_goal + (1 - alpha) d(n, g)``; in [0, 1]."""
-    rotations: Rotations = field(default=Rotations.PPR, metadata={"cli": "Pauli rotations as ppr or ladder"})
+    rotations: Rotations = setting(Rotations.PPR, help="Pauli rotations as ppr or ladder")
     """How each Pauli rotation is written: ``ppr`` (default: 1,774 instead of 3,258 two-qubit
     gates on FakeFez for the default walk) or ``ladder`` (smaller for the hardware preset: 7
     instead of 8); the same unitary either way."""
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "formula", Formula.parse(self.formula, "CQRWConfig.formula"))
-        object.__setattr__(self, "rotations", Rotations.parse(self.rotations, "CQRWConfig.rotations"))
-        object.__setattr__(
-            self, "qubits", check_int(self.qubits, "CQRWConfig.qubits", low=1, high=MAX_QUBITS)
-        )
-        object.__setattr__(self, "steps", check_int(self.steps, "CQRWConfig.steps", low=1, high=MAX_STEPS))
-        for name in ("gamma", "time"):
-            object.__setattr__(
-                self, name, check_real(getattr(self, name), f"CQRWConfig.{name}", low=0, low_open=True)
-            )
-        for name in ("beta", "lam"):
-            object.__setattr__(self, name, check_real(getattr(self, name), f"CQRWConfig.{name}", low=0))
-        object.__setattr__(self, "alpha", check_real(self.alpha, "CQRWConfig.alpha", low=0, high=1))
+        check_fields(self)
 
     def to_dict(self) -> dict[str, object]:
         """Every setting, for reports and cache keys."""

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from functools import cache, cached_property
 
 import numpy as np
@@ -19,7 +19,6 @@ from qiskit import QuantumCircuit
 from qiskit.quantum_info import SparsePauliOp
 
 from .._choices import Choice
-from .._validate import check_flag, check_int, check_real, fields_dict
 from ..circuits.qaoa import (
     NUM_QUBITS,
     Synthesis,
@@ -29,7 +28,9 @@ from ..circuits.qaoa import (
     uses_flag,
     z_observables,
 )
+from ..exceptions import InvalidValue
 from ..graph import Graph, check_influence_defined
+from ..params import Param, check_fields, fields_dict, setting
 
 __all__ = ["MAX_LAYERS", "OptimizeOn", "QAOAConfig", "QAOAModel"]
 
@@ -54,41 +55,35 @@ MAX_LAYERS = 16
 class QAOAConfig:
     """Settings of the QAOA heuristic."""
 
-    p: int = field(default=1, metadata={"cli": "QAOA layers"})
+    p: int = setting(1, low=1, high=MAX_LAYERS, help="QAOA layers")
     """Number of QAOA layers (eq 14); in [1, 16]."""
-    alpha: float = field(default=0.1, metadata={"cli": "weight of the quantum term"})
+    alpha: float = setting(0.1, low=0, high=10, help="weight of the quantum term")
     """Weight of the quantum term in eq 25; in [0, 10]. h <= (1 + 8 alpha) d(n, g)."""
-    weights: tuple[float, float, float] = (1.0, 1.0, 1.0)
-    """``(w1, w2, w3)`` of eq 16: goal distance, obstacle influence, step length; >= 0."""
-    optimize_on: OptimizeOn = field(
-        default=OptimizeOn.EXACT, metadata={"cli": "where (gamma, beta) are optimised: exact or backend"}
+    weights: tuple[float, float, float] = setting(
+        (1.0, 1.0, 1.0),
+        kind="seq",
+        length=3,
+        item=Param(name="w", kind="real", low=0, high=1e6),
+        cli=False,
+        help="(w1, w2, w3) of eq 16: goal distance, obstacle influence, step length",
+    )
+    """``(w1, w2, w3)`` of eq 16: goal distance, obstacle influence, step length; >= 0, not all 0."""
+    optimize_on: OptimizeOn = setting(
+        OptimizeOn.EXACT, help="where (gamma, beta) are optimised: exact or backend"
     )
     """Where ``(gamma, beta)`` are optimised: ``exact`` (default) or ``backend``."""
-    synthesis: Synthesis = field(
-        default=Synthesis.FLAG, metadata={"cli": "exp(-i gamma H_P) as flag or gray"}
-    )
+    synthesis: Synthesis = setting(Synthesis.FLAG, help="exp(-i gamma H_P) as flag or gray")
     """How ``exp(-i gamma H_P)`` is built: ``flag`` (default: fewer gates, 7 - m ancillas; a whole
     30-35 plan on Aer 1.1-1.5x faster, benchmarks/bench_synthesis.py) or ``gray`` (8 qubits); the
     same unitary on the model qubits, so the same heuristic values."""
-    cost_layer: bool = True
+    cost_layer: bool = setting(True, cli=False, help="False: gamma = 0 (the qaoa-gamma0 control)")
     """False: gamma = 0, no problem unitary at all, beta still optimised: the ``qaoa-gamma0``
     control of ``reproduce --controls``, which says what the cost layer adds."""
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "cost_layer", check_flag(self.cost_layer, "QAOAConfig.cost_layer"))
-        object.__setattr__(self, "synthesis", Synthesis.parse(self.synthesis, "QAOAConfig.synthesis"))
-        object.__setattr__(self, "optimize_on", OptimizeOn.parse(self.optimize_on, "QAOAConfig.optimize_on"))
-        object.__setattr__(self, "p", check_int(self.p, "QAOAConfig.p", low=1, high=MAX_LAYERS))
-        object.__setattr__(self, "alpha", check_real(self.alpha, "QAOAConfig.alpha", low=0, high=10))
-        try:
-            w = tuple(float(x) for x in self.weights)
-        except (TypeError, ValueError):
-            w = ()
-        if len(w) != 3 or any(not (math.isfinite(x) and x >= 0) for x in w) or sum(w) == 0:
-            raise ValueError(
-                f"QAOAConfig.weights must be three numbers >= 0, not all 0, got {self.weights!r}."
-            )
-        object.__setattr__(self, "weights", w)
+        check_fields(self)
+        if sum(self.weights) == 0:
+            raise InvalidValue(f"QAOAConfig.weights must not all be 0, got {self.weights!r}.")
 
     @property
     def bound(self) -> float:
@@ -116,7 +111,7 @@ class QAOAModel:
         self.slots = max(int(degrees.max(initial=1)), 1)
         if self.slots > 1 << NUM_QUBITS:
             worst = int(np.argmax(degrees))
-            raise ValueError(
+            raise InvalidValue(
                 f"node {worst} has {self.slots} neighbours, more than the {1 << NUM_QUBITS} basis "
                 f"states of the {NUM_QUBITS}-qubit register can index; use a smaller k."
             )

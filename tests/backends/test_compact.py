@@ -83,7 +83,9 @@ def test_noise_scale_zero_is_the_ideal_walk_and_more_noise_moves_it_further():
 
 
 def test_noise_scale_is_refused_where_it_changes_nothing():
-    with pytest.raises(ValueError, match="noise_scale scales a fake device's noise model; 'aer'"):
+    with pytest.raises(
+        ValueError, match="BackendConfig.noise_scale applies to fake devices .*, not to backend 'aer'"
+    ):
         BackendConfig(name="aer", noise_scale=2)
     with pytest.raises(ValueError, match="twirling and dd run through the runtime"):
         FakeDeviceBackend(FakeManilaV2(), twirling=True, noise_scale=2)

@@ -119,10 +119,15 @@ def test_runtime_fake_passed_as_object_runs_through_the_runtime_sampler():
 
 
 def test_settings_that_do_not_apply_to_a_backend_are_refused():
-    with pytest.raises(ValueError, match="twirling does not apply to aer_simulator .*BackendSamplerV2"):
+    with pytest.raises(
+        ValueError, match="twirling applies to qiskit-ibm-runtime devices .*, not to AerSimulator"
+    ):
         get_backend(AerSimulator(), twirling=True)
-    with pytest.raises(ValueError, match="resilience_level does not apply to the fake device FakeManilaV2"):
+    with pytest.raises(ValueError, match="resilience_level applies to IBM Quantum .*, not to FakeManilaV2"):
         get_backend(FakeManilaV2(), resilience_level=1)
+    for zero in (0, 0.0):  # a falsy value is given all the same
+        with pytest.raises(ValueError, match="noise_scale applies to fake devices"):
+            get_backend(AerSimulator(), noise_scale=zero)
 
 
 def test_the_isa_circuit_kept_has_the_best_estimated_success_of_the_seeds_tried_at_its_level():

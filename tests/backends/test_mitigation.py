@@ -164,6 +164,6 @@ def test_mitigation_is_a_device_setting(capsys):
     )
     err = capsys.readouterr().err
     assert code == 2 and "--mitigation applies to devices" in err and "Traceback" not in err
-    assert main(["circuits", "--planner", "cqrw", "--mitigation", "readout"]) == 2
-    assert "--mitigation changes sampled estimates; circuits runs none" in capsys.readouterr().err
+    assert main(["circuits", "--planner", "cqrw", "--mitigation", "readout"]) == 2  # circuits samples nothing
+    assert "unrecognized arguments: --mitigation" in capsys.readouterr().err
     assert BackendConfig(name="fake:FakeFez", mitigation="none").mitigation is None

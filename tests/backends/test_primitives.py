@@ -82,12 +82,17 @@ def test_estimator_refuses_qaoa_backend_optimisation_naming_what_to_pass():
 
 
 def test_settings_that_a_primitive_keeps_itself_are_refused():
-    with pytest.raises(ValueError, match="twirling does not apply to a StatevectorSampler"):
+    with pytest.raises(ValueError, match="twirling applies to .*, not to StatevectorSampler"):
         get_backend(StatevectorSampler(), twirling=True)
-    with pytest.raises(ValueError, match="shots does not apply to a StatevectorEstimator"):
+    with pytest.raises(
+        ValueError, match="shots applies to sampling backends .*, not to StatevectorEstimator"
+    ):
         get_backend(StatevectorEstimator(), shots=100)
-    with pytest.raises(ValueError, match="seed does not apply"):
-        get_backend(StatevectorSampler(), seed=3)
+    for seed in (3, 0):  # 0 is a seed too: refused, never ignored
+        with pytest.raises(
+            ValueError, match="seed applies to backends we seed .*, not to StatevectorSampler"
+        ):
+            get_backend(StatevectorSampler(), seed=seed)
     with pytest.raises(TypeError, match="unknown settings colour"):
         get_backend(StatevectorSampler(), colour=1)
 

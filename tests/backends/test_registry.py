@@ -36,11 +36,11 @@ def test_bad_rows(template, call, error, match):
 
 
 def test_unknown_and_misused_backends():
-    with pytest.raises(BackendError, match="unknown backend 'qpu'; choose exact, aer, aer-shots"):
+    with pytest.raises(ValueError, match="unknown backend 'qpu'; choose exact, aer, aer-shots"):
         get_backend("qpu")
     with pytest.raises(BackendError, match="unknown fake device 'FakeNowhere'"):
         get_backend("fake:FakeNowhere")
-    with pytest.raises(ValueError, match="computes exact values; use aer-shots"):
+    with pytest.raises(ValueError, match="shots applies to sampling backends .*, not to backend 'aer'"):
         get_backend("aer", shots=100)
     with pytest.raises(
         BackendError, match="the exact backend computes a model's numpy reference: pass reference="
@@ -56,7 +56,7 @@ def test_unknown_and_misused_backends():
         (
             {"name": "aer-shots", "shots": 0},
             ValueError,
-            r"BackendConfig.shots must be an integer in \[1, 1e\+06\], got 0",
+            r"BackendConfig.shots must be an integer in \[1, 1000000\], got 0",
         ),
         ({"name": "aer-shots", "shots": -5}, ValueError, r"BackendConfig.shots must be an integer in"),
         (
@@ -72,7 +72,7 @@ def test_unknown_and_misused_backends():
         (
             {"name": "aer", "max_rows": 0},
             ValueError,
-            r"BackendConfig.max_rows must be an integer >= 1, got 0",
+            r"BackendConfig.max_rows must be an integer in \[1, 10000000\], got 0",
         ),
     ],
 )
