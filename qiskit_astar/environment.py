@@ -25,7 +25,7 @@ from .exceptions import EnvironmentError_, InvalidType
 
 __all__ = ["Environment", "Obstacle", "as_point"]
 
-_GEOMETRY_CACHES = ("union", "tree", "_rectangles", "_obstacles_json", "density")
+_GEOMETRY_CACHES = ("union", "tree", "_rectangles", "_obstacles_json", "density", "_local_geometry")
 """Cached properties that depend on the bounds, obstacles and origin only."""
 
 _FEW_PARTS = 64  # above this many union parts, near_xy queries the STR-tree instead of buffering
@@ -94,6 +94,7 @@ class Environment:
                 f"{ymax - ymin}), got {self.bounds!r}."
             )
         object.__setattr__(self, "bounds", (xmin, ymin, xmax, ymax))
+        _check_precision(self.bounds)
         object.__setattr__(self, "obstacles", _checked_obstacles(self.obstacles))
         if self.origin is not None:
             object.__setattr__(self, "origin", as_point(self.origin, "Environment.origin"))
@@ -112,6 +113,44 @@ class Environment:
                 raise EnvironmentError_(f"{what} {p} is inside or on an obstacle.")
 
     # ----------------------------------------------------------------- geometry
+    @property
+    def offset(self) -> tuple[float, float]:
+        """The domain's lower-left corner: the origin of :meth:`local` coordinates."""
+        return (self.bounds[0], self.bounds[1])
+
+    def local(self) -> Environment:
+        """The same environment with the domain's lower-left corner at ``(0, 0)``.
+
+        Geometry is computed there (unions, buffers, visibility, tolerances), so it is as
+        exact for a scene in projected coordinates millions of metres from the origin as for
+        one at the origin; results are translated back by :attr:`offset`.
+        """
+        if self.offset == (0.0, 0.0):
+            return self
+        if "_local" not in self.__dict__:
+            dx, dy = -self.bounds[0], -self.bounds[1]
+            base = self._local_geometry  # shared by environments of one geometry (a map's problems)
+            base.union  # noqa: B018 - computed once there, shared by every local copy
+            start, goal = (self.start[0] + dx, self.start[1] + dy), (self.goal[0] + dx, self.goal[1] + dy)
+            self.__dict__["_local"] = base.replace(start=start, goal=goal, name=self.name)
+        return self.__dict__["_local"]  # type: ignore[no-any-return]
+
+    @cached_property
+    def _local_geometry(self) -> Environment:
+        dx, dy = -self.bounds[0], -self.bounds[1]
+        moved = object.__new__(Environment)
+        values: dict[str, Any] = {
+            "bounds": (0.0, 0.0, self.bounds[2] + dx, self.bounds[3] + dy),
+            "obstacles": tuple(shapely.affinity.translate(ob, dx, dy) for ob in self.obstacles),
+            "start": (self.start[0] + dx, self.start[1] + dy),
+            "goal": (self.goal[0] + dx, self.goal[1] + dy),
+            "origin": None if self.origin is None else (self.origin[0] + dx, self.origin[1] + dy),
+            "name": self.name,
+        }
+        for name, value in values.items():
+            object.__setattr__(moved, name, value)
+        return moved
+
     @property
     def domain(self) -> Polygon:
         """The domain rectangle as a shapely Polygon."""
@@ -267,6 +306,21 @@ class Environment:
                 new.__dict__[cached] = self.__dict__[cached]
         new._check_endpoints()
         return new
+
+
+def _check_precision(bounds: tuple[float, float, float, float]) -> None:
+    """Refuse a domain so small for how far it lies from the origin that a float cannot hold
+    its points to a millionth of its size (a 30 m scene at 1e16 m: steps of 2 m).
+    """
+    xmin, ymin, xmax, ymax = bounds
+    step = max(math.ulp(max(abs(xmin), abs(xmax))), math.ulp(max(abs(ymin), abs(ymax))))
+    size = min(xmax - xmin, ymax - ymin)
+    if step > size * 1e-6:
+        raise EnvironmentError_(
+            f"Environment.bounds {bounds!r}: at this distance from the origin a float holds coordinates "
+            f"to steps of {step:g}, more than a millionth of the domain's size ({size:g}); give the "
+            "coordinates relative to a nearer origin."
+        )
 
 
 def _checked_obstacles(given: Any) -> tuple[Obstacle, ...]:

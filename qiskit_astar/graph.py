@@ -24,7 +24,7 @@ from scipy.spatial import cKDTree
 
 from ._choices import Choice
 from .environment import Environment
-from .exceptions import GraphError
+from .exceptions import GraphError, InvalidType
 from .params import Context, Scope, check_fields, setting
 from .visibility import free_space, visible_pairs
 
@@ -93,6 +93,45 @@ class Graph:
     """Index of the start vertex."""
     goal: int
     """Index of the goal vertex."""
+    local_points: np.ndarray | None = None
+    """The vertices relative to the domain's lower-left corner (``points - env.offset``, held
+    exactly as computed): weights, distances and influences come from these, so a graph far from
+    the origin is as exact as one at it. None: derived from ``points``."""
+
+    def __post_init__(self) -> None:
+        points = np.asarray(self.points, dtype=float)
+        if points.ndim != 2 or points.shape[1] != 2 or not np.isfinite(points).all():
+            raise GraphError(
+                f"Graph.points must be an (N, 2) array of finite coordinates, got shape {points.shape}."
+            )
+        n = len(points)
+        edges = np.asarray(self.edges)
+        if edges.size == 0:
+            edges = np.zeros((0, 2), dtype=np.intp)
+        if edges.ndim != 2 or edges.shape[1] != 2 or edges.dtype.kind not in "iu":
+            raise GraphError(
+                f"Graph.edges must be an (E, 2) array of vertex indices, got {edges.dtype} {edges.shape}."
+            )
+        if len(edges) and (edges.min() < 0 or edges.max() >= n or (edges[:, 0] == edges[:, 1]).any()):
+            raise GraphError(f"Graph.edges must join two different vertices of the {n}, each in [0, {n}).")
+        for name in ("start", "goal"):
+            node = getattr(self, name)
+            if isinstance(node, bool) or not isinstance(node, int | np.integer) or not 0 <= node < n:
+                raise GraphError(f"Graph.{name} must be a vertex index in [0, {n}), got {node!r}.")
+        given = self.local_points
+        local = points - np.asarray(self.env.offset) if given is None else np.asarray(given, dtype=float)
+        if local.shape != points.shape:
+            raise GraphError(
+                f"Graph.local_points must have the shape of Graph.points {points.shape}, got {local.shape}."
+            )
+        object.__setattr__(self, "points", points)
+        object.__setattr__(self, "edges", edges)
+        object.__setattr__(self, "local_points", local)
+
+    @property
+    def local(self) -> np.ndarray:
+        """:attr:`local_points`: the vertices relative to the domain's lower-left corner."""
+        return self.local_points  # type: ignore[return-value]
 
     @property
     def kind(self) -> GraphKind:
@@ -113,7 +152,7 @@ class Graph:
     @cached_property
     def weights(self) -> np.ndarray:
         """Euclidean length of each edge (eq 8)."""
-        d = self.points[self.edges[:, 0]] - self.points[self.edges[:, 1]]
+        d = self.local[self.edges[:, 0]] - self.local[self.edges[:, 1]]
         return np.hypot(d[:, 0], d[:, 1])
 
     @cached_property
@@ -151,7 +190,7 @@ class Graph:
 
     @cached_property
     def _point_tree(self) -> cKDTree:
-        return cKDTree(self.points)
+        return cKDTree(self.local)
 
     def with_endpoints(self, start: Sequence[float], goal: Sequence[float]) -> Graph:
         """The same graph searched between other vertices (e.g. the problems of a .scen file).
@@ -163,10 +202,10 @@ class Graph:
         env = self.env.replace(start=tuple(start), goal=tuple(goal))
         ends = []
         for name in ("start", "goal"):
-            p = getattr(env, name)
+            p = getattr(env.local(), name)
             dist, node = self._point_tree.query(p, distance_upper_bound=_EPS * 2)
-            if not (dist < math.inf and np.all(np.abs(self.points[node] - p) <= _EPS)):
-                raise GraphError(f"{name} {p} is not a vertex of this graph.")
+            if not (dist < math.inf and np.all(np.abs(self.local[node] - p) <= _EPS)):
+                raise GraphError(f"{name} {getattr(env, name)} is not a vertex of this graph.")
             ends.append(int(node))
         new = Graph(
             env=env,
@@ -175,6 +214,7 @@ class Graph:
             edges=self.edges,
             start=ends[0],
             goal=ends[1],
+            local_points=self.local,
         )
         for cached in _SHARED_CACHES:  # the same vertices and edges
             if cached in self.__dict__:
@@ -188,7 +228,7 @@ class Graph:
 
     @cached_property
     def _goal_distances(self) -> np.ndarray:
-        d = self.points - self.points[self.goal]
+        d = self.local - self.local[self.goal]
         return np.hypot(d[:, 0], d[:, 1])
 
     @cached_property
@@ -205,7 +245,7 @@ class Graph:
         memo = self._influence_memo
         todo = np.unique(nodes[np.isnan(memo[nodes])])
         if len(todo):
-            memo[todo] = self.env.influence(self.points[todo])
+            memo[todo] = self.env.local().influence(self.local[todo])
         return memo[nodes]
 
     @property
@@ -301,13 +341,32 @@ def build_graph(env: Environment, config: GraphConfig | None = None) -> Graph:
 
     """
     config = GraphConfig() if config is None else config
+    if not isinstance(env, Environment):
+        raise InvalidType(f"build_graph() env must be an Environment, got {type(env).__name__}.")
+    if not isinstance(config, GraphConfig):
+        raise InvalidType(f"build_graph() config must be a GraphConfig, got {type(config).__name__}.")
+    local = env.local()  # built relative to the domain's corner: exact far from the origin
     if config.kind is GraphKind.VERTICES:
-        return _vertices_graph(env, config)
-    lattice, shape = _lattice(env, config)
-    free = ~env.blocked_xy(lattice)
-    if config.kind is GraphKind.GRID8:
-        return _grid8_graph(env, config, lattice, shape, free)
-    return _knn_graph(env, config, lattice[free])
+        g = _vertices_graph(local, config)
+    else:
+        lattice, shape = _lattice(local, config)
+        free = ~local.blocked_xy(lattice)
+        if config.kind is GraphKind.GRID8:
+            g = _grid8_graph(local, config, lattice, shape, free)
+        else:
+            g = _knn_graph(local, config, lattice[free])
+    if local is env:
+        return g
+    offset = np.asarray(env.offset)
+    return Graph(
+        env=env,
+        config=config,
+        points=g.points + offset,
+        edges=g.edges,
+        start=g.start,
+        goal=g.goal,
+        local_points=g.points,
+    )
 
 
 def _lattice(env: Environment, config: GraphConfig) -> tuple[np.ndarray, tuple[int, int]]:
@@ -318,9 +377,9 @@ def _lattice(env: Environment, config: GraphConfig) -> tuple[np.ndarray, tuple[i
     span = ((xmax - xmin) / d + 1) * ((ymax - ymin) / d + 1)  # in floats: never an OverflowError
     if not span <= 1e15:  # far beyond any limit: the integer count below would overflow
         raise GraphError(
-            f"a lattice at resolution {d:g} over a {xmax - xmin:g} x {ymax - ymin:g} domain has about "
-            f"{span:.3g} points, which exceeds the limit of {config.max_points:,}; use a coarser "
-            "resolution."
+            f"a lattice at resolution {d:g} over a {xmax - xmin:g} x {ymax - ymin:g} domain has "
+            f"{f'about {span:.3g}' if math.isfinite(span) else 'more than 1e+308'} points, which exceeds the "
+            f"limit of {config.max_points:,}; use a coarser resolution."
         )
     i0, i1 = math.ceil((xmin - ox) / d - _EPS), math.floor((xmax - ox) / d + _EPS)
     j0, j1 = math.ceil((ymin - oy) / d - _EPS), math.floor((ymax - oy) / d + _EPS)

@@ -15,6 +15,7 @@ from .exceptions import GraphError
 from .experiments import Cell, SummaryRow, summarize
 from .experiments.report import mean_of_known
 from .experiments.reproduction import ReproductionSettings
+from .experiments.run_folder import RunFolder
 from .io.geojson import environment_from_geojson
 from .result import PlanResult
 from .visibility import exact_shortest_path
@@ -262,4 +263,5 @@ def write_figures(cells: Sequence[Cell], settings: ReproductionSettings, out: st
     for key, _ in settings.grid:
         save_figure(plot_grid(rows, settings, key), out / f"grid-{key}.png")
         written.append(out / f"grid-{key}.png")
+    RunFolder(out).record(written)
     return written

@@ -31,12 +31,20 @@ from ._astar_core import COUNTER, EXPANSIONS, FOUND, HEAP_FULL, NEED_VALUES, REO
 from ._astar_core import lookahead as _lookahead_loop
 from ._astar_core import run as _search_loop
 from ._choices import Choice
-from .exceptions import InvalidValue, NoPathError
+from .exceptions import HeuristicError, NoPathError
 from .graph import Graph
 from .heuristics.base import Heuristic
 from .params import Param, register_owner
 
-__all__ = ["DEFAULT_BATCH_ROWS", "Schedule", "SearchResult", "SearchStats", "astar"]
+__all__ = [
+    "DEFAULT_BATCH_ROWS",
+    "MAX_VALUE",
+    "Schedule",
+    "SearchResult",
+    "SearchStats",
+    "astar",
+    "check_values",
+]
 
 DEFAULT_BATCH_ROWS = 48
 """Rows of a ``frontier`` batch (benchmarks/bench_schedules.py measures the choice)."""
@@ -131,12 +139,7 @@ class _Memo:
         t = time.perf_counter()
         out = np.asarray(self.heuristic.evaluate(nodes), dtype=np.float64)
         self.seconds += time.perf_counter() - t
-        if out.shape != (len(nodes),):
-            raise InvalidValue(
-                f"heuristic {self.heuristic.name!r} returned shape {out.shape} for {len(nodes)} nodes."
-            )
-        if np.isnan(out).any():
-            raise InvalidValue(f"heuristic {self.heuristic.name!r} returned NaN.")
+        check_values(out, nodes, self.heuristic)
         self.batches += 1
         self.evaluations += len(nodes)
         self.values[nodes] = out
@@ -145,6 +148,34 @@ class _Memo:
             self._sums[1] += sum(dgoal[nodes].tolist())
             if self._sums[1] > 0 and self._sums[0] > 0:
                 self.ratio = self._sums[0] / self._sums[1]
+
+
+MAX_VALUE = 1e100
+"""Largest heuristic value taken: far beyond any path length, and far enough below the largest
+float that sums and ratios of values (the search's ``g + h``, the reports' mean ``h / d``) stay
+finite."""
+
+
+def check_values(values: np.ndarray, nodes: np.ndarray, heuristic: object) -> None:
+    """Refuse what a heuristic returned unless it is one finite number in ``[0, MAX_VALUE]`` per
+    node.
+
+    Raises:
+        HeuristicError: naming the heuristic, the first bad node and its value.
+
+    """
+    name = getattr(heuristic, "name", type(heuristic).__name__)
+    if values.shape != (len(nodes),):
+        raise HeuristicError(
+            f"heuristic {name!r} returned values of shape {values.shape} for {len(nodes)} nodes."
+        )
+    bad = ~(np.isfinite(values) & (values >= 0) & (values <= MAX_VALUE))
+    if bad.any():
+        i = int(np.flatnonzero(bad)[0])
+        raise HeuristicError(
+            f"heuristic {name!r} returned {float(values[i])!r} for node {int(nodes[i])}; its values "
+            f"must be finite numbers in [0, {MAX_VALUE:g}]."
+        )
 
 
 def astar(

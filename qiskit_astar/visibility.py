@@ -193,9 +193,11 @@ def exact_shortest_path(
     final when expanded): visibility is tested only from an expanded corner, and only to the
     corners it would improve. The same corners and the same visibility test as the ``vertices``
     graph, so the same optimum as Dijkstra on it, without its all-pairs visibility.
-    ``through``, the vertices of any free path from start to goal (a search graph's optimal
-    path), pulled taut, bounds the optimum's length: corners that no path that short can visit
-    (outside the ellipse ``g + d + h <= bound``) are never tested. Every corner of an optimal
+    It is computed relative to the domain's lower-left corner (:meth:`Environment.local`), so
+    it is as exact far from the origin as at it. ``through``, the vertices of any free path from
+    start to goal (a search graph's optimal path), pulled taut, bounds the optimum's length:
+    corners that no path that short can visit (outside the ellipse ``g + d + h <= bound``) are
+    never tested. Every corner of an optimal
     path is inside it, so the result is unchanged.
 
     Raises:
@@ -209,6 +211,9 @@ def exact_shortest_path(
         [[0.0, 0.0], [3.0, 1.0], [4.0, 4.0]]
 
     """
+    offset = np.asarray(env.offset)
+    env = env.local()  # exact far from the origin: geometry relative to the domain's corner
+    through = None if through is None else np.asarray(through, dtype=float) - offset
     space = free_space(env)
     if len(space.corners) > max_corners:
         raise GraphError(
@@ -217,8 +222,8 @@ def exact_shortest_path(
         )
     points = np.vstack((space.corners, env.start, env.goal))
     start, goal = len(points) - 2, len(points) - 1
-    if np.allclose(env.start, env.goal):
-        return points[[start, goal]]
+    if env.start == env.goal:
+        return points[[start, goal]] + offset
     n = len(space.corners)
     before = np.vstack((space.before, [env.start, env.goal]))
     after = np.vstack((space.after, [env.start, env.goal]))
@@ -263,4 +268,4 @@ def exact_shortest_path(
     path = [goal]
     while path[-1] != start:
         path.append(int(parent[path[-1]]))
-    return points[path[::-1]]
+    return points[path[::-1]] + offset

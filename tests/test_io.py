@@ -8,6 +8,8 @@ import shapely
 from shapely.geometry import box
 
 from qiskit_astar import Environment, EnvironmentError_, generate_scenario
+from qiskit_astar.exceptions import FileAccessError, FileFormatError, InputError
+from qiskit_astar.experiments import check_scen
 from qiskit_astar.io import (
     environment_from_geojson,
     environment_to_geojson,
@@ -53,8 +55,10 @@ def test_geojson_multipolygon_and_overrides():
 @pytest.mark.parametrize(
     ("mutate", "match"),
     [
-        (lambda d: d.update(type="Feature"), "must be a FeatureCollection, got 'Feature'"),
-        (lambda d: d.pop("bbox"), "needs a top-level 'bbox'"),
+        (lambda d: d.update(type="Feature"), "type must be one of 'FeatureCollection', got str 'Feature'"),
+        (lambda d: d.pop("bbox"), "GeoJSON: lacks 'bbox'"),
+        (lambda d: d.update(colour="red"), "GeoJSON: has unknown keys 'colour'"),
+        (lambda d: d["features"][0]["geometry"]["coordinates"][0][0].append(3.0), r"has 3 items"),
         (
             lambda d: d["features"].append(
                 {
@@ -63,7 +67,7 @@ def test_geojson_multipolygon_and_overrides():
                     "geometry": {"type": "LineString", "coordinates": [[0, 0], [1, 1]]},
                 }
             ),
-            "feature 3 has geometry 'LineString'",
+            "features\\[3\\].geometry.type must be one of 'Polygon', 'MultiPolygon', 'Point', got str 'LineString'",
         ),
         (
             lambda d: d["features"].append(
@@ -86,7 +90,7 @@ def test_geojson_multipolygon_and_overrides():
                     "geometry": {"type": "Polygon", "coordinates": "x"},
                 }
             ),
-            "feature 3 \\(Polygon\\) is malformed",
+            "features\\[3\\].geometry.coordinates must be a list of at least 1 items, got str 'x'",
         ),
         (lambda d: d["features"].pop(), "no goal"),
     ],
@@ -94,16 +98,16 @@ def test_geojson_multipolygon_and_overrides():
 def test_bad_geojson(mutate, match):
     data = environment_to_geojson(_env())
     mutate(data)
-    with pytest.raises(EnvironmentError_, match=match):
+    with pytest.raises(InputError, match=match):
         environment_from_geojson(data)
 
 
 def test_geojson_file_errors(tmp_path):
     bad = tmp_path / "bad.geojson"
     bad.write_text("{not json")
-    with pytest.raises(EnvironmentError_, match="is not JSON"):
+    with pytest.raises(FileFormatError, match="is not JSON"):
         load_geojson(bad)
-    with pytest.raises(EnvironmentError_, match="cannot read"):
+    with pytest.raises(FileAccessError, match="cannot read"):
         load_geojson(tmp_path / "missing.geojson")
 
 
@@ -123,10 +127,10 @@ def test_movingai_map_cells(movingai):
 def test_movingai_bad_file(tmp_path):
     f = tmp_path / "x.map"
     f.write_text("type octile\nheight 2\nwidth 2\nmap\n..\n.?\n")
-    with pytest.raises(EnvironmentError_, match=r"unknown map characters \['\?'\]"):
+    with pytest.raises(FileFormatError, match=r"x.map:6: unknown map characters \['\?'\]"):
         load_movingai_map(f)
     f.write_text("hello\n")
-    with pytest.raises(EnvironmentError_, match="is not a Moving AI map"):
+    with pytest.raises(FileFormatError, match="x.map:1: expected one of 'type octile'"):
         load_movingai_map(f)
 
 
@@ -134,28 +138,28 @@ def test_deeply_nested_json_is_one_clean_error(tmp_path):
     """Regression: a RecursionError traceback before."""
     deep = tmp_path / "deep.geojson"
     deep.write_text("[" * 100_000 + "]" * 100_000)
-    with pytest.raises(EnvironmentError_, match="deep.geojson nests JSON too deeply"):
+    with pytest.raises(FileFormatError, match="deep.geojson nests JSON too deeply"):
         load_geojson(deep)
     text = json.dumps(environment_to_geojson(_env()))
     nested = '{"type": "Feature", "properties": {}, "geometry": {"type": "Polygon", "coordinates": '
     nested += "[" * 5000 + "]" * 5000 + "}}, "
     inner = tmp_path / "inner.geojson"
     inner.write_text(text.replace('"features": [', '"features": [' + nested, 1))
-    with pytest.raises(EnvironmentError_, match="inner.geojson"):
+    with pytest.raises(InputError, match="inner.geojson"):
         load_geojson(inner)
 
 
 def test_file_errors_name_the_file(tmp_path):
     latin = tmp_path / "latin.geojson"
     latin.write_bytes(b'{"name": "caf\xe9"}')
-    with pytest.raises(EnvironmentError_, match="latin.geojson is not UTF-8 text"):
+    with pytest.raises(FileFormatError, match="latin.geojson is not UTF-8 text"):
         load_geojson(latin)
     m = tmp_path / "latin.map"
     m.write_bytes(b"type octile\nheight 1\nwidth 1\nmap\n\xe9\n")
-    with pytest.raises(EnvironmentError_, match="latin.map is not UTF-8 text"):
+    with pytest.raises(FileFormatError, match="latin.map is not UTF-8 text"):
         load_movingai_map(m)
     (tmp_path / "a-file").write_text("")
-    with pytest.raises(EnvironmentError_, match="cannot write .*a-file/env.geojson"):
+    with pytest.raises(FileAccessError, match="cannot write .*a-file/env.geojson"):
         save_geojson(_env(), tmp_path / "a-file" / "env.geojson")
 
 
@@ -169,8 +173,40 @@ def test_two_start_points_are_refused_with_file_and_feature():
 def test_contradictory_map_header_is_refused_with_file_and_line(tmp_path):
     f = tmp_path / "twice.map"
     f.write_text("type octile\nheight 2\nwidth 2\nheight 3\nmap\n..\n..\n")
-    with pytest.raises(EnvironmentError_, match=r"twice.map:4: 'height' is given twice \(2 and 3\)"):
+    with pytest.raises(FileFormatError, match=r"twice.map:4: 'height' is given twice"):
+        load_movingai_map(f)
+    f.write_text("type octile\nheight 2\nwidth 2\nheight 2\nmap\n..\n..\n")  # twice, even if equal
+    with pytest.raises(FileFormatError, match=r"twice.map:4: 'height' is given twice"):
         load_movingai_map(f)
     f.write_text("type octile\nheight -2\nwidth 2\nmap\n")
-    with pytest.raises(EnvironmentError_, match=r"height and width must be in \[1, 8192\], got -2 x 2"):
+    with pytest.raises(
+        FileFormatError, match=r"twice.map:2: height must be an integer in \[1, 8192\], got int -2"
+    ):
         load_movingai_map(f)
+    f.write_text("type octile\nheight 1\nwidth 2\nmap\n...\n")
+    with pytest.raises(FileFormatError, match=r"twice.map:5: a row of 3 cells, expected 2"):
+        load_movingai_map(f)
+    f.write_text("type octile\nheight 1\nwidth 2\nmap\n..\n@@\n")
+    with pytest.raises(FileFormatError, match=r"twice.map:6: text after the 1 rows of the map"):
+        load_movingai_map(f)
+
+
+def test_a_scen_file_names_its_map_and_its_size(movingai, tmp_path):
+    lines = (movingai / "arena.map.scen").read_text().splitlines()
+    arena = movingai / "arena.map"
+    for bad, match in (
+        (
+            lines[1].replace("arena.map", "other.map"),
+            "the problem is of map 'maps/dao/other.map', not of 'arena.map'",
+        ),
+        (lines[1].replace("\t49\t49\t", "\t50\t49\t"), "the problem is of a 50 x 49 map, not 49 x 49"),
+        (lines[1].replace("\t1\t11\t", "\t1\tnan\t"), "start y must be an integer in"),
+        (lines[1].replace("\t1\t11\t", "\t49\t11\t"), "a cell outside the 49 x 49 map"),
+    ):
+        scen = tmp_path / "x.scen"
+        scen.write_text("\n".join([lines[0], bad]) + "\n")
+        with pytest.raises(FileFormatError, match=f"x.scen:2: {match}"):
+            check_scen(arena, scen)
+    scen.write_text("version 9\n" + "\n".join(lines[1:]) + "\n")
+    with pytest.raises(FileFormatError, match="x.scen:1: expected 'version 1'"):
+        check_scen(arena, scen)

@@ -162,10 +162,15 @@ def test_corrupt_parameter_cache_is_recomputed(tmp_path):
 @pytest.mark.parametrize(
     ("damage", "why"),
     [
-        (lambda d: {**d, "gamma": [0.1, 0.2]}, "holds 2 \\+ 1 angles"),
-        (lambda d: {**d, "beta": [float("nan")]}, "non-finite"),
+        (lambda d: {**d, "gamma": [0.1, 0.2]}, "gamma has 2 items; it must be a list of 1 items"),
+        (lambda d: {**d, "beta": [float("nan")]}, "NaN is not a JSON number"),
         (lambda d: {**d, "key_fields": {**d["key_fields"], "start": [9, 9]}}, "another problem"),
-        (lambda d: [d], "not a JSON object"),
+        (lambda d: [d], "must be an object with keys gamma"),
+        (lambda d: {**d, "gamma": ["0.5"]}, r"gamma\[0\] must be a finite number"),
+        (lambda d: {**d, "gamma": [True]}, r"gamma\[0\] must be a finite number"),
+        (lambda d: {**d, "evaluations": -3}, "evaluations must be an integer in"),
+        (lambda d: {**d, "energy": 1.5}, "energy must be a finite number in"),
+        (lambda d: {**d, "colour": 1}, "unknown keys 'colour'"),
     ],
 )
 def test_parameter_cache_entry_that_does_not_match_is_recomputed(tmp_path, damage, why):

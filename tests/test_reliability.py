@@ -110,11 +110,30 @@ def test_reproduce_refuses_an_earlier_runs_folder_unless_resume_or_overwrite(tmp
     code, _, err = run(capsys, *argv, "--planners", "euclidean,zero")
     assert code == 2 and "holds an earlier run" in err and "--resume" in err and "--overwrite" in err
     assert json.loads((tmp_path / "reproduction.json").read_text())["rows"][0]["planner"] == "euclidean"
-    (tmp_path / "scenario-30-35.png").write_bytes(b"stale figure")
+    (tmp_path / "scenario-30-35.png").write_bytes(b"my own figure")  # files no run of ours wrote
+    (tmp_path / "cells" / "notes.json").write_text("my notes")
+    recorded = json.loads((tmp_path / "run.json").read_text())["files"]
+    assert "cells/20-17_seed0.json" in recorded and "summary.png" in recorded
     assert run(capsys, *argv, "--planners", "euclidean,zero", "--overwrite")[0] == 0
     rows = json.loads((tmp_path / "reproduction.json").read_text())["rows"]
     assert [r["planner"] for r in rows] == ["euclidean", "zero"]
-    assert not (tmp_path / "scenario-30-35.png").exists() and (tmp_path / "mine.txt").read_text() == "keep me"
+    assert (tmp_path / "scenario-30-35.png").read_bytes() == b"my own figure"
+    assert (tmp_path / "cells" / "notes.json").read_text() == "my notes"
+    assert (tmp_path / "mine.txt").read_text() == "keep me"
+
+
+def test_overwrite_never_replaces_a_file_no_run_of_ours_wrote(tmp_path, capsys):
+    argv = ["reproduce", "--scenarios", "20-17", "--planners", "euclidean", "--out", str(tmp_path)]
+    (tmp_path / "summary.png").write_bytes(b"a figure of mine")  # where the run would write its own
+    for extra in ([], ["--overwrite"], ["--resume"]):
+        code, _, err = run(capsys, *argv, *extra)
+        assert code == 2 and "summary.png, which a run would replace but no run of ours recorded" in err
+    assert (tmp_path / "summary.png").read_bytes() == b"a figure of mine"
+    assert not (tmp_path / "cells").exists()
+    (tmp_path / "summary.png").unlink()
+    (tmp_path / "a-file").write_text("x")
+    code, _, err = run(capsys, *argv[:-1], str(tmp_path / "a-file"))
+    assert code == 2 and "is not a folder" in err
 
 
 def test_a_failed_write_leaves_the_old_figure_whole(tmp_path, monkeypatch):
@@ -153,7 +172,13 @@ def test_extreme_numbers_give_one_line_errors(capsys, tmp_path):
     code, _, err = run(
         capsys, "plan", "--env", str(tmp_path / "huge.geojson"), "--start", "0,0", "--goal", "1,1"
     )
-    assert code == 2 and "span more than a float can hold" in err and err.count("\n") == 1
+    assert code == 2 and "huge.geojson: bbox[0] must be a finite number in" in err and err.count("\n") == 1
+    env["bbox"] = [-1e300, -1e300, 1e300, 1e300]
+    (tmp_path / "huge.geojson").write_text(json.dumps(env))
+    code, _, err = run(
+        capsys, "plan", "--env", str(tmp_path / "huge.geojson"), "--start", "0,0", "--goal", "1,1"
+    )
+    assert code == 2 and "more than 1e+308 points, which exceeds the limit" in err and err.count("\n") == 1
 
 
 def test_a_resumed_cell_missing_a_row_is_recomputed(tmp_path):
@@ -309,7 +334,8 @@ def test_scen_names_file_and_line_and_reports_unsolvable_problems(movingai, tmp_
     walled.write_text("\n".join([*header, *("".join(row) for row in grid)]) + "\n")
     scen = tmp_path / "walled.scen"
     trapped = f"0\twalled.map\t49\t49\t{c}\t{r}\t1\t12\t30"
-    scen.write_text("\n".join([lines[0], lines[1], trapped, lines[2]]) + "\n")
+    renamed = [line.replace("maps/dao/arena.map", "walled.map") for line in lines]
+    scen.write_text("\n".join([renamed[0], renamed[1], trapped, renamed[2]]) + "\n")
     code, out, _ = run(capsys, "scen", str(walled), str(scen))
     assert code == 1 and f"{scen} lines 3" in out  # the run went on past line 3
     report = check_scen(walled, scen)

@@ -22,7 +22,7 @@ from typing import Any
 import qiskit
 from qiskit import QuantumCircuit, qpy
 
-from .._io import atomic_write_bytes
+from .._io import atomic_write_bytes, read_bytes
 
 __all__ = ["TranspileCache", "default_cache_dir", "template_structure"]
 
@@ -107,8 +107,10 @@ class TranspileCache:
         if path is None or not path.exists():
             return None
         try:
-            with path.open("rb") as fh:
-                circuit = qpy.load(fh)[0]
+            loaded = qpy.load(io.BytesIO(read_bytes(path)))
+            if len(loaded) != 1 or not isinstance(loaded[0], QuantumCircuit):
+                raise ValueError(f"{len(loaded)} programs, expected one circuit")
+            circuit = loaded[0]
         except Exception as exc:  # a truncated or foreign file: any parse error
             warnings.warn(
                 f"ignoring corrupt transpile cache entry {path.name} ({type(exc).__name__}); "

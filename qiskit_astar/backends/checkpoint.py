@@ -18,11 +18,45 @@ from typing import Any
 
 import numpy as np
 
-from .._io import atomic_write_bytes
-from ..exceptions import InvalidValue
+from .._io import atomic_write_bytes, read_bytes
+from ..exceptions import FileFormatError
 from .estimate import Estimate
 
 __all__ = ["JobCheckpoints"]
+
+
+ARRAYS = {"key": "U", "values": "f", "stderr": "f", "shots": "i"}
+"""The arrays of a checkpoint and their kinds: the job's key (text), the values, their
+standard errors (>= 0, optional) and the shots per row (>= 1, optional)."""
+
+
+def _parse(data: bytes, key: str, shape: tuple[int, ...]) -> tuple[np.ndarray, np.ndarray | None, int | None]:
+    """A checkpoint's arrays, each of its declared kind and shape, or FileFormatError."""
+    with np.load(io.BytesIO(data), allow_pickle=False) as arrays:
+        found = {name: arrays[name] for name in arrays.files}
+    unknown = sorted(set(found) - set(ARRAYS))
+    missing = sorted({"key", "values"} - set(found))
+    if unknown or missing:
+        raise FileFormatError(f"arrays {missing} missing or {unknown} unknown")
+    for name, a in found.items():
+        if a.dtype.kind != ARRAYS[name] and not (ARRAYS[name] == "f" and a.dtype.kind == "i"):
+            raise FileFormatError(f"{name} has dtype {a.dtype}, expected kind {ARRAYS[name]!r}")
+    if found["key"].shape != () or str(found["key"]) != key:
+        raise FileFormatError("the file records another job")
+    values = np.asarray(found["values"], dtype=float)
+    stderr = np.asarray(found["stderr"], dtype=float) if "stderr" in found else None
+    if values.shape != shape or (stderr is not None and stderr.shape != shape):
+        raise FileFormatError(f"arrays of shape {values.shape}, expected {shape}")
+    if not np.isfinite(values).all():
+        raise FileFormatError("values that are not finite")
+    if stderr is not None and not (np.isfinite(stderr) & (stderr >= 0)).all():
+        raise FileFormatError("standard errors that are not finite numbers >= 0")
+    shots = None
+    if "shots" in found:
+        if found["shots"].shape != () or int(found["shots"]) < 1:
+            raise FileFormatError(f"shots {found['shots']!r} is not one count >= 1")
+        shots = int(found["shots"])
+    return values, stderr, shots
 
 
 class JobCheckpoints:
@@ -47,16 +81,7 @@ class JobCheckpoints:
         if not path.exists():
             return None
         try:
-            with np.load(path, allow_pickle=False) as data:
-                if str(data["key"]) != key:
-                    raise InvalidValue("the file records another job")
-                values = np.array(data["values"], dtype=float)
-                stderr = np.array(data["stderr"], dtype=float) if "stderr" in data else None
-                shots = int(data["shots"]) if "shots" in data else None
-            if values.shape != shape or (stderr is not None and stderr.shape != shape):
-                raise InvalidValue(f"arrays of shape {values.shape}, expected {shape}")
-            if not np.isfinite(values).all() or (stderr is not None and not np.isfinite(stderr).all()):
-                raise InvalidValue("non-finite values")
+            values, stderr, shots = _parse(read_bytes(path), key, shape)
         except Exception as exc:  # truncated zip, EOF, foreign file: recompute, never fail
             if key not in self._reported:
                 self._reported.add(key)

@@ -8,6 +8,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from .._io import read_text
 from ..backends import BackendConfig, available_backends, get_backend
 from ..backends.config import BACKEND_PARAMS
 from ..backends.names import parse_backend
@@ -392,7 +393,7 @@ def _cmd_reproduce(args: Values) -> int:
 
         written = write_outputs(cells, settings, args.out)
         write_figures(cells, settings, args.out)
-        markdown = next(p for p in written if p.name == "reproduction.md").read_text(encoding="utf-8")
+        markdown = read_text(next(p for p in written if p.name == "reproduction.md"))
     if args.json:
         print(_dumps([r.to_dict() for r in rows], indent=1))
     else:

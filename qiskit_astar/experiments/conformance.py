@@ -12,22 +12,28 @@ from __future__ import annotations
 
 import hashlib
 import json
-import math
-import os
 import sys
 import time
 from collections.abc import Callable, Iterable, Iterator
 from concurrent.futures import as_completed
-from dataclasses import asdict, dataclass, fields
+from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from .._io import atomic_write_text
+from .._io import LineAppender, atomic_write_text, read_bytes, read_text
+from .._schema import POINT, AnyJSON, Number, Record, parse_json
 from .._version import __version__
 from ..backends import BackendConfig, backend_record
-from ..exceptions import EnvironmentError_, GraphError, InvalidValue, NoPathError
+from ..exceptions import (
+    EnvironmentError_,
+    FileAccessError,
+    FileFormatError,
+    GraphError,
+    InvalidValue,
+    NoPathError,
+)
 from ..graph import Graph, GraphConfig, GraphKind, build_graph
 from ..io.movingai import ScenarioProblem, load_movingai_map, load_movingai_scen
 from ..params import Context, Param, Scope, given_arguments, refuse_inapplicable, register_owner
@@ -72,24 +78,17 @@ class ScenRow:
         return asdict(self)
 
     @classmethod
-    def from_dict(cls, data: Any, problem: ScenarioProblem) -> ScenRow:
-        """A stored row, checked field by field and against the problem of its line.
+    def from_dict(cls, data: Any, problem: ScenarioProblem, where: str = "row:") -> ScenRow:
+        """A stored row, checked against :data:`ROW_SCHEMA` and against the problem of its line.
 
         Raises:
-            ValueError: a field is missing, of the wrong type, or disagrees with ``problem``.
+            FileFormatError: a field is missing, unknown, of the wrong type or out of range, or
+                the row disagrees with ``problem``.
 
         """
-        names = {f.name for f in fields(cls)}
-        if not isinstance(data, dict) or set(data) != names:
-            raise InvalidValue("not a row of this format")
-        ints = ("line", "bucket", "expansions", "heuristic_evaluations", "jobs")
-        if any(isinstance(data[k], bool) or not isinstance(data[k], int) or data[k] < 0 for k in ints):
-            raise InvalidValue("a count is not a non-negative integer")
-        if not all(_number(data[k]) for k in ("published", "seconds")) or not (
-            data["length"] is None or _number(data["length"])
-        ):
-            raise InvalidValue("a length or time is not a finite number")
-        row = cls(**{**data, "start": _point(data["start"]), "goal": _point(data["goal"])})
+        row = cls(
+            **{**(d := ROW_SCHEMA.check(data, where)), "start": tuple(d["start"]), "goal": tuple(d["goal"])}
+        )
         if (row.line, row.bucket, row.start, row.goal, row.published) != (
             problem.line,
             problem.bucket,
@@ -97,18 +96,36 @@ class ScenRow:
             problem.goal,
             problem.optimal_length,
         ):
-            raise InvalidValue("its problem differs from the .scen file's")
+            raise FileFormatError(f"{where} its problem differs from line {problem.line} of the .scen file.")
+        if row.length is not None and row.length < row.published * (1 - 1e-9) - 1e-3:
+            raise FileFormatError(
+                f"{where} length {row.length} is below the published optimum {row.published}."
+            )
+        if row.length is None and (row.expansions, row.heuristic_evaluations, row.jobs) != (0, 0, 0):
+            raise FileFormatError(f"{where} has no path but counts work: a row of another kind.")
         return row
 
 
-def _number(x: Any) -> bool:
-    return isinstance(x, int | float) and not isinstance(x, bool) and math.isfinite(x)
+_COUNT = Number(low=0, high=2**63 - 1, integer=True)
 
+ROW_SCHEMA = Record(
+    {
+        "line": Number(low=1, high=2**63 - 1, integer=True),
+        "bucket": _COUNT,
+        "start": POINT,
+        "goal": POINT,
+        "published": Number(low=0, high=1e300),
+        "length": Number(low=0, high=1e300, optional=True),
+        "expansions": _COUNT,
+        "heuristic_evaluations": _COUNT,
+        "jobs": _COUNT,
+        "seconds": Number(low=0, high=1e9),
+    }
+)
+"""One problem's row of a ``scen --out FILE.jsonl`` file (:class:`ScenRow`)."""
 
-def _point(p: Any) -> tuple[float, float]:
-    if not (isinstance(p, list) and len(p) == 2 and all(_number(c) for c in p)):
-        raise InvalidValue("a start or goal is not a point")
-    return (float(p[0]), float(p[1]))
+HEADER_SCHEMA = Record({"produced_by": AnyJSON()})
+"""The first line of a ``scen --out`` file: what produced its rows."""
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -345,7 +362,11 @@ def check_scen(
     jobs = given.get("jobs", 1)
     tolerance = given.get("tolerance", 1e-3)
     backend = (backend if backend is not None else "exact") if spec.quantum else None
-    problems = every = load_movingai_scen(scen_path)
+    # built first: a bad map fails with its own message before any problem, and forked workers
+    # inherit the graph instead of building their own
+    bounds = _base_graph(str(map_path), kind.value).env.bounds
+    size = (round(bounds[2] + 0.5), round(bounds[3] + 0.5))  # cells are unit squares at integer points
+    problems = every = load_movingai_scen(scen_path, map_path=map_path, size=size)
     if not problems:
         raise InvalidValue(f"{scen_path} holds no problems.")
     if limit is not None:
@@ -353,9 +374,6 @@ def check_scen(
             pick = np.unique(np.linspace(0, len(problems) - 1, limit).round().astype(int))
             problems = [problems[i] for i in pick]
     task = _Task(str(map_path), kind.value, name, backend, schedule, cache_dir)
-    # built here: a bad map fails with its own message before any worker, and forked workers
-    # inherit the graph instead of building their own
-    _base_graph(str(map_path), kind.value)
     produced_by = {
         "map_sha256": _sha256(map_path),
         "scen_sha256": _sha256(scen_path),
@@ -449,13 +467,15 @@ def _backend_record(backend: str | BackendConfig) -> dict[str, Any]:  # noqa: D1
 
 
 def _sha256(path: str | Path) -> str:
-    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+    return hashlib.sha256(read_bytes(path)).hexdigest()
 
 
 class _RowFile:
     """The ``out`` file: a header line (what produced the rows), then one JSON row per problem,
-    each appended and flushed as it completes. An interrupted write leaves at most a
-    partial last line, which a resumed run ignores (and plans that problem again).
+    each appended and flushed as it completes (:class:`~qiskit_astar._io.LineAppender`). An
+    interrupted write leaves at most a partial last line, which a resumed run ignores (and
+    plans that problem again). A file that is not ours (no header of ours on its first line)
+    is never replaced.
     """
 
     def __init__(
@@ -469,34 +489,47 @@ class _RowFile:
     ) -> None:
         self.path = path
         self.stored: dict[int, ScenRow] = {}
-        if path.exists() and not (resume or overwrite):
-            raise InvalidValue(
-                f"{path} holds an earlier run's rows; pass resume=True to continue it, overwrite=True "
-                "to replace it, or choose another file."
+        if path.is_dir():
+            raise FileAccessError(f"{path} is a folder; out= names the file of the rows (FILE.jsonl).")
+        if path.exists() and not path.is_file():
+            raise FileAccessError(
+                f"{path} is not a regular file; out= names the file of the rows (FILE.jsonl)."
             )
-        if path.exists() and resume:
-            self.stored = self._read(produced_by, problems, report)
-        header = json.dumps({"produced_by": produced_by}, sort_keys=True)
-        text = "".join(json.dumps(r.to_dict()) + "\n" for r in self.stored.values())
-        atomic_write_text(path, header + "\n" + text)  # the valid rows only, then appended to
-        self._fh = path.open("a", encoding="utf-8")
-        self._synced = time.monotonic()
+        if path.exists():
+            lines = read_text(path).split("\n")
+            header = self._header(lines[0])
+            if not (resume or overwrite):
+                raise InvalidValue(
+                    f"{path} holds an earlier run's rows; pass resume=True to continue it, overwrite=True "
+                    "to replace it, or choose another file."
+                )
+            if resume:
+                self.stored = self._rows(lines, header, produced_by, problems, report)
+        text = json.dumps({"produced_by": produced_by}, sort_keys=True) + "\n"
+        text += "".join(json.dumps(r.to_dict()) + "\n" for r in self.stored.values())
+        atomic_write_text(path, text)  # the valid rows only, then appended to
+        self._out = LineAppender(path)
 
-    def _read(
+    def _header(self, line: str) -> dict[str, Any]:
+        try:
+            return dict(parse_json(line, HEADER_SCHEMA, f"{self.path}:1")["produced_by"])
+        except FileFormatError:
+            raise InvalidValue(
+                f"{self.path} is not a scen rows file of ours (its first line is no header), so it is "
+                "never replaced: choose another file."
+            ) from None
+
+    def _rows(
         self,
+        lines: list[str],
+        header: dict[str, Any],
         produced_by: dict[str, Any],
         problems: list[ScenarioProblem],
         report: Callable[[str], None] | None,
     ) -> dict[int, ScenRow]:
-        lines = self.path.read_text(encoding="utf-8").split("\n")
-        try:
-            header = json.loads(lines[0])["produced_by"]
-        except (ValueError, KeyError, TypeError):
-            raise InvalidValue(
-                f"{self.path} is not a scen rows file (its first line is no header)."
-            ) from None
-        if header != produced_by:
-            differ = sorted(k for k in set(header) | set(produced_by) if header.get(k) != produced_by.get(k))
+        if header != json.loads(json.dumps(produced_by)):
+            keys = set(header) | set(produced_by)
+            differ = sorted(k for k in keys if header.get(k) != produced_by.get(k))
             raise InvalidValue(
                 f"{self.path} holds rows of another run (its {', '.join(differ)} differ from this run's); "
                 "pass overwrite=True to replace them, or choose another file."
@@ -504,16 +537,19 @@ class _RowFile:
         by_line = {p.line: p for p in problems}
         stored: dict[int, ScenRow] = {}
         bad = 0
-        for text in lines[1:]:
+        for n, text in enumerate(lines[1:], start=2):
             if not text.strip():
                 continue
+            where = f"{self.path}:{n}:"
             try:
-                data = json.loads(text)
-                line = data.get("line") if isinstance(data, dict) else None
-                if not isinstance(line, int) or line not in by_line:
-                    raise InvalidValue("no problem of the .scen file has its line")
-                stored[line] = ScenRow.from_dict(data, by_line[line])
-            except ValueError:
+                data = parse_json(text, AnyJSON(), where[:-1])
+                line = data.get("line")
+                if not isinstance(line, int) or isinstance(line, bool) or line not in by_line:
+                    raise FileFormatError(f"{where} no problem of the .scen file has its line")
+                if line in stored:
+                    raise FileFormatError(f"{where} a second row for line {line}")
+                stored[line] = ScenRow.from_dict(data, by_line[line], where)
+            except FileFormatError:
                 bad += 1
         if bad and report is not None:
             report(
@@ -522,16 +558,8 @@ class _RowFile:
         return stored
 
     def append(self, row: ScenRow) -> None:
-        """Append ``row``: flushed at once (a killed process loses nothing written), synced to
-        disk at most once a second (an OS crash loses at most that second's rows).
-        """
-        self._fh.write(json.dumps(row.to_dict()) + "\n")
-        self._fh.flush()
-        if time.monotonic() - self._synced > 1.0:
-            os.fsync(self._fh.fileno())
-            self._synced = time.monotonic()
+        """Append ``row``: flushed at once, synced at most once a second."""
+        self._out.append(json.dumps(row.to_dict()))
 
     def close(self) -> None:
-        self._fh.flush()
-        os.fsync(self._fh.fileno())
-        self._fh.close()
+        self._out.close()

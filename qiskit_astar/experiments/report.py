@@ -21,6 +21,7 @@ from ..graph import build_graph
 from ..io.geojson import environment_from_geojson
 from ..planner import PLANNERS, REFERENCE_PLANNER, QuantumPlanner, find_control, get_planner, label_of
 from .reproduction import Cell, ReproductionSettings
+from .run_folder import RunFolder
 
 __all__ = [
     "PAPER_RESULTS",
@@ -298,7 +299,9 @@ def write_outputs(cells: Sequence[Cell], settings: ReproductionSettings, out: st
     w.writerows(r.to_dict() for r in rows)
     atomic_write_text(out / "reproduction.csv", buf.getvalue())
     atomic_write_text(out / "reproduction.md", markdown_report(rows, settings, cells))
-    return [out / "reproduction.json", out / "reproduction.csv", out / "reproduction.md"]
+    written = [out / "reproduction.json", out / "reproduction.csv", out / "reproduction.md"]
+    RunFolder(out).record(written)
+    return written
 
 
 @dataclass(frozen=True, kw_only=True)

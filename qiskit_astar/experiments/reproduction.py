@@ -18,17 +18,18 @@ import sys
 import time
 from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from concurrent.futures import as_completed
-from dataclasses import MISSING, asdict, dataclass, field, fields
+from dataclasses import asdict, dataclass, field, fields
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from .._io import atomic_write_text
+from .._io import atomic_write_text, read_text
+from .._schema import POINT, AnyJSON, MapOf, Number, Record, Seq, Text, parse_json
 from .._version import __version__
 from ..backends import BackendConfig, Runner, backend_record, get_backend, is_backend_object
 from ..backends.names import kind_of
-from ..exceptions import InputError, InvalidType, InvalidValue, MissingDependency
+from ..exceptions import FileFormatError, InputError, InvalidType, InvalidValue, MissingDependency
 from ..graph import build_graph
 from ..heuristics import EuclideanHeuristic
 from ..io.geojson import environment_to_geojson
@@ -48,6 +49,7 @@ from ..result import references
 from ..scenarios import SCENARIOS, generate_scenario
 from ..search import Schedule, astar
 from ._pool import stop_workers, worker_pool
+from .run_folder import RunFolder
 
 __all__ = [
     "PAPER_PLANNERS",
@@ -474,67 +476,83 @@ class Cell:
         return asdict(self)
 
     @classmethod
-    def from_dict(cls, data: Any) -> Cell:
-        """Parse a per-cell file's JSON.
+    def from_dict(cls, data: Any, where: str = "cell:") -> Cell:
+        """A per-cell file's JSON, checked against :data:`CELL_SCHEMA` (every key, type and
+        range) and its rows against themselves (a length and its path, a ratio and its two
+        lengths, one graph's optima in every row).
 
         Raises:
-            ValueError: a key is missing or extra, or a value has the wrong type or is not finite.
+            FileFormatError: naming the field and what is wrong.
 
         """
-        cell = _parse(cls, data, "cell")
-        planners = _check(cell["planners"], dict, "cell.planners")
-        cell["planners"] = {str(k): cls._planner(v, f"cell.planners.{k}") for k, v in planners.items()}
-        return cls(**cell)
+        cell = CELL_SCHEMA.check(data, where)
+        cell["planners"] = {k: PlannerCell(**v) for k, v in cell["planners"].items()}
+        made = cls(**cell)
+        made._check_rows(where)
+        return made
 
-    @staticmethod
-    def _planner(data: Any, where: str) -> PlannerCell:
-        return PlannerCell(**_parse(PlannerCell, data, where))
-
-
-_TYPES: dict[str, tuple[type, ...]] = {
-    "float": (int, float),
-    "float | None": (int, float, type(None)),
-    "int": (int,),
-    "str": (str,),
-    "str | None": (str, type(None)),
-}
-
-
-def _check(value: Any, kind: type | tuple[type, ...], where: str) -> Any:
-    if not isinstance(value, kind) or isinstance(value, bool):
-        raise InvalidValue(f"{where} has the wrong type ({type(value).__name__}).")
-    if isinstance(value, float) and not math.isfinite(value):
-        raise InvalidValue(f"{where} is not finite.")
-    return value
+    def _check_rows(self, where: str) -> None:
+        first = next(iter(self.planners.values()))
+        for name, row in self.planners.items():
+            at = f"{where} planners.{name}"
+            steps = np.diff(np.asarray(row.path, dtype=float), axis=0)
+            walked = float(np.hypot(steps[:, 0], steps[:, 1]).sum()) if len(steps) else 0.0
+            if not math.isclose(walked, row.length, rel_tol=1e-9, abs_tol=1e-9):
+                raise FileFormatError(f"{at}.length is {row.length}, but its path is {walked} long.")
+            ratio = row.length / row.optimal_length if row.optimal_length > 0 else 1.0
+            if not math.isclose(ratio, row.ratio, rel_tol=1e-9, abs_tol=1e-12):
+                raise FileFormatError(f"{at}.ratio is {row.ratio}, but length / optimal_length is {ratio}.")
+            if row.length < row.optimal_length * (1 - 1e-9) - 1e-9:
+                raise FileFormatError(f"{at}.length {row.length} is below the optimum {row.optimal_length}.")
+            if (row.optimal_length, row.exact_length) != (first.optimal_length, first.exact_length):
+                raise FileFormatError(
+                    f"{at} holds other optima than the cell's first row (one graph, one optimum)."
+                )
 
 
-def _parse(cls: type, data: Any, where: str) -> dict[str, Any]:
-    """The fields of ``cls`` from ``data``, each of the declared type; nothing else."""
-    _check(data, dict, where)
-    names = {f.name: str(f.type) for f in fields(cls)}
-    required = {f.name for f in fields(cls) if f.default is MISSING and f.default_factory is MISSING}
-    missing = sorted(required - set(data))
-    extra = sorted(set(data) - set(names))
-    if missing or extra:
-        raise InvalidValue(f"{where} lacks {missing} or has unknown keys {extra}.")
-    out = {}
-    for name, typ in names.items():
-        if name not in data:
-            continue
-        value = data[name]
-        if typ in _TYPES:
-            _check(value, _TYPES[typ], f"{where}.{name}")
-        elif typ.startswith("list"):
-            _check(value, list, f"{where}.{name}")
-            for i, xy in enumerate(value):
-                if not (isinstance(xy, list) and len(xy) == 2):
-                    raise InvalidValue(f"{where}.{name}[{i}] is not a point.")
-                for v in xy:
-                    _check(v, (int, float), f"{where}.{name}[{i}]")
-        elif typ.startswith("dict"):
-            _check(value, dict, f"{where}.{name}")
-        out[name] = value
-    return out
+_LENGTH = Number(low=0, high=1e300)
+_COUNT = Number(low=0, high=2**63 - 1, integer=True)
+
+PLANNER_CELL_SCHEMA = Record(
+    {
+        "length": _LENGTH,
+        "optimal_length": _LENGTH,
+        "exact_length": Number(low=0, high=1e300, optional=True),
+        "ratio": Number(low=0, high=1e300),
+        "expansions": _COUNT,
+        "heuristic_evaluations": _COUNT,
+        "heuristic_batches": _COUNT,
+        "jobs": _COUNT,
+        "circuits": _COUNT,
+        "shots": _COUNT,
+        "seconds": Number(low=0, high=1e9),
+        "path": Seq(POINT, min_len=1),
+        "trotter_error": Number(low=0, high=1, optional=True),
+        "device_error": Number(low=0, high=1e300, optional=True),
+        "exact_spread": Number(low=0, high=1e300, optional=True),
+        "cache": Text(choices=("hit", "miss", "off", "given"), optional=True),
+        "control_value": Number(low=-1e300, high=1e300, optional=True),
+    },
+    optional_keys=frozenset({"trotter_error", "device_error", "exact_spread", "cache", "control_value"}),
+)
+"""One planner's row of a cell file (:class:`PlannerCell`)."""
+
+CELL_SCHEMA = Record(
+    {
+        "scenario": Text(choices=tuple(SCENARIOS)),
+        "seed": Number(low=0, high=2**32 - 1, integer=True),
+        "density": Number(low=0, high=1),
+        "obstacles": _COUNT,
+        "straight_line": _LENGTH,
+        "perfect_expansions": _COUNT,
+        "graph_nodes": _COUNT,
+        "graph_seconds": Number(low=0, high=1e9),
+        "environment": AnyJSON(),
+        "planners": MapOf(PLANNER_CELL_SCHEMA, min_len=1),
+        "produced_by": AnyJSON(),
+    }
+)
+"""A reproduction's cell file (:class:`Cell`): ``cells/SCENARIO_seedSEED.json``."""
 
 
 def run_cell(scenario: str, seed: int, settings: ReproductionSettings) -> Cell:
@@ -614,11 +632,16 @@ def _cell_path(out: Path, scenario: str, seed: int) -> Path:
 
 
 def _stored_cell(path: Path, expected: Mapping[str, Any]) -> tuple[Cell | None, str]:
-    """A stored cell usable for this run, or None and why not."""
+    """A stored cell usable for this run, or None and why not: it must parse into a cell
+    (:meth:`Cell.from_dict`), sit where its scenario and seed say, record exactly what this
+    run would record, and hold the scene it names (regenerated: milliseconds).
+    """
     try:
-        cell = Cell.from_dict(json.loads(path.read_text(encoding="utf-8")))
-    except (OSError, ValueError, TypeError, RecursionError) as exc:
+        cell = Cell.from_dict(parse_json(read_text(path), AnyJSON(), str(path)), f"{path}:")
+    except InputError as exc:
         return None, f"unreadable ({exc})"
+    if path.name != _cell_path(path.parent.parent, cell.scenario, cell.seed).name:
+        return None, f"inconsistent (it holds {cell.scenario} seed {cell.seed}, stored as {path.name})"
     if cell.produced_by != json.loads(json.dumps(expected)):
         return None, "made with other settings"
     rows, wanted = set(cell.planners), set(expected["planners"])
@@ -631,14 +654,20 @@ def _stored_cell(path: Path, expected: Mapping[str, Any]) -> tuple[Cell | None, 
     if (cell.scenario, cell.seed) != (expected["scenario"], expected["seed"]):
         return None, f"inconsistent (it holds {cell.scenario} seed {cell.seed})"
     env = generate_scenario(cell.scenario, seed=cell.seed)  # the scene the cell claims: milliseconds
+    graph = build_graph(env)
     derived = {
         "environment": json.loads(json.dumps(environment_to_geojson(env))),
         "density": env.density,
         "obstacles": len(env.obstacles),
-        "graph_nodes": build_graph(env).num_nodes,
+        "graph_nodes": graph.num_nodes,
+        "straight_line": float(np.hypot(*np.subtract(env.goal, env.start))),
+        "perfect_expansions": len(astar(graph, EuclideanHeuristic(graph)).path) - 1,
     }
     stored = {k: getattr(cell, k) for k in derived}
     differ = [k for k in derived if not _same(stored[k], derived[k])]
+    ends = {(tuple(r.path[0]), tuple(r.path[-1])) for r in cell.planners.values()}
+    if ends != {(env.start, env.goal)}:
+        differ.append("path ends")
     if differ:
         return None, f"inconsistent ({', '.join(differ)} disagree with the scene)"
     return cell, ""
@@ -653,15 +682,17 @@ def _same(a: Any, b: Any) -> bool:
     return bool(a == b)
 
 
-def _run_files(out: Path) -> list[Path]:
-    """The files a reproduction writes in ``out`` that are there now: cells, tables, figures."""
-    if not out.is_dir():
-        return []
-    names = ("reproduction.json", "reproduction.csv", "reproduction.md", "summary.png")
-    found = sorted((out / "cells").glob("*.json")) if (out / "cells").is_dir() else []
-    found += [out / n for n in names if (out / n).is_file()]
-    found += sorted(out.glob("scenario-*.png")) + sorted(out.glob("grid-*.png"))
-    return found
+TABLES = ("reproduction.json", "reproduction.csv", "reproduction.md")
+"""The tables a reproduction writes (:func:`~qiskit_astar.experiments.write_outputs`)."""
+
+
+def planned_files(settings: ReproductionSettings, out: Path) -> list[Path]:
+    """Every file a reproduction of ``settings`` writes into ``out``: its cells, tables and figures."""
+    files = [_cell_path(out, scenario, seed) for scenario, seed in settings.cells()]
+    files += [out / name for name in TABLES]
+    files += [out / f"scenario-{scenario}.png" for scenario in settings.scenarios]
+    files += [out / "summary.png"] + [out / f"grid-{key}.png" for key, _ in settings.grid]
+    return files
 
 
 REPRODUCE_PARAMS = register_owner(
@@ -716,8 +747,9 @@ def reproduce(
     ``jobs`` worker processes (the ``cluster`` extra). This process writes each cell as it
     completes, either way. The cells are seeded, so the results (paths, lengths, counts)
     equal a serial run's. An ``out`` folder that holds an earlier run is refused unless
-    ``resume`` (continue it) or ``overwrite`` (its cells, tables and figures are removed
-    first; other files are left alone). ``report``
+    ``resume`` (continue it) or ``overwrite`` (the files earlier runs recorded in its
+    ``run.json`` are removed first; nothing else is); a file a run would write that no run of
+    ours recorded is never replaced (:class:`~qiskit_astar.experiments.run_folder.RunFolder`). ``report``
     receives one line saying how many stored cells were recomputed and why. Returns the
     cells in report order.
     """
@@ -742,15 +774,10 @@ def reproduce(
             "jobs=1 and no dask (an object is not shared between processes)."
         )
     out_dir = Path(out) if out is not None else None
-    if out_dir is not None and not resume:
-        earlier = _run_files(out_dir)
-        if earlier and not overwrite:
-            raise InvalidValue(
-                f"{out_dir} holds an earlier run ({len(earlier)} files such as {earlier[0].name}); pass "
-                "resume=True to continue it, overwrite=True to replace it, or choose another folder."
-            )
-        for old in earlier:
-            old.unlink()
+    folder = RunFolder(out_dir) if out_dir is not None else None
+    if folder is not None and out_dir is not None:
+        cells = [_cell_path(out_dir, scenario, seed) for scenario, seed in settings.cells()]
+        folder.prepare(planned_files(settings, out_dir), resume=resume, overwrite=overwrite, ours=cells)
     done: dict[tuple[str, int], Cell] = {}
     todo = []
     stale: dict[str, int] = {}
@@ -770,8 +797,10 @@ def reproduce(
     def finish(cell: Cell) -> None:
         key = (cell.scenario, cell.seed)
         done[key] = cell
-        if out_dir is not None:
-            atomic_write_text(_cell_path(out_dir, *key), json.dumps(cell.to_dict(), allow_nan=False))
+        if out_dir is not None and folder is not None:
+            path = _cell_path(out_dir, *key)
+            atomic_write_text(path, json.dumps(cell.to_dict(), allow_nan=False))
+            folder.record([path])
 
     bar = None
     if progress and todo:

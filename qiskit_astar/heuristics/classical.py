@@ -95,7 +95,7 @@ class OctileHeuristic(_GraphHeuristic):
             )
 
     def _values(self, nodes: np.ndarray) -> np.ndarray:
-        d = np.abs(self.graph.points[nodes] - self.graph.points[self.graph.goal])
+        d = np.abs(self.graph.local[nodes] - self.graph.local[self.graph.goal])
         lo, hi = np.minimum(d[:, 0], d[:, 1]), np.maximum(d[:, 0], d[:, 1])
         return hi + (math.sqrt(2) - 1) * lo
 

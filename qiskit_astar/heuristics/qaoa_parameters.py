@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import hashlib
 import json
-import math
 import warnings
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -27,13 +26,15 @@ import numpy as np
 from scipy.optimize import minimize
 
 from .._io import atomic_write_text
+from .._schema import AnyJSON, Number, Record, Seq, read_json
 from .._version import __version__
 from ..backends import ExactBackend, Runner, default_cache_dir
-from ..exceptions import InvalidType, InvalidValue
+from ..exceptions import FileFormatError, InputError, InvalidValue
 from ..models.qaoa import OptimizeOn, QAOAModel
 
 __all__ = [
     "DEFAULT_MAXITER",
+    "ENTRY_SCHEMA",
     "OptimizedParameters",
     "ParameterCache",
     "find_parameters",
@@ -115,6 +116,22 @@ def _key_fields(model: QAOAModel, backend: Runner, seed: int, maxiter: int) -> d
     }
 
 
+_ANGLE = Number(low=-1e6, high=1e6)
+"""A QAOA angle as the optimiser leaves it (COBYLA from a U(0, 2 pi) start moves it by a few steps)."""
+
+ENTRY_SCHEMA = Record(
+    {
+        "gamma": Seq(_ANGLE, min_len=1, max_len=16),
+        "beta": Seq(_ANGLE, min_len=1, max_len=16),
+        "energy": Number(low=0, high=1),
+        "evaluations": Number(low=0, high=10**6, integer=True),
+        "key_fields": AnyJSON(),
+    }
+)
+"""A parameter cache entry, ``qaoa/KEY.json``: the optimum (``<H_P>`` of costs scaled to [0, 1]
+lies in [0, 1]) and the fields it was keyed by (``KEY`` is their hash)."""
+
+
 class ParameterCache:
     """Optimised QAOA parameters on disk, one JSON file per key, under ``directory/qaoa``."""
 
@@ -132,39 +149,30 @@ class ParameterCache:
         return json.loads(json.dumps(fields, sort_keys=True, default=str))
 
     def load(self, fields: dict[str, Any], p: int) -> OptimizedParameters | None:
-        """The cached optimum for ``fields`` (``p`` layers), or None; a damaged or foreign entry
-        is reported once and ignored.
+        """The cached optimum for ``fields`` (``p`` layers), or None. An entry is used only if
+        it parses into :data:`ENTRY_SCHEMA` with ``p`` angles of each kind and records exactly
+        ``fields``, whose key is its file's name; anything else is reported once and ignored.
         """
         key = self.key(fields)
         path = self.directory / f"{key}.json"
         if not path.exists():
             return None
         try:
-            data = json.loads(path.read_text(encoding="utf-8"))
-            if not isinstance(data, dict):
-                raise InvalidType("not a JSON object")
-            if data.get("key_fields") != self._canonical(fields):
-                raise InvalidValue("it was written for another problem")
-            params = OptimizedParameters(
+            angles = Seq(_ANGLE, length=p)
+            data = read_json(path, Record({**ENTRY_SCHEMA.fields, "gamma": angles, "beta": angles}))
+            if data["key_fields"] != self._canonical(fields):  # its name is the key of another problem
+                raise FileFormatError(f"{path}: it records another problem than the one of its name.")
+            return OptimizedParameters(
                 gamma=tuple(float(v) for v in data["gamma"]),
                 beta=tuple(float(v) for v in data["beta"]),
                 energy=float(data["energy"]),
                 evaluations=int(data["evaluations"]),
             )
-            values = (*params.gamma, *params.beta, params.energy)
-            if len(params.gamma) != p or len(params.beta) != p:
-                raise InvalidValue(
-                    f"it holds {len(params.gamma)} + {len(params.beta)} angles, expected {p} + {p}"
-                )
-            if not all(math.isfinite(v) for v in values):
-                raise InvalidValue("it holds non-finite numbers")
-            return params
-        except (OSError, ValueError, KeyError, TypeError, RecursionError) as exc:
+        except InputError as exc:
             if key not in self._reported:
                 self._reported.add(key)
                 warnings.warn(
-                    f"ignoring corrupt QAOA parameter cache entry {path.name} "
-                    f"({type(exc).__name__}: {exc}); optimising again",
+                    f"ignoring corrupt QAOA parameter cache entry {path.name} ({exc}); optimising again",
                     RuntimeWarning,
                     stacklevel=3,
                 )

@@ -17,7 +17,7 @@ from typing import Any, ClassVar
 import numpy as np
 
 from ..backends import Runner
-from ..exceptions import InvalidType
+from ..exceptions import HeuristicError, InvalidType
 from .base import DeviceError, Evaluations, QuantumStats
 
 __all__ = ["QuantumHeuristic"]
@@ -62,8 +62,20 @@ class QuantumHeuristic(abc.ABC):
         todo = nodes_arr != self.graph.goal
         if todo.any():
             batch = nodes_arr[todo]
-            rows = self.rows(batch)
-            out[todo] = self.values(batch, rows)
+            rows = np.asarray(self.rows(batch), dtype=float)
+            width = self.model.template.num_parameters
+            if rows.shape != (len(batch), width) or not np.isfinite(rows).all():
+                raise HeuristicError(
+                    f"{type(self).__name__}.rows() returned {rows.shape} rows for {len(batch)} nodes of a "
+                    f"{width}-parameter template; they must be finite numbers, one row per node."
+                )
+            values = np.asarray(self.values(batch, rows), dtype=float)
+            if values.shape != (len(batch),) or not np.isfinite(values).all():
+                raise HeuristicError(
+                    f"{type(self).__name__}.values() returned values of shape {values.shape} for "
+                    f"{len(batch)} nodes; they must be finite numbers, one per node."
+                )
+            out[todo] = values
             self._evaluated.add(batch, rows, out[todo])
         return out
 

@@ -13,11 +13,18 @@ from typing import Any
 import shapely
 from shapely.geometry import mapping, shape
 
-from .._io import atomic_write_text
+from .._io import atomic_write_text, read_text
+from .._schema import AnyJSON, Number, Record, Seq, Spec, Tagged, Text, parse_json
 from ..environment import Environment, Obstacle, as_point
-from ..exceptions import EnvironmentError_
+from ..exceptions import EnvironmentError_, FileFormatError
 
-__all__ = ["environment_from_geojson", "environment_to_geojson", "load_geojson", "save_geojson"]
+__all__ = [
+    "GEOJSON_SCHEMA",
+    "environment_from_geojson",
+    "environment_to_geojson",
+    "load_geojson",
+    "save_geojson",
+]
 
 
 def environment_to_geojson(env: Environment) -> dict[str, Any]:
@@ -60,11 +67,67 @@ def _listify(obj: Any) -> Any:
 
 def save_geojson(env: Environment, path: str | Path) -> None:
     """Write :func:`environment_to_geojson` to ``path`` atomically."""
-    path = Path(path)
-    try:
-        atomic_write_text(path, json.dumps(environment_to_geojson(env), indent=1) + "\n")
-    except OSError as exc:
-        raise EnvironmentError_(f"cannot write {path}: {exc.strerror}.") from exc
+    atomic_write_text(Path(path), json.dumps(environment_to_geojson(env), indent=1) + "\n")
+
+
+_COORD = Number(low=-1e300, high=1e300)
+_POSITION = Seq(_COORD, length=2)
+_RING = Seq(_POSITION, min_len=4)
+
+
+def _geometry(kind: str, coordinates: Spec) -> Record:
+    return Record(
+        {
+            "type": Text(choices=(kind,)),
+            "coordinates": coordinates,
+            "bbox": Seq(_COORD, min_len=4, max_len=6),
+        },
+        optional_keys=frozenset({"bbox"}),
+    )
+
+
+GEOMETRY_SCHEMA = Tagged(
+    "type",
+    {
+        "Polygon": _geometry("Polygon", Seq(_RING, min_len=1)),
+        "MultiPolygon": _geometry("MultiPolygon", Seq(Seq(_RING, min_len=1), min_len=1)),
+        "Point": _geometry("Point", _POSITION),
+    },
+)
+"""A feature's geometry: an obstacle (Polygon, MultiPolygon) or an endpoint (Point), planar
+``[x, y]`` positions only."""
+
+FEATURE_SCHEMA = Record(
+    {
+        "type": Text(choices=("Feature",)),
+        "geometry": GEOMETRY_SCHEMA,
+        "properties": Record(
+            {"role": Text(choices=("start", "goal"), optional=True)},
+            optional_keys=frozenset({"role"}),
+            extra=True,  # the user's own metadata: kept in the file, not read
+            optional=True,
+        ),
+        "id": Text(empty=True),
+        "bbox": Seq(_COORD, min_len=4, max_len=6),
+    },
+    optional_keys=frozenset({"properties", "id", "bbox"}),
+)
+"""One feature: its geometry and, for a Point, ``properties.role`` ``start`` or ``goal``."""
+
+GEOJSON_SCHEMA = Record(
+    {
+        "type": Text(choices=("FeatureCollection",)),
+        "bbox": Seq(_COORD, length=4),
+        "features": Seq(FEATURE_SCHEMA),
+        "origin": _POSITION,
+        "name": Text(empty=True),
+        "crs": AnyJSON(),
+    },
+    optional_keys=frozenset({"origin", "name", "crs"}),
+)
+"""An environment as a GeoJSON FeatureCollection: its ``bbox`` is the domain, its features the
+obstacles and endpoints, ``origin`` a lattice point, ``name`` a label (``crs``, if present, is
+not interpreted: coordinates are planar)."""
 
 
 def environment_from_geojson(
@@ -75,55 +138,46 @@ def environment_from_geojson(
     name: str = "",
     source: str = "GeoJSON",
 ) -> Environment:
-    """Build an environment from a GeoJSON FeatureCollection.
+    """Build an environment from a GeoJSON FeatureCollection (:data:`GEOJSON_SCHEMA`).
 
     ``start`` and ``goal`` override the Point features with ``role`` start/goal; ``source``
     names the document in errors (a file name).
 
     Raises:
-        EnvironmentError_: the collection is malformed, holds a non-polygon obstacle, an
-            invalid polygon or two features of one role, or lacks a bbox, start or goal.
+        FileFormatError: the document does not follow the schema (naming the field).
+        EnvironmentError_: a polygon is invalid, two features have one role, or the start or
+            goal is missing or not free.
 
     """
-    if not isinstance(data, dict) or data.get("type") != "FeatureCollection":
-        got = data.get("type") if isinstance(data, dict) else type(data).__name__
-        raise EnvironmentError_(f"{source} must be a FeatureCollection, got {got!r}.")
-    bbox = data.get("bbox")
-    if not isinstance(bbox, list) or len(bbox) != 4:
-        raise EnvironmentError_(
-            f"{source} needs a top-level 'bbox' [xmin, ymin, xmax, ymax] (the domain), got {bbox!r}."
-        )
-    features = data.get("features")
-    if not isinstance(features, list):
-        raise EnvironmentError_(f"{source}: 'features' must be a list.")
+    doc = GEOJSON_SCHEMA.check(data, f"{source}:")
     obstacles: list[Obstacle] = []
     points: dict[str, tuple[float, float]] = {}
-    for i, feat in enumerate(features):
-        if not isinstance(feat, dict) or not isinstance(feat.get("geometry"), dict):
-            raise EnvironmentError_(f"{source}: feature {i} has no geometry object.")
-        geom_type = feat["geometry"].get("type")
-        props = feat.get("properties")
-        role = props.get("role") if isinstance(props, dict) else None
-        try:
-            geom = shape(feat["geometry"])
-        except Exception as exc:  # shapely raises several types for bad coordinates
-            raise EnvironmentError_(f"{source}: feature {i} ({geom_type}) is malformed: {exc}.") from exc
-        if geom_type == "Point" and role in ("start", "goal"):
+    for i, feat in enumerate(doc["features"]):
+        geometry = feat["geometry"]
+        geom_type = geometry["type"]
+        role = (feat.get("properties") or {}).get("role")
+        if geom_type == "Point":
+            if role is None:
+                raise EnvironmentError_(
+                    f"{source}: feature {i} is a Point without property role 'start' or 'goal'; obstacles "
+                    "are Polygon or MultiPolygon."
+                )
             if role in points:
                 raise EnvironmentError_(f"{source}: feature {i} is a second Point with role {role!r}.")
-            if geom.is_empty:
-                raise EnvironmentError_(f"{source}: feature {i} ({role}) is an empty Point.")
-            points[role] = as_point((geom.x, geom.y), f"{source}: feature {i} ({role})")
-        elif geom_type in ("Polygon", "MultiPolygon"):
-            if geom.is_empty or not geom.is_valid:
-                reason = "empty" if geom.is_empty else shapely.is_valid_reason(geom)
-                raise EnvironmentError_(f"{source}: feature {i} is not a valid polygon: {reason}.")
-            obstacles.append(geom)
-        else:
+            points[role] = as_point(geometry["coordinates"], f"{source}: feature {i} ({role})")
+            continue
+        if role is not None:
             raise EnvironmentError_(
-                f"{source}: feature {i} has geometry {geom_type!r}; obstacles must be Polygon or "
-                "MultiPolygon, points need property role 'start' or 'goal'."
+                f"{source}: feature {i} has role {role!r} but is a {geom_type}, not a Point."
             )
+        try:
+            geom = shape(geometry)
+        except Exception as exc:  # shapely raises several types for rings it cannot build
+            raise EnvironmentError_(f"{source}: feature {i} ({geom_type}) is malformed: {exc}.") from exc
+        if geom.is_empty or not geom.is_valid:
+            reason = "empty" if geom.is_empty else shapely.is_valid_reason(geom)
+            raise EnvironmentError_(f"{source}: feature {i} is not a valid polygon: {reason}.")
+        obstacles.append(geom)
     if start is not None:
         points["start"] = as_point(start, "start")
     if goal is not None:
@@ -133,14 +187,14 @@ def environment_from_geojson(
             raise EnvironmentError_(
                 f"{source}: no {role}: add a Point feature with property role={role!r} or pass --{role}."
             )
-    origin = data.get("origin")
+    origin = doc.get("origin")
     return Environment(
-        bounds=tuple(bbox),  # type: ignore[arg-type]
+        bounds=tuple(doc["bbox"]),  # type: ignore[arg-type]
         obstacles=tuple(obstacles),
         start=points["start"],
         goal=points["goal"],
         origin=None if origin is None else as_point(origin, f"{source}: 'origin'"),
-        name=name or str(data.get("name", "")),
+        name=name or str(doc.get("name", "")),
     )
 
 
@@ -154,24 +208,17 @@ def load_geojson(
     """Read :func:`environment_from_geojson` from a file (its stem is the default name).
 
     Raises:
-        EnvironmentError_: the file cannot be read, is not UTF-8 JSON, nests too deeply, or
-            describes no valid environment; the message names the file.
+        FileAccessError: the file cannot be read.
+        FileFormatError: it is not UTF-8 strict JSON, nests too deeply, or does not follow the
+            schema; the message names the file and the field.
+        EnvironmentError_: it describes no valid environment.
 
     """
     path = Path(path)
-    try:
-        data = json.loads(path.read_text(encoding="utf-8"))
-    except OSError as exc:
-        raise EnvironmentError_(f"cannot read {path}: {exc.strerror}.") from exc
-    except UnicodeDecodeError as exc:
-        raise EnvironmentError_(f"{path} is not UTF-8 text (byte {exc.start}).") from exc
-    except json.JSONDecodeError as exc:
-        raise EnvironmentError_(f"{path} is not JSON: {exc}.") from exc
-    except RecursionError:
-        raise EnvironmentError_(f"{path} nests JSON too deeply to be a GeoJSON environment.") from None
+    data = parse_json(read_text(path), AnyJSON(), str(path))
     try:
         return environment_from_geojson(
             data, start=start, goal=goal, name=name or path.stem, source=str(path)
         )
     except RecursionError:
-        raise EnvironmentError_(f"{path} nests its geometry too deeply.") from None
+        raise FileFormatError(f"{path} nests its geometry too deeply.") from None

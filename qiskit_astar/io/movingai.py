@@ -9,23 +9,17 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from shapely.geometry import Polygon, box
 
+from .._io import read_text
+from .._schema import Number, Record, Spec, Text
 from ..environment import Environment, as_point
-from ..exceptions import EnvironmentError_
+from ..exceptions import EnvironmentError_, FileFormatError
 
-__all__ = ["ScenarioProblem", "load_movingai_map", "load_movingai_scen"]
-
-
-def _read_lines(path: Path) -> list[str]:
-    try:
-        return path.read_text(encoding="utf-8").splitlines()
-    except OSError as exc:
-        raise EnvironmentError_(f"cannot read {path}: {exc.strerror}.") from exc
-    except UnicodeDecodeError as exc:
-        raise EnvironmentError_(f"{path} is not UTF-8 text (byte {exc.start}).") from exc
+__all__ = ["MAP_HEADER", "SCEN_FIELDS", "ScenarioProblem", "load_movingai_map", "load_movingai_scen"]
 
 
 MAX_SIDE = 8192
@@ -34,37 +28,75 @@ MAX_SIDE = 8192
 _PASSABLE = frozenset(".GS")
 _BLOCKED = frozenset("@OTW")
 
+MAP_HEADER = Record(
+    {
+        "type": Text(choices=("octile",)),
+        "height": Number(low=1, high=MAX_SIDE, integer=True),
+        "width": Number(low=1, high=MAX_SIDE, integer=True),
+    }
+)
+"""The header of a ``.map`` file: ``type octile``, ``height H``, ``width W``, each once, then
+``map`` and exactly H rows of W cells (``. G S`` passable, ``@ O T W`` blocked), nothing after."""
+
+SCEN_FIELDS = (
+    ("bucket", Number(low=0, high=10**9, integer=True)),
+    ("map", Text()),
+    ("width", Number(low=1, high=MAX_SIDE, integer=True)),
+    ("height", Number(low=1, high=MAX_SIDE, integer=True)),
+    ("start x", Number(low=0, high=MAX_SIDE - 1, integer=True)),
+    ("start y", Number(low=0, high=MAX_SIDE - 1, integer=True)),
+    ("goal x", Number(low=0, high=MAX_SIDE - 1, integer=True)),
+    ("goal y", Number(low=0, high=MAX_SIDE - 1, integer=True)),
+    ("optimal length", Number(low=0, high=1e12)),
+)
+"""The nine tab-separated fields of a ``.scen`` problem line (after a ``version 1`` line)."""
+
+
+def _token(text: str, spec: Spec, where: str) -> Any:
+    """One field of a text format, typed by its spec (integers and numbers from their digits)."""
+    value: Any = text
+    if isinstance(spec, Number):
+        try:
+            value = int(text) if spec.integer else float(text)
+        except ValueError:
+            raise FileFormatError(f"{where} must be {spec.describe()}, got {text!r}.") from None
+    return spec.check(value, where)
+
 
 def _read_movingai_grid(path: Path) -> list[str]:
-    lines = _read_lines(path)
-    header: dict[str, str] = {}
+    lines = read_text(path).split("\n")
+    header: dict[str, Any] = {}
     i = 0
     while i < len(lines) and lines[i].strip() != "map":
         parts = lines[i].split()
-        if len(parts) == 2:
-            if parts[0] in header and header[parts[0]] != parts[1]:
-                raise EnvironmentError_(
-                    f"{path}:{i + 1}: '{parts[0]}' is given twice ({header[parts[0]]} and {parts[1]})."
+        if parts:
+            if len(parts) != 2 or parts[0] not in MAP_HEADER.fields:
+                raise FileFormatError(
+                    f"{path}:{i + 1}: expected one of 'type octile', 'height H', 'width W' or 'map', "
+                    f"got {lines[i]!r}."
                 )
-            header[parts[0]] = parts[1]
+            if parts[0] in header:
+                raise FileFormatError(f"{path}:{i + 1}: '{parts[0]}' is given twice.")
+            header[parts[0]] = _token(parts[1], MAP_HEADER.fields[parts[0]], f"{path}:{i + 1}: {parts[0]}")
         i += 1
-    try:
-        height, width = int(header["height"]), int(header["width"])
-    except (KeyError, ValueError) as exc:
-        raise EnvironmentError_(
-            f"{path} is not a Moving AI map: it needs 'height H', 'width W' and 'map' lines."
-        ) from exc
-    if not (1 <= height <= MAX_SIDE and 1 <= width <= MAX_SIDE):
-        raise EnvironmentError_(
-            f"{path}: height and width must be in [1, {MAX_SIDE}], got {height} x {width}."
+    if i == len(lines):
+        raise FileFormatError(
+            f"{path} is not a Moving AI map: it needs 'type', 'height', 'width' and 'map' lines."
         )
-    rows = [r.rstrip("\r\n") for r in lines[i + 1 : i + 1 + height]]
-    if len(rows) != height or any(len(r) < width for r in rows):
-        raise EnvironmentError_(f"{path}: expected {height} rows of {width} cells after 'map'.")
-    rows = [r[:width] for r in rows]
-    bad = set("".join(rows)) - _PASSABLE - _BLOCKED
-    if bad:
-        raise EnvironmentError_(f"{path}: unknown map characters {sorted(bad)!r}.")
+    MAP_HEADER.check(header, f"{path}:")
+    height, width = header["height"], header["width"]
+    rows = [r.removesuffix("\r") for r in lines[i + 1 : i + 1 + height]]
+    for n, row in enumerate(rows, start=i + 2):
+        if len(row) != width:
+            raise FileFormatError(f"{path}:{n}: a row of {len(row)} cells, expected {width}.")
+        bad = set(row) - _PASSABLE - _BLOCKED
+        if bad:
+            raise FileFormatError(f"{path}:{n}: unknown map characters {sorted(bad)!r}.")
+    if len(rows) != height:
+        raise FileFormatError(f"{path}: {len(rows)} rows after 'map', expected {height}.")
+    trailing = [n for n, line in enumerate(lines[i + 1 + height :], start=i + 2 + height) if line.strip()]
+    if trailing:
+        raise FileFormatError(f"{path}:{trailing[0]}: text after the {height} rows of the map.")
     return rows
 
 
@@ -125,27 +157,56 @@ class ScenarioProblem:
     """The problem's line in its file (1-based; 0 when not read from a file)."""
 
 
-def load_movingai_scen(path: str | Path) -> list[ScenarioProblem]:
-    """Read the problems of a Moving AI ``.scen`` file (version 1)."""
+def load_movingai_scen(
+    path: str | Path, *, map_path: str | Path | None = None, size: tuple[int, int] | None = None
+) -> list[ScenarioProblem]:
+    """Read the problems of a Moving AI ``.scen`` file (``version 1``: :data:`SCEN_FIELDS`).
+
+    With ``map_path`` (and its ``size``, width by height), each problem must name that map
+    (its file name) and its size, and its cells must lie on it: a ``.scen`` file names the map
+    it was made for.
+
+    Raises:
+        FileFormatError: a line does not have the nine fields of their types, or disagrees
+            with the map; the message names the file and the line.
+
+    """
     path = Path(path)
-    lines = _read_lines(path)
+    lines = read_text(path).split("\n")
     problems = []
     for n, line in enumerate(lines, start=1):
-        if not line.strip() or line.startswith("version"):
+        line = line.removesuffix("\r")
+        if not line.strip():
+            continue
+        if line.startswith("version"):
+            if n != 1 or line.split() not in (["version", "1"], ["version", "1.0"]):
+                raise FileFormatError(f"{path}:{n}: expected 'version 1' on the first line, got {line!r}.")
             continue
         parts = line.split("\t") if "\t" in line else line.split()
-        if len(parts) != 9:
-            raise EnvironmentError_(f"{path}:{n}: expected 9 fields, got {len(parts)}.")
-        try:
-            problems.append(
-                ScenarioProblem(
-                    bucket=int(parts[0]),
-                    start=(float(parts[4]), float(parts[5])),
-                    goal=(float(parts[6]), float(parts[7])),
-                    optimal_length=float(parts[8]),
-                    line=n,
-                )
+        if len(parts) != len(SCEN_FIELDS):
+            raise FileFormatError(f"{path}:{n}: expected {len(SCEN_FIELDS)} fields, got {len(parts)}.")
+        v = [
+            _token(t.strip(), spec, f"{path}:{n}: {name}")
+            for t, (name, spec) in zip(parts, SCEN_FIELDS, strict=True)
+        ]
+        if map_path is not None and Path(v[1]).name != Path(map_path).name:
+            raise FileFormatError(
+                f"{path}:{n}: the problem is of map {v[1]!r}, not of {Path(map_path).name!r}."
             )
-        except ValueError as exc:
-            raise EnvironmentError_(f"{path}:{n}: {exc}.") from exc
+        if size is not None:
+            if (v[2], v[3]) != size:
+                raise FileFormatError(
+                    f"{path}:{n}: the problem is of a {v[2]} x {v[3]} map, not {size[0]} x {size[1]}."
+                )
+            if not (v[4] < size[0] and v[6] < size[0] and v[5] < size[1] and v[7] < size[1]):
+                raise FileFormatError(f"{path}:{n}: a cell outside the {size[0]} x {size[1]} map.")
+        problems.append(
+            ScenarioProblem(
+                bucket=v[0],
+                start=(float(v[4]), float(v[5])),
+                goal=(float(v[6]), float(v[7])),
+                optimal_length=float(v[8]),
+                line=n,
+            )
+        )
     return problems

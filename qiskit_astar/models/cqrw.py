@@ -139,7 +139,7 @@ class CQRWModel:
                 limit = hops[u] + 1
         cand = np.fromiter(hops, dtype=np.intp)
         h = np.array([hops[c] for c in cand])
-        d = np.hypot(*(self.graph.points[cand] - self.graph.points[node]).T)
+        d = np.hypot(*(self.graph.local[cand] - self.graph.local[node]).T)
         order = np.lexsort((d, h))
         return cand[order][: self.size]
 

@@ -145,11 +145,12 @@ class QAOAModel:
     def encoding_angles(self, nodes: np.ndarray) -> np.ndarray:
         """``(N, 8)`` rotation angles of eq 19-21, from values normalised to [0, 1]."""
         g = self.graph
-        xmin, ymin, xmax, ymax = g.env.bounds
-        pts = g.points[nodes]
-        goal = g.points[g.goal]
-        xt = (pts[:, 0] - xmin) / (xmax - xmin)
-        yt = (pts[:, 1] - ymin) / (ymax - ymin)
+        _, _, xmax, ymax = g.env.local().bounds  # the domain from (0, 0): exact far from the origin
+        xmin = ymin = 0.0
+        pts = g.local[nodes]
+        goal = g.local[g.goal]
+        xt = pts[:, 0] / xmax
+        yt = pts[:, 1] / ymax
         v = goal - pts
         theta = np.mod(np.arctan2(v[:, 1], v[:, 0]) / (2 * np.pi), 1.0)
         dist = np.hypot(v[:, 0], v[:, 1]) / math.hypot(xmax - xmin, ymax - ymin)
@@ -170,7 +171,7 @@ class QAOAModel:
         first = np.cumsum(counts) - counts
         slot = np.arange(len(owner)) - first[owner]
         nb = indices[indptr[nodes][owner] + slot]
-        d = g.points[nb] - g.points[nodes[owner]]
+        d = g.local[nb] - g.local[nodes[owner]]
         cost = w1 * g.distances_to_goal(nb) + w2 * g.influence_of(nb) + w3 * np.hypot(d[:, 0], d[:, 1])
         has = counts > 0
         lo = np.full(len(nodes), np.inf)
