@@ -67,7 +67,8 @@ def test_geojson_multipolygon_and_overrides():
                     "geometry": {"type": "LineString", "coordinates": [[0, 0], [1, 1]]},
                 }
             ),
-            "features\\[3\\].geometry.type must be one of 'Polygon', 'MultiPolygon', 'Point', got str 'LineString'",
+            "features\\[3\\].geometry.type must be one of 'Polygon', 'MultiPolygon', 'Point', "
+            "got str 'LineString'",
         ),
         (
             lambda d: d["features"].append(
