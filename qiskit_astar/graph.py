@@ -62,10 +62,14 @@ class GraphConfig:
         1.0, low=0, low_open=True, high=1e6, applies=Scope(graphs={"knn", "grid8"}), help="lattice spacing"
     )
     """Lattice spacing delta (eq 4; the paper's "step size 1") of ``knn`` and ``grid8``; > 0."""
-    max_points: int = setting(1_000_000, low=1, high=100_000_000, cli=False, help="largest lattice built")
+    max_points: int = setting(
+        1_000_000, effect="run", low=1, high=100_000_000, cli=False, help="largest lattice built"
+    )
     """Largest number of lattice points allowed before building (a 1M-point knn graph already
     takes minutes; maze512 has 262,144)."""
-    max_corners: int = setting(3000, low=1, high=1_000_000, cli=False, help="largest corner set of vertices")
+    max_corners: int = setting(
+        3000, effect="run", low=1, high=1_000_000, cli=False, help="largest corner set of vertices"
+    )
     """Largest number of corners for ``vertices`` (all corner pairs are tested)."""
 
     def __post_init__(self) -> None:

@@ -60,6 +60,9 @@ __all__ = [
 KINDS = ("int", "real", "flag", "text", "choice", "point", "path", "seq", "object")
 """What a parameter's values are."""
 
+EFFECTS = ("result", "output", "run")
+"""What a parameter's value changes (:attr:`Param.effect`)."""
+
 BACKEND_KINDS = {
     "exact": "exact",
     "aer": "aer",
@@ -237,8 +240,12 @@ class Param:
     """The enum a ``choice`` parses into (its values are the choices)."""
     optional: bool = False
     """Whether None is a value (meaning unset: the default applies)."""
+    required: bool = False
+    """Whether it must be given (a config field without a default)."""
     pattern: str | None = None
-    """A regular expression a ``text`` must match in full."""
+    """A regular expression a ``text`` or ``path`` must match in full."""
+    pattern_help: str = ""
+    """What ``pattern`` asks for, in words (the rule then says this, not the expression)."""
     item: Param | None = None
     """The items' declaration of a ``seq``."""
     distinct: bool = False
@@ -253,6 +260,10 @@ class Param:
     """The command-line flag, where one is offered ("": ``--`` and the name with dashes)."""
     cli: bool = True
     """Whether the command line offers it (a config field may be for the Python API only)."""
+    effect: str = "result"
+    """What a changed value changes: ``result`` (what the result records: the common tests
+    check that it does), ``output`` (where or how results are written: a folder, a format) or
+    ``run`` (how the run goes, not what it finds: worker processes, a progress bar, a limit)."""
     owner: str = ""
     """Who declares it, for messages (``QAOAConfig``, ``plan()``); set by :func:`register_owner`."""
 
@@ -263,6 +274,8 @@ class Param:
             object.__setattr__(self, "choices", tuple(str(m.value) for m in self.enum))
         if self.kind == "choice" and not self.choices:
             raise ValueError(f"Param {self.name!r} is a choice without choices.")
+        if self.effect not in EFFECTS:
+            raise ValueError(f"Param.effect must be one of {', '.join(EFFECTS)}, got {self.effect!r}.")
         if self.kind == "real" and (self.high is None or self.high >= 1e300):
             raise ValueError(f"Param {self.name!r} is a real number without a finite upper limit.")
         if not self.flag:
@@ -299,7 +312,9 @@ class Param:
         if self.kind == "point":
             return "a pair of finite numbers x, y"
         if self.kind == "path":
-            return "a file or folder name (not empty)"
+            if self.pattern_help:
+                return self.pattern_help
+            return "a file or folder name" + (f" matching {self.pattern}" if self.pattern else " (not empty)")
         if self.kind == "seq":
             inner = self.item.rule() if self.item is not None else "values"
             count = str(self.length) if self.length is not None else "one or more"
@@ -374,6 +389,8 @@ class Param:
             text = os.fspath(value)
             if not isinstance(text, str) or not text or "\x00" in text:
                 raise self._refuse(value, label)
+            if self.pattern is not None and re.fullmatch(self.pattern, text) is None:
+                raise self._refuse(value, label)
             return text
         if kind == "point":
             if isinstance(value, str) or not isinstance(value, Sequence | tuple) or len(value) != 2:
@@ -434,6 +451,10 @@ class Param:
                 raise _Wrong(self, f"must be X,Y (two numbers), got {text!r}.", name) from None
         elif self.kind == "seq" and self.item is not None:
             value = tuple(self.item.parse(t.strip(), label=name) for t in text.split(","))
+            try:
+                return self.check(value, label=name)
+            except _Invalid as exc:  # the list as a whole: say it as it was written
+                raise _Invalid(self, exc.detail.rsplit(", got ", 1)[0] + f", got {text!r}.", name) from None
         else:
             value = text
         return self.check(value, label=name)
@@ -587,6 +608,7 @@ def declared(cls: type) -> tuple[Param, ...]:
                 flag="--" + f.name.replace("_", "-"),
                 owner=cls.__name__,
                 default=None if required else param.default,
+                required=required,
             )
         )
     _DECLARED[cls] = tuple(out)
@@ -697,6 +719,8 @@ def given_arguments(params: Iterable[Param], arguments: Mapping[str, Any]) -> di
     out = {}
     for p in params:
         value = arguments.get(p.name)
+        if value is None and p.kind != "object" and not p.optional and p.default is not None:
+            p.check(value)  # None is no value of it: refused, naming it
         if value is None or (p.kind != "object" and _plain(value) == _plain(p.default)):
             continue
         out[p.name] = value if p.kind == "object" else p.check(value)

@@ -53,6 +53,7 @@ from .params import (
     ParamError,
     Scope,
     declared,
+    fields_dict,
     given_arguments,
     refuse_inapplicable,
     register_owner,
@@ -299,6 +300,13 @@ class QuantumPlanner(Planner):
             raise InvalidValue(
                 f"{', '.join(unknown)} {'is' if len(unknown) == 1 else 'are'} no setting of {self.name}; "
                 f"its settings are {', '.join(sorted(known))}."
+            )
+        given = {**self.presets[preset], **settings}
+        missing = [p.name for p in self.options if p.required and p.name not in given]
+        if missing:
+            raise InvalidValue(
+                f"{self.name} needs {', '.join(missing)} ({self.config.__name__} has no default for "
+                f"{'it' if len(missing) == 1 else 'them'}); give {'it' if len(missing) == 1 else 'them'}."
             )
         with blame(self):
             return self.config(**{**self.presets[preset], **settings})
@@ -666,6 +674,7 @@ PLAN_PARAMS = register_owner(
         ),
         Param(
             name="cache_dir",
+            effect="output",
             kind="path",
             optional=True,
             applies=_QUANTUM,
@@ -897,6 +906,8 @@ def _plan(
         shots=stats.shots,
         extra=stats.extra(),
         mean_h_over_d=result.mean_h_over_d(g),
+        settings=fields_dict(config) if isinstance(spec, QuantumPlanner) else None,
+        seed=seed if spec is not None and spec.seeded else None,
         stats=stats,
         usage=usage,
     )

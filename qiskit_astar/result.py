@@ -132,6 +132,12 @@ class PlanResult:
     mean_h_over_d: float | None = None
     """Mean ``h(n) / d(n, g)`` over the nodes the heuristic evaluated, the goal excluded: its
     average strength (the weight of the weighted-A* control)."""
+    settings: dict[str, Any] | None = None
+    """A quantum planner's config, every field (None for a closed form): what produced the
+    values, recorded beside them."""
+    seed: int | None = None
+    """The seed of a planner that draws random numbers (QAOA-A*'s optimiser start); None for
+    one that draws none."""
     stats: HeuristicStats = field(default_factory=HeuristicStats, compare=False, repr=False)
     """The heuristic's own statistics, as its typed object (``QAOAStats``, ``CQRWStats``, a
     plugin's class); ``extra`` and ``to_dict()`` hold the same numbers as plain values."""

@@ -62,6 +62,7 @@ SCENARIO_PARAMS = register_owner(
         Param(name="seed", kind="int", low=0, high=2**32 - 1, default=0, help="the scene's seed"),
         Param(
             name="max_attempts",
+            effect="run",
             kind="int",
             low=1,
             high=100_000,

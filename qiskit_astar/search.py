@@ -118,7 +118,7 @@ class SearchResult:
         if self.values is None:
             return None
         d = graph.distances_to_goal()
-        keep = ~np.isnan(self.values) & (d > 0)
+        keep = np.isfinite(self.values) & (d > 0)  # not evaluated (NaN), or cut off from the goal (inf)
         return float(np.mean(self.values[keep] / d[keep])) if keep.any() else None
 
 
@@ -157,8 +157,8 @@ finite."""
 
 
 def check_values(values: np.ndarray, nodes: np.ndarray, heuristic: object) -> None:
-    """Refuse what a heuristic returned unless it is one finite number in ``[0, MAX_VALUE]`` per
-    node.
+    """Refuse what a heuristic returned unless it is one number in ``[0, MAX_VALUE]`` per node,
+    or ``inf`` (the node cannot reach the goal: A* expands it last, and statistics leave it out).
 
     Raises:
         HeuristicError: naming the heuristic, the first bad node and its value.
@@ -169,12 +169,12 @@ def check_values(values: np.ndarray, nodes: np.ndarray, heuristic: object) -> No
         raise HeuristicError(
             f"heuristic {name!r} returned values of shape {values.shape} for {len(nodes)} nodes."
         )
-    bad = ~(np.isfinite(values) & (values >= 0) & (values <= MAX_VALUE))
+    bad = ~(((values >= 0) & (values <= MAX_VALUE)) | (values == np.inf))
     if bad.any():
         i = int(np.flatnonzero(bad)[0])
         raise HeuristicError(
             f"heuristic {name!r} returned {float(values[i])!r} for node {int(nodes[i])}; its values "
-            f"must be finite numbers in [0, {MAX_VALUE:g}]."
+            f"must be numbers in [0, {MAX_VALUE:g}], or inf for a node that cannot reach the goal."
         )
 
 

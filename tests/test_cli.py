@@ -113,7 +113,10 @@ def test_plan_map(capsys, movingai):
             "--seed must be an integer in [0, 4294967295], got -1",
         ),
         (["plan", "--scenario", "20-30", "--bound", "nan"], "--bound must be in [1, 1e+12], got nan"),
-        (["plan", "--scenario", "20-30", "--planner", "euclidean,euclidean"], "must name distinct planners"),
+        (
+            ["plan", "--scenario", "20-30", "--planner", "euclidean,euclidean"],
+            "(one is given twice), got 'euclidean,euclidean'",
+        ),
         (
             ["plan", "--scenario", "20-30", "--p", "2"],
             "--p applies to qaoa, not to euclidean",
@@ -122,7 +125,10 @@ def test_plan_map(capsys, movingai):
             ["plan", "--scenario", "20-30", "--planner", "cqrw", "--p", "2"],
             "--p applies to qaoa, not to cqrw",
         ),
-        (["plan", "--scenario", "20-30", "--planner", "nope"], "unknown planner 'nope'"),
+        (
+            ["plan", "--scenario", "20-30", "--planner", "nope"],
+            "--planner must be one of zero, euclidean, octile, influence, qaoa, cqrw, got 'nope'",
+        ),
         (["plan", "--scenario", "20-30", "--resolution", "0"], "--resolution must be in (0, 1e+06], got 0.0"),
         (["plan", "--scenario", "20-30", "--k", "0"], "--k must be an integer in [1, 4096], got 0"),
         (["plan", "--scenario", "20-30", "--resolution", "0.001"], "exceeds the limit"),

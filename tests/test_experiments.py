@@ -207,8 +207,14 @@ def test_resume_recomputes_a_cell_of_the_wrong_shape(tmp_path, content):
         (["--seeds", "-1"], "--seeds must be an integer in [1, 10000], got -1"),
         (["--scenarios", ""], "--scenarios must be one of 20-17, "),
         (["--scenarios", "20-17,20-17"], "--scenarios must be one or more distinct values"),
-        (["--planners", "euclidean,,qaoa"], "--planners must be a non-empty string, got ''"),
-        (["--planners", "dijkstra"], "unknown planner 'dijkstra'"),
+        (
+            ["--planners", "euclidean,,qaoa"],
+            "--planners must be one of zero, euclidean, octile, influence, qaoa, cqrw, got ''",
+        ),
+        (
+            ["--planners", "dijkstra"],
+            "--planners must be one of zero, euclidean, octile, influence, qaoa, cqrw, got 'dijkstra'",
+        ),
     ],
 )
 def test_empty_or_bad_reproduction_is_an_error(capsys, argv, message):

@@ -112,20 +112,29 @@ class BackendConfig:
     """One IBM Session instead of a Batch."""
     cache_dir: str | None = setting(
         None,
+        effect="output",
         kind="path",
         optional=True,
         applies=_CIRCUITS,
         help="cache folder (default $QISKIT_ASTAR_CACHE_DIR or the user cache)",
     )
     """Cache folder (transpiled templates go to its ``transpiled/``); None: the user cache."""
-    disk_cache: bool = setting(True, applies=_CIRCUITS, cli=False, help="keep transpiled templates on disk")
+    disk_cache: bool = setting(
+        True, applies=_CIRCUITS, cli=False, effect="output", help="keep transpiled templates on disk"
+    )
     """Keep transpiled templates on disk."""
     checkpoint_dir: str | None = setting(
-        None, kind="path", optional=True, cli=False, help="keep each finished job's results here"
+        None,
+        kind="path",
+        optional=True,
+        cli=False,
+        effect="output",
+        help="keep each finished job's results here",
     )
     """Keep each finished job's results here (``--run-dir``)."""
     max_rows: int | None = setting(
         None,
+        effect="run",
         kind="int",
         low=1,
         high=10_000_000,

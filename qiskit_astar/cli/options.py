@@ -101,7 +101,10 @@ def _quantum(param: Param) -> Param:
     return dataclasses.replace(param, applies=param.applies.also(planner="quantum"))
 
 
-_JSON = Option(param=_cli("json", "flag", "print JSON", default=False))
+_FIGURE = {"pattern": r"(?i).+\.(png|pdf|svg)", "pattern_help": "a file name ending in .png, .pdf or .svg"}
+"""What a figure's file name must end with: the formats matplotlib writes here."""
+
+_JSON = Option(param=_cli("json", "flag", "print JSON", default=False, effect="output"))
 
 _BACKEND_NAME = _cli(
     "backend", "text", f"{BACKEND_NAMES}", default="aer", applies=_QUANTUM, pattern=r"[a-z][a-z-]*(:[\w.-]+)?"
@@ -130,6 +133,7 @@ def _backend_options(
             "ibm: submit without asking",
             default=False,
             applies=Scope(planner="quantum", backends={"ibm"}, label="IBM Quantum"),
+            effect="run",
         )
         out.append(Option(param=yes, group=group))
     return tuple(out)
@@ -204,7 +208,9 @@ def _plan() -> Command:
                 group=source,
             ),
             Option(
-                param=_cli("save_env", "path", "write the environment as GeoJSON", optional=True),
+                param=_cli(
+                    "save_env", "path", "write the environment as GeoJSON", optional=True, effect="output"
+                ),
                 metavar="FILE.geojson",
                 group=source,
             ),
@@ -214,9 +220,11 @@ def _plan() -> Command:
             Option(
                 param=_cli(
                     "planner",
-                    "text",
-                    "a planner, or several separated by commas: " + ", ".join(PLANNERS),
-                    default="euclidean",
+                    "seq",
+                    "a planner, or several separated by commas",
+                    item=Param(name="planner", kind="choice", choices=tuple(PLANNERS)),
+                    distinct=True,
+                    default=("euclidean",),
                 ),
                 group="planners",
             ),
@@ -231,6 +239,7 @@ def _plan() -> Command:
                     "write each finished job's results here",
                     optional=True,
                     applies=_QUANTUM,
+                    effect="output",
                 ),
                 metavar="DIR",
                 group="runs and caches",
@@ -242,6 +251,7 @@ def _plan() -> Command:
                     "continue the run in --run-dir",
                     default=False,
                     applies=Scope(needs=("run_dir",)),
+                    effect="output",
                 ),
                 group="runs and caches",
             ),
@@ -257,7 +267,9 @@ def _plan() -> Command:
             ),
             _JSON,
             Option(
-                param=_cli("plot", "path", "write a figure of the paths", optional=True),
+                param=_cli(
+                    "plot", "path", "write a figure of the paths", optional=True, effect="output", **_FIGURE
+                ),
                 metavar="FILE.png",
                 group="output",
             ),
@@ -268,6 +280,7 @@ def _plan() -> Command:
                     "draw the graph's edges in --plot",
                     default=False,
                     applies=Scope(needs=("plot",)),
+                    effect="output",
                 ),
                 group="output",
             ),
@@ -326,7 +339,14 @@ def _circuits() -> Command:
             ),
             _JSON,
             Option(
-                param=_cli("draw", "path", "draw the logical template (matplotlib)", optional=True),
+                param=_cli(
+                    "draw",
+                    "path",
+                    "draw the logical template (matplotlib)",
+                    optional=True,
+                    effect="output",
+                    **_FIGURE,
+                ),
                 metavar="FILE.png",
             ),
         ),
@@ -353,6 +373,7 @@ def _reproduce() -> Command:
             Option(
                 param=dataclasses.replace(
                     _REPRO["planners"],
+                    item=Param(name="planner", kind="choice", choices=tuple(PLANNERS)),
                     help="comma-separated planners (default influence,euclidean,qaoa,cqrw)",
                 )
             ),
@@ -395,7 +416,7 @@ def _scen() -> Command:
             Option(param=_cli("scen", "path", "its .scen problems"), positional=True, metavar="FILE.scen"),
             Option(param=_SCEN["graph"]),
             Option(param=_SCEN["limit"]),
-            Option(param=_SCEN["planner"]),
+            Option(param=dataclasses.replace(_SCEN["planner"], kind="choice", choices=tuple(PLANNERS))),
             *_schedule_options()[:3],
             *_backend_options(default="exact", ibm=False),
             Option(param=_SCEN["jobs"]),

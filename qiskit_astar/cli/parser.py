@@ -166,12 +166,7 @@ def _planners(command: Command, values: Mapping[str, Any]) -> list[Planner]:
     if command.name == "scen":
         return [get_planner(values["planner"] or admissible_planner(values["graph"]))]
     if command.name == "plan":
-        names = [n.strip() for n in str(values["planner"]).split(",")]
-        if not all(names) or len(set(names)) != len(names):
-            raise InvalidValue(
-                f"--planner must name distinct planners separated by commas, got {values['planner']!r}."
-            )
-        return [get_planner(n) for n in names]
+        return [get_planner(n) for n in values["planner"]]
     if command.name == "circuits":
         return [get_planner(values["planner"])]
     return []

@@ -10,13 +10,14 @@ interrupted run of a whole benchmark continues where it stopped.
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import json
 import sys
 import time
 from collections.abc import Callable, Iterable, Iterator
 from concurrent.futures import as_completed
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -162,6 +163,9 @@ class ScenReport:
     """Lines of the problems our graph finds no path for (published as solvable: mismatches)."""
     reused: int = 0
     """Problems whose rows were read back from ``out`` (``resume``) rather than planned."""
+    produced_by: dict[str, Any] = field(default_factory=dict)
+    """What produced the rows: the map's and the ``.scen`` file's hashes, graph, planner, its
+    config, backend, schedule and package version (the ``out`` file's header)."""
 
     def to_dict(self) -> dict[str, object]:
         """JSON-ready form (the ``scen --json`` object)."""
@@ -278,11 +282,25 @@ SCEN_PARAMS = register_owner(
             help="where a quantum planner's circuits run (default exact)",
         ),
         Param(name="schedule", kind="choice", enum=Schedule, optional=True, help="the search's schedule"),
-        Param(name="cache_dir", kind="path", optional=True, applies=_QUANTUM, help="cache folder"),
-        Param(name="jobs", kind="int", low=1, high=256, default=1, help="parallel processes"),
-        Param(name="out", kind="path", optional=True, help="append each problem's row to this file"),
+        Param(
+            name="cache_dir",
+            effect="output",
+            kind="path",
+            optional=True,
+            applies=_QUANTUM,
+            help="cache folder",
+        ),
+        Param(name="jobs", effect="run", kind="int", low=1, high=256, default=1, help="parallel processes"),
+        Param(
+            name="out",
+            effect="output",
+            kind="path",
+            optional=True,
+            help="append each problem's row to this file",
+        ),
         Param(
             name="resume",
+            effect="output",
             kind="flag",
             default=False,
             applies=Scope(needs=("out",), excludes=("overwrite",)),
@@ -290,12 +308,13 @@ SCEN_PARAMS = register_owner(
         ),
         Param(
             name="overwrite",
+            effect="output",
             kind="flag",
             default=False,
             applies=Scope(needs=("out",)),
             help="replace an earlier run's rows in out",
         ),
-        Param(name="progress", kind="flag", default=False, help="a progress bar on stderr"),
+        Param(name="progress", effect="run", kind="flag", default=False, help="a progress bar on stderr"),
     ),
 )
 """The declared parameters of :func:`check_scen` (besides its two files)."""
@@ -408,7 +427,8 @@ def check_scen(
             bar.close()
         if sink is not None:
             sink.close()
-    return _summary(map_path, kind, name, problems, rows, tolerance, reused, time.perf_counter() - t0)
+    summary = _summary(map_path, kind, name, problems, rows, tolerance, reused, time.perf_counter() - t0)
+    return dataclasses.replace(summary, produced_by=produced_by)
 
 
 def _run(task: _Task, todo: list[ScenarioProblem], scen_path: str, jobs: int) -> Iterator[list[ScenRow]]:

@@ -146,6 +146,7 @@ class ReproductionSettings:
     """Runner of the quantum planners (a name is turned into a BackendConfig; None: ``aer``)."""
     cache_dir: str | None = setting(
         None,
+        effect="output",
         kind="path",
         optional=True,
         applies=_QUANTUM,
@@ -698,12 +699,25 @@ def planned_files(settings: ReproductionSettings, out: Path) -> list[Path]:
 REPRODUCE_PARAMS = register_owner(
     "reproduce()",
     (
-        Param(name="out", kind="path", optional=True, help="folder of the cells, tables and figures"),
         Param(
-            name="jobs", kind="int", low=1, high=256, default=1, help="parallel processes (or Dask workers)"
+            name="out",
+            effect="output",
+            kind="path",
+            optional=True,
+            help="folder of the cells, tables and figures",
+        ),
+        Param(
+            name="jobs",
+            effect="run",
+            kind="int",
+            low=1,
+            high=256,
+            default=1,
+            help="parallel processes (or Dask workers)",
         ),
         Param(
             name="resume",
+            effect="output",
             kind="flag",
             default=False,
             applies=Scope(needs=("out",), excludes=("overwrite",)),
@@ -711,14 +725,16 @@ REPRODUCE_PARAMS = register_owner(
         ),
         Param(
             name="overwrite",
+            effect="output",
             kind="flag",
             default=False,
             applies=Scope(needs=("out",)),
             help="replace an earlier run's cells, tables and figures in out",
         ),
-        Param(name="progress", kind="flag", default=False, help="a progress bar on stderr"),
+        Param(name="progress", effect="run", kind="flag", default=False, help="a progress bar on stderr"),
         Param(
             name="dask",
+            effect="run",
             kind="text",
             optional=True,
             help="a Dask scheduler address, or local (a LocalCluster of jobs processes)",
