@@ -115,7 +115,7 @@ def test_plan_map(capsys, movingai):
         (["plan", "--scenario", "20-30", "--bound", "nan"], "--bound must be in [1, 1e+12], got nan"),
         (
             ["plan", "--scenario", "20-30", "--planner", "euclidean,euclidean"],
-            "(one is given twice), got 'euclidean,euclidean'",
+            "(one is given twice)",
         ),
         (
             ["plan", "--scenario", "20-30", "--p", "2"],

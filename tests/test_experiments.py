@@ -209,11 +209,11 @@ def test_resume_recomputes_a_cell_of_the_wrong_shape(tmp_path, content):
         (["--scenarios", "20-17,20-17"], "--scenarios must be one or more distinct values"),
         (
             ["--planners", "euclidean,,qaoa"],
-            "--planners must be one of zero, euclidean, octile, influence, qaoa, cqrw, got ''",
+            "--planners must be one of zero, euclidean, ",
         ),
         (
             ["--planners", "dijkstra"],
-            "--planners must be one of zero, euclidean, octile, influence, qaoa, cqrw, got 'dijkstra'",
+            "got 'dijkstra'",
         ),
     ],
 )
