@@ -126,9 +126,9 @@ class Number(Spec):
         if self.integer:
             out.append(1.5)
         if self.low is not None:
-            out.append(self.low - 1)
+            out.append(self.low - 1 if self.integer else math.nextafter(self.low, -math.inf))
         if self.high is not None:
-            out.append(self.high + 1)
+            out.append(self.high + 1 if self.integer else math.nextafter(self.high, math.inf))
         return out
 
 

@@ -124,8 +124,8 @@ class Scope:
     """
 
     planner: str | None = None
-    """A property that some chosen planner must have: ``quantum`` (runs circuits) or
-    ``seeded`` (draws random numbers of its own)."""
+    """A property that some chosen planner must have: ``quantum`` (runs circuits), ``seeded``
+    (draws random numbers of its own) or ``cached`` (caches optimised parameters)."""
     backends: AbstractSet[str] | None = None
     """The backend kinds (:data:`BACKEND_KINDS`) it applies to."""
     label: str = ""
@@ -154,6 +154,27 @@ class Scope:
         """The scope with more requirements (an unset field of this one takes ``more``'s)."""
         return dataclasses.replace(self, **{k: v for k, v in more.items() if not getattr(self, k)})
 
+    def describe(self) -> str:
+        """Where it applies, in a few words (for ``--help`` and the docs); "" for everywhere."""
+        parts = []
+        if self.planner is not None:
+            parts.append(
+                {"quantum": "quantum planners", "seeded": "seeded planners", "cached": "qaoa"}.get(
+                    self.planner, self.planner
+                )
+            )
+        if self.backends is not None:
+            parts.append(self.label or self.backend_text())
+        if self.schedules is not None:
+            parts.append(" or ".join(sorted(self.schedules)) + " schedule")
+        if self.graphs is not None:
+            parts.append(" or ".join(sorted(self.graphs)) + " graph")
+        if self.sources is not None:
+            parts.append(" or ".join(sorted(self.sources)))
+        if self.needs:
+            parts.append("with " + " or ".join(self.needs))
+        return "; ".join(parts)
+
     def backend_text(self) -> str:
         """The backend kinds in words."""
         kinds = ", ".join(BACKEND_KINDS[k] for k in BACKEND_KINDS if k in (self.backends or ()))
@@ -167,7 +188,11 @@ class Scope:
             having = [n for n, props in ctx.planners.items() if self.planner in props]
             if not having:
                 chosen = ", ".join(ctx.planners) or "none"
-                what = {"quantum": "quantum planners", "seeded": "planners that draw random numbers"}
+                what = {
+                    "quantum": "quantum planners",
+                    "seeded": "planners that draw random numbers",
+                    "cached": "planners that cache optimised parameters",
+                }
                 return f"applies to {what.get(self.planner, self.planner)}, not to {chosen}"
         if self.backends is not None and ctx.backend is not None and ctx.backend not in self.backends:
             return f"applies to {self.backend_text()}, not to {ctx.backend_text or ctx.backend}"
@@ -320,6 +345,8 @@ class Param:
             count = str(self.length) if self.length is not None else "one or more"
             return f"{count} {'distinct ' if self.distinct else ''}values, each {inner}"
         if self.kind == "text":
+            if self.pattern_help:
+                return self.pattern_help
             return "a non-empty string" + (f" matching {self.pattern}" if self.pattern else "")
         return "a value"
 
@@ -358,7 +385,7 @@ class Param:
                 raise self._refuse(value, label)
             if x != 0 and abs(x) < _TINY:
                 raise self._refuse(
-                    value, label, why=f" (0, or at least {_TINY:.3g} in size: it is subnormal)"
+                    value, label, why=f" and not subnormal (0, or at least {_TINY:.3g} in size)"
                 )
             return x + 0.0  # -0.0 is 0.0
         if kind == "flag":
@@ -502,7 +529,7 @@ class Param:
             return not bool(d)
         if self.kind == "choice":
             current = getattr(d, "value", d)
-            return next((c for c in self.choices if c != current), None)
+            return next((c for c in self.choices if c != current and not (d is None and c == "none")), None)
         if self.kind == "int":
             lo = int(self.low) + (1 if self.low_open else 0) if self.low is not None else 0
             hi = int(self.high) - (1 if self.high_open else 0) if self.high is not None else lo + 10
@@ -662,10 +689,11 @@ def _inferred(cls: type, f: dataclasses.Field[Any], hint: Any) -> Param:
     )
 
 
-def check_fields(obj: Any, context: Context | None = None) -> None:
+def check_fields(obj: Any, context: Context | None = None, *, write: bool = True) -> None:
     """Check every declared field of the frozen dataclass ``obj`` against its declaration
-    (writing back the normalised value), then refuse those given where they do not apply in
-    ``context``. A field away from its default counts as given.
+    (writing back the normalised value, unless ``write`` is False: an object of someone
+    else's), then refuse those given where they do not apply in ``context``. A field away
+    from its default counts as given.
 
     Raises:
         InvalidType: a field has the wrong type.
@@ -678,8 +706,9 @@ def check_fields(obj: Any, context: Context | None = None) -> None:
         if p.kind == "object":  # checked by its owner, which says in ``context`` whether it was given
             continue
         value = p.check(getattr(obj, p.name))
-        object.__setattr__(obj, p.name, value)
-        if _plain(value) != _plain(p.default):
+        if write:
+            object.__setattr__(obj, p.name, value)
+        if not _same(value, p.default):
             given.add(p.name)
     if context is not None:
         refuse_inapplicable(
@@ -704,12 +733,24 @@ def refuse_inapplicable(
     def other(name: str) -> str:
         return name_of(by_name[name]) if name in by_name else name
 
+    failing = []
     for p in params:
         if context.given is not None and p.name not in context.given:
             continue
         why = p.applies.why_not(context, other)
         if why is not None:
-            raise _Invalid(p, why + ".", name_of(p))
+            failing.append((p, why))
+    if failing:
+        p, why = failing[0]
+        others = sorted({name_of(q) for q, _ in failing[1:]} - {name_of(p)})
+        more = (
+            f" Nor does {others[0]}."
+            if len(others) == 1
+            else f" Nor do {', '.join(others)}."
+            if others
+            else ""
+        )
+        raise _Invalid(p, why + "." + more, name_of(p))
 
 
 def given_arguments(params: Iterable[Param], arguments: Mapping[str, Any]) -> dict[str, Any]:
@@ -721,10 +762,16 @@ def given_arguments(params: Iterable[Param], arguments: Mapping[str, Any]) -> di
         value = arguments.get(p.name)
         if value is None and p.kind != "object" and not p.optional and p.default is not None:
             p.check(value)  # None is no value of it: refused, naming it
-        if value is None or (p.kind != "object" and _plain(value) == _plain(p.default)):
+        if value is None or (p.kind != "object" and _same(value, p.default)):
             continue
         out[p.name] = value if p.kind == "object" else p.check(value)
     return out
+
+
+def _same(a: Any, b: Any) -> bool:
+    """Equal and of one type (``True`` is not ``1``, nor ``1.0`` the int ``1``'s equal here)."""
+    a, b = _plain(a), _plain(b)
+    return type(a) is type(b) and bool(a == b)
 
 
 def fields_dict(config: Any) -> dict[str, Any]:

@@ -26,7 +26,7 @@ from .backends import BackendConfig, ExactBackend, Runner, get_backend, is_backe
 from .backends.names import parse_backend
 from .backends.resources import JobPlan, job_plan
 from .environment import Environment
-from .exceptions import HeuristicError, InvalidType, InvalidValue, NoPathError, PluginError
+from .exceptions import HeuristicError, InputError, InvalidType, InvalidValue, NoPathError, PluginError
 from .graph import Graph, GraphConfig, GraphKind, build_graph
 from .heuristics import (
     AffineHeuristic,
@@ -52,6 +52,7 @@ from .params import (
     Param,
     ParamError,
     Scope,
+    check_fields,
     declared,
     fields_dict,
     given_arguments,
@@ -220,7 +221,12 @@ class Planner:
     @property
     def properties(self) -> frozenset[str]:
         """What scopes may ask of it: ``quantum``, ``seeded``."""
-        return frozenset(n for n, v in (("quantum", self.quantum), ("seeded", self.seeded)) if v)
+        props = (
+            ("quantum", self.quantum),
+            ("seeded", self.seeded),
+            ("cached", getattr(self, "cached", False)),
+        )
+        return frozenset(n for n, v in props if v)
 
     @property
     def default_schedule(self) -> str:
@@ -268,6 +274,9 @@ class QuantumPlanner(Planner):
     most), and what they are for."""
     seeded: bool = True
     """Whether its build draws random numbers (QAOA's optimiser start): ``plan(seed=...)``."""
+    cached: bool = True
+    """Whether its build reads and writes the parameter cache it is given (QAOA's optimum):
+    ``plan(use_cache=...)``."""
 
     def __post_init__(self) -> None:
         super().__post_init__()
@@ -290,9 +299,9 @@ class QuantumPlanner(Planner):
             ValueError: the preset is unknown, or a setting is not one of this planner's.
 
         """
-        if preset not in self.presets:
+        if not isinstance(preset, str) or preset not in self.presets:
             raise InvalidValue(
-                f"{self.name} has no preset {preset!r}; choose one of {', '.join(self.presets)}."
+                f"preset must be one of {', '.join(self.presets)} for {self.name}, got {preset!r}."
             )
         known = {f.name for f in dataclasses.fields(self.config)}
         unknown = sorted(set(settings) - known)
@@ -308,8 +317,34 @@ class QuantumPlanner(Planner):
                 f"{self.name} needs {', '.join(missing)} ({self.config.__name__} has no default for "
                 f"{'it' if len(missing) == 1 else 'them'}); give {'it' if len(missing) == 1 else 'them'}."
             )
-        with blame(self):
-            return self.config(**{**self.presets[preset], **settings})
+        declared_ = {p.name: p for p in self.options}
+        checked = {k: declared_[k].check(v) if k in declared_ else v for k, v in given.items()}
+        try:
+            config = self.config(**checked)
+        except (ValueError, TypeError) as exc:  # the config's own checks refused a setting
+            if isinstance(exc, InputError):
+                raise
+            raise InvalidValue(f"{self.name}: {exc}") from exc
+        except Exception as exc:
+            with blame(self):
+                raise exc from None
+        self.check_config(config)
+        return config
+
+    def check_config(self, config: Any) -> None:
+        """Refuse ``config`` (this planner's config object) unless every declared field of it
+        holds a value its declaration takes: a plugin's config gets the checks of ours.
+
+        Raises:
+            InvalidType: it is not an instance of :attr:`config`, or a field has the wrong type.
+            InvalidValue: a field is out of its declared range or choices.
+
+        """
+        if not isinstance(config, self.config):
+            raise InvalidType(
+                f"the config of {self.name} must be a {self.config.__name__}, got {type(config).__name__}."
+            )
+        check_fields(config, write=False)
 
     def job_plan(
         self,
@@ -439,6 +474,7 @@ _BUILTIN: dict[str, Planner] = {
             },
             label="CQRW-A*",
             seeded=False,  # the walk draws no random numbers (a sampling backend has its own seed)
+            cached=False,  # and optimises nothing
             controls=(
                 Control(
                     name="cqrw-flat",
@@ -572,12 +608,12 @@ def admissible_planner(kind: GraphKind | str) -> str:
     return "octile" if GraphKind.parse(kind, "graph") is GraphKind.GRID8 else "euclidean"
 
 
-def get_planner(name: str) -> Planner:
-    """The planner called ``name``; the error lists the known names."""
+def get_planner(name: str, what: str = "planner") -> Planner:
+    """The planner called ``name``; the error names ``what`` asked for it and lists the known names."""
     if not isinstance(name, str):
-        raise InvalidType(f"planner must be a str, got {type(name).__name__}.")
+        raise InvalidType(f"{what} must be a planner's name, got {type(name).__name__} {name!r}.")
     if name not in PLANNERS:
-        raise InvalidValue(f"unknown planner {name!r}; choose one of {', '.join(PLANNERS)}.")
+        raise InvalidValue(f"{what}: unknown planner {name!r}; choose one of {', '.join(PLANNERS)}.")
     return PLANNERS[name]
 
 
@@ -681,10 +717,10 @@ PLAN_PARAMS = register_owner(
             help="cache folder of QAOA parameters and transpiled templates",
         ),
         Param(
+            applies=Scope(planner="cached"),
             name="use_cache",
             kind="flag",
             default=True,
-            applies=_QUANTUM,
             help="read and write the QAOA parameter cache",
         ),
     ),
@@ -760,7 +796,7 @@ def plan(
     """
     if not isinstance(env, Environment):
         raise InvalidType(f"plan() env must be an Environment, got {type(env).__name__}.")
-    spec = get_planner(planner) if isinstance(planner, str) else None  # None: a heuristic object
+    spec = get_planner(planner, "plan() planner") if isinstance(planner, str) else None  # None: an object
     if spec is None:
         if not callable(getattr(planner, "evaluate", None)):
             raise InvalidType(f"plan() planner must be a str, got {type(planner).__name__}.")
@@ -794,6 +830,10 @@ def plan(
             given=frozenset(given),
         ),
     )
+    if isinstance(spec, QuantumPlanner) and preset not in spec.presets:
+        raise InvalidValue(
+            f"plan() preset must be one of {', '.join(spec.presets)} for {spec.name}, got {preset!r}."
+        )
     with blame(spec):
         return _plan(
             env,
@@ -854,6 +894,8 @@ def _plan(
                 f"plan() config of {spec.name} must be a {spec.config.__name__} or a mapping, "
                 f"got {type(config).__name__}."
             )
+        else:
+            spec.check_config(config)
         model = spec.model(g, config)
         cache = ParameterCache(cache_dir) if use_cache else None
         with _backend_context("aer" if backend is None else backend, model, cache_dir) as be:

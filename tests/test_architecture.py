@@ -80,3 +80,62 @@ def test_function_local_imports_are_a_commented_handful():
     for path, node in local:
         line = path.read_text().splitlines()[node.lineno - 1]
         assert "#" in line, f"{path.name}:{node.lineno} needs a one-line reason"
+
+
+_WRITES = {  # call -> what it is
+    "open": "opening a file",
+    "write_text": "a file written in place",
+    "write_bytes": "a file written in place",
+    "replace": "a file renamed",
+    "rename": "a file renamed",
+    "dump": "a file dumped",
+    "savefig": "a figure saved",
+    "save": "an array saved",
+    "savez": "arrays saved",
+    "mkstemp": "a temporary file",
+}
+
+
+def _file_writes(tree: ast.AST) -> list[tuple[int, str]]:
+    """Calls that write a file: any of :data:`_WRITES` but those into an in-memory buffer."""
+    found = []
+    for node in ast.walk(tree):
+        if not isinstance(node, ast.Call):
+            continue
+        f = node.func
+        name = f.attr if isinstance(f, ast.Attribute) else f.id if isinstance(f, ast.Name) else ""
+        if name not in _WRITES:
+            continue
+        target = node.args[0] if name in ("savefig", "save", "savez") and node.args else None
+        target = node.args[1] if name == "dump" and len(node.args) > 1 else target
+        if isinstance(target, ast.Name) and target.id == "buf":  # io.BytesIO / StringIO
+            continue
+        if name == "dump" and isinstance(f, ast.Attribute) and getattr(f.value, "id", "") == "json":
+            pass  # json.dump(obj, file) writes a file
+        elif name == "dump" and target is None:
+            continue
+        if name == "replace" and not (isinstance(f, ast.Attribute) and getattr(f.value, "id", "") == "os"):
+            continue  # str.replace, dataclasses.replace
+        if name == "open" and isinstance(f, ast.Attribute) and getattr(f.value, "id", "") in ("np", "Image"):
+            continue
+        found.append((node.lineno, _WRITES[name]))
+    return found
+
+
+def test_every_file_is_written_through_the_one_atomic_helper():
+    """Only ``qiskit_astar/_io.py`` touches files (whole-or-nothing writes, line appends, reads
+    that name the file): any other write path is a file a crash could leave torn."""
+    offenders = []
+    for path in sorted(PACKAGE.rglob("*.py")):
+        if path.name == "_io.py":
+            continue
+        for line, what in _file_writes(ast.parse(path.read_text())):
+            offenders.append(f"{path.relative_to(ROOT)}:{line}: {what}")
+    assert offenders == []
+
+
+def test_the_write_check_sees_a_write():
+    tree = ast.parse(
+        "from pathlib import Path\nPath('x').write_text('y')\nfig.savefig('a.png')\nopen('f', 'w')\n"
+    )
+    assert [line for line, _ in _file_writes(tree)] == [2, 3, 4]

@@ -49,7 +49,7 @@ def test_presets_under_settings():
     assert cqrw.make_config().qubits == CQRWConfig().qubits
     with pytest.raises(ValueError, match="p is no setting of cqrw; its settings are alpha, beta"):
         cqrw.make_config(p=2)
-    with pytest.raises(ValueError, match="cqrw has no preset 'fast'; choose one of default, hardware"):
+    with pytest.raises(ValueError, match="preset must be one of default, hardware for cqrw, got 'fast'"):
         cqrw.make_config("fast")
     with pytest.raises(ValueError, match="planner 'euclidean' takes no settings, got p"):
         get_planner("euclidean").make_config(p=2)

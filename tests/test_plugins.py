@@ -4,6 +4,7 @@ warning naming it and its error, and everything else works."""
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import os
 import subprocess
@@ -165,3 +166,83 @@ def test_plugins_listed_by_the_cli_in_a_fresh_process():
     assert rows["qaoa"]["controls"] == ["weighted", "qaoa-gamma0"]
     lines = proc.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("qiskit-astar: warning: planner plugin 'broken'")
+
+
+@pytest.fixture
+def collide(monkeypatch):
+    """A plugin whose settings are named like the command line's own options (seed, k), or like
+    ours with another type (an int alpha), with a bool, an int defaulting to 0 and a required
+    setting."""
+    monkeypatch.syspath_prepend(str(PLUGINS))
+    import qiskit_astar_collide
+
+    PLANNERS.reload()
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        PLANNERS.register(qiskit_astar_collide.planner())
+    yield PLANNERS["collide"]
+    PLANNERS.reload()
+
+
+def test_a_plugin_whose_settings_collide_with_ours_leaves_the_cli_working(collide, capsys):
+    import qiskit_astar.cli.options
+
+    assert main(["--version"]) == 0
+    capsys.readouterr()
+    qiskit_astar.cli.options._WARNED.clear()  # said once a process: say it again here
+    assert main(["plan", "--help"]) == 0
+    out, err = capsys.readouterr()
+    for flag in ("--collide-seed", "--collide-k", "--collide-alpha", "--flip", "--no-flip", "--zero"):
+        assert flag in out, flag
+    assert "--seed" in out and "--k K" in out  # ours are still ours
+    assert "offered as --collide-seed (--seed is another option's)" in err  # said once, naming it
+    argv = ["plan", "--scenario", "20-17", "--planner", "collide", "--backend", "exact", "--json"]
+    code = main(
+        [*argv, "--collide-alpha", "2", "--collide-seed", "3", "--collide-k", "5", "--flip", "--zero", "0"]
+    )
+    settings = json.loads(capsys.readouterr().out)["settings"]
+    assert code == 0 and settings == {
+        "seed": 3, "k": 5, "alpha": 2, "flip": True, "zero": 0, "needed": 0.5, "coin_scale": 1.0,
+    }  # fmt: skip
+    assert main([*argv, "--no-flip", "--zero", "0"]) == 0
+    assert json.loads(capsys.readouterr().out)["settings"]["flip"] is False
+    assert main([*argv, "--collide-alpha", "2.7"]) == 2  # an int is an int
+    assert "--collide-alpha must be an integer, got '2.7'" in capsys.readouterr().err
+    # the grid: our alpha stays a number, the plugin's is its own key
+    code = main(["reproduce", "--planners", "qaoa", "--scenarios", "20-17", "--backend", "exact", "--grid",
+                 "alpha=0.05", "--json"])  # fmt: skip
+    assert code == 0 and json.loads(capsys.readouterr().out)[0]["planner"] == "qaoa[alpha=0.05]"
+
+
+def test_a_required_plugin_setting_is_asked_for_by_name(collide):
+    with pytest.raises(ValueError, match="collide needs needed .*CollideConfig has no default"):
+        dataclasses.replace(collide, presets={"default": {}}).make_config()
+    with pytest.raises(TypeError, match="CollideConfig.zero must be an integer"):
+        collide.make_config(zero=0.5)
+
+
+@pytest.mark.parametrize("name", ["", "a,b", "x[1]", 3, "with space"])
+def test_a_planner_name_that_cannot_be_written_is_refused(name, coin):
+    spec, _ = coin
+    with pytest.raises((ValueError, TypeError), match="Planner.name must be"):
+        dataclasses.replace(spec, name=name)
+
+
+def test_a_plugin_that_exits_at_import_is_one_warning_and_the_rest_works(tmp_path):
+    (tmp_path / "exiting_plugin.py").write_text("import sys\nsys.exit(3)\n")
+    info = tmp_path / "exiting_plugin-0.1.dist-info"
+    info.mkdir()
+    (info / "METADATA").write_text("Metadata-Version: 2.1\nName: exiting-plugin\nVersion: 0.1\n")
+    (info / "entry_points.txt").write_text("[qiskit_astar.planners]\nexiting = exiting_plugin:planner\n")
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(tmp_path), os.environ.get("PYTHONPATH", "")])}
+    proc = subprocess.run(
+        [sys.executable, "-m", "qiskit_astar.cli", "planners", "--json"],
+        capture_output=True,
+        text=True,
+        env=env,
+        check=False,
+    )
+    assert proc.returncode == 0, proc.stderr
+    assert {"euclidean", "qaoa", "cqrw"} <= {r["name"] for r in json.loads(proc.stdout)}
+    said = "plugin 'exiting' (exiting_plugin:planner) was not loaded: SystemExit: it exited with status 3"
+    assert said in proc.stderr

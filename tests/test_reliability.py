@@ -164,7 +164,9 @@ def test_a_reused_runner_reports_each_plans_own_usage():
 # 6. and 7. tracebacks and hangs
 def test_extreme_numbers_give_one_line_errors(capsys, tmp_path):
     code, _, err = run(capsys, "plan", "--scenario", "20-17", "--resolution", "1e-310")
-    assert code == 2 and "--resolution must be in (0, 1e+06] (0, or at least" in err and err.count("\n") == 1
+    assert (
+        code == 2 and "--resolution must be in (0, 1e+06] and not subnormal" in err and err.count("\n") == 1
+    )
     code, _, err = run(capsys, "plan", "--scenario", "20-17", "--resolution", "0.001")
     assert code == 2 and "exceeds the limit" in err and err.count("\n") == 1
     env = {"type": "FeatureCollection", "bbox": [-1e308, -1e308, 1e308, 1e308], "features": []}

@@ -84,7 +84,7 @@ def parse_backend(name: Any, what: str = "backend") -> BackendName:
     kind, sep, device = name.partition(":")
     if sep and kind in ("fake", "ibm") and _DEVICE.fullmatch(device):
         return BackendName(kind, device)
-    raise InvalidValue(f"unknown backend {name!r}; choose {BACKEND_NAMES}.")
+    raise InvalidValue(f"{what}: unknown backend {name!r}; choose {BACKEND_NAMES}.")
 
 
 def kind_of(obj: Any) -> str:

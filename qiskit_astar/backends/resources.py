@@ -63,7 +63,13 @@ def estimated_success(isa: QuantumCircuit, target: Any) -> float | None:
         qargs = tuple(isa.find_bit(q).index for q in inst.qubits)
         props = (target[name] or {}).get(qargs)
         if props is not None and props.error is not None:
-            p *= 1.0 - props.error
+            error = props.error
+            if isinstance(error, bool) or not isinstance(error, int | float) or not 0.0 <= error <= 1.0:
+                raise InvalidValue(
+                    f"the Target's error rate of {name} on qubits {qargs} is {error!r}; an error rate "
+                    "is a probability, in [0, 1]."
+                )
+            p *= 1.0 - error
             known = True
     return p if known else None
 

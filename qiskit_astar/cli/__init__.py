@@ -28,6 +28,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     its traceback on stderr), 130 interrupted.
     """
     with warnings.catch_warnings():
+        warnings.simplefilter("default")  # each run says its warnings once (a fresh registry)
         warnings.showwarning = _one_line_warning
         return _main(argv)
 

@@ -231,6 +231,7 @@ def _cmd_scen(args: Values) -> int:
         planner=args.planner,
         backend=_backend_config(args),
         schedule=args.schedule,
+        batch_rows=args.batch_rows,
         cache_dir=args.cache_dir if "cache_dir" in args.given else None,
         jobs=args.jobs,
         out=args.out,

@@ -107,7 +107,13 @@ _FIGURE = {"pattern": r"(?i).+\.(png|pdf|svg)", "pattern_help": "a file name end
 _JSON = Option(param=_cli("json", "flag", "print JSON", default=False, effect="output"))
 
 _BACKEND_NAME = _cli(
-    "backend", "text", f"{BACKEND_NAMES}", default="aer", applies=_QUANTUM, pattern=r"[a-z][a-z-]*(:[\w.-]+)?"
+    "backend",
+    "text",
+    f"{BACKEND_NAMES}",
+    default="aer",
+    applies=_QUANTUM,
+    pattern=r"[a-z][a-z-]*(:[\w.-]+)?",
+    pattern_help=f"a backend name ({BACKEND_NAMES})",
 )
 
 
@@ -261,7 +267,7 @@ def _plan() -> Command:
                     "flag",
                     "do not read or write cached QAOA parameters",
                     default=False,
-                    applies=_QUANTUM,
+                    applies=Scope(planner="cached"),
                 ),
                 group="runs and caches",
             ),
@@ -417,7 +423,7 @@ def _scen() -> Command:
             Option(param=_SCEN["graph"]),
             Option(param=_SCEN["limit"]),
             Option(param=dataclasses.replace(_SCEN["planner"], kind="choice", choices=tuple(PLANNERS))),
-            *_schedule_options()[:3],
+            *_schedule_options(),
             *_backend_options(default="exact", ibm=False),
             Option(param=_SCEN["jobs"]),
             Option(param=_SCEN["out"], metavar="FILE.jsonl"),

@@ -40,12 +40,17 @@ class _Parser(argparse.ArgumentParser):
 def _help(param: Param, default: Any = None) -> str:
     text = param.help or param.name
     shown = param.default if default is None else default
-    if param.kind == "choice" and param.choices:
-        text += f" ({', '.join(param.choices)})"
     if param.kind in ("int", "real") and (param.low is not None or param.high is not None):
         text += f"; {param.rule().removeprefix('a number ').removeprefix('an integer ')}"
-    if shown not in (None, False, ()) and "default" not in text:
+    if param.kind == "seq" and param.item is not None and param.item.choices:
+        text += f": {', '.join(param.item.choices)}"
+    if isinstance(shown, tuple):
+        shown = ",".join(str(getattr(v, "value", v)) for v in shown)
+    if shown not in (None, False, "") and "default" not in text:
         text += f" (default {getattr(shown, 'value', shown)})"
+    where = param.applies.describe()
+    if where:
+        text += f" [{where}]"
     return text.replace("%", "%%")
 
 
@@ -54,9 +59,13 @@ def _add(
 ) -> None:
     target: Any = parser
     if option.group:
-        target = groups.setdefault(option.group, parser.add_argument_group(option.group))
+        if option.group not in groups:  # made once: setdefault would make an empty one each time
+            groups[option.group] = parser.add_argument_group(option.group)
+        target = groups[option.group]
     if option.exclusive:
-        target = exclusive.setdefault(option.exclusive, target.add_mutually_exclusive_group())
+        if option.exclusive not in exclusive:
+            exclusive[option.exclusive] = target.add_mutually_exclusive_group()
+        target = exclusive[option.exclusive]
     p = option.param
     metavar = option.metavar or (
         p.name.upper() if p.kind not in ("choice",) else "{" + ",".join(p.choices) + "}"
@@ -108,9 +117,9 @@ def build_parser() -> argparse.ArgumentParser:
         for option in command.options:
             _add(cp, option, groups, exclusive)
         if command.planner_settings:
-            group = groups.setdefault(
-                "planner", cp.add_argument_group("quantum planner settings (default: the preset's)")
-            )
+            if "planner" not in groups:
+                groups["planner"] = cp.add_argument_group("quantum planner settings (default: the preset's)")
+            group = groups["planner"]
             for users in settings.values():
                 defaults = ", ".join(
                     f"{o.planner} {getattr(o.param.default, 'value', o.param.default)}" for o in users

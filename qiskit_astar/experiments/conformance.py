@@ -37,7 +37,7 @@ from ..exceptions import (
 )
 from ..graph import Graph, GraphConfig, GraphKind, build_graph
 from ..io.movingai import ScenarioProblem, load_movingai_map, load_movingai_scen
-from ..params import Context, Param, Scope, given_arguments, refuse_inapplicable, register_owner
+from ..params import Context, Param, Scope, fields_dict, given_arguments, refuse_inapplicable, register_owner
 from ..planner import admissible_planner, get_planner, plan
 from ..result import References
 from ..search import Schedule
@@ -182,6 +182,7 @@ class _Task:
     backend: str | BackendConfig | None
     schedule: str | None
     cache_dir: str | None
+    batch_rows: int | None = None
 
 
 _WORKER_GRAPH: dict[tuple[str, str], Graph] = {}
@@ -219,6 +220,7 @@ def _solve(task: _Task, problems: list[ScenarioProblem], scen_path: str) -> list
                 backend=task.backend,
                 schedule=task.schedule,
                 cache_dir=task.cache_dir,
+                batch_rows=task.batch_rows,
             )
             numbers = (r.length, r.expansions, r.heuristic_evaluations, r.jobs)
         except NoPathError:
@@ -283,6 +285,15 @@ SCEN_PARAMS = register_owner(
         ),
         Param(name="schedule", kind="choice", enum=Schedule, optional=True, help="the search's schedule"),
         Param(
+            name="batch_rows",
+            kind="int",
+            low=1,
+            high=1_000_000,
+            optional=True,
+            applies=Scope(schedules={"frontier"}),
+            help="the most nodes in one frontier batch",
+        ),
+        Param(
             name="cache_dir",
             effect="output",
             kind="path",
@@ -330,6 +341,7 @@ def check_scen(
     planner: str | None = None,
     backend: str | BackendConfig | None = None,
     schedule: str | None = None,
+    batch_rows: int | None = None,
     cache_dir: str | None = None,
     jobs: int = 1,
     out: str | Path | None = None,
@@ -366,6 +378,7 @@ def check_scen(
         "planner": planner,
         "backend": backend,
         "schedule": schedule,
+        "batch_rows": batch_rows,
         "cache_dir": cache_dir,
         "jobs": jobs,
         "out": out,
@@ -376,8 +389,16 @@ def check_scen(
     given = given_arguments(SCEN_PARAMS, arguments)
     kind = GraphKind.parse(given.get("graph", "grid8"), "graph")
     name = given.get("planner") or admissible_planner(kind)
-    spec = get_planner(name)
-    refuse_inapplicable(SCEN_PARAMS, Context(planners={spec.name: spec.properties}, given=frozenset(given)))
+    spec = get_planner(name, "check_scen() planner")
+    mode = str(given.get("schedule") or spec.default_schedule)
+    whose = "given" if schedule is not None else f"{spec.name}'s default"
+    context = Context(
+        planners={spec.name: spec.properties},
+        schedules=frozenset({mode}),
+        schedule_text=f"{mode} ({whose})",
+        given=frozenset(given),
+    )
+    refuse_inapplicable(SCEN_PARAMS, context)
     jobs = given.get("jobs", 1)
     tolerance = given.get("tolerance", 1e-3)
     backend = (backend if backend is not None else "exact") if spec.quantum else None
@@ -392,15 +413,16 @@ def check_scen(
         if limit < len(problems):
             pick = np.unique(np.linspace(0, len(problems) - 1, limit).round().astype(int))
             problems = [problems[i] for i in pick]
-    task = _Task(str(map_path), kind.value, name, backend, schedule, cache_dir)
+    task = _Task(str(map_path), kind.value, name, backend, schedule, cache_dir, batch_rows)
     produced_by = {
         "map_sha256": _sha256(map_path),
         "scen_sha256": _sha256(scen_path),
         "graph": kind.value,
         "planner": name,
-        "config": spec.make_config("default").to_dict() if spec.quantum else None,
+        "config": fields_dict(spec.make_config("default")) if spec.quantum else None,
         "backend": _backend_record(backend) if backend is not None else None,
-        "schedule": schedule,
+        "schedule": None if schedule is None else str(schedule),
+        "batch_rows": batch_rows,
         "version": __version__,
     }
     rows: dict[int, ScenRow] = {}

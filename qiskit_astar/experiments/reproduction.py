@@ -183,6 +183,7 @@ class ReproductionSettings:
     planner's only), or a backend setting (``shots``, ``noise``, ``mitigation``)."""
 
     def __post_init__(self) -> None:
+        backend_given = self.backend is not None
         if self.backend is None:
             object.__setattr__(self, "backend", BackendConfig())
         elif isinstance(self.backend, str):
@@ -194,10 +195,10 @@ class ReproductionSettings:
             )
         params = {p.name: p for p in declared(ReproductionSettings)}
         planners = params["planners"].check(self.planners)
-        specs = [get_planner(n) for n in planners]
+        specs = [get_planner(n, "ReproductionSettings.planners") for n in planners]
         mode = None if self.schedule is None else params["schedule"].check(self.schedule)
         kind = self.backend.parsed.kind if isinstance(self.backend, BackendConfig) else kind_of(self.backend)
-        given = {"backend"} if self.backend != BackendConfig() else set()
+        given = {"backend"} if backend_given else set()
         context = Context(
             planners={p.name: p.properties for p in specs},
             schedules=frozenset({mode.value} if mode is not None else {p.default_schedule for p in specs}),
@@ -213,8 +214,11 @@ class ReproductionSettings:
         check_fields(self, context)
         object.__setattr__(self, "grid", self._checked_grid(specs, context))
         for spec in specs:
-            if spec.quantum:
-                spec.make_config(self.preset)
+            if spec.quantum and self.preset not in spec.presets:
+                raise InvalidValue(
+                    f"ReproductionSettings.preset must be one of {', '.join(spec.presets)} for {spec.name}, "
+                    f"got {self.preset!r}."
+                )
         variants = self._expand()  # every combination's config is checked here, before any run
         object.__setattr__(self, "_variants", variants)
         if self.controls and not any(v.control for v in variants):
@@ -645,6 +649,13 @@ def _stored_cell(path: Path, expected: Mapping[str, Any]) -> tuple[Cell | None, 
         return None, f"inconsistent (it holds {cell.scenario} seed {cell.seed}, stored as {path.name})"
     if cell.produced_by != json.loads(json.dumps(expected)):
         return None, "made with other settings"
+    for name, row in cell.planners.items():  # a closed form's row holds no quantum numbers
+        record = expected["planners"].get(name) or {}
+        if record.get("config") is None and record.get("control") is None:
+            quantum = (row.device_error, row.exact_spread, row.trotter_error, row.cache)
+            counts = (row.jobs, row.circuits, row.shots)
+            if any(v is not None for v in quantum) or any(counts):
+                return None, f"inconsistent ({name} is a closed form, yet its row holds circuit numbers)"
     rows, wanted = set(cell.planners), set(expected["planners"])
     if rows != wanted:  # the record and the rows it describes disagree: a damaged or edited file
         missing = ", ".join(sorted(wanted - rows)) or "none"
@@ -733,6 +744,8 @@ REPRODUCE_PARAMS = register_owner(
         ),
         Param(name="progress", effect="run", kind="flag", default=False, help="a progress bar on stderr"),
         Param(
+            pattern=r"local|[a-z]+://\S+|[^\s:/]+:\d+",
+            pattern_help="local, or a scheduler address such as tcp://HOST:8786",
             name="dask",
             effect="run",
             kind="text",

@@ -188,14 +188,17 @@ def environment_from_geojson(
                 f"{source}: no {role}: add a Point feature with property role={role!r} or pass --{role}."
             )
     origin = doc.get("origin")
-    return Environment(
-        bounds=tuple(doc["bbox"]),  # type: ignore[arg-type]
-        obstacles=tuple(obstacles),
-        start=points["start"],
-        goal=points["goal"],
-        origin=None if origin is None else as_point(origin, f"{source}: 'origin'"),
-        name=name or str(doc.get("name", "")),
-    )
+    try:
+        return Environment(
+            bounds=tuple(doc["bbox"]),  # type: ignore[arg-type]
+            obstacles=tuple(obstacles),
+            start=points["start"],
+            goal=points["goal"],
+            origin=None if origin is None else as_point(origin, f"{source}: 'origin'"),
+            name=name or str(doc.get("name", "")),
+        )
+    except EnvironmentError_ as exc:
+        raise EnvironmentError_(f"{source}: {exc}") from None
 
 
 def load_geojson(

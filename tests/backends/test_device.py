@@ -163,3 +163,16 @@ def test_a_target_with_fractional_rzz_gates_is_accepted_and_reported():
         )
     assert set(report["operations"]) <= set(device.target.operation_names) | {"barrier"}
     assert 0 < report["estimated_success"] < 1 and jp.estimated_success == report["estimated_success"]
+
+
+@pytest.mark.parametrize("error", [-0.5, 1.5, float("nan")])
+def test_a_target_error_rate_that_is_no_probability_is_refused_naming_the_gate(error):
+    from qiskit import QuantumCircuit
+    from qiskit.providers.fake_provider import GenericBackendV2
+
+    device = GenericBackendV2(num_qubits=2, seed=1)
+    device.target["cx"][(0, 1)].error = error
+    qc = QuantumCircuit(2)
+    qc.cx(0, 1)
+    with pytest.raises(ValueError, match=r"error rate of cx on qubits \(0, 1\) is .*in \[0, 1\]"):
+        estimated_success(qc, device.target)
