@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 from qiskit_astar import __version__
 
 project = "qiskit_astar"
@@ -25,7 +27,26 @@ html_title = f"{project} {release}"
 
 # Results stay in docs/results (written by `qiskit-astar reproduce --out docs/results`) and are
 # included by reproducing.md, not rendered as pages of their own.
-exclude_patterns = ["_build", "results/*.md", "results/*/*.md", "tutorials/.ipynb_checkpoints"]
+exclude_patterns = [
+    "_build",
+    "_generated",
+    "results/*.md",
+    "results/*/*.md",
+    "tutorials/.ipynb_checkpoints",
+]
+
+
+def _parameter_reference() -> None:
+    """docs/_generated/parameters.md: the option tables, generated from the declarations."""
+    import qiskit_astar.experiments  # noqa: F401 - registers the studies' parameters
+    from qiskit_astar.cli.options import reference
+
+    out = Path(__file__).parent / "_generated" / "parameters.md"
+    out.parent.mkdir(exist_ok=True)
+    out.write_text(reference() + "\n", encoding="utf-8")
+
+
+_parameter_reference()
 source_suffix = {".rst": "restructuredtext", ".md": "myst-nb", ".ipynb": "myst-nb"}
 
 # The notebooks are executed by `make test` (nbmake) and stored with their outputs; the docs

@@ -24,7 +24,7 @@ from ..params import Param, Scope, declared
 from ..planner import PLAN_PARAMS, PLANNERS
 from ..scenarios import SCENARIO_PARAMS, SCENARIOS
 
-__all__ = ["Command", "Option", "commands", "planner_options"]
+__all__ = ["Command", "Option", "commands", "planner_options", "reference"]
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -512,3 +512,42 @@ def _same_kind(a: Param, b: Param) -> bool:
 def source_of(values: Mapping[str, Any]) -> str:
     """Where ``plan``'s environment comes from (:data:`~qiskit_astar.params.SOURCES`)."""
     return next((s for s in ("env", "map") if values.get(s) is not None), "scenario")
+
+
+def _cell(text: str) -> str:
+    return text.replace("|", "\\|").replace("\n", " ")
+
+
+def _row(flag: str, p: Param) -> str:
+    default = p.default
+    if isinstance(default, tuple):
+        default = ",".join(str(getattr(v, "value", v)) for v in default)
+    shown = "" if default in (None, False) else f"`{getattr(default, 'value', default)}`"
+    rule = p.rule() if p.kind != "flag" else "flag"
+    where = p.applies.describe() or "everywhere"
+    return f"| `{flag}` | {_cell(rule)} | {shown} | {_cell(where)} | {p.effect} | {_cell(p.help)} |"
+
+
+def reference() -> str:
+    """Every command's options and every declared parameter of the Python API, as Markdown
+    tables generated from the declarations (the docs' parameter reference)."""
+    from ..params import owners
+
+    head = "| option | value | default | applies to | changes | what |\n|---|---|---|---|---|---|"
+    out = ["## Command line", ""]
+    for command in commands().values():
+        out += [f"### `qiskit-astar {command.name}`", "", command.help + ".", "", head]
+        for o in command.options:
+            if o.const is None:
+                out.append(_row(o.flags[0] if not o.positional else o.metavar or o.param.name.upper(), o.param))
+        if command.planner_settings:
+            for flag, users in planner_options().items():
+                for u in users:
+                    out.append(_row(flag, dataclasses.replace(u.param, help=f"{u.planner}: {u.param.help}")))
+        out.append("")
+    out += ["## Python API", ""]
+    for owner, params in sorted(owners().items()):
+        out += [f"### `{owner}`", "", head.replace("option", "parameter")]
+        out += [_row(p.name, p) for p in params]
+        out.append("")
+    return "\n".join(out)
