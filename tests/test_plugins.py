@@ -195,6 +195,7 @@ def test_a_plugin_whose_settings_collide_with_ours_leaves_the_cli_working(collid
     for flag in ("--collide-seed", "--collide-k", "--collide-alpha", "--flip", "--no-flip", "--zero"):
         assert flag in out, flag
     assert "--seed" in out and "--k K" in out  # ours are still ours
+    assert "(default: collide required)" in " ".join(out.split()) and "MISSING" not in out
     assert "offered as --collide-seed (--seed is another option's)" in err  # said once, naming it
     argv = ["plan", "--scenario", "20-17", "--planner", "collide", "--backend", "exact", "--json"]
     code = main(

@@ -20,7 +20,7 @@ from ..backends.names import BACKEND_NAMES
 from ..experiments.conformance import SCEN_PARAMS
 from ..experiments.reproduction import REPRODUCE_PARAMS, ReproductionSettings
 from ..graph import GraphConfig
-from ..params import Param, Scope, declared
+from ..params import Param, Scope, declared, owners
 from ..planner import PLAN_PARAMS, PLANNERS
 from ..scenarios import SCENARIO_PARAMS, SCENARIOS
 
@@ -531,15 +531,15 @@ def _row(flag: str, p: Param) -> str:
 def reference() -> str:
     """Every command's options and every declared parameter of the Python API, as Markdown
     tables generated from the declarations (the docs' parameter reference)."""
-    from ..params import owners
-
     head = "| option | value | default | applies to | changes | what |\n|---|---|---|---|---|---|"
     out = ["## Command line", ""]
     for command in commands().values():
         out += [f"### `qiskit-astar {command.name}`", "", command.help + ".", "", head]
         for o in command.options:
             if o.const is None:
-                out.append(_row(o.flags[0] if not o.positional else o.metavar or o.param.name.upper(), o.param))
+                out.append(
+                    _row(o.flags[0] if not o.positional else o.metavar or o.param.name.upper(), o.param)
+                )
         if command.planner_settings:
             for flag, users in planner_options().items():
                 for u in users:

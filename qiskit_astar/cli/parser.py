@@ -122,7 +122,10 @@ def build_parser() -> argparse.ArgumentParser:
             group = groups["planner"]
             for users in settings.values():
                 defaults = ", ".join(
-                    f"{o.planner} {getattr(o.param.default, 'value', o.param.default)}" for o in users
+                    f"{o.planner} required"
+                    if o.param.required
+                    else f"{o.planner} {getattr(o.param.default, 'value', o.param.default)}"
+                    for o in users
                 )
                 first = users[0]
                 text = _help(first.param, default=None).split(" (default")[0] + f" (default: {defaults})"
