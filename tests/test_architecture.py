@@ -139,3 +139,54 @@ def test_the_write_check_sees_a_write():
         "from pathlib import Path\nPath('x').write_text('y')\nfig.savefig('a.png')\nopen('f', 'w')\n"
     )
     assert [line for line, _ in _file_writes(tree)] == [2, 3, 4]
+
+
+_KINDS = ("exact", "aer", "fake", "ibm", "backend", "sampler", "estimator")
+_STRING_TESTS = {"startswith", "endswith", "removeprefix", "partition", "split", "rsplit", "find", "index"}
+
+
+def _name_parsing(tree: ast.AST) -> list[int]:
+    """Lines that take a backend name apart as a string: a string method called with a kind's
+    prefix or ``":"`` (``name.startswith("fake:")``, ``name.partition(":")``), or a kind's prefix
+    tested with ``in``."""
+
+    def prefix(node: ast.AST) -> bool:
+        return (
+            isinstance(node, ast.Constant)
+            and isinstance(node.value, str)
+            and (any(node.value.startswith(f"{k}:") for k in _KINDS) or node.value in _KINDS)
+        )
+
+    def colon(node: ast.AST) -> bool:
+        return isinstance(node, ast.Constant) and node.value == ":"
+
+    found = []
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute):
+            if node.func.attr in _STRING_TESTS and node.args and prefix(node.args[0]):
+                found.append(node.lineno)
+            elif node.func.attr in ("partition", "split", "rsplit") and node.args and colon(node.args[0]):
+                found.append(node.lineno)
+        elif (
+            isinstance(node, ast.Compare)
+            and prefix(node.left)
+            and isinstance(node.ops[0], ast.In | ast.NotIn)
+        ):
+            found.append(node.lineno)
+    return found
+
+
+def test_backend_names_are_parsed_in_one_function():
+    """``backends/names.py`` parses a name into its kind and device; everything else asks the
+    parsed name (or ``kind_of`` an object), never the string."""
+    offenders = []
+    for path in sorted(PACKAGE.rglob("*.py")):
+        if path.relative_to(PACKAGE).as_posix() == "backends/names.py":
+            continue
+        offenders += [f"{path.relative_to(ROOT)}:{n}" for n in _name_parsing(ast.parse(path.read_text()))]
+    assert offenders == []
+
+
+def test_the_name_check_sees_a_parse():
+    tree = ast.parse('a = name.startswith("fake:")\nb, _, c = name.partition(":")\nd = "ibm:" in name\n')
+    assert _name_parsing(tree) == [1, 2, 3]

@@ -56,16 +56,16 @@ def test_failed_second_of_three_jobs_then_resume(tiny, tmp_path):
         "checkpoint_dir": str(tmp_path / "jobs"),
     }
     first = get_backend("aer-shots", **settings)
-    real = first._probabilities
+    real = first.executor.probabilities
     calls = []
 
-    def failing(template, rows):
+    def failing(template, rows, *args, **kwargs):
         calls.append(len(rows))
         if len(calls) == 2:
             raise BackendError("job 1234-fake on aer-shots failed: injected failure")
-        return real(template, rows)
+        return real(template, rows, *args, **kwargs)
 
-    first._probabilities = failing
+    first.executor.probabilities = failing  # type: ignore[method-assign]
     with pytest.raises(BackendError, match="job 1234-fake on aer-shots failed: injected failure"):
         plan(tiny, planner="cqrw", graph=graph, backend=first)
     assert len(list((tmp_path / "jobs").glob("*.npz"))) == 1
@@ -263,13 +263,11 @@ def test_reproduce_on_ibm_needs_yes(fake_account, capsys):
 
 
 def test_plan_closes_the_batch_it_opened(fake_account, monkeypatch):
-    from qiskit_astar.backends.ibm import IBMBackend
+    from qiskit_astar.backends.ibm import _Mode
 
     closed = []
-    real = IBMBackend.close
-    monkeypatch.setattr(
-        IBMBackend, "close", lambda self: closed.append(self._batch is not None) or real(self)
-    )
+    real = _Mode.close
+    monkeypatch.setattr(_Mode, "close", lambda self: closed.append(self._opened is not None) or real(self))
     env = Environment(bounds=(0, 0, 4, 4), start=(0, 0), goal=(3, 2))
     plan(env, planner="cqrw", preset="hardware", backend=BackendConfig(name="ibm:fake_manila", shots=50))
     assert closed == [True]  # the Batch plan() opened through its own backend was closed

@@ -24,7 +24,7 @@ from shapely.geometry import box
 
 import qiskit_astar.cli.options as cli_options
 from qiskit_astar import BackendConfig, Environment, GraphConfig, build_graph, get_backend, plan
-from qiskit_astar.backends.ibm import IBMBackend
+from qiskit_astar.backends.ibm import ibm_runner
 from qiskit_astar.cli import main
 from qiskit_astar.exceptions import InputError, InvalidType, InvalidValue, NoPathError
 from qiskit_astar.experiments import ReproductionSettings, check_scen, reproduce
@@ -188,7 +188,8 @@ def _backend_config(kw: dict[str, Any], ctx: dict[str, Any], tmp: Path) -> Any:
     if config.parsed.kind == "ibm":  # no account here: the IBM runner over a fake device
         skip = ("name", "cache_dir", "disk_cache", "checkpoint_dir")
         settings = {k: v for k, v in kw.items() if k not in skip}
-        with IBMBackend(device=_fake(), **settings) as runner:
+        settings.setdefault("shots", 1024)
+        with ibm_runner(device=_fake(), **settings) as runner:
             return runner.describe()
     with get_backend(config, reference=model) as runner:
         return runner.describe()
@@ -217,8 +218,6 @@ def _reproduce(kw: dict[str, Any], ctx: dict[str, Any], tmp: Path) -> Any:
     settings = ReproductionSettings(scenarios=("20-17",), seeds=(0,), planners=("zero",))
     if ctx.get("needs", True) and ("resume" in kw or "overwrite" in kw) and "out" not in kw:
         kw = {**kw, "out": str(tmp / "run")}
-    if "excludes" in ctx:
-        kw = {**kw, ctx["excludes"]: True}
     return [c.planners["zero"].length for c in reproduce(settings, **kw)]
 
 
@@ -230,8 +229,6 @@ def _check_scen(kw: dict[str, Any], ctx: dict[str, Any], tmp: Path) -> Any:
         args["backend"] = "aer" if PLANNERS[ctx["planner"]].quantum and "backend" not in kw else None
     if ctx.get("needs", True) and ("resume" in kw or "overwrite" in kw) and "out" not in kw:
         args["out"] = str(tmp / "rows.jsonl")
-    if "excludes" in ctx:
-        args[ctx["excludes"]] = True
     report = check_scen(arena, f"{arena}.scen", **{**args, **kw})
     return _without_timings(report.to_dict())
 
@@ -320,6 +317,9 @@ def test_a_parameter_where_it_does_not_apply_is_refused_naming_it(owner, param, 
     if context.get("backend") == "ibm" and owner != "BackendConfig":
         pytest.skip("an IBM backend needs an account to be made")
     kw = {param.name: _valid(param, tmp_path)}
+    if "excludes" in context:  # the other one given too, at a value of its own declaration
+        other = next(p for o, p in CASES if o == owner and p.name == context["excludes"])
+        kw[other.name] = _valid(other, tmp_path)
     with pytest.raises(InvalidValue, match="applies") as err:
         HARNESS[owner](kw, ctx, tmp_path)
     assert param.label in str(err.value) or param.name in str(err.value), str(err.value)
@@ -496,6 +496,9 @@ CLI_VIOLATIONS = [
     for v in (_violations(o.param.applies) + ([{"source": "env"}] if o.param.applies.sources else []))
     if not (c == "circuits" and "planner" in v)  # circuits takes quantum planners only
     and not (c in ("circuits", "scen") and v.get("backend") == "ibm")  # no ibm options offered there
+    and not (  # an option that excludes another the command does not offer: nothing to violate
+        "excludes" in v and all(x.param.name != v["excludes"] for x in cli_options.commands()[c].options)
+    )
 ]
 
 

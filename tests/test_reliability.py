@@ -18,7 +18,7 @@ from qiskit_ibm_runtime.fake_provider import FakeManilaV2
 
 from qiskit_astar import BackendConfig, _io, build_graph, generate_scenario, get_backend, plan
 from qiskit_astar.backends import ExactBackend
-from qiskit_astar.backends.ibm import FakeDeviceBackend, IBMBackend
+from qiskit_astar.backends.ibm import ibm_runner
 from qiskit_astar.cli import commands, main
 from qiskit_astar.experiments import ReproductionSettings, check_scen, reproduce
 from qiskit_astar.experiments import reproduction as reproduction_module
@@ -360,10 +360,10 @@ def test_closed_stdout_and_internal_errors_have_their_own_statuses(capsys, monke
 
 # 12. what a device's results record
 def test_device_descriptions_name_the_device_and_the_seed():
-    fake = FakeDeviceBackend("FakeManilaV2", seed=7)
+    fake = get_backend("fake:FakeManilaV2", seed=7)
     assert fake.describe()["seed"] == 7 and fake.describe()["device"] == "fake_manila"
-    other = FakeDeviceBackend("FakeManilaV2", seed=8)
+    other = get_backend("fake:FakeManilaV2", seed=8)
     assert fake.describe() != other.describe()
-    ibm = IBMBackend(device=FakeManilaV2())  # a device object: its own name, never "least busy"
+    ibm = ibm_runner(device=FakeManilaV2(), shots=1024)  # a device object: its own name, never "least busy"
     assert ibm.describe()["device"] == "fake_manila" and ibm.name == "ibm:fake_manila"
-    assert ibm.describe()["target"] == FakeDeviceBackend(FakeManilaV2()).describe()["target"]
+    assert ibm.describe()["target"] == get_backend(FakeManilaV2()).describe()["target"]

@@ -17,6 +17,7 @@ from typing import Any
 from .base import Runner, Usage
 from .cache import TranspileCache, default_cache_dir
 from .checkpoint import JobCheckpoints
+from .compact import CompactSampler
 from .estimate import Estimate
 from .exact import ExactBackend, Reference
 from .registry import (
@@ -31,6 +32,7 @@ from .registry import (
 __all__ = [
     "BACKEND_NAMES",
     "BackendConfig",
+    "CompactSampler",
     "Estimate",
     "ExactBackend",
     "JobCheckpoints",

@@ -1,8 +1,15 @@
-"""Aer backends: ``aer`` (statevector, exact values) and ``aer-shots`` (seeded sampling)."""
+"""Aer's executors: ``aer`` (statevector, exact values) and ``aer-shots`` (sampled bitstrings).
+
+``aer`` runs the template's circuit in Aer's statevector simulator, all rows in one job with
+the parameters bound at run time, and gives exact probabilities (``save_probabilities``) and
+expectation values (Aer's ``EstimatorV2``). ``aer-shots`` is Aer's ``SamplerV2`` through the
+common sampler path (:class:`~qiskit_astar.backends.primitives.SamplerExecutor`), a sampler of
+its own for each job's seed. (Aer's ``EstimatorV2`` with a precision only adds Gaussian noise
+to the exact value; ``aer-shots`` really samples.)
+"""
 
 from __future__ import annotations
 
-import functools
 import time
 from typing import Any
 
@@ -10,143 +17,102 @@ import numpy as np
 import qiskit_aer
 from qiskit import QuantumCircuit
 from qiskit.quantum_info import SparsePauliOp
-from qiskit.transpiler import PassManager
-from qiskit.transpiler.preset_passmanagers import generate_preset_pass_manager
 from qiskit_aer import AerSimulator
 from qiskit_aer.primitives import EstimatorV2 as AerEstimator
 from qiskit_aer.primitives import SamplerV2 as AerSampler
 
-from ..exceptions import BackendError, InvalidValue
-from .base import Estimate, Runner, bind_columns
-from .config import SETTING
-from .sampling import SampledExpectations, sampled_estimate
+from ..exceptions import BackendError
+from .base import Ran, Runner, checked
+from .cache import TranspileCache
+from .compile import AER_OPTIONS, AerCompiler
+from .estimate import Estimate
+from .primitives import SamplerExecutor
 
-__all__ = ["AerBackend", "AerShotsBackend", "aer_pass_manager", "aer_target_key"]
-
-# Small parametric circuits: bind at run time and skip gate fusion (20x faster).
-_OPTIONS = {"runtime_parameter_bind_enable": True, "fusion_enable": False}
-
-
-@functools.cache
-def aer_pass_manager(device: str = "CPU") -> PassManager:
-    """Level-1 preset pass manager for Aer's statevector target, made once per process: making
-    one costs about 0.5 s (plugin discovery), which ``transpile()`` pays on every call. The same
-    passes as ``transpile(circuit, backend=sim, optimization_level=1, seed_transpiler=0)``.
-    """
-    sim = AerSimulator(method="statevector", device=device, **_OPTIONS)
-    return generate_preset_pass_manager(optimization_level=1, backend=sim, seed_transpiler=0)
+__all__ = ["AerStatevector", "aer_runner", "aer_shots_runner"]
 
 
-def aer_target_key() -> dict[str, Any]:
-    """The transpile cache's target key of :func:`aer_pass_manager`'s circuits."""
-    return {"backend": "aer_simulator", "aer": qiskit_aer.__version__, "level": 1}
+def _with_probabilities(circuit: QuantumCircuit) -> QuantumCircuit:
+    out = circuit.copy()
+    out.save_probabilities(label="p")
+    return out
 
 
-class _AerBase(Runner):
-    def __init__(self, *, device: str = "CPU", **kwargs: Any) -> None:
-        super().__init__(**kwargs)
-        if device not in ("CPU", "GPU"):
-            raise InvalidValue(f"Aer device must be one of CPU, GPU, got {device!r}.")
-        self.simulator_device = device
-        self._sim = AerSimulator(method="statevector", device=device, **_OPTIONS)
-
-    def _target_key(self) -> dict[str, Any]:
-        return aer_target_key()
-
-    def _transpile(self, circuit: QuantumCircuit) -> QuantumCircuit:
-        # Aer runs neither PauliEvolutionGate nor other high-level gates: synthesise them.
-        return aer_pass_manager(self.simulator_device).run(circuit)
-
-    def describe(self) -> dict[str, Any]:
-        return {
-            **super().describe(),
-            "device": self.simulator_device,
-            "aer": qiskit_aer.__version__,
-        }
-
-
-class AerBackend(_AerBase):
-    """Aer statevector simulation: exact probabilities and expectation values."""
+class AerStatevector:
+    """Aer's statevector simulation: exact probabilities and expectation values, one job each."""
 
     name = "aer"
-    frontier_rows = 256  # a job costs ~55 ms (qiskit-aer assembles the circuit), a row ~1 ms
+    measured = False
+    runs_circuits = True
+    max_probability_qubits: int | None = None
 
-    def __init__(self, *, device: str = "CPU", **kwargs: Any) -> None:
-        super().__init__(device=device, **kwargs)
-        self._estimator = AerEstimator(options={"backend_options": {"device": device, **_OPTIONS}})
+    def __init__(self, device: str = "CPU") -> None:
+        self.aer_device = device
+        self._sim = AerSimulator(method="statevector", device=device, **AER_OPTIONS)
+        self._estimator = AerEstimator(options={"backend_options": {"device": device, **AER_OPTIONS}})
 
-    def _probabilities(self, template: QuantumCircuit, rows: np.ndarray) -> Estimate:
-        circuit = self._prepare(template, "probabilities", lambda: self._with_probabilities(template))
-        values = bind_columns(template, circuit, rows)
-        binds = [{p: values[:, j] for j, p in enumerate(circuit.parameters)}] if values.shape[1] else None
+    def probabilities(
+        self, template: QuantumCircuit, rows: np.ndarray, circuit: QuantumCircuit, values: np.ndarray,
+        *, shots: int | None, seed: int | None,
+    ) -> Ran:  # fmt: skip
+        saving = TranspileCache.derived(circuit, "probabilities", lambda: _with_probabilities(circuit))
+        binds = [{p: values[:, j] for j, p in enumerate(saving.parameters)}] if values.shape[1] else None
         t = time.perf_counter()
         try:
-            result = self._sim.run(circuit, parameter_binds=binds).result()
+            result = self._sim.run(saving, parameter_binds=binds).result()
+            probs = np.array([result.data(i)["p"] for i in range(len(rows))])
         except Exception as exc:
-            raise BackendError(f"Aer statevector job failed: {exc}") from exc
-        probs = np.array([result.data(i)["p"] for i in range(len(rows))])
-        self._account(rows, time.perf_counter() - t)
-        return Estimate(probs)
+            raise BackendError(f"Aer statevector job failed: {type(exc).__name__}: {exc}") from exc
+        est = checked(Estimate(probs), (len(rows), 1 << template.num_qubits), "Aer", probabilities=True)
+        return Ran(est, time.perf_counter() - t, circuits=len(rows))
 
-    def _with_probabilities(self, template: QuantumCircuit) -> QuantumCircuit:
-        circuit = self.transpiled(template).copy()
-        circuit.save_probabilities(label="p")
-        return circuit
-
-    def _expectation_values(
-        self, template: QuantumCircuit, rows: np.ndarray, observables: list[SparsePauliOp]
-    ) -> Estimate:
-        circuit = self.transpiled(template)
-        values = bind_columns(template, circuit, rows)
+    def expectation_values(
+        self, circuit: QuantumCircuit, values: np.ndarray, observables: list[SparsePauliOp],
+        *, shots: int | None, seed: int | None,
+    ) -> Ran:  # fmt: skip
         t = time.perf_counter()
-        try:
-            # (N, 1, P) parameters against K observables broadcast to (N, K).
-            job = self._estimator.run([(circuit, observables, values[:, None, :])])
-            evs = np.asarray(job.result()[0].data.evs)
+        try:  # (N, 1, P) parameters against K observables broadcast to (N, K)
+            evs = np.asarray(
+                self._estimator.run([(circuit, observables, values[:, None, :])]).result()[0].data.evs
+            )
         except Exception as exc:
-            raise BackendError(f"Aer estimator job failed: {exc}") from exc
-        self._account(rows, time.perf_counter() - t)
-        return Estimate(evs.reshape(len(rows), len(observables)))
-
-
-class AerShotsBackend(SampledExpectations, _AerBase):
-    """Aer sampling: seeded bitstrings from ``SamplerV2``, estimates with standard errors.
-
-    (Aer's ``EstimatorV2`` with a precision only adds Gaussian noise to the exact value; this
-    backend really samples.)
-    """
-
-    name = "aer-shots"
-    frontier_rows = 256
-
-    def __init__(
-        self,
-        *,
-        shots: int = 1024,
-        seed: int | None = 0,
-        device: str = "CPU",
-        **kwargs: Any,
-    ) -> None:
-        super().__init__(device=device, **kwargs)
-        self.shots = SETTING["shots"].check(shots, label="shots")
-        self.seed = seed
-        self._sampler = AerSampler(
-            default_shots=shots,
-            seed=seed,
-            options={"backend_options": {"device": device, **_OPTIONS}},
+            raise BackendError(f"Aer estimator job failed: {type(exc).__name__}: {exc}") from exc
+        est = checked(
+            Estimate(evs.reshape(len(values), len(observables))), (len(values), len(observables)), "Aer"
         )
+        return Ran(est, time.perf_counter() - t, circuits=len(values))
 
-    def _probabilities(self, template: QuantumCircuit, rows: np.ndarray) -> Estimate:
-        circuit = self.transpiled(template, measured=True)
-        values = bind_columns(template, circuit, rows)
-        t = time.perf_counter()
-        try:
-            bits = self._sampler.run([(circuit, values)]).result()[0].data.meas
-        except Exception as exc:
-            raise BackendError(f"Aer sampler job failed: {exc}") from exc
-        est = sampled_estimate(bits, len(rows), template.num_qubits)
-        self._account(rows, time.perf_counter() - t, est.shots)
-        return est
+    def sample_circuits(self, circuits: list[QuantumCircuit], *, shots: int, seed: int | None) -> Ran:
+        raise BackendError("aer gives exact values: it samples nothing.")
+
+    def shots_per_row(self, shots: int | None) -> int | None:
+        return None
 
     def describe(self) -> dict[str, Any]:
-        return {**super().describe(), "seed": self.seed}
+        return {"device": self.aer_device, "aer": qiskit_aer.__version__}
+
+    def close(self) -> None:
+        """Nothing to release."""
+
+
+def aer_runner(*, device: str = "CPU", **common: Any) -> Runner:
+    """The ``aer`` runner: exact values from Aer's statevector (a job costs about 55 ms, a row
+    about 1 ms, so the frontier takes 256 rows a job).
+    """
+    return Runner(AerStatevector(device), AerCompiler(device), frontier_rows=256, **common)
+
+
+def aer_shots_runner(*, shots: int, seed: int | None, device: str = "CPU", **common: Any) -> Runner:
+    """The ``aer-shots`` runner: Aer ``SamplerV2`` bitstrings, each job with its own seed
+    spawned from ``seed``.
+    """
+    options = {"backend_options": {"device": device, **AER_OPTIONS}}
+
+    def sampler(job_seed: int | None) -> AerSampler:
+        return AerSampler(default_shots=shots, seed=job_seed, options=options)
+
+    executor = SamplerExecutor(
+        name="aer-shots",
+        make=sampler,
+        description={"sampler": "qiskit-aer SamplerV2", "device": device, "aer": qiskit_aer.__version__},
+    )
+    return Runner(executor, AerCompiler(device), shots=shots, seed=seed, frontier_rows=256, **common)

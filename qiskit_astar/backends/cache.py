@@ -1,11 +1,12 @@
-"""Transpile once per target: an in-memory and on-disk (QPY) cache of transpiled templates.
+"""Transpile once per target: the one cache of transpiled templates, keyed on content.
 
 The key is a SHA-256 of the template's structure (instructions, qubits, parameter
-expressions by name), the target's identity (backend name, version, calibration date,
-optimisation level, seed) and the qiskit version, so a second process with the same
-template and target loads the circuit instead of transpiling it. Writes are atomic; a
-corrupt or stale file is reported with a warning, ignored and rewritten; other entries are
-never touched.
+expressions by name), the target's identity (a fingerprint of its ``Target``'s content, the
+optimisation level and seeds) and the qiskit version. The circuits are held in memory, one
+store per process that every runner shares (an equal template built twice, a new runner for
+the same target: no second transpile), and on disk as QPY, so a second process loads them
+instead of transpiling. Disk writes are atomic; a corrupt or stale file is reported with a
+warning, ignored and rewritten; other entries are never touched.
 """
 
 from __future__ import annotations
@@ -15,19 +16,23 @@ import io
 import json
 import os
 import warnings
+import weakref
+from collections import OrderedDict
 from collections.abc import Callable
 from pathlib import Path
-from typing import Any
+from typing import Any, ClassVar
 
 import qiskit
 from qiskit import QuantumCircuit, qpy
 
 from .._io import atomic_write_bytes, read_bytes
 
-__all__ = ["TranspileCache", "default_cache_dir", "template_structure"]
+__all__ = ["TranspileCache", "default_cache_dir", "structure_key", "template_structure"]
 
 _FORMAT = 1
 CACHE_ENV = "QISKIT_ASTAR_CACHE_DIR"
+_MEMORY_MAX = 64
+"""Transpiled circuits kept in memory per process (the oldest go first)."""
 
 
 def default_cache_dir() -> Path:
@@ -57,8 +62,33 @@ def template_structure(circuit: QuantumCircuit) -> list[Any]:
     return out
 
 
+_STRUCTURES: dict[int, tuple[int, str]] = {}
+"""Structure keys by circuit object (``id``), each dropped when its circuit is collected (a
+circuit is unhashable: it defines ``__eq__``)."""
+
+
+def structure_key(circuit: QuantumCircuit) -> str:
+    """SHA-256 of :func:`template_structure`, computed once per circuit object (and again only
+    if the circuit grew): what the cache, checkpoints and calibrations are keyed by.
+    """
+    held = _STRUCTURES.get(id(circuit))
+    size = len(circuit.data)
+    if held is None or held[0] != size:
+        text = json.dumps(template_structure(circuit), default=str)
+        if held is None:
+            weakref.finalize(circuit, _STRUCTURES.pop, id(circuit), None)
+        held = (size, hashlib.sha256(text.encode()).hexdigest())
+        _STRUCTURES[id(circuit)] = held
+    return held[1]
+
+
 class TranspileCache:
-    """Transpiled circuits by key, in memory and (unless ``directory`` is False) on disk."""
+    """Transpiled circuits by content key: in this process's memory (shared by every runner)
+    and, unless ``directory`` is False, on disk.
+    """
+
+    _memory: ClassVar[OrderedDict[str, QuantumCircuit]] = OrderedDict()
+    _derived: ClassVar[OrderedDict[tuple[str, str], Any]] = OrderedDict()
 
     def __init__(self, directory: Path | str | None | bool = None) -> None:
         if directory is False:
@@ -67,17 +97,18 @@ class TranspileCache:
             self.directory = default_cache_dir() / "transpiled"
         else:
             self.directory = Path(directory)
-        self._memory: dict[str, QuantumCircuit] = {}
+
+    @classmethod
+    def forget(cls) -> None:
+        """Empty this process's memory of transpiled circuits (as a new process starts)."""
+        cls._memory.clear()
+        cls._derived.clear()
 
     def key(self, circuit: QuantumCircuit, target: dict[str, Any]) -> str:
         """The cache key of ``circuit`` transpiled for ``target``."""
-        payload = {
-            "format": _FORMAT,
-            "qiskit": qiskit.__version__,
-            "target": target,
-            "structure": template_structure(circuit),
-        }
-        return hashlib.sha256(json.dumps(payload, sort_keys=True, default=str).encode()).hexdigest()
+        payload = {"format": _FORMAT, "qiskit": qiskit.__version__, "target": target}
+        text = json.dumps(payload, sort_keys=True, default=str) + structure_key(circuit)
+        return hashlib.sha256(text.encode()).hexdigest()
 
     def get(
         self,
@@ -85,19 +116,37 @@ class TranspileCache:
         target: dict[str, Any],
         transpile: Callable[[QuantumCircuit], QuantumCircuit],
     ) -> tuple[QuantumCircuit, bool]:
-        """The transpiled circuit and whether it came from the cache."""
+        """The transpiled circuit and whether it came from the cache (memory or disk)."""
         key = self.key(circuit, target)
         if key in self._memory:
+            self._memory.move_to_end(key)
             return self._memory[key], True
         loaded = self._load(key)
         if loaded is not None:
-            self._memory[key] = loaded
+            self._remember(key, loaded)
             return loaded, True
         isa = transpile(circuit)
         isa.metadata = {**(isa.metadata or {}), "qiskit_astar_key": key}
-        self._memory[key] = isa
+        self._remember(key, isa)
         self._store(key, isa)
         return isa, False
+
+    @classmethod
+    def derived(cls, isa: QuantumCircuit, variant: str, build: Callable[[], Any]) -> Any:
+        """``build()`` of a circuit made from ``isa`` (ZNE's folded versions of it), made once
+        per ISA circuit and variant, in memory (they are fast and deterministic to make).
+        """
+        key = (str((isa.metadata or {}).get("qiskit_astar_key") or structure_key(isa)), variant)
+        if key not in cls._derived:
+            cls._derived[key] = build()
+            while len(cls._derived) > _MEMORY_MAX:
+                cls._derived.popitem(last=False)
+        return cls._derived[key]
+
+    def _remember(self, key: str, isa: QuantumCircuit) -> None:
+        self._memory[key] = isa
+        while len(self._memory) > _MEMORY_MAX:
+            self._memory.popitem(last=False)
 
     def _path(self, key: str) -> Path | None:
         return None if self.directory is None else self.directory / f"{key}.qpy"

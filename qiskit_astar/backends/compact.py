@@ -13,15 +13,23 @@ compacted: relaxation during delays is the runtime's to add.
 from __future__ import annotations
 
 import functools
+from collections.abc import Iterable
 from types import SimpleNamespace
 from typing import Any
 
 import numpy as np
-from qiskit import QuantumCircuit
+from qiskit import QuantumCircuit, QuantumRegister
+from qiskit.primitives import BaseSamplerV2, BitArray, DataBin, PrimitiveResult, SamplerPubResult
+from qiskit.primitives.containers.sampler_pub import SamplerPub
+from qiskit.primitives.primitive_job import PrimitiveJob
 from qiskit.providers import QubitProperties
 from qiskit.transpiler import InstructionProperties, Target
 
-__all__ = ["Compacted", "active_qubits", "compact"]
+from ..exceptions import BackendError
+from .cache import structure_key
+from .config import SETTING
+
+__all__ = ["CompactSampler", "Compacted", "active_qubits", "compact"]
 
 
 def active_qubits(circuit: QuantumCircuit) -> tuple[int, ...]:
@@ -112,14 +120,17 @@ class Compacted:
     ) -> None:
         qubits = active_qubits(isa)
         remap = {q: i for i, q in enumerate(qubits)}
-        circuit = QuantumCircuit(len(qubits), isa.num_clbits, name=isa.name)
+        circuit = QuantumCircuit(QuantumRegister(len(qubits), "q"), *isa.cregs, name=isa.name)
+        loose = [c for c in isa.clbits if not isa.find_bit(c).registers]
+        if loose:  # bits in no register (after the registers, as QuantumCircuit orders them)
+            circuit.add_bits(loose)
         for inst in isa.data:
             if inst.operation.name == "barrier":
                 continue
             circuit.append(
                 inst.operation,
                 [remap[isa.find_bit(q).index] for q in inst.qubits],
-                [isa.find_bit(c).index for c in inst.clbits],
+                inst.clbits,  # the same bits: the registers are shared
             )
         self.qubits = qubits
         """The physical qubits, in the order of the compacted circuit's."""
@@ -165,3 +176,111 @@ def compact(
     if any(inst.operation.name == "delay" for inst in isa.data):
         return None
     return Compacted(isa, target, device_key, noise_scale)
+
+
+class CompactSampler(BaseSamplerV2):
+    """The fast noisy simulation of a device, as a Qiskit sampler: ISA circuits of a fake device
+    (or of any ``BackendV2`` whose Target has error rates) in, bitstrings out, with the
+    distribution of qiskit-ibm-runtime's local testing mode at a fraction of its time.
+
+    Each PUB's circuit is compacted onto the qubits it uses and simulated by Aer with the
+    device's noise restricted to them (its error rates times ``noise_scale``, T1 and T2 divided
+    by it: 0 is noiseless), all parameter rows in one Aer job. A circuit holding delays is
+    refused: relaxation during delays is the runtime's to simulate.
+
+    Args:
+        backend: the device (its Target gives the noise; nothing is run on it).
+        default_shots: shots per PUB unless the PUB or ``run`` says otherwise.
+        seed: seeds the PUBs of every run, each PUB its own child of this seed (as Qiskit's
+            samplers, a run with the same PUBs gives the same bitstrings; None: unseeded).
+        noise_scale: every error rate times this, in [0, 10].
+
+    Example:
+        >>> from qiskit import QuantumCircuit, transpile
+        >>> from qiskit_ibm_runtime.fake_provider import FakeManilaV2
+        >>> bell = QuantumCircuit(2)
+        >>> _ = bell.h(0)
+        >>> _ = bell.cx(0, 1)
+        >>> bell.measure_all()
+        >>> device = FakeManilaV2()
+        >>> isa = transpile(bell, device, seed_transpiler=0)
+        >>> (result,) = CompactSampler(device, seed=1).run([isa]).result()
+        >>> counts = result.data.meas.get_counts()
+        >>> sorted(counts) == ["00", "01", "10", "11"], (counts.get("00", 0) + counts.get("11", 0)) > 950
+        (True, True)
+
+    """
+
+    def __init__(
+        self, backend: Any, *, default_shots: int = 1024, seed: int | None = None, noise_scale: float = 1.0
+    ) -> None:
+        target = getattr(backend, "target", None)
+        if target is None:
+            raise BackendError(f"{type(backend).__name__} has no Target to take a noise model from.")
+        self.backend = backend
+        self.default_shots = SETTING["shots"].check(default_shots, label="CompactSampler default_shots")
+        self.seed = None if seed is None else SETTING["seed"].check(seed, label="CompactSampler seed")
+        self.noise_scale = SETTING["noise_scale"].check(noise_scale, label="CompactSampler noise_scale")
+        self._compacted: dict[str, Compacted] = {}
+
+    def reseeded(self, seed: int) -> CompactSampler:
+        """A copy with another seed, sharing what it compacted (a runner gives each job
+        its own seed this way).
+        """
+        other = CompactSampler(
+            self.backend, default_shots=self.default_shots, seed=seed, noise_scale=self.noise_scale
+        )
+        other._compacted = self._compacted
+        return other
+
+    def _for(self, circuit: QuantumCircuit) -> Compacted:
+        key = structure_key(circuit)
+        if key not in self._compacted:
+            made = compact(
+                circuit, self.backend.target, getattr(self.backend, "name", "device"), self.noise_scale
+            )
+            if made is None:
+                raise BackendError(
+                    f"{circuit.name!r} holds delays; relaxation during delays is the runtime's to "
+                    "simulate: run it through qiskit-ibm-runtime's local testing mode."
+                )
+            self._compacted[key] = made
+        return self._compacted[key]
+
+    def run(
+        self, pubs: Iterable[Any], *, shots: int | None = None
+    ) -> PrimitiveJob[PrimitiveResult[SamplerPubResult]]:
+        """Sample every PUB (circuit, parameter values, shots), one Aer job each."""
+        coerced = [SamplerPub.coerce(pub, shots if shots is not None else self.default_shots) for pub in pubs]
+        job = PrimitiveJob(self._run, coerced)
+        job._submit()
+        return job
+
+    def _run(self, pubs: list[SamplerPub]) -> PrimitiveResult[SamplerPubResult]:
+        results = []
+        children = np.random.SeedSequence(self.seed).spawn(len(pubs)) if self.seed is not None else None
+        for i, pub in enumerate(pubs):
+            circuit = pub.circuit
+            compacted = self._for(circuit)
+            shape = pub.parameter_values.shape
+            values = pub.parameter_values.as_array(compacted.circuit.parameters)
+            flat = (
+                values.reshape(-1, values.shape[-1])
+                if circuit.num_parameters
+                else np.zeros((int(np.prod(shape, dtype=int)), 0))
+            )
+            seed = None if children is None else int(children[i].generate_state(1, dtype=np.uint32)[0])
+            counts = compacted.counts(flat, shots=pub.shots, seed=seed)
+            data = {}
+            registers = list(circuit.cregs)
+            for position, creg in enumerate(reversed(registers)):  # counts keys: last register leftmost
+                per_row = []
+                for row in counts:
+                    mine: dict[str, int] = {}
+                    for key, k in row.items():
+                        part = key.split(" ")[position] if " " in key else key
+                        mine[part] = mine.get(part, 0) + k
+                    per_row.append(mine)
+                data[creg.name] = BitArray.from_counts(per_row, num_bits=creg.size).reshape(shape)
+            results.append(SamplerPubResult(DataBin(**data, shape=shape), metadata={"shots": pub.shots}))
+        return PrimitiveResult(results, metadata={"version": 2})

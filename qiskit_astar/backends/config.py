@@ -7,7 +7,6 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass
 from typing import Any
 
-from ..exceptions import InvalidValue
 from ..params import Context, Scope, check_fields, declared, setting
 from .names import (
     CIRCUIT_KINDS,
@@ -35,7 +34,7 @@ MITIGATIONS = ("none", "readout", "zne", "both")
 _SAMPLING = Scope(backends=SAMPLING_KINDS, label="sampling backends")
 _SEEDED = Scope(backends=SAMPLING_KINDS - {"sampler"}, label="backends we seed")
 _DEVICES = Scope(backends=DEVICE_KINDS | {"sampler", "estimator"}, label="devices")
-_MITIGATED = Scope(backends=DEVICE_KINDS, label="devices")
+_MITIGATED = Scope(backends=SAMPLING_KINDS, label="sampling backends")
 _RUNTIME = Scope(backends=RUNTIME_KINDS, label="qiskit-ibm-runtime devices")
 _IBM = Scope(backends=frozenset({"ibm"}), label="IBM Quantum")
 _FAKE = Scope(backends=frozenset({"fake"}), label="fake devices")
@@ -93,8 +92,8 @@ class BackendConfig:
         low=0,
         high=2,
         optional=True,
-        applies=_IBM,
-        help="IBM Estimator resilience level 0-2",
+        applies=_IBM.also(excludes=("mitigation",)),
+        help="IBM Estimator resilience level 0-2 (IBM's own mitigation of expectation values)",
     )
     """IBM Estimator resilience level 0-2."""
     twirling: bool = setting(False, applies=_RUNTIME, help="gate and measurement twirling")
@@ -147,11 +146,13 @@ class BackendConfig:
         1.0,
         low=0,
         high=10,
-        applies=_FAKE,
+        applies=_FAKE.also(excludes=("twirling", "dd")),
         help="every error rate of the fake device's noise model times this, 0-10",
     )
     """``fake:NAME`` only: every error rate of the device's noise model times this, and T1,
-    T2 divided by it (0: no noise; 2: a device twice as noisy), in [0, 10]."""
+    T2 divided by it (0: no noise; 2: a device twice as noisy), in [0, 10]. It scales the
+    compacted simulation's noise model; twirling and dd run through the runtime's local testing
+    mode, whose noise model is the device's own, so neither goes with it."""
     mitigation: str | None = setting(
         None,
         kind="choice",
@@ -160,20 +161,16 @@ class BackendConfig:
         applies=_MITIGATED,
         help="readout (M3), zne (two-qubit gate folding at 1, 3, 5, Richardson extrapolation) or both",
     )
-    """Devices only: ``readout`` (M3), ``zne`` (two-qubit gate folding, scales 1, 3, 5,
-    Richardson extrapolation), ``both``, or None / ``none``: see :mod:`.mitigation`."""
+    """Sampling backends: ``readout`` (M3), ``zne`` (two-qubit gate folding, scales 1, 3, 5,
+    Richardson extrapolation), ``both``, or None / ``none``: see :mod:`.mitigation`. Applied
+    around whatever samples, IBM hardware included (where ``resilience_level`` asks IBM's own
+    Estimator instead)."""
 
     def __post_init__(self) -> None:
         parsed = parse_backend(self.name, "BackendConfig.name")
         if self.mitigation == "none":
             object.__setattr__(self, "mitigation", None)
         check_fields(self, Context(backend=parsed.kind, backend_text=f"backend {self.name!r}"))
-        if self.noise_scale != 1 and (self.twirling or self.dd):
-            raise InvalidValue(
-                "BackendConfig.noise_scale scales the noise model of the compacted simulation; "
-                "twirling and dd run through the runtime's local testing mode, whose noise model is "
-                "the device's own: choose one."
-            )
 
     @property
     def parsed(self) -> BackendName:

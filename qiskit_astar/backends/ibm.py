@@ -1,42 +1,42 @@
-"""IBM targets: ``fake:NAME`` (qiskit-ibm-runtime local testing mode) and ``ibm[:NAME]``.
+"""IBM devices: ``fake:NAME`` (qiskit-ibm-runtime's fake devices) and ``ibm[:NAME]`` (IBM Quantum).
 
-Both transpile the template to the device's ISA once (``generate_preset_pass_manager``),
-map observables with ``apply_layout``, and run through qiskit-ibm-runtime's client-side
-primitives (``executor_sampler.Sampler``, ``executor_estimator.Estimator``, since 0.50; the
-older ``SamplerV2`` / ``EstimatorV2`` are deprecated). Shot counts are read from the returned
-bits: with twirling the service returns randomizations x shots per randomization. A fake
-device runs locally on Aer with the device's noise model (keep sizes small); twirling and
-dynamical decoupling apply there as on hardware. ``ibm`` runs on IBM Quantum in Batch mode
-(or a Session) and needs credentials: ``QISKIT_IBM_TOKEN`` in the environment or a saved
-account. They are checked offline and the
-token is never printed, logged, cached or stored in results.
+Both are device runners (:mod:`.device`): ISA circuits for the device's Target, sampled, with
+the runner's mitigation around the sampler. A fake device is simulated locally with its noise
+model (the compacted simulation, or the runtime's local testing mode with twirling or dynamical
+decoupling). ``ibm`` runs on IBM Quantum in Batch mode (or one Session), opened when the first
+job is submitted and closed with the runner; expectation values come from the same bitstrings
+and the same mitigation as on a fake device, unless ``resilience_level`` asks for IBM's own
+Estimator (:class:`ResilientExecutor`). It needs credentials: ``QISKIT_IBM_TOKEN`` in the
+environment or a saved account. They are checked offline, and the token is never printed,
+logged, cached or stored in results.
 """
 
 from __future__ import annotations
 
 import os
-import time
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
 from qiskit import QuantumCircuit
 from qiskit.quantum_info import SparsePauliOp
 
-from ..exceptions import BackendError, InvalidValue
-from .base import Estimate, bind_columns
-from .compact import Compacted, compact
-from .config import SETTING
-from .device import DD_SEQUENCES, DeviceBackend
-from .mitigation import CALIBRATION_SHOTS
-from .sampling import counts_estimate
+from ..exceptions import BackendError
+from .base import Executor, Ran, Runner
+from .cache import TranspileCache
+from .compile import TargetCompiler
+from .device import device_executor
+from .mitigation import Mitigation
+from .names import fake_device_key, runner_name
+from .primitives import EstimatorExecutor, SamplerExecutor
 
 __all__ = [
-    "DD_SEQUENCES",
-    "FakeDeviceBackend",
-    "IBMBackend",
+    "HOW_TO_CONFIGURE",
+    "ResilientExecutor",
     "credentials_source",
     "fake_device",
     "fake_device_names",
+    "ibm_runner",
 ]
 
 HOW_TO_CONFIGURE = (
@@ -75,232 +75,180 @@ def fake_device_names() -> list[str]:
     return sorted(names)
 
 
-def _norm(name: str) -> str:
-    n = name.lower().replace("_", "").replace("-", "")
-    n = n.removeprefix("fake")
-    return n.removesuffix("v2")
-
-
 def fake_device(name: str) -> Any:
     """A fake device by class name (``FakeFez``), backend name (``fake_fez``) or city (``fez``)."""
     from qiskit_ibm_runtime import fake_provider
 
     names = fake_device_names()
     for cls_name in names:
-        if _norm(cls_name) == _norm(name):
+        if fake_device_key(cls_name) == fake_device_key(name):
             return getattr(fake_provider, cls_name)()
     raise BackendError(
         f"unknown fake device {name!r}; choose one of {', '.join(n for n in names if 'V2' not in n)}."
     )
 
 
-class FakeDeviceBackend(DeviceBackend):
-    """A qiskit-ibm-runtime fake device through local testing mode (Aer with its noise model).
+def _service_device(name: str, device_name: str | None, min_qubits: int) -> Any:
+    """The IBM device ``device_name`` (None: the least busy operational one with at least
+    ``min_qubits`` qubits), looked up on the service with the saved or environment credentials.
+    """
+    from qiskit_ibm_runtime import QiskitRuntimeService
 
-    Expectation values are estimated from the sampler's bitstrings (I/Z observables), since the
-    local Estimator with a device noise model takes minutes for a hundred rows.
+    try:
+        # The token is read by the runtime itself from the environment or the account file;
+        # it never passes through this package's variables or messages.
+        kwargs: dict[str, Any] = {}
+        if os.environ.get("QISKIT_IBM_TOKEN"):
+            kwargs["token"] = os.environ["QISKIT_IBM_TOKEN"]
+            if os.environ.get("QISKIT_IBM_INSTANCE"):
+                kwargs["instance"] = os.environ["QISKIT_IBM_INSTANCE"]
+        service = QiskitRuntimeService(**kwargs)
+        if device_name is None:
+            return service.least_busy(operational=True, simulator=False, min_num_qubits=min_qubits)
+        return service.backend(device_name)
+    except Exception as exc:
+        reason = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        token = os.environ.get("QISKIT_IBM_TOKEN")
+        if token:
+            reason = reason.replace(token, "***")  # the service's reason, never the token
+        raise BackendError(
+            f"{name}: cannot reach IBM Quantum ({type(exc).__name__}: {reason}); check the account "
+            "and the network."
+        ) from None
+
+
+class _Mode:
+    """The Batch (or Session) an IBM runner's jobs run in: opened with the first job, closed
+    with the runner, never the device itself.
     """
 
-    def __init__(
-        self,
-        device: str | Any,
-        *,
-        shots: int = 1024,
-        optimization_level: int = 2,
-        seed: int | None = 0,
-        twirling: bool = False,
-        dd: str | None = None,
-        resilience_level: int | None = None,
-        noise_scale: float = 1.0,
-        **kwargs: Any,
-    ) -> None:
-        if noise_scale != 1 and (twirling or dd):
-            raise InvalidValue(
-                "noise_scale scales the noise model of the compacted simulation, and twirling and dd "
-                "run through the runtime's local testing mode, whose noise model is the device's own."
-            )
-        if resilience_level is not None:
-            raise InvalidValue(
-                "resilience_level is an Estimator option, and fake:NAME estimates from sampler "
-                "bitstrings (the client-side Estimator simulates every qubit of the device); use "
-                "twirling / dd here, or ibm[:NAME] for resilience."
-            )
-        super().__init__(
-            fake_device(device) if isinstance(device, str) else device,
-            shots=shots,
-            optimization_level=optimization_level,
-            seed=seed,
-            twirling=twirling,
-            dd=dd,
-            **kwargs,
-        )
-        self.name = f"fake:{type(self.device).__name__}"
-        self.noise_scale = SETTING["noise_scale"].check(noise_scale, label="noise_scale")
-
-    def describe(self) -> dict[str, Any]:
-        return {**super().describe(), "noise_scale": self.noise_scale}
-
-    def _sample(self, template: QuantumCircuit, rows: np.ndarray, scale: int) -> Estimate:
-        """Without twirling or DD: the ISA circuit (folded to noise ``scale``) compacted onto its
-        active qubits with the device's noise restricted to them (:mod:`.compact`), one Aer run
-        for all rows; the same distribution as local testing mode. With them: the runtime's.
-        """
-        compacted = self._compacted(template, scale)
-        if compacted is None:
-            return super()._sample(template, rows, scale)
-        values = bind_columns(template, compacted.circuit, rows)
-        t = time.perf_counter()
-        counts = self._simulate(compacted, values, int(self.shots or 0))
-        self._account(rows, time.perf_counter() - t, self.shots)
-        return counts_estimate(counts, template.num_qubits, int(self.shots or 0))
-
-    def _compacted(self, template: QuantumCircuit, scale: int) -> Compacted | None:
-        """The compacted form of the (folded) ISA circuit; None on the runtime's path (twirling,
-        DD, or delays in the circuit: relaxation during them is the runtime's to add).
-        """
-        if self.twirling or self.dd:
-            return None
-        isa = self._isa(template, scale)
-        return self._prepare(
-            template, f"compacted-{scale}", lambda: compact(isa, self.target, self.name, self.noise_scale)
-        )
-
-    def _simulate(self, compacted: Compacted, values: np.ndarray, shots: int) -> list[dict[str, int]]:
-        try:
-            return compacted.counts(values, shots=shots, seed=self.seed)
-        except Exception as exc:
-            raise BackendError(f"{self.name}: the noisy simulation failed: {exc}") from exc
-
-    def _calibration_probabilities(
-        self, zeros: QuantumCircuit, ones: QuantumCircuit, num_bits: int
-    ) -> tuple[np.ndarray, np.ndarray]:
-        if self.twirling or self.dd:
-            return super()._calibration_probabilities(zeros, ones, num_bits)
-        out = []
-        for circ in (zeros, ones):
-            compacted = compact(circ, self.target, self.name, self.noise_scale)
-            assert compacted is not None  # measurements and X gates only: no delays
-            counts = self._simulate(compacted, np.empty((1, 0)), CALIBRATION_SHOTS)
-            out.append(counts_estimate(counts, num_bits, CALIBRATION_SHOTS).values[0])
-        return out[0], out[1]
-
-
-class IBMBackend(DeviceBackend):
-    """IBM Quantum hardware through qiskit-ibm-runtime, in Batch mode (or one Session).
-
-    ``device_name=None`` picks the least busy operational device with enough qubits.
-    ``device=`` takes a ``BackendV2`` directly (a fake device runs the same code path through
-    the runtime's local testing mode, which is how the tests exercise it offline).
-    """
-
-    def __init__(
-        self,
-        device_name: str | None = None,
-        *,
-        shots: int = 1024,
-        optimization_level: int = 2,
-        seed: int | None = 0,
-        resilience_level: int | None = None,
-        twirling: bool = False,
-        dd: str | None = None,
-        session: bool = False,
-        device: Any = None,
-        min_qubits: int = 8,
-        **kwargs: Any,
-    ) -> None:
-        super().__init__(
-            device,
-            shots=shots,
-            optimization_level=optimization_level,
-            seed=seed,
-            twirling=twirling,
-            dd=dd,
-            **kwargs,
-        )
-        if resilience_level not in (None, 0, 1, 2):
-            raise InvalidValue(f"resilience_level must be 0, 1 or 2, got {resilience_level!r}.")
-        if device is None and credentials_source() is None:
-            raise BackendError(f"ibm: no IBM Quantum credentials found; {HOW_TO_CONFIGURE}.")
-        self.device_name = device_name
-        self.resilience_level = resilience_level
+    def __init__(self, device: Callable[[], Any], session: bool) -> None:
+        self._device = device
         self.session = session
-        self.min_qubits = min_qubits
-        self._batch: Any = None
-        if device is not None:
-            device_name = device.name
-        self.name = "ibm" if device_name is None else f"ibm:{device_name}"
+        self._opened: Any = None
 
-    @property
-    def device(self) -> Any:
-        if self._device is None:
-            from qiskit_ibm_runtime import QiskitRuntimeService
-
-            try:
-                # The token is read by the runtime itself from the environment or the account
-                # file; it never passes through this package's variables or messages.
-                kwargs: dict[str, Any] = {}
-                if os.environ.get("QISKIT_IBM_TOKEN"):
-                    kwargs["token"] = os.environ["QISKIT_IBM_TOKEN"]
-                    if os.environ.get("QISKIT_IBM_INSTANCE"):
-                        kwargs["instance"] = os.environ["QISKIT_IBM_INSTANCE"]
-                service = QiskitRuntimeService(**kwargs)
-                if self.device_name is None:
-                    self._device = service.least_busy(
-                        operational=True, simulator=False, min_num_qubits=self.min_qubits
-                    )
-                else:
-                    self._device = service.backend(self.device_name)
-            except Exception as exc:
-                reason = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-                token = os.environ.get("QISKIT_IBM_TOKEN")
-                if token:
-                    reason = reason.replace(token, "***")  # the service's reason, never the token
-                raise BackendError(
-                    f"{self.name}: cannot reach IBM Quantum ({type(exc).__name__}: {reason}); check "
-                    "the account and the network."
-                ) from None
-        return self._device
-
-    def _mode(self) -> Any:
-        if self._batch is None:
+    def __call__(self) -> Any:
+        if self._opened is None:
             from qiskit_ibm_runtime import Batch, Session
 
-            self._batch = (Session if self.session else Batch)(backend=self.device)
-        return self._batch
-
-    def _expectation_values(
-        self, template: QuantumCircuit, rows: np.ndarray, observables: list[SparsePauliOp]
-    ) -> Estimate:
-        from qiskit_ibm_runtime.executor_estimator import Estimator
-
-        isa = self.transpiled(template)
-        values = bind_columns(template, isa, rows)
-        mapped = [obs.apply_layout(isa.layout) for obs in observables]
-        estimator = self._options(Estimator(mode=self._mode()))
-        estimator.options.default_shots = self.shots
-        if self.resilience_level is not None:
-            estimator.options.resilience_level = self.resilience_level
-        t = time.perf_counter()
-        data = self._run(estimator, [(isa, mapped, values[:, None, :])])[0].data
-        self._account(rows, time.perf_counter() - t, self.shots)
-        n, k = len(rows), len(observables)
-        return Estimate(np.asarray(data.evs).reshape(n, k), np.asarray(data.stds).reshape(n, k), self.shots)
+            self._opened = (Session if self.session else Batch)(backend=self._device())
+        return self._opened
 
     def close(self) -> None:
-        """Close the Batch or Session this runner opened, if any (never the device itself)."""
-        if self._batch is not None:
-            self._batch.close()
-            self._batch = None
-            self._sampler_obj = None
+        if self._opened is not None:
+            self._opened.close()
+            self._opened = None
+
+
+class ResilientExecutor:
+    """IBM's own mitigation of expectation values: the runtime's ``Estimator`` at a resilience
+    level (its TREX, ZNE or PEC), on the unmeasured ISA circuit; probabilities and calibrations
+    still come from the sampler.
+    """
+
+    measured = True
+    runs_circuits = True
+    max_probability_qubits: int | None = None
+
+    def __init__(self, sampling: SamplerExecutor, mode: Callable[[], Any], resilience_level: int) -> None:
+        self.sampling = sampling
+        self.name = sampling.name
+        self._mode = mode
+        self.resilience_level = resilience_level
+
+    def probabilities(self, *args: Any, **kwargs: Any) -> Ran:
+        return self.sampling.probabilities(*args, **kwargs)
+
+    def sample_circuits(self, circuits: list[QuantumCircuit], *, shots: int, seed: int | None) -> Ran:
+        return self.sampling.sample_circuits(circuits, shots=shots, seed=seed)
+
+    def expectation_values(
+        self, circuit: QuantumCircuit, values: np.ndarray, observables: list[SparsePauliOp],
+        *, shots: int | None, seed: int | None,
+    ) -> Ran:  # fmt: skip
+        from qiskit_ibm_runtime.executor_estimator import Estimator  # the runtime: ~1 s to import
+
+        unmeasured = TranspileCache.derived(
+            circuit, "unmeasured", lambda: circuit.remove_final_measurements(inplace=False)
+        )
+        estimator = Estimator(mode=self._mode())
+        estimator.options.resilience_level = self.resilience_level
+        if shots is not None:
+            estimator.options.default_shots = shots
+        executor = EstimatorExecutor(estimator, name=self.name, description={})
+        return executor.expectation_values(unmeasured, values, observables, shots=shots, seed=seed)
+
+    def shots_per_row(self, shots: int | None) -> int | None:
+        return self.sampling.shots_per_row(shots)
 
     def describe(self) -> dict[str, Any]:
-        """The device the jobs run on (resolved: never "least busy"), its Target's fingerprint
-        and the mitigation requested.
-        """
-        mitigation = {"resilience_level": self.resilience_level, "twirling": self.twirling, "dd": self.dd}
-        return {
-            **super().describe(),
-            "mitigation": {k: v for k, v in mitigation.items() if v not in (None, False)},
-            "mitigation_applied": any(v not in (None, False, 0) for v in mitigation.values()),
-            "mode": "session" if self.session else "batch",
-        }
+        out = self.sampling.describe()
+        out["mitigation"] = {**out.get("mitigation", {}), "resilience_level": self.resilience_level}
+        return out
+
+    def close(self) -> None:
+        self.sampling.close()
+
+
+def ibm_runner(
+    device_name: str | None = None,
+    *,
+    device: Any = None,
+    shots: int,
+    seed: int | None = 0,
+    optimization_level: int = 2,
+    twirling: bool = False,
+    dd: str | None = None,
+    mitigation: str | Mitigation | None = None,
+    session: bool = False,
+    resilience_level: int | None = None,
+    min_qubits: int = 8,
+    **common: Any,
+) -> Runner:
+    """The runner of an IBM device in Batch mode (or one Session): ``device_name`` (None: the
+    least busy one with ``min_qubits`` qubits), looked up when the first circuit needs it, or a
+    ``device`` object (a fake device runs the same code path through the runtime's local
+    testing mode, which is how the tests exercise it offline).
+
+    Args:
+        device_name: the device on the service (None: the least busy one).
+        device: a ``BackendV2`` instead (an IBM backend object, or a fake device).
+        shots: shots per row.
+        seed: the transpiler's seed (and a fake device's simulation seeds).
+        optimization_level: the transpiler's, 0-3.
+        twirling: gate and measurement twirling.
+        dd: a dynamical decoupling sequence.
+        mitigation: readout, zne, both or None (:mod:`.mitigation`), around the sampler.
+        session: one Session instead of a Batch.
+        resilience_level: IBM's own Estimator for expectation values, at this level (instead of
+            ``mitigation``).
+        min_qubits: the least busy device has at least this many qubits.
+        **common: as :class:`~qiskit_astar.backends.base.Runner`.
+
+    Raises:
+        BackendError: no device object is given and no credentials are found.
+
+    """
+    if device is None and credentials_source() is None:
+        raise BackendError(f"ibm: no IBM Quantum credentials found; {HOW_TO_CONFIGURE}.")
+    name = runner_name("ibm", device_name if device is None else device.name)
+    found: Any = device if device is not None else (lambda: _service_device(name, device_name, min_qubits))
+    compiler = TargetCompiler(found, optimization_level=optimization_level, seed=seed)
+    mode = _Mode(lambda: compiler.device, session)
+    sampling = device_executor(
+        compiler,
+        name=name,
+        kind="ibm",
+        shots=shots,
+        twirling=twirling,
+        dd=dd,
+        mode=mode,
+        close=mode.close,
+        described={"mode": "session" if session else "batch"},
+    )
+    executor: Executor = sampling
+    if resilience_level is not None:
+        executor = ResilientExecutor(sampling, mode, resilience_level)
+    return Runner(
+        executor, compiler, shots=shots, seed=seed, mitigation=Mitigation.parse(mitigation), **common
+    )

@@ -10,9 +10,14 @@
   choice on IBM devices, whose two-qubit gates carry most of the error; written here on Qiskit
   (a few dozen lines) because mitiq 1.1 pins numpy < 2.3 and older Qiskit Aer and runtime.
 
-Both correct probabilities; expectation values are computed from them. Standard errors are
-propagated linearly through the extrapolation; after readout correction they are the
-binomial errors of the corrected values, an approximation.
+Readout correction acts on probabilities (expectation values are computed from the corrected
+ones); ZNE on whatever is estimated. Each noise scale, and each calibration, is sampled with its
+own seed, spawned from the runner's: with one seed for all scales their shot noise is
+correlated (0.80-0.85 on QAOA-A*'s FakeFez circuit) and Richardson extrapolation cancels it,
+which makes ZNE look better than it is. Standard errors are propagated linearly through the
+extrapolation (its weights 15/8, -5/4, 3/8 make the extrapolated error about 2.3 times one
+scale's); after readout correction they are the binomial errors of the corrected values, an
+approximation.
 """
 
 from __future__ import annotations
@@ -70,8 +75,10 @@ class Mitigation:
     """None: nothing."""
 
     @classmethod
-    def parse(cls, value: str | MitigationKind | None, what: str = "mitigation") -> Mitigation:
-        """From ``None`` / ``"none"``, ``"readout"``, ``"zne"`` or ``"both"``."""
+    def parse(cls, value: str | MitigationKind | Mitigation | None, what: str = "mitigation") -> Mitigation:
+        """From ``None`` / ``"none"``, ``"readout"``, ``"zne"`` or ``"both"`` (a Mitigation: itself)."""
+        if isinstance(value, Mitigation):
+            return value
         if value is None or value == "none":
             return cls()
         return cls(MitigationKind.parse(value, what))
@@ -233,18 +240,14 @@ def readout_corrected(estimate: Estimate, matrices: list[np.ndarray]) -> Estimat
 
 def mitigated(
     mitigation: Mitigation,
-    sample: Callable[[int], Estimate],
-    calibrate: Callable[[], list[np.ndarray]],
-    reduce: Callable[[Estimate], Estimate] | None = None,
+    sample: Callable[[int, int | None], Estimate],
+    seeds: Sequence[int | None],
 ) -> Estimate:
-    """``sample(scale)`` (probabilities) at each of ``mitigation``'s scales, readout-corrected
-    with the matrices ``calibrate()`` returns when asked, mapped by ``reduce`` (e.g. to
-    expectation values; None: kept), and extrapolated to zero noise with more than one scale.
+    """``sample(scale, seed)`` at each of ``mitigation``'s noise scales, each with its own seed
+    of ``seeds`` (one per scale: shot noise correlated across the scales would cancel in the
+    extrapolation and flatter it), extrapolated to zero noise with more than one scale.
     """
-    matrices = calibrate() if mitigation.readout else None
-    estimates = []
-    for scale in mitigation.scales:
-        est = sample(scale)
-        est = est if matrices is None else readout_corrected(est, matrices)
-        estimates.append(est if reduce is None else reduce(est))
+    if len(seeds) < len(mitigation.scales):
+        raise BackendError(f"internal: {len(seeds)} seeds for {len(mitigation.scales)} noise scales")
+    estimates = [sample(scale, seed) for scale, seed in zip(mitigation.scales, seeds, strict=False)]
     return estimates[0] if len(estimates) == 1 else richardson(estimates, mitigation.scales)

@@ -18,11 +18,13 @@ __all__ = [
     "BACKEND_NAMES",
     "CIRCUIT_KINDS",
     "DEVICE_KINDS",
+    "fake_device_key",
     "RUNTIME_KINDS",
     "SAMPLING_KINDS",
     "BackendName",
     "kind_of",
     "parse_backend",
+    "runner_name",
 ]
 
 BACKEND_NAMES = "exact, aer, aer-shots, fake:NAME (e.g. fake:FakeFez), ibm or ibm:NAME"
@@ -85,6 +87,21 @@ def parse_backend(name: Any, what: str = "backend") -> BackendName:
     if sep and kind in ("fake", "ibm") and _DEVICE.fullmatch(device):
         return BackendName(kind, device)
     raise InvalidValue(f"{what}: unknown backend {name!r}; choose {BACKEND_NAMES}.")
+
+
+def fake_device_key(name: str) -> str:
+    """What a fake device is known by, however it is written: ``FakeFez``, ``fake_fez``,
+    ``FakeFezV2`` and ``fez`` are all ``fez``.
+    """
+    n = name.lower().replace("_", "").replace("-", "")
+    return n.removeprefix("fake").removesuffix("v2")
+
+
+def runner_name(kind: str, device: str | None = None) -> str:
+    """How a runner of ``kind`` on ``device`` is named: ``aer``, ``fake:FakeFez``, ``ibm``
+    (the least busy device), ``ibm:ibm_fez``, ``backend:aer_simulator``.
+    """
+    return kind if device is None else f"{kind}:{device}"
 
 
 def kind_of(obj: Any) -> str:

@@ -1,42 +1,54 @@
-"""A primitive the caller configured, as a runner: any ``BaseSamplerV2`` or ``BaseEstimatorV2``.
+"""Executors over Qiskit primitives: any ``BaseSamplerV2`` or ``BaseEstimatorV2``.
 
-The primitive is the caller's: it is never closed, and its options are read (and reported,
-with the mitigation they switch on) but never changed. Its circuits are ISA circuits for its
-backend's Target where it has one (qiskit-ibm-runtime's primitives, ``BackendSamplerV2``,
-``BackendEstimatorV2``), else the template in Aer's basis with no layout (``StatevectorSampler``,
-``StatevectorEstimator``, Aer's primitives).
+One sampler path serves every sampling runner (Aer's ``SamplerV2`` for ``aer-shots``, the
+fast noisy sampler of a fake device, qiskit-ibm-runtime's ``Sampler`` on a device or in local
+testing mode, ``BackendSamplerV2`` for any other provider's backend, a caller's own sampler);
+one estimator path every estimating one. What a primitive returns is checked (shape, finite
+values, the number of results) before anything uses it; a failure names the primitive.
 
-- A sampler gives probabilities and I/Z expectation values from its bitstrings, with the
-  shots it returns (its ``default_shots`` unless ``shots`` is given, which goes into the PUB).
-- An estimator gives expectation values. Probabilities of an ``n``-qubit template come from
-  the ``2**n`` Z-string observables (``p(x) = 2**-n sum_S (-1)**|S & x| <Z_S>``), for at most
-  :data:`ESTIMATOR_PROBABILITY_QUBITS` qubits: CQRW-A*'s walk (4 qubits by default) runs on
-  an estimator, and what needs more qubits is refused with what to pass instead.
+A primitive the caller passed in is the caller's: it is never closed, and its options are read
+(and reported, with the mitigation they switch on) but never changed. A sampler a runner makes
+for itself is made for each job with that job's own seed (:class:`SamplerExecutor`'s ``make``),
+so that the samples of one estimate (ZNE's scales, a calibration) and of one run's jobs are
+independent.
 """
 
 from __future__ import annotations
 
 import time
+import warnings
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
 from qiskit import QuantumCircuit
+from qiskit.primitives import BaseSamplerV2
 from qiskit.providers import BackendV2
 from qiskit.quantum_info import Pauli, SparsePauliOp
-from qiskit.transpiler import generate_preset_pass_manager
 
-from ..exceptions import BackendError
-from .aer import aer_pass_manager, aer_target_key
-from .base import Estimate, Runner, bind_columns
-from .config import SETTING
-from .device import is_runtime_backend
-from .provenance import mitigation_of, object_options, provenance, target_fingerprint
-from .sampling import SampledExpectations, frequencies_estimate, sampled_estimate
+from ..exceptions import BackendError, InvalidValue
+from .base import Ran, Runner, checked
+from .compile import AerCompiler, TargetCompiler
+from .estimate import Estimate
+from .mitigation import Mitigation
+from .names import kind_of
+from .provenance import describable, mitigation_of, object_options, provenance
+from .sampling import frequencies_estimate, sampled_estimate
 
-__all__ = ["ESTIMATOR_PROBABILITY_QUBITS", "EstimatorBackend", "SamplerBackend", "primitive_backend"]
+__all__ = [
+    "ESTIMATOR_PROBABILITY_QUBITS",
+    "EstimatorExecutor",
+    "SamplerExecutor",
+    "primitive_backend",
+    "primitive_description",
+    "primitive_runner",
+]
 
 ESTIMATOR_PROBABILITY_QUBITS = 8
 """Widest template whose probabilities an estimator gives (through 2**8 = 256 observables)."""
+
+_FINEST_PRECISION = 1e-6
+"""A target precision below this is an exact estimator's (StatevectorEstimator's 0.0)."""
 
 
 def primitive_backend(primitive: Any) -> Any:
@@ -50,123 +62,127 @@ def primitive_backend(primitive: Any) -> Any:
     return found if isinstance(found, BackendV2) else None
 
 
-class _PrimitiveRunner(Runner):
-    """What the sampler and estimator runners share: the caller's primitive, its backend's
-    Target (if any) for ISA circuits, its description.
+def primitive_description(primitive: Any) -> dict[str, Any]:
+    """A caller's primitive by content: class and version, options, the mitigation they switch
+    on, and whether that is all its results depend on.
     """
-
-    kind = ""
-
-    def __init__(self, primitive: Any, *, optimization_level: int = 2, **kwargs: Any) -> None:
-        super().__init__(**kwargs)
-        self.primitive = primitive
-        self._backend = primitive_backend(primitive)
-        self.optimization_level = optimization_level
-        where = f"({self._backend.name})" if self._backend is not None else ""
-        self.name = f"{self.kind}:{type(primitive).__name__}{where}"
-        if self._backend is None or not is_runtime_backend(self._backend):
-            self.frontier_rows = 256  # a simulator: a job's fixed cost is worth many rows
-        self._fingerprint: str | None = None
-
-    @property
-    def target(self) -> Any:
-        return None if self._backend is None else self._backend.target
-
-    @property
-    def device(self) -> Any:
-        """The primitive's backend (None: it simulates on its own)."""
-        return self._backend
-
-    def _target_key(self) -> dict[str, Any]:
-        if self._backend is None:
-            return aer_target_key()
-        if self._fingerprint is None:
-            self._fingerprint = target_fingerprint(self._backend.target)
-        return {"backend": self._backend.name, "target": self._fingerprint, "level": self.optimization_level}
-
-    def _transpile(self, circuit: QuantumCircuit) -> QuantumCircuit:
-        if self._backend is None:
-            return aer_pass_manager().run(circuit)
-        pm = generate_preset_pass_manager(
-            optimization_level=self.optimization_level, backend=self._backend, seed_transpiler=0
-        )
-        return pm.run(circuit)
-
-    def _check_width(self, template: QuantumCircuit) -> None:
-        if self._backend is not None and template.num_qubits > self._backend.num_qubits:
-            raise BackendError(
-                f"the circuit has {template.num_qubits} qubits but {self._backend.name} has "
-                f"{self._backend.num_qubits}."
-            )
-
-    def _run(self, pubs: list[Any]) -> Any:
-        t = time.perf_counter()
-        try:
-            job = self.primitive.run(pubs)
-            result = job.result()
-        except Exception as exc:
-            raise BackendError(f"{self.name} job failed: {type(exc).__name__}: {exc}") from exc
-        try:
-            self.usage.qpu_seconds += float(job.usage())  # IBM's own count; simulators have none
-        except Exception:
-            pass
-        return result[0], time.perf_counter() - t
-
-    def describe(self) -> dict[str, Any]:
-        options = object_options(self.primitive)
-        mitigation = mitigation_of(options)
-        described: dict[str, Any] = {
-            **super().describe(),
-            "primitive": provenance(self.primitive),
-            "options": options,
-            "mitigation": mitigation,
-            "mitigation_applied": bool(mitigation),
-        }
-        if self._backend is not None:
-            described["device"] = self._backend.name
-            described["provider"] = provenance(self._backend)
-            described["target"] = self._target_key()["target"]
-            described["optimization_level"] = self.optimization_level
-        return described
+    options = object_options(primitive)
+    return {
+        "primitive": provenance(primitive),
+        "options": options,
+        "mitigation": mitigation_of(options),
+        "describable": describable(primitive),
+    }
 
 
-class SamplerBackend(SampledExpectations, _PrimitiveRunner):
-    """A caller's ``BaseSamplerV2``: probabilities and I/Z expectations from its bitstrings.
+def _run(primitive: Any, pubs: list[Any], who: str) -> tuple[Any, float, float]:
+    """One job of ``pubs``: its results (one per PUB, checked), seconds, QPU seconds."""
+    t = time.perf_counter()
+    try:
+        job = primitive.run(pubs)
+        result = job.result()
+    except Exception as exc:
+        raise BackendError(f"{who} job failed: {type(exc).__name__}: {exc}") from exc
+    seconds = time.perf_counter() - t
+    try:
+        results = list(result)
+    except TypeError:
+        raise BackendError(f"{who} returned {type(result).__name__}, not a PrimitiveResult.") from None
+    if len(results) != len(pubs):
+        raise BackendError(f"{who} returned {len(results)} results for {len(pubs)} PUBs.")
+    try:
+        qpu = float(job.usage())  # IBM's own count; simulators have none
+    except Exception:
+        qpu = 0.0
+    return results, seconds, qpu
+
+
+def _bits(pub_result: Any, who: str) -> Any:
+    bits = getattr(pub_result.data, "meas", None)
+    if bits is None:
+        raise BackendError(f"{who} returned no 'meas' register for the measured circuit.")
+    return bits
+
+
+class SamplerExecutor:
+    """Probabilities (and, through the runner, I/Z expectation values) from a sampler's
+    bitstrings.
 
     Args:
-        sampler: the primitive (left open, its options untouched).
-        shots: shots per row, put in each PUB; None: the sampler's own default.
-        optimization_level: transpiler level for the sampler's backend's Target, if it has one.
-        **kwargs: as :class:`~qiskit_astar.backends.base.Runner`.
+        sampler: a caller's sampler: every job runs on it, with its own seeding.
+        name: how the runner is named.
+        make: instead of ``sampler``, for samplers the runner makes itself: ``make(seed)`` gives
+            the sampler to run one job with that seed (None: unseeded).
+        description: what describes it (default: :func:`primitive_description` of ``sampler``).
+        close: what to call when the runner closes (an IBM Batch it opened).
 
     """
 
-    kind = "sampler"
+    measured = True
+    runs_circuits = True
+    max_probability_qubits: int | None = None
 
-    def __init__(self, sampler: Any, *, shots: int | None = None, **kwargs: Any) -> None:
-        super().__init__(sampler, **kwargs)
-        if shots is not None:
-            shots = SETTING["shots"].check(shots, label="shots")
-        self.shots = shots
+    def __init__(
+        self,
+        sampler: Any = None,
+        *,
+        name: str,
+        make: Callable[[int | None], Any] | None = None,
+        description: dict[str, Any] | None = None,
+        close: Callable[[], None] | None = None,
+    ) -> None:
+        if (sampler is None) == (make is None):
+            raise BackendError("internal: a sampler executor takes a sampler or a way to make one")
+        self.sampler = sampler
+        self.name = name
+        self._make = make
+        self._description = description
+        self._close = close
 
-    def shots_per_row(self) -> int | None:
-        if self.shots is not None:
-            return self.shots
-        opts = object_options(self.primitive)
+    def _for(self, seed: int | None) -> Any:
+        return self.sampler if self._make is None else self._make(seed)
+
+    def probabilities(
+        self, template: QuantumCircuit, rows: np.ndarray, circuit: QuantumCircuit, values: np.ndarray,
+        *, shots: int | None, seed: int | None,
+    ) -> Ran:  # fmt: skip
+        pub = (circuit, values) if shots is None else (circuit, values, shots)
+        (result,), seconds, qpu = _run(self._for(seed), [pub], self.name)
+        est = sampled_estimate(_bits(result, self.name), len(rows), template.num_qubits)
+        checked(est, (len(rows), 1 << template.num_qubits), self.name, probabilities=True)
+        return Ran(est, seconds, circuits=len(rows), qpu_seconds=qpu)
+
+    def expectation_values(self, *args: Any, **kwargs: Any) -> None:
+        """None: the runner derives I/Z expectation values from the probabilities."""
+        return None
+
+    def sample_circuits(self, circuits: list[QuantumCircuit], *, shots: int, seed: int | None) -> Ran:
+        results, seconds, qpu = _run(self._for(seed), [(c, None, shots) for c in circuits], self.name)
+        n = circuits[0].num_clbits
+        rows = [sampled_estimate(_bits(r, self.name), 1, n).values[0] for r in results]
+        return Ran(
+            frequencies_estimate(np.array(rows), shots),
+            seconds,
+            circuits=len(circuits),
+            pubs=len(circuits),
+            qpu_seconds=qpu,
+        )
+
+    def shots_per_row(self, shots: int | None) -> int | None:
+        if shots is not None or self.sampler is None:
+            return shots
+        opts = object_options(self.sampler)
         default = opts.get("default_shots", opts.get("options", {}).get("default_shots"))
         return default if isinstance(default, int) else None
 
-    def _probabilities(self, template: QuantumCircuit, rows: np.ndarray) -> Estimate:
-        circuit = self.transpiled(template, measured=True)
-        values = bind_columns(template, circuit, rows)
-        pub = (circuit, values) if self.shots is None else (circuit, values, self.shots)
-        result, seconds = self._run([pub])
-        bits = getattr(result.data, "meas", None)
-        if bits is None:
-            raise BackendError(f"{self.name} returned no 'meas' register for the measured circuit.")
-        est = sampled_estimate(bits, len(rows), template.num_qubits)
-        self._account(rows, seconds, est.shots)
-        return est
+    def describe(self) -> dict[str, Any]:
+        return (
+            dict(self._description) if self._description is not None else primitive_description(self.sampler)
+        )
+
+    def close(self) -> None:
+        if self._close is not None:
+            self._close()
 
 
 def _z_strings(num_qubits: int) -> list[SparsePauliOp]:
@@ -176,49 +192,147 @@ def _z_strings(num_qubits: int) -> list[SparsePauliOp]:
     return [SparsePauliOp(Pauli((row.astype(bool), x))) for row in bits]
 
 
-class EstimatorBackend(_PrimitiveRunner):
-    """A caller's ``BaseEstimatorV2``: expectation values; probabilities through Z-strings.
+class EstimatorExecutor:
+    """Expectation values from an estimator; probabilities through Z-strings.
 
-    ``Estimate.shots`` is the shots the estimator's result metadata reports, else ``1 /
-    precision**2`` when it reports a target precision above zero, else None (exact values).
+    ``Estimate.shots`` is what the estimator's result metadata reports, else ``1 / precision**2``
+    for a target precision of at least :data:`_FINEST_PRECISION`, else None (exact values).
+    Values past what their observables allow are kept: an estimator that adds Gaussian noise of
+    its precision (``StatevectorEstimator``) returns them, and they are unbiased.
     """
 
-    kind = "estimator"
+    measured = False
+    runs_circuits = True
     max_probability_qubits = ESTIMATOR_PROBABILITY_QUBITS
 
-    def _expectation_values(
-        self, template: QuantumCircuit, rows: np.ndarray, observables: list[SparsePauliOp]
-    ) -> Estimate:
-        isa = self.transpiled(template)
-        values = bind_columns(template, isa, rows)
-        mapped = [o.apply_layout(isa.layout) if isa.layout is not None else o for o in observables]
-        result, seconds = self._run([(isa, mapped, values[:, None, :])])
-        n, k = len(rows), len(observables)
-        evs = np.asarray(result.data.evs, dtype=float).reshape(n, k)
+    def __init__(self, estimator: Any, *, name: str, description: dict[str, Any] | None = None) -> None:
+        self.estimator = estimator
+        self.name = name
+        self._description = description
+
+    def expectation_values(
+        self, circuit: QuantumCircuit, values: np.ndarray, observables: list[SparsePauliOp],
+        *, shots: int | None, seed: int | None,
+    ) -> Ran:  # fmt: skip
+        mapped = [o.apply_layout(circuit.layout) if circuit.layout is not None else o for o in observables]
+        (result,), seconds, qpu = _run(self.estimator, [(circuit, mapped, values[:, None, :])], self.name)
+        n, k = len(values), len(observables)
+        evs = np.asarray(result.data.evs, dtype=float)
+        if evs.size != n * k:
+            raise BackendError(f"{self.name} returned {evs.shape} values for {n} rows x {k} observables.")
+        evs = evs.reshape(n, k)
         stds = getattr(result.data, "stds", None)
         stderr = None if stds is None else np.asarray(stds, dtype=float).reshape(n, k)
         meta = result.metadata or {}
-        shots = meta.get("shots")
+        got = meta.get("shots")
         precision = meta.get("target_precision")
-        if shots is None and precision:
-            shots = max(1, round(1 / float(precision) ** 2))
-        if shots is None and stderr is not None and not stderr.any():
+        if got is None and isinstance(precision, int | float) and precision >= _FINEST_PRECISION:
+            got = max(1, round(1 / float(precision) ** 2))
+        if got is None and stderr is not None and not stderr.any():
             stderr = None  # an exact estimator reports zero deviations
-        self._account(rows, seconds, None if shots is None else int(shots))
-        return Estimate(evs, stderr, None if shots is None else int(shots))
+        est = Estimate(evs, stderr, None if got is None else int(got))
+        checked(est, (n, k), self.name)
+        return Ran(est, seconds, circuits=n, qpu_seconds=qpu)
 
-    def _probabilities(self, template: QuantumCircuit, rows: np.ndarray) -> Estimate:
+    def probabilities(
+        self, template: QuantumCircuit, rows: np.ndarray, circuit: QuantumCircuit, values: np.ndarray,
+        *, shots: int | None, seed: int | None,
+    ) -> Ran:  # fmt: skip
         n = template.num_qubits
-        if n > ESTIMATOR_PROBABILITY_QUBITS:
-            raise BackendError(
-                f"{self.name} gives expectation values; the probabilities of this {n}-qubit template "
-                f"would take 2**{n} observables (at most 2**{ESTIMATOR_PROBABILITY_QUBITS}): pass a "
-                "BaseSamplerV2 or a BackendV2 instead."
-            )
-        est = self._expectation_values(template, rows, _z_strings(n))
+        ran = self.expectation_values(circuit, values, _z_strings(n), shots=shots, seed=seed)
+        # clipped and renormalised: the nearest distribution to noisy Z-string values
         states = np.arange(1 << n)
         parity = (np.bitwise_count(states[:, None] & states[None, :]) & 1).astype(np.int64)
         signs = 1 - 2 * parity  # (S, x)
-        probs = np.clip(est.values @ signs / (1 << n), 0.0, None)
-        probs /= probs.sum(axis=1, keepdims=True)
-        return Estimate(probs) if est.shots is None else frequencies_estimate(probs, est.shots)
+        probs = np.clip(ran.estimate.values @ signs / (1 << n), 0.0, None)
+        total = probs.sum(axis=1, keepdims=True)
+        if (total <= 0).any():
+            raise BackendError(
+                f"{self.name}'s Z-string values give no probabilities (all of a row's clipped to 0): "
+                "its precision is too coarse for probabilities."
+            )
+        probs /= total
+        shots_got = ran.estimate.shots
+        est = Estimate(probs) if shots_got is None else frequencies_estimate(probs, shots_got)
+        return Ran(est, ran.seconds, ran.circuits, qpu_seconds=ran.qpu_seconds)
+
+    def sample_circuits(self, circuits: list[QuantumCircuit], *, shots: int, seed: int | None) -> Ran:
+        raise BackendError(f"{self.name} is an estimator: it samples no calibration circuits.")
+
+    def shots_per_row(self, shots: int | None) -> int | None:
+        return shots
+
+    def describe(self) -> dict[str, Any]:
+        return (
+            dict(self._description)
+            if self._description is not None
+            else primitive_description(self.estimator)
+        )
+
+    def close(self) -> None:
+        """A caller's estimator is the caller's to close."""
+
+
+def primitive_runner(
+    primitive: Any,
+    *,
+    shots: int | None = None,
+    optimization_level: int | None = None,
+    mitigation: Mitigation | None = None,
+    **common: Any,
+) -> Runner:
+    """The runner of a caller's ``BaseSamplerV2`` or ``BaseEstimatorV2``: ISA circuits for its
+    backend's Target where it has one (qiskit-ibm-runtime's primitives, ``BackendSamplerV2``),
+    else the template in Aer's basis with no layout (``StatevectorSampler``, Aer's primitives).
+
+    Args:
+        primitive: the caller's (never closed, its options untouched).
+        shots: shots per row, put in each PUB (a sampler's; None: its own default).
+        optimization_level: transpiler level for its backend's Target (default 2).
+        mitigation: what is done to a sampler's estimates (:mod:`.mitigation`).
+        **common: as :class:`~qiskit_astar.backends.base.Runner`.
+
+    Raises:
+        InvalidValue: ``optimization_level`` is given for a primitive without a backend.
+
+    """
+    backend = primitive_backend(primitive)
+    kind = "sampler" if isinstance(primitive, BaseSamplerV2) else "estimator"
+    if optimization_level is not None and backend is None:
+        raise InvalidValue(
+            f"optimization_level applies to a primitive with a backend (ISA circuits for its "
+            f"Target); this {type(primitive).__name__} has none."
+        )
+    where = f"({backend.name})" if backend is not None else ""
+    name = f"{kind}:{type(primitive).__name__}{where}"
+    compiler: Any = (
+        AerCompiler()
+        if backend is None
+        else TargetCompiler(backend, optimization_level=optimization_level or 2)
+    )
+    executor: Any = (
+        SamplerExecutor(primitive, name=name)
+        if kind == "sampler"
+        else EstimatorExecutor(primitive, name=name)
+    )
+    if (
+        mitigation is not None
+        and len(mitigation.scales) > 1
+        and isinstance(getattr(primitive, "seed", None), int)
+    ):
+        warnings.warn(
+            f"{name} runs every job with its own seed {primitive.seed}, so ZNE's noise scales share "
+            "their shot noise (which flatters the extrapolation): pass an unseeded sampler, or a "
+            "backend name or BackendV2 whose jobs are seeded independently.",
+            UserWarning,
+            stacklevel=4,
+        )
+    on_device = backend is not None and kind_of(backend) in ("fake", "ibm")
+    return Runner(
+        executor,
+        compiler,
+        shots=shots,
+        mitigation=mitigation,
+        frontier_rows=48 if on_device else 256,
+        **common,
+    )

@@ -4,6 +4,13 @@ options (never credentials), and a fingerprint of a ``Target``.
 Two objects that share a name (two ``StatevectorSampler`` with other seeds, two backends
 called ``fake_fez`` with other calibrations) describe themselves differently, so job
 checkpoints, caches and resumed reproduction cells never mix their results.
+
+Options are recorded from an allow-list of the option names Qiskit's, Aer's and
+qiskit-ibm-runtime's primitives have (:data:`KNOWN_OPTIONS`), never by a deny-list: an option
+of another name is left out of the record, and if it is set, the object is *undescribable*
+(:func:`describable`): what it computed is never read back from a checkpoint, a cache or a
+resumed cell, since two such objects could differ unseen. So is an object whose state we
+cannot write down (a sampler seeded from a NumPy generator).
 """
 
 from __future__ import annotations
@@ -13,17 +20,43 @@ import functools
 import hashlib
 import json
 import math
-import re
 from collections.abc import Mapping
 from importlib import metadata
 from typing import Any
 
 import numpy as np
 
-__all__ = ["mitigation_of", "object_options", "provenance", "target_fingerprint"]
+__all__ = [
+    "KNOWN_OPTIONS",
+    "backend_options",
+    "describable",
+    "mitigation_of",
+    "object_options",
+    "provenance",
+    "target_fingerprint",
+]
 
-_SECRET = re.compile(r"token|secret|password|passwd|api_?key|credential|auth", re.IGNORECASE)
-"""Option names that may hold credentials: dropped, never recorded."""
+KNOWN_OPTIONS = frozenset(
+    {
+        # Qiskit's and Aer's primitives
+        "default_shots", "default_precision", "seed", "seed_simulator", "options", "backend_options",
+        "run_options", "abelian_grouping", "method", "device", "precision", "shots",
+        "max_parallel_threads", "max_parallel_experiments", "max_parallel_shots", "fusion_enable",
+        "fusion_threshold", "fusion_max_qubit", "runtime_parameter_bind_enable", "noise_model",
+        "coupling_map", "basis_gates", "shot_branching_enable", "batched_shots_gpu",
+        # qiskit-ibm-runtime's
+        "resilience_level", "optimization_level", "max_execution_time", "dynamical_decoupling", "enable",
+        "sequence_type", "extra_slack_distribution", "scheduling_method", "skip_reset_qubits",
+        "execution", "init_qubits", "rep_delay", "scheduler_timing", "stretch_values", "meas_type",
+        "twirling", "enable_gates", "enable_measure", "group", "num_randomizations",
+        "shots_per_randomization", "strategy", "simulator", "angle_decimals", "layer_noise_model",
+        "warn_absent", "experimental", "environment", "log_level", "job_tags", "private", "image",
+        "resilience", "measure_mitigation", "measure_noise_learning", "pec_mitigation", "pec",
+        "max_overhead", "noise_gain", "zne_mitigation", "zne", "amplifier", "noise_factors",
+        "extrapolator", "extrapolated_noise_factors",
+    }
+)  # fmt: skip
+"""Option names recorded; any other is left out (and makes the object undescribable if set)."""
 
 
 @functools.cache
@@ -85,10 +118,66 @@ def _jsonable(value: Any, depth: int = 0) -> Any:
 
 def _mapping(items: Mapping[Any, Any], depth: int) -> dict[str, Any]:
     return {
-        str(k): _jsonable(v, depth + 1)
-        for k, v in items.items()
-        if not str(k).startswith("_") and not _SECRET.search(str(k)) and not _unset(v)
+        str(k): _jsonable(v, depth + 1) for k, v in items.items() if str(k) in KNOWN_OPTIONS and not _unset(v)
     }
+
+
+def _hidden(value: Any, depth: int = 0) -> bool:
+    """Whether ``value`` holds what the record leaves out: an option of an unknown name that is
+    set, or an object it cannot write down by content.
+    """
+    if depth > 8:
+        return True
+    if value is None or _unset(value) or isinstance(value, bool | str | int | float | np.generic):
+        return False
+    if callable(getattr(value, "model_dump", None)) and not isinstance(value, type):
+        return _hidden(value.model_dump(), depth + 1)
+    if dataclasses.is_dataclass(value) and not isinstance(value, type):
+        return _hidden({f.name: getattr(value, f.name, None) for f in dataclasses.fields(value)}, depth + 1)
+    if isinstance(value, Mapping):
+        return any(
+            (str(k) not in KNOWN_OPTIONS and v not in (None, False, "", [], {}) and not _unset(v))
+            or (str(k) in KNOWN_OPTIONS and _hidden(v, depth + 1))
+            for k, v in value.items()
+            if not str(k).startswith("_")
+        )
+    if isinstance(value, list | tuple | set | frozenset):
+        return any(_hidden(v, depth + 1) for v in value)
+    if callable(getattr(value, "to_dict", None)) or isinstance(getattr(value, "name", None), str):
+        return False  # a noise model, a coupling map: written down by content or name
+    return True
+
+
+def describable(obj: Any) -> bool:
+    """Whether :func:`object_options` writes down everything the object's results depend on
+    (no set option of an unknown name, no object such as a NumPy ``Generator``).
+    """
+    values = {attr: getattr(obj, attr, None) for attr in ("default_shots", "default_precision", "seed")}
+    options = getattr(obj, "options", None)
+    if options is not None and not callable(options):
+        values["options"] = options
+    return not _hidden({k: v for k, v in values.items() if not callable(v)})
+
+
+def _same(a: Any, b: Any) -> bool:
+    try:
+        return type(a) is type(b) and bool(a == b)
+    except Exception:  # an array or an object without a truth value: compared by identity
+        return a is b
+
+
+def backend_options(backend: Any) -> tuple[dict[str, Any], bool]:
+    """The options a caller changed on a ``BackendV2`` (those that differ from its class's
+    defaults: ``AerSimulator(seed_simulator=1)`` gives ``{"seed_simulator": 1}``), JSON-ready
+    and without credentials, and whether that record holds all of them (:func:`describable`).
+    """
+    try:
+        current = dict(backend.options.items())
+        defaults = dict(type(backend)._default_options().items())
+    except Exception:  # no options object: nothing the caller could have changed
+        return {}, True
+    changed = {k: v for k, v in current.items() if k not in defaults or not _same(defaults[k], v)}
+    return _mapping(changed, 0), not _hidden(changed)
 
 
 def object_options(obj: Any) -> dict[str, Any]:

@@ -25,16 +25,17 @@ from typing import Any
 from qiskit.primitives import BaseEstimatorV2, BaseSamplerV2
 from qiskit.providers import BackendV2
 
-from ..exceptions import BackendError, InvalidType, InvalidValue
+from ..exceptions import BackendError, InvalidType
 from ..params import BACKEND_KINDS, Context, refuse_inapplicable
 from .base import Runner
 from .cache import TranspileCache
 from .checkpoint import JobCheckpoints
 from .config import BACKEND_PARAMS, DEFAULT_SHOTS, BackendConfig
-from .device import DeviceBackend
+from .device import device_runner
 from .exact import ExactBackend, Reference
-from .ibm import FakeDeviceBackend, IBMBackend, credentials_source, fake_device_names
-from .names import BACKEND_NAMES, kind_of
+from .ibm import credentials_source, fake_device, fake_device_names, ibm_runner
+from .mitigation import Mitigation
+from .names import BACKEND_NAMES, kind_of, runner_name
 
 __all__ = [
     "BACKEND_NAMES",
@@ -99,35 +100,36 @@ def _from_object(obj: Any, settings: dict[str, Any]) -> Runner:
         given.get("max_rows"),
     )
     level = given.get("optimization_level", 2)
+    mitigation = Mitigation.parse(given.get("mitigation"))
     if kind in ("sampler", "estimator"):
-        from .primitives import EstimatorBackend, SamplerBackend, primitive_backend  # imports Aer
+        from .primitives import primitive_runner  # imports Aer
 
-        if "optimization_level" in given and primitive_backend(obj) is None:
-            raise InvalidValue(
-                f"optimization_level applies to a primitive with a backend (ISA circuits for its "
-                f"Target); this {type(obj).__name__} has none."
-            )
-        if kind == "sampler":
-            return SamplerBackend(obj, shots=given.get("shots"), optimization_level=level, **common)
-        return EstimatorBackend(obj, optimization_level=level, **common)
-    device_settings = {
+        return primitive_runner(
+            obj,
+            shots=given.get("shots"),
+            optimization_level=given.get("optimization_level"),
+            mitigation=mitigation,
+            **common,
+        )
+    device_settings: dict[str, Any] = {
         "shots": given.get("shots", DEFAULT_SHOTS),
         "seed": given.get("seed", 0),
         "optimization_level": level,
         "twirling": given.get("twirling", False),
         "dd": given.get("dd"),
-        "mitigation": given.get("mitigation"),
+        "mitigation": mitigation,
     }
-    if kind == "backend":
-        return DeviceBackend(obj, **device_settings, **common)
-    if kind == "fake":
-        return FakeDeviceBackend(obj, **device_settings, noise_scale=given.get("noise_scale", 1.0), **common)
-    return IBMBackend(
-        device=obj,
-        resilience_level=given.get("resilience_level"),
-        session=given.get("session", False),
-        **device_settings,
-        **common,
+    if kind == "ibm":
+        return ibm_runner(
+            device=obj,
+            resilience_level=given.get("resilience_level"),
+            session=given.get("session", False),
+            **device_settings,
+            **common,
+        )
+    name = runner_name(kind, type(obj).__name__ if kind == "fake" else obj.name)
+    return device_runner(
+        obj, name=name, kind=kind, noise_scale=given.get("noise_scale", 1.0), **device_settings, **common
     )
 
 
@@ -138,17 +140,20 @@ def get_backend(config: Any = "aer", *, reference: Reference | None = None, **se
     ``exact`` evaluates a model's numpy reference, so it needs ``reference`` (the model);
     the other backends run any template. Construction submits no job and opens no connection.
 
-    A Qiskit object is the caller's: it is wrapped, never closed and never reconfigured.
+    A Qiskit object is the caller's: it is wrapped, never closed and never reconfigured, and it
+    runs with the options the caller set on it.
 
     - any ``BackendV2``: ISA circuits for its Target at ``optimization_level``, run with
-      ``shots`` (default 1024) through qiskit-ibm-runtime's Sampler (IBM backends and fakes;
-      ``twirling`` and ``dd`` apply there, ``resilience_level`` and ``session`` on IBM
-      hardware) or ``BackendSamplerV2`` (any other provider);
+      ``shots`` (default 1024): a qiskit-ibm-runtime fake device through the compacted noisy
+      simulation (:class:`~qiskit_astar.backends.CompactSampler`), or the runtime's Sampler
+      with ``twirling`` or ``dd``; an IBM device through the runtime's Sampler in a Batch (or
+      ``session``); any other provider's backend through ``BackendSamplerV2``;
     - a ``BaseSamplerV2``: its bitstrings, with its own default shots unless ``shots`` is given;
     - a ``BaseEstimatorV2``: its expectation values (probabilities through Z-strings, for
       templates of at most 8 qubits).
 
-    A setting that does not apply to the object is refused, naming it.
+    ``mitigation`` (readout, zne, both) applies around whatever samples. A setting that does
+    not apply to the object is refused, naming it.
 
     Example:
         >>> import numpy as np
@@ -184,6 +189,7 @@ def get_backend(config: Any = "aer", *, reference: Reference | None = None, **se
     c = config
     common = _common(c.cache_dir, c.disk_cache, c.checkpoint_dir, c.max_rows)
     parsed, shots = c.parsed, c.sampled_shots
+    mitigation = Mitigation.parse(c.mitigation)
     if parsed.kind == "exact":
         if reference is None:
             raise BackendError(
@@ -192,35 +198,29 @@ def get_backend(config: Any = "aer", *, reference: Reference | None = None, **se
             )
         return ExactBackend(reference, **common)
     if parsed.kind in ("aer", "aer-shots"):
-        from .aer import AerBackend, AerShotsBackend  # qiskit-aer is imported only when asked for
+        from .aer import aer_runner, aer_shots_runner  # qiskit-aer is imported only when asked for
 
         if parsed.kind == "aer":
-            return AerBackend(device=c.device, **common)
-        return AerShotsBackend(shots=shots or DEFAULT_SHOTS, seed=c.seed, device=c.device, **common)
-    level = 2 if c.optimization_level is None else c.optimization_level
-    if parsed.kind == "fake":
-        return FakeDeviceBackend(
-            parsed.device,
-            shots=shots or DEFAULT_SHOTS,
-            seed=c.seed,
-            optimization_level=level,
-            twirling=c.twirling,
-            dd=c.dd,
-            noise_scale=c.noise_scale,
-            mitigation=c.mitigation,
-            **common,
+            return aer_runner(device=c.device, **common)
+        return aer_shots_runner(
+            shots=shots or DEFAULT_SHOTS, seed=c.seed, device=c.device, mitigation=mitigation, **common
         )
-    return IBMBackend(
-        parsed.device,
-        shots=shots or DEFAULT_SHOTS,
-        seed=c.seed,
-        optimization_level=level,
-        session=c.session,
-        resilience_level=c.resilience_level,
-        twirling=c.twirling,
-        dd=c.dd,
-        mitigation=c.mitigation,
-        **common,
+    device_settings: dict[str, Any] = {
+        "shots": shots or DEFAULT_SHOTS,
+        "seed": c.seed,
+        "optimization_level": 2 if c.optimization_level is None else c.optimization_level,
+        "twirling": c.twirling,
+        "dd": c.dd,
+        "mitigation": mitigation,
+    }
+    if parsed.kind == "fake":
+        device = fake_device(parsed.device or "")
+        name = runner_name("fake", type(device).__name__)
+        return device_runner(
+            device, name=name, kind="fake", noise_scale=c.noise_scale, **device_settings, **common
+        )
+    return ibm_runner(
+        parsed.device, session=c.session, resilience_level=c.resilience_level, **device_settings, **common
     )
 
 

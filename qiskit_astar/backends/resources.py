@@ -11,7 +11,7 @@ from qiskit import QuantumCircuit
 
 from ..exceptions import InvalidValue
 from .base import Runner
-from .mitigation import CALIBRATION_SHOTS, Mitigation, fold_two_qubit_gates
+from .mitigation import CALIBRATION_SHOTS, fold_two_qubit_gates
 
 __all__ = ["JobPlan", "device_report", "estimated_success", "job_plan", "resource_counts", "template_report"]
 
@@ -195,7 +195,7 @@ def job_plan(
     bound = setup_jobs + (rows if max_rows is None else max_rows)
     shots = int(backend.shots_per_row() or 0)
     shot = report["shot_seconds"]
-    mitigation = getattr(backend, "mitigation", None) or Mitigation()
+    mitigation = backend.mitigation
     if len(mitigation.scales) > 1 and shot is not None:  # the folded circuits run longer
         isa, target = backend.transpiled(template, measured=True), backend.target
         rep = shot - float(isa.estimate_duration(target, unit="s"))  # the repetition delay

@@ -10,7 +10,6 @@ from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
-from qiskit import QuantumCircuit
 from qiskit.quantum_info import SparsePauliOp
 
 from ..exceptions import BackendError
@@ -19,7 +18,6 @@ from .estimate import Estimate
 
 __all__ = [
     "MAX_SHOTS",
-    "SampledExpectations",
     "counts_estimate",
     "diagonal_expectations",
     "frequencies_estimate",
@@ -96,17 +94,4 @@ def diagonal_expectations(
     if shots is None:
         return Estimate(mean)
     var = np.clip(probs @ (diag**2).T - mean**2, 0, None)
-    return Estimate(mean, np.sqrt(var / shots))
-
-
-class SampledExpectations:
-    """Mixin for sampling backends: I/Z expectation values from one sampler job's bitstrings."""
-
-    shots: int | None
-
-    def _expectation_values(
-        self, template: QuantumCircuit, rows: np.ndarray, observables: list[SparsePauliOp]
-    ) -> Estimate:
-        est = self._probabilities(template, rows)  # type: ignore[attr-defined]
-        values = diagonal_expectations(est.values, observables, est.shots)
-        return Estimate(values.values, values.stderr, est.shots)
+    return Estimate(mean, np.sqrt(var / shots), shots)

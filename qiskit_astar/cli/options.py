@@ -530,7 +530,8 @@ def _row(flag: str, p: Param) -> str:
 
 def reference() -> str:
     """Every command's options and every declared parameter of the Python API, as Markdown
-    tables generated from the declarations (the docs' parameter reference)."""
+    tables generated from the declarations (the docs' parameter reference).
+    """
     head = "| option | value | default | applies to | changes | what |\n|---|---|---|---|---|---|"
     out = ["## Command line", ""]
     for command in commands().values():

@@ -12,7 +12,6 @@ import pytest
 from _circuits import random_template
 
 from qiskit_astar.backends import TranspileCache, get_backend
-from qiskit_astar.backends import base as backends_base
 
 _REUSE = """
 import json, sys
@@ -44,13 +43,13 @@ def test_truncated_cache_entry_is_rebuilt(tmp_path):
     other = tmp_path / "transpiled" / "unrelated.qpy"
     other.write_bytes(b"keep me")
     entry.write_bytes(entry.read_bytes()[: entry.stat().st_size // 2])  # cut mid-write
-    backends_base._TRANSPILED.clear()  # as in a new process: the disk cache is read again
+    TranspileCache.forget()  # as in a new process: the disk cache is read again
     fresh = get_backend("fake:FakeManilaV2", cache_dir=str(tmp_path))
     with pytest.warns(RuntimeWarning, match="ignoring corrupt transpile cache entry"):
         isa = fresh.transpiled(qc)
     assert fresh.usage.transpiles == 1 and isa.num_qubits == 5
     assert other.read_bytes() == b"keep me"
-    backends_base._TRANSPILED.clear()
+    TranspileCache.forget()
     again = get_backend("fake:FakeManilaV2", cache_dir=str(tmp_path))
     with warnings.catch_warnings():
         warnings.simplefilter("error")
@@ -64,8 +63,10 @@ def test_a_template_is_transpiled_once_per_process_and_target(tmp_path):
     isa = first.transpiled(qc)
     second = get_backend("fake:FakeManilaV2", cache_dir=str(tmp_path / "empty"))  # nothing on disk
     assert second.transpiled(qc) is isa and second.usage.cache_hits == 1 and second.usage.transpiles == 0
-    other = random_template(4, 6)  # an equal circuit, another object: not taken from the memo
+    equal = random_template(4, 6)  # an equal circuit built again: the memory is keyed on content
     third = get_backend("fake:FakeManilaV2", cache_dir=str(tmp_path / "empty2"))
+    assert third.transpiled(equal) is isa and third.usage.cache_hits == 1
+    other = random_template(4, 6, seed=1)  # another circuit: transpiled
     assert third.transpiled(other) is not isa and third.usage.transpiles == 1
 
 

@@ -10,9 +10,10 @@ from qiskit_ibm_runtime.fake_provider import FakeManilaV2
 from scipy.stats import chi2
 
 from qiskit_astar import build_graph, generate_scenario
-from qiskit_astar.backends import BackendConfig, TranspileCache
+from qiskit_astar.backends import BackendConfig, CompactSampler, Runner, TranspileCache, get_backend
 from qiskit_astar.backends.compact import active_qubits, compact
-from qiskit_astar.backends.ibm import FakeDeviceBackend, IBMBackend
+from qiskit_astar.backends.compile import TargetCompiler
+from qiskit_astar.backends.device import device_executor
 from qiskit_astar.experiments import ReproductionSettings, reproduce
 from qiskit_astar.planner import PLANNERS
 
@@ -20,30 +21,85 @@ GRAPH = build_graph(generate_scenario("20-17", seed=0))
 CQRW = PLANNERS["cqrw"]
 
 
-def test_compacted_and_local_testing_mode_sample_the_same_distribution():
-    model = CQRW.model(GRAPH, CQRW.make_config("hardware"))
-    rows = model.rows(np.arange(30))
-    shots = 1000
-    fast = FakeDeviceBackend(FakeManilaV2(), shots=shots, seed=1, cache=TranspileCache(False))
-    runtime = IBMBackend(device=FakeManilaV2(), shots=shots, seed=1, cache=TranspileCache(False))
-    isa = runtime.transpiled(model.template, measured=True)  # the same ISA circuit for both ...
-    assert isa == fast.transpiled(model.template, measured=True)
-    runtime.seed = 2  # ... and another simulator seed: two independent samples
-    a = fast.probabilities(model.template, rows).values * shots
-    b = runtime.probabilities(model.template, rows).values * shots
+def _two_sample_chi2(a: np.ndarray, b: np.ndarray) -> float:
+    """The p-value of two samples of counts (rows x outcomes) coming from one distribution."""
     stat, dof = 0.0, 0
     for p, q in zip(a, b, strict=True):  # two-sample chi-square over every row's outcomes
         keep = (p + q) > 0
         stat += float(np.sum((p[keep] - q[keep]) ** 2 / (p[keep] + q[keep])))
         dof += int(keep.sum()) - 1
-    assert chi2.sf(stat, dof) > 1e-3, (stat, dof)
+    return float(chi2.sf(stat, dof))
+
+
+def test_compacted_and_local_testing_mode_sample_the_same_distribution():
+    model = CQRW.model(GRAPH, CQRW.make_config("hardware"))
+    rows = model.rows(np.arange(30))
+    shots = 1000
+    compiler = TargetCompiler(FakeManilaV2(), seed=1)  # one ISA circuit for both ...
+    kinds = {"fake": 1, "ibm": 2}  # ... and other seeds: two independent samples
+    counts = []
+    for kind, seed in kinds.items():
+        executor = device_executor(compiler, name=kind, kind=kind, shots=shots)
+        with Runner(executor, compiler, shots=shots, seed=seed, cache=TranspileCache(False)) as runner:
+            counts.append(runner.probabilities(model.template, rows).values * shots)
+    assert _two_sample_chi2(*counts) > 1e-3
     ideal = model.product_formula_probabilities(rows)
-    assert np.abs(a / shots - ideal).max() > 0.02  # the noise is there: not the ideal walk
+    assert np.abs(counts[0] / shots - ideal).max() > 0.02  # the noise is there: not the ideal walk
+
+
+def test_the_compacted_sampler_is_a_qiskit_sampler_with_local_testing_modes_distribution():
+    from qiskit_ibm_runtime.executor_sampler import Sampler
+
+    bell = QuantumCircuit(2)
+    bell.h(0)
+    bell.cx(0, 1)
+    bell.measure_all()
+    device = FakeManilaV2()
+    isa = TargetCompiler(device).transpile(bell)
+    (ours,) = CompactSampler(device, seed=3).run([isa], shots=4000).result()
+    runtime = Sampler(mode=device)
+    runtime.options.simulator.seed_simulator = 4
+    (theirs,) = runtime.run([(isa, None, 4000)]).result()
+    a, b = ours.data.meas.get_counts(), theirs.data.meas.get_counts()
+    keys = sorted(set(a) | set(b))
+    assert ours.data.meas.num_shots == 4000 and set(keys) <= {"00", "01", "10", "11"}
+    assert (a.get("00", 0) + a.get("11", 0)) / 4000 > 0.85  # a Bell pair, with the device's errors
+    assert (
+        _two_sample_chi2(np.array([[a.get(k, 0) for k in keys]]), np.array([[b.get(k, 0) for k in keys]]))
+        > 1e-3
+    )
+
+
+def test_the_compacted_sampler_keeps_registers_parameter_shapes_and_its_seed():
+    from qiskit.circuit import ClassicalRegister, Parameter, QuantumRegister
+
+    t = Parameter("t")
+    qc = QuantumCircuit(
+        QuantumRegister(2, "q"), ClassicalRegister(1, "first"), ClassicalRegister(1, "second")
+    )
+    qc.rx(t, 0)
+    qc.x(1)
+    qc.measure(0, 0)
+    qc.measure(1, 1)
+    device = FakeManilaV2()
+    isa = TargetCompiler(device).transpile(qc)
+    values = np.array([[[0.0], [np.pi]], [[np.pi], [0.0]]])  # shape (2, 2) of one parameter
+    sampler = CompactSampler(device, default_shots=500, seed=5)
+    (result,) = sampler.run([(isa, values)]).result()
+    first, second = result.data.first, result.data.second
+    assert first.shape == second.shape == (2, 2) and first.num_shots == 500
+    ones = first.bitcount().mean(axis=-1)  # the rotated qubit: |1> at t = pi
+    assert np.all(np.abs(ones - np.array([[0, 1], [1, 0]])) < 0.1)
+    assert np.all(second.bitcount().mean(axis=-1) > 0.9)  # the X'd qubit, another register
+    (again,) = sampler.run([(isa, values)]).result()
+    assert again.data.first == first  # one seed, the same bitstrings, as Qiskit's samplers
+    (other,) = CompactSampler(device, default_shots=500, seed=6).run([(isa, values)]).result()
+    assert other.data.first != first
 
 
 def test_the_compacted_circuit_and_its_noise_cover_only_the_active_qubits():
     model = CQRW.model(GRAPH, CQRW.make_config("hardware"))
-    fast = FakeDeviceBackend(FakeManilaV2(), cache=TranspileCache(False))
+    fast = get_backend(FakeManilaV2(), disk_cache=False)
     isa = fast.transpiled(model.template, measured=True)
     used = active_qubits(isa)
     c = compact(isa, fast.target, fast.name)
@@ -68,9 +124,7 @@ def test_noise_scale_zero_is_the_ideal_walk_and_more_noise_moves_it_further():
     shots = 1000
     far = []
     for scale in (0.0, 1.0, 4.0):
-        runner = FakeDeviceBackend(
-            FakeManilaV2(), shots=shots, noise_scale=scale, cache=TranspileCache(False)
-        )
+        runner = get_backend(FakeManilaV2(), shots=shots, noise_scale=scale, disk_cache=False)
         p = runner.probabilities(model.template, rows).values
         if scale == 0:  # multinomial goodness of fit against the exact product formula
             expected = ideal * shots
@@ -87,8 +141,10 @@ def test_noise_scale_is_refused_where_it_changes_nothing():
         ValueError, match="BackendConfig.noise_scale applies to fake devices .*, not to backend 'aer'"
     ):
         BackendConfig(name="aer", noise_scale=2)
-    with pytest.raises(ValueError, match="twirling and dd run through the runtime"):
-        FakeDeviceBackend(FakeManilaV2(), twirling=True, noise_scale=2)
+    with pytest.raises(ValueError, match="BackendConfig.noise_scale applies without BackendConfig.twirling"):
+        BackendConfig(name="fake:FakeManilaV2", twirling=True, noise_scale=2)
+    with pytest.raises(ValueError, match="noise_scale applies without dd, not beside it"):
+        get_backend(FakeManilaV2(), dd="XX", noise_scale=2)
 
 
 def test_a_grid_over_noise_scales_the_fake_devices_noise():

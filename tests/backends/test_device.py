@@ -14,7 +14,7 @@ from qiskit_aer import AerSimulator
 from qiskit_ibm_runtime.fake_provider import FakeManilaV2
 
 from qiskit_astar import build_graph, generate_scenario, get_backend, plan
-from qiskit_astar.backends.device import SUCCESS_SEEDS
+from qiskit_astar.backends.compile import SUCCESS_SEEDS
 from qiskit_astar.backends.resources import estimated_success, template_report
 from qiskit_astar.planner import PLANNERS
 
@@ -101,7 +101,7 @@ def test_transpile_cache_is_keyed_on_the_target_not_the_name(tmp_path):
     template = CQRW.model(GRAPH, HARDWARE).template
     a, b = GenericBackendV2(num_qubits=5, seed=3), GenericBackendV2(num_qubits=5, seed=9)
     assert a.name == b.name  # same name, other couplings and error rates
-    keys = [get_backend(d, cache_dir=str(tmp_path))._target_key() for d in (a, b)]
+    keys = [get_backend(d, cache_dir=str(tmp_path)).compiler.key() for d in (a, b)]
     assert keys[0] != keys[1]
     one = get_backend(a, cache_dir=str(tmp_path))
     one.transpiled(template)
@@ -111,11 +111,14 @@ def test_transpile_cache_is_keyed_on_the_target_not_the_name(tmp_path):
     assert len(list((tmp_path / "transpiled").glob("*.qpy"))) == 1
 
 
-def test_runtime_fake_passed_as_object_runs_through_the_runtime_sampler():
+def test_runtime_fake_passed_as_object_runs_through_the_compacted_sampler_or_the_runtimes():
     r = plan(ENV, planner="cqrw", preset="hardware", graph=GRAPH, backend=FakeManilaV2())
     settings = r.extra["backend_settings"]
-    assert r.backend == "fake:FakeManilaV2" and settings["sampler"] == "qiskit-ibm-runtime Sampler"
+    assert r.backend == "fake:FakeManilaV2" and settings["sampler"] == "CompactSampler"
     assert settings["provider"]["package"] == "qiskit-ibm-runtime" and settings["seed"] == 0
+    with get_backend(FakeManilaV2(), twirling=True) as twirled:  # only the runtime twirls
+        assert twirled.describe()["sampler"] == "qiskit-ibm-runtime Sampler"
+        assert twirled.describe()["mitigation"] == {"twirling": True}
 
 
 def test_settings_that_do_not_apply_to_a_backend_are_refused():

@@ -11,9 +11,9 @@ import numpy as np
 import pytest
 from qiskit import QuantumCircuit
 from qiskit.circuit import ParameterVector
-from qiskit.quantum_info import SparsePauliOp
+from qiskit.quantum_info import SparsePauliOp, Statevector
 
-from qiskit_astar.backends import get_backend
+from qiskit_astar.backends import BackendConfig, TranspileCache, get_backend
 
 
 def test_fake_device_end_to_end_isa():
@@ -99,13 +99,13 @@ def test_token_never_appears(tmp_path):
 def test_ibm_code_path_through_local_testing_mode():
     from qiskit_ibm_runtime.fake_provider import FakeManilaV2
 
-    from qiskit_astar.backends.ibm import IBMBackend
+    from qiskit_astar.backends.ibm import ibm_runner
 
     qc = QuantumCircuit(2)
     th = ParameterVector("t", 1)
     qc.ry(th[0], 0)
     qc.cx(0, 1)
-    ibm = IBMBackend(device=FakeManilaV2(), shots=1000, twirling=False)
+    ibm = ibm_runner(device=FakeManilaV2(), shots=1000)
     rows = np.array([[0.0], [np.pi]])
     probs = ibm.probabilities(qc, rows)
     assert probs.values[0, 0] > 0.8 and probs.values[1, 3] > 0.8
@@ -114,3 +114,60 @@ def test_ibm_code_path_through_local_testing_mode():
     assert abs(evs.values[1, 1] + 1) < 0.3
     ibm.close()
     assert ibm.usage.jobs == 2
+
+
+def test_the_ibm_path_mitigates_expectation_values_and_records_it():
+    """ZNE on the IBM path runs every row at its three scales and says so (it was dropped)."""
+    from qiskit_ibm_runtime.fake_provider import FakeManilaV2
+
+    from qiskit_astar.backends.ibm import ibm_runner
+
+    qc = QuantumCircuit(2)
+    th = ParameterVector("t", 1)
+    qc.ry(th[0], 0)
+    qc.cx(0, 1)
+    rows = np.array([[0.0], [np.pi / 2], [np.pi]])
+    plain = ibm_runner(device=FakeManilaV2(), shots=2000, cache=TranspileCache(False))
+    zne = ibm_runner(device=FakeManilaV2(), shots=2000, mitigation="zne", cache=TranspileCache(False))
+    with plain, zne:
+        est = zne.expectation_values(qc, rows, ["ZZ", "IZ"])
+        plain.expectation_values(qc, rows, ["ZZ", "IZ"])
+    assert (zne.usage.jobs, zne.usage.circuits, zne.usage.shots) == (3, 9, 9 * 2000)
+    assert (plain.usage.jobs, plain.usage.circuits) == (1, 3)
+    described = zne.describe()
+    assert described["mitigation_applied"] is True and described["mitigation"]["estimates"]["zne_scales"] == [
+        1,
+        3,
+        5,
+    ]
+    assert plain.describe()["mitigation_applied"] is False and plain.describe() != described
+    ideal = np.array(
+        [
+            [
+                Statevector(qc.assign_parameters(r)).expectation_value(SparsePauliOp(o)).real
+                for o in ("ZZ", "IZ")
+            ]
+            for r in rows
+        ]
+    )
+    assert np.abs(est.values - ideal).max() < 5 * est.stderr.max()
+
+
+def test_resilience_level_goes_to_ibms_own_estimator_and_excludes_ours():
+    from qiskit_ibm_runtime.fake_provider import FakeManilaV2
+
+    from qiskit_astar.backends.ibm import ibm_runner
+
+    qc = QuantumCircuit(2)
+    qc.ry(ParameterVector("t", 1)[0], 0)
+    qc.cx(0, 1)
+    with ibm_runner(
+        device=FakeManilaV2(), shots=500, resilience_level=0, cache=TranspileCache(False)
+    ) as runner:
+        est = runner.expectation_values(qc, np.array([[np.pi]]), ["ZZ", "IZ"])
+        assert runner.describe()["mitigation"] == {"resilience_level": 0}
+    assert abs(est.values[0, 1] + 1) < 0.3 and abs(est.values[0, 0] - 1) < 0.3
+    with pytest.raises(
+        ValueError, match="resilience_level applies without BackendConfig.mitigation, not beside"
+    ):
+        BackendConfig(name="ibm:ibm_fez", resilience_level=1, mitigation="readout")

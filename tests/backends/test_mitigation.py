@@ -71,7 +71,7 @@ def test_readout_calibration_meets_the_targets_readout_errors():
     qc = small_circuit()
     with get_backend("fake:FakeFez", shots=256, mitigation="readout") as be:
         be.probabilities(qc, np.zeros((1, 6)))
-        matrices = be._readout(qc)
+        matrices = be._readout(qc, None)  # calibrated by the run above: its seed is not asked for
         isa = be.transpiled(qc, measured=True)
         target = be.target
     from qiskit_astar.backends.mitigation import measured_qubits
@@ -155,7 +155,7 @@ def test_job_plan_and_usage_count_the_mitigations_circuits_and_shots():
 
 
 def test_mitigation_is_a_device_setting(capsys):
-    with pytest.raises(ValueError, match="BackendConfig.mitigation applies to devices"):
+    with pytest.raises(ValueError, match="BackendConfig.mitigation applies to sampling backends"):
         BackendConfig(name="aer", mitigation="zne")
     with pytest.raises(ValueError, match="mitigation"):
         BackendConfig(name="fake:FakeFez", mitigation="zero-noise")
@@ -163,7 +163,7 @@ def test_mitigation_is_a_device_setting(capsys):
         ["plan", "--scenario", "20-17", "--planner", "cqrw", "--backend", "aer", "--mitigation", "zne"]
     )
     err = capsys.readouterr().err
-    assert code == 2 and "--mitigation applies to devices" in err and "Traceback" not in err
+    assert code == 2 and "--mitigation applies to sampling backends" in err and "Traceback" not in err
     assert main(["circuits", "--planner", "cqrw", "--mitigation", "readout"]) == 2  # circuits samples nothing
     assert "unrecognized arguments: --mitigation" in capsys.readouterr().err
     assert BackendConfig(name="fake:FakeFez", mitigation="none").mitigation is None

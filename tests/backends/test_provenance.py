@@ -14,7 +14,13 @@ from qiskit_ibm_runtime.executor_sampler import Sampler
 from qiskit_ibm_runtime.fake_provider import FakeManilaV2
 
 from qiskit_astar import get_backend
-from qiskit_astar.backends.provenance import mitigation_of, object_options, provenance, target_fingerprint
+from qiskit_astar.backends.provenance import (
+    describable,
+    mitigation_of,
+    object_options,
+    provenance,
+    target_fingerprint,
+)
 from qiskit_astar.experiments import ReproductionSettings, reproduce, summarize
 
 
@@ -45,9 +51,8 @@ def test_credentials_in_options_are_never_recorded():
         options = Opts()
 
     recorded = json.dumps(object_options(Primitive()))
-    assert "s3cr3t" not in recorded and json.loads(recorded) == {
-        "options": {"default_shots": 10, "extra": {"depth": 2}}
-    }
+    assert "s3cr3t" not in recorded and json.loads(recorded) == {"options": {"default_shots": 10}}
+    assert not describable(Primitive())  # what it left out is set: never resumed from a checkpoint
 
 
 def test_mitigation_is_read_from_the_options_as_switched_on():
