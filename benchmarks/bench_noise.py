@@ -20,10 +20,11 @@ from qiskit_ibm_runtime import fake_provider
 from scipy.stats import chi2
 
 from qiskit_astar import build_graph, generate_scenario
-from qiskit_astar.backends import TranspileCache
+from qiskit_astar.backends import Runner, TranspileCache
 from qiskit_astar.backends.base import bind_columns
 from qiskit_astar.backends.compact import AER_OPTIONS, compact
-from qiskit_astar.backends.ibm import FakeDeviceBackend, IBMBackend
+from qiskit_astar.backends.compile import TargetCompiler
+from qiskit_astar.backends.device import device_executor
 from qiskit_astar.planner import PLANNERS
 
 
@@ -50,12 +51,19 @@ def main():
     model = spec.model(graph, spec.make_config("hardware"))
     nodes = np.arange(args.rows)
     rows = model.rows(nodes, [0.4], [0.3]) if args.planner == "qaoa" else model.rows(nodes)
-    device = getattr(fake_provider, args.device)
-    fast = FakeDeviceBackend(device(), shots=args.shots, cache=TranspileCache(False))
-    runtime = IBMBackend(device=device(), shots=args.shots, cache=TranspileCache(False))  # local testing mode
+    compiler = TargetCompiler(getattr(fake_provider, args.device)())  # the same ISA circuit for both ...
+    runners = {  # ... and other seeds: two independent samples for the chi-square
+        kind: Runner(
+            device_executor(compiler, name=args.device, kind=kind, shots=args.shots),
+            compiler,
+            shots=args.shots,
+            seed=seed,
+            cache=TranspileCache(False),
+        )
+        for kind, seed in (("fake", 0), ("ibm", 1))  # the compacted sampler, local testing mode
+    }
+    fast, runtime = runners["fake"], runners["ibm"]
     isa = fast.transpiled(model.template, measured=True)
-    runtime.transpiled(model.template, measured=True)  # the same ISA circuit for both ...
-    runtime.seed = 1  # ... and another simulator seed: two independent samples for the chi-square
     t = time.perf_counter()
     a = fast.probabilities(model.template, rows).values
     fast_s = time.perf_counter() - t
