@@ -5,7 +5,8 @@ by side in one run on the same rows, with a two-sample chi-square test of their 
     python benchmarks/bench_noise.py [--device FakeFez] [--rows 8] [--shots 256] [--planner qaoa]
 
 Rows: the first nodes of 30-35 (seed 0) with the hardware preset. Each path's time includes
-its first job (noise model and simulator set-up), as a plan pays it.
+its first job (noise model and simulator set-up), as a plan pays it; the fast path's includes
+the transpile too (the runtime's then reads it from the cache).
 """
 
 from __future__ import annotations
@@ -63,10 +64,13 @@ def main():
         for kind, seed in (("fake", 0), ("ibm", 1))  # the compacted sampler, local testing mode
     }
     fast, runtime = runners["fake"], runners["ibm"]
+    t = time.perf_counter()  # the fast path's set-up (transpile, compaction, noise model) included
     isa = fast.transpiled(model.template, measured=True)
-    t = time.perf_counter()
     a = fast.probabilities(model.template, rows).values
     fast_s = time.perf_counter() - t
+    t = time.perf_counter()
+    fast.probabilities(model.template, rows)
+    again_s = time.perf_counter() - t
     t = time.perf_counter()
     b = runtime.probabilities(model.template, rows).values
     runtime_s = time.perf_counter() - t
@@ -75,7 +79,7 @@ def main():
     where = f"{args.planner} hardware preset on {args.device}"
     print(f"{where}: {args.rows} rows x {args.shots} shots, ISA {two} two-qubit gates")
     print(f"local testing mode   {runtime_s:8.2f} s")
-    print(f"compacted fast path  {fast_s:8.2f} s")
+    print(f"compacted fast path  {fast_s:8.2f} s (transpile and set-up included; the next job {again_s:.2f} s)")
     print(f"ratio                {runtime_s / fast_s:8.2f}x")
     print(f"agreement: chi-square {stat:.1f} on {dof} degrees of freedom, p = {chi2.sf(stat, dof):.3f}")
     # the compacted circuit on each of Aer's methods, with Aer's defaults, with fusion alone (the
