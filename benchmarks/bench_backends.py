@@ -20,7 +20,7 @@ from qiskit.quantum_info import SparsePauliOp
 from qiskit_astar.backends import get_backend
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
-from test_backends import random_template  # noqa: E402  (the test suite's circuit)
+from test_backends import random_template
 
 Z8 = [SparsePauliOp("I" * (7 - j) + "Z" + "I" * j) for j in range(8)]
 

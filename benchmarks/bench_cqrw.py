@@ -115,7 +115,7 @@ def main():
     for label, r, s in runs:
         print(
             f"{label:<26} {s:>8.3f} {r.jobs:>5} {r.circuits:>8} {r.length:>8.3f} "
-            f"{r.optimal_length:>8.3f} {r.extra['trotter_error']:>8.4f} {naive_s / s:>9.1f}x"
+            f"{r.optimal_length:>8.3f} {r.stats.trotter_error:>8.4f} {naive_s / s:>9.1f}x"
         )
     print(
         f"{naive_label:<26} {naive_s:>8.3f} {calls:>5} {calls:>8} "

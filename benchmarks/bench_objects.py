@@ -60,7 +60,7 @@ def main():
             for label, obj in objects(args.quick, planner, preset):
                 t = time.perf_counter()
                 r = plan(env, planner=planner, preset=preset, graph=graph, backend=obj, cache_dir=cache)
-                err = r.extra["device_error"]["max"]
+                err = r.stats.device_error["max"]
                 same = r.path_nodes == exact.path_nodes
                 print(
                     f"| {planner} | {preset} | {label} | {r.length:.4f} | {same} | "

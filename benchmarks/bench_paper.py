@@ -25,8 +25,8 @@ from qiskit_astar.heuristics import find_parameters
 from qiskit_astar.models import QAOAConfig, QAOAModel
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from bench_cqrw import NaiveCQRW  # noqa: E402
-from bench_qaoa import NaiveQAOA  # noqa: E402
+from bench_cqrw import NaiveCQRW
+from bench_qaoa import NaiveQAOA
 
 
 def timed_plan(env, graph, planner, backend, shots=None):

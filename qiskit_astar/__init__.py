@@ -12,10 +12,10 @@ from .backends import BackendConfig, Runner, get_backend
 from .environment import Environment
 from .exceptions import BackendError, EnvironmentError_, GraphError, NoPathError, QiskitAStarError
 from .graph import Graph, GraphConfig, GraphKind, build_graph
-from .heuristics import bounded
+from .heuristics import QuantumHeuristic, bounded
 from .io import load_geojson, load_movingai_map, load_movingai_scen, save_geojson
-from .models import CQRWConfig, QAOAConfig
-from .planner import PLANNERS, plan
+from .models import CQRWConfig, ExactModel, Model, QAOAConfig
+from .planner import PLANNERS, Planner, QuantumPlanner, plan
 from .result import PlanResult
 from .scenarios import SCENARIOS, generate_scenario
 from .search import astar
@@ -28,14 +28,19 @@ __all__ = [
     "CQRWConfig",
     "Environment",
     "EnvironmentError_",
+    "ExactModel",
     "Graph",
     "GraphConfig",
     "GraphError",
     "GraphKind",
+    "Model",
     "NoPathError",
     "PlanResult",
+    "Planner",
     "QAOAConfig",
     "QiskitAStarError",
+    "QuantumHeuristic",
+    "QuantumPlanner",
     "Runner",
     "__version__",
     "astar",

@@ -30,13 +30,13 @@ SIZE, COUNTER, EXPANSIONS, REOPENINGS, PENDING = 0, 1, 2, 3, 4
 
 
 @njit(cache=True, nogil=True)
-def _less2(f1, c1, f2, c2):  # type: ignore[no-untyped-def]
+def _less2(f1, c1, f2, c2):
     """The open list's key order: ``(f, counter)`` tuples, as Python compares them."""
     return f1 < f2 or (f1 == f2 and c1 < c2)
 
 
 @njit(cache=True, nogil=True)
-def _sift_up(hf, hc, i, f, c):  # type: ignore[no-untyped-def]
+def _sift_up(hf, hc, i, f, c):
     """Put key ``(f, c)`` in the hole at ``i``, moving larger parents down."""
     while i > 0:
         p = (i - 1) >> 1
@@ -49,13 +49,13 @@ def _sift_up(hf, hc, i, f, c):  # type: ignore[no-untyped-def]
 
 
 @njit(cache=True, nogil=True)
-def _push(hf, hc, size, f, c):  # type: ignore[no-untyped-def]
+def _push(hf, hc, size, f, c):
     _sift_up(hf, hc, size, f, c)
     return size + 1
 
 
 @njit(cache=True, nogil=True)
-def _pop(hf, hc, size):  # type: ignore[no-untyped-def]
+def _pop(hf, hc, size):
     """Remove the root (read it before); returns the new size. Bottom-up: the hole goes down
     to a leaf along the smaller children, then the last entry rises from there (fewer
     comparisons than sifting it down, as it usually belongs near the bottom).
@@ -77,7 +77,7 @@ def _pop(hf, hc, size):  # type: ignore[no-untyped-def]
 @njit(cache=True, nogil=True)
 def run(
     indptr, indices, data, h, g, parent, closed, hf, hc, hn, hg, istate, fstate, goal, check, missing, tol
-):  # type: ignore[no-untyped-def]  # noqa: E501
+):
     """Search until the goal, an empty open list, missing values or a full heap; see the module."""
     size, counter = istate[SIZE], istate[COUNTER]
     expansions, reopenings, u = istate[EXPANSIONS], istate[REOPENINGS], istate[PENDING]
@@ -133,7 +133,7 @@ def run(
 
 
 @njit(cache=True, nogil=True)
-def _less4(a0, a1, a2, a3, b0, b1, b2, b3):  # type: ignore[no-untyped-def]
+def _less4(a0, a1, a2, a3, b0, b1, b2, b3):
     """Python's tuple order on ``(f, node, g, scale)``."""
     if a0 != b0:
         return a0 < b0
@@ -145,7 +145,7 @@ def _less4(a0, a1, a2, a3, b0, b1, b2, b3):  # type: ignore[no-untyped-def]
 
 
 @njit(cache=True, nogil=True)
-def lookahead(  # type: ignore[no-untyped-def]
+def lookahead(
     indptr,
     indices,
     data,
@@ -237,7 +237,7 @@ def lookahead(  # type: ignore[no-untyped-def]
 
 
 @njit(cache=True, nogil=True)
-def _add_once(out, count, mark, stamp, v):  # type: ignore[no-untyped-def]
+def _add_once(out, count, mark, stamp, v):
     """Append node ``v`` to the batch ``out[:count]`` unless this call marked it already."""
     if mark[v] != stamp:
         mark[v] = stamp
@@ -247,7 +247,7 @@ def _add_once(out, count, mark, stamp, v):  # type: ignore[no-untyped-def]
 
 
 @njit(cache=True, nogil=True)
-def _index_push(hf, hc, cand, n, x):  # type: ignore[no-untyped-def]
+def _index_push(hf, hc, cand, n, x):
     """Push heap index ``x`` onto ``cand``, a heap of heap indices by ``(hf, hc)``."""
     i = n
     while i > 0:
@@ -263,7 +263,7 @@ def _index_push(hf, hc, cand, n, x):  # type: ignore[no-untyped-def]
 
 
 @njit(cache=True, nogil=True)
-def _index_pop(hf, hc, cand, n):  # type: ignore[no-untyped-def]
+def _index_pop(hf, hc, cand, n):
     n -= 1
     if n == 0:
         return 0
@@ -286,7 +286,7 @@ def _index_pop(hf, hc, cand, n):  # type: ignore[no-untyped-def]
 
 
 @njit(cache=True, nogil=True)
-def _grow4(lf, ln, lg, ls):  # type: ignore[no-untyped-def]
+def _grow4(lf, ln, lg, ls):
     n = len(lf)
     nf, nn, ng, ns = np.empty(2 * n), np.empty(2 * n, dtype=np.int64), np.empty(2 * n), np.empty(2 * n)
     nf[:n], nn[:n], ng[:n], ns[:n] = lf, ln, lg, ls
@@ -294,7 +294,7 @@ def _grow4(lf, ln, lg, ls):  # type: ignore[no-untyped-def]
 
 
 @njit(cache=True, nogil=True)
-def _push4(lf, ln, lg, ls, size, a0, a1, a2, a3):  # type: ignore[no-untyped-def]
+def _push4(lf, ln, lg, ls, size, a0, a1, a2, a3):
     i = size
     while i > 0:
         p = (i - 1) >> 1
@@ -307,7 +307,7 @@ def _push4(lf, ln, lg, ls, size, a0, a1, a2, a3):  # type: ignore[no-untyped-def
 
 
 @njit(cache=True, nogil=True)
-def _sift_down4(lf, ln, lg, ls, i, size):  # type: ignore[no-untyped-def]
+def _sift_down4(lf, ln, lg, ls, i, size):
     a0, a1, a2, a3 = lf[i], ln[i], lg[i], ls[i]
     while True:
         child = 2 * i + 1

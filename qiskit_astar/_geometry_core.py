@@ -9,7 +9,7 @@ from numba import njit
 
 
 @njit(cache=True, nogil=True)
-def rectangle_distances(xy, boxes):  # type: ignore[no-untyped-def]
+def rectangle_distances(xy, boxes):
     """``(N, M)`` Euclidean distances of ``N`` points to ``M`` closed rectangles
     ``(xmin, ymin, xmax, ymax)``: 0 on or inside one. The same arithmetic as numpy's
     ``hypot(max(max(xmin - x, x - xmax), 0), ...)``, element by element, in one pass.

@@ -133,7 +133,7 @@ class Environment:
             base.union  # noqa: B018 - computed once there, shared by every local copy
             start, goal = (self.start[0] + dx, self.start[1] + dy), (self.goal[0] + dx, self.goal[1] + dy)
             self.__dict__["_local"] = base.replace(start=start, goal=goal, name=self.name)
-        return self.__dict__["_local"]  # type: ignore[no-any-return]
+        return self.__dict__["_local"]
 
     @cached_property
     def _local_geometry(self) -> Environment:

@@ -72,7 +72,7 @@ class MissingDependency(InputError, ImportError):
     """
 
 
-class EnvironmentError_(InputError, ValueError):  # noqa: N801 - builtin name is taken
+class EnvironmentError_(InputError, ValueError):
     """An environment (bounds, obstacles, start, goal or a file describing them) is invalid."""
 
 

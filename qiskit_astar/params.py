@@ -561,7 +561,7 @@ _PARAM = "qiskit_astar.param"
 
 def setting(
     default: Any = dataclasses.MISSING, *, help: str = "", cli: bool = True, **declaration: Any
-) -> Any:  # noqa: A002
+) -> Any:
     """A dataclass field declared as a :class:`Param` (its name and owner come from the class).
 
     ``cli=False`` keeps it off the command line (it stays checked and in the docs). The kind is

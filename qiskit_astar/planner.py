@@ -13,14 +13,18 @@ from __future__ import annotations
 
 import contextlib
 import dataclasses
+import inspect
 import re
+import sys
 import time
 import traceback
 import warnings
 from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass, field
 from importlib.metadata import entry_points
-from typing import Any
+from typing import Any, Generic, TypeVar, cast
+
+from shapely.geometry import box
 
 from .backends import BackendConfig, ExactBackend, Runner, get_backend, is_backend_object
 from .backends.names import parse_backend
@@ -39,6 +43,7 @@ from .heuristics import (
     OctileHeuristic,
     ParameterCache,
     QAOAHeuristic,
+    QuantumHeuristic,
     QuantumStats,
     ZeroHeuristic,
     bounded,
@@ -46,6 +51,7 @@ from .heuristics import (
 )
 from .heuristics.qaoa_parameters import DEFAULT_MAXITER
 from .models import CQRWConfig, CQRWModel, QAOAConfig, QAOAModel
+from .models.model import Model, ModelError, check_model
 from .models.qaoa import OptimizeOn
 from .params import (
     Context,
@@ -59,7 +65,7 @@ from .params import (
     refuse_inapplicable,
     register_owner,
 )
-from .result import PlanResult, References, Timings, references
+from .result import PlanResult, References
 from .search import DEFAULT_BATCH_ROWS, Schedule, astar
 
 __all__ = [
@@ -241,7 +247,7 @@ class Planner:
     @property
     def stats_type(self) -> type:
         """The class of the statistics its heuristic reports (``PlanResult.stats``)."""
-        return getattr(self.heuristic, "stats_type", HeuristicStats)  # type: ignore[no-any-return]
+        return getattr(self.heuristic, "stats_type", HeuristicStats)
 
     def make_config(self, preset: str = "default", **settings: Any) -> Any:
         """None: a closed form takes no settings.
@@ -255,20 +261,47 @@ class Planner:
         return None
 
 
+ConfigT = TypeVar("ConfigT")
+ModelT = TypeVar("ModelT", bound=Model)
+
+
+def _check_signature(planner: str, what: str, func: Any, *args: Any, **kwargs: Any) -> None:
+    """Refuse ``func`` unless it can be called with ``args`` and ``kwargs`` (by name)."""
+    try:
+        signature = inspect.signature(func)
+    except (TypeError, ValueError):  # a builtin without a signature: it is called as it is
+        return
+    try:
+        signature.bind(*args, **kwargs)
+    except TypeError as exc:
+        shown = ", ".join([*args, *(f"{k}=..." for k in kwargs)])
+        raise InvalidType(f"planner {planner!r}: {what} must take ({shown}): {exc}.") from None
+
+
 @dataclass(frozen=True, kw_only=True)
-class QuantumPlanner(Planner):
-    """A quantum planner: a config, a model that maps nodes to parameter rows of a template,
-    and a heuristic that runs the rows on a backend.
+class QuantumPlanner(Planner, Generic[ConfigT, ModelT]):
+    """A quantum planner: a config, a model that maps nodes to parameter rows of a template
+    (:class:`~qiskit_astar.models.Model`), and a heuristic that runs the rows on a backend.
+
+    What is declared is checked where it is declared: the builders' signatures when the
+    planner is made, and a model built on a small probe environment when a plugin registers
+    (its template, ``rows``, the column order of a template of several parameters, and the
+    exact reference unless ``exact=False``); every model built for a plan is checked again.
     """
 
-    build: Build
-    """``build(model, backend, *, seed, cache)``: the heuristic; it may run set-up jobs (QAOA's
-    parameter optimisation) before returning it."""
-    config: type
+    build: Callable[..., Heuristic]
+    """``build(model, backend, *, seed, cache)``: the heuristic, from the model, the
+    :class:`~qiskit_astar.backends.Runner`, the plan's seed (an ``int``) and the
+    :class:`~qiskit_astar.heuristics.ParameterCache` (None: caching off). It may run set-up
+    jobs on the backend (QAOA's parameter optimisation) before returning the heuristic."""
+    config: type[ConfigT]
     """The frozen config dataclass (its fields with ``metadata["cli"]`` become CLI options)."""
-    model: Callable[[Graph, Any], Any]
-    """``model(graph, config)``: the planner's model, with ``.template``, ``.rows(nodes)`` and
-    ``.reference_probabilities(rows)`` (the exact backend's numpy reference)."""
+    model: Callable[[Graph, ConfigT], ModelT]
+    """``model(graph, config)``: the planner's :class:`~qiskit_astar.models.Model` (with the
+    numpy reference of :class:`~qiskit_astar.models.ExactModel` unless ``exact=False``)."""
+    exact: bool = True
+    """Whether its model has the numpy reference the ``exact`` backend runs (and the device
+    error is measured against)."""
     setup: Callable[[Any], tuple[int, str]] = lambda config: (0, "")
     """``setup(config)``: the jobs the build step may submit before the heuristic's first (at
     most), and what they are for."""
@@ -280,8 +313,11 @@ class QuantumPlanner(Planner):
 
     def __post_init__(self) -> None:
         super().__post_init__()
-        if not isinstance(self.config, type):
+        if not (isinstance(self.config, type) and dataclasses.is_dataclass(self.config)):
             raise InvalidType(f"planner {self.name!r}: config must be a dataclass, got {self.config!r}.")
+        _check_signature(self.name, "build", self.build, "model", "backend", seed=0, cache=None)
+        _check_signature(self.name, "model", self.model, "graph", "config")
+        _check_signature(self.name, "setup", self.setup, "config")
         if not self.options:  # the config's declared fields
             object.__setattr__(self, "options", declared(self.config))
         if not self.controls:  # the generic one
@@ -303,7 +339,7 @@ class QuantumPlanner(Planner):
             raise InvalidValue(
                 f"preset must be one of {', '.join(self.presets)} for {self.name}, got {preset!r}."
             )
-        known = {f.name for f in dataclasses.fields(self.config)}
+        known = {f.name for f in dataclasses.fields(cast(Any, self.config))}
         unknown = sorted(set(settings) - known)
         if unknown:
             raise InvalidValue(
@@ -346,6 +382,36 @@ class QuantumPlanner(Planner):
             )
         check_fields(config, write=False)
 
+    def checked_model(self, graph: Graph, config: Any) -> Any:
+        """``model(graph, config)``, refused unless it keeps the model contract.
+
+        Raises:
+            PluginError: naming this planner and what its model lacks.
+
+        """
+        with blame(self):
+            model = self.model(graph, config)
+        try:
+            check_model(model, exact=self.exact)
+        except ModelError as exc:
+            raise PluginError(f"planner plugin {self.name!r} (from {self.origin}): {exc}") from None
+        return model
+
+    def probe(self) -> None:
+        """Build a model on a small environment with obstacles and check it: what registration
+        can check of a plugin before any plan.
+
+        Raises:
+            PluginError: the model breaks its contract, or building it failed (naming this planner).
+
+        """
+        try:
+            config = self.make_config("default")
+        except InputError:  # it needs settings only a user gives: checked at its first plan
+            return
+        env = Environment(bounds=(0, 0, 6, 6), obstacles=(box(2.5, 1, 3.5, 5),), start=(1, 3), goal=(5, 3))
+        self.checked_model(build_graph(env), config)
+
     def job_plan(
         self,
         graph: Graph,
@@ -362,20 +428,20 @@ class QuantumPlanner(Planner):
         first (numpy, no circuits) and reports its batches and rows: exact when the device's
         values order the nodes as the ideal ones do. The upper bound is every reachable node.
         """
-        model = self.model(graph, config)
+        model = self.checked_model(graph, config)
         reachable = max(len(graph.reachable) - 1, 0)
         mode = Schedule.parse(schedule, "schedule")
-        if mode is Schedule.EAGER:
+        if mode is Schedule.EAGER or not self.exact:  # without a reference: the upper bound
             rows = reachable
             jobs: int = -(-rows // backend.max_rows) if backend.max_rows else 1
         else:
-            dry = astar(
-                graph,
-                self.build(model, ExactBackend(model), seed=0, cache=None),
-                schedule=mode,
-                batch_rows=backend.frontier_rows if batch_rows is None else batch_rows,
-            )
-            rows, jobs = dry.stats.heuristic_evaluations, dry.stats.heuristic_batches
+            h = self.build(model, ExactBackend(model), seed=0, cache=None)
+            rows = backend.frontier_rows if batch_rows is None else batch_rows
+            dry = astar(graph, h, schedule=mode, batch_rows=rows)
+            if isinstance(h, QuantumHeuristic):  # the goal is evaluated, never sent
+                jobs, rows = h.submitted
+            else:
+                jobs, rows = dry.stats.heuristic_batches, dry.stats.heuristic_evaluations
         return job_plan(
             model.template,
             backend,
@@ -536,6 +602,8 @@ class _Registry(Mapping[str, Planner]):
                     if planner.name in self._planners:
                         raise InvalidValue(f"the planner name {planner.name!r} is taken")
                     _check_free(planner, self._planners)
+                    if isinstance(planner, QuantumPlanner):
+                        planner.probe()
                 except (Exception, SystemExit) as exc:  # a broken plugin must not break the package
                     what = f"it exited with status {exc.code}" if isinstance(exc, SystemExit) else str(exc)
                     warnings.warn(
@@ -554,13 +622,20 @@ class _Registry(Mapping[str, Planner]):
         is refused unless ``replace=True``. Built-in planners are never replaced. Worker
         processes (``jobs > 1``, Dask) started afresh do not see it; install the plugin for them.
 
+        A quantum planner's model is built on a probe environment and checked first
+        (:meth:`QuantumPlanner.probe`).
+
         Raises:
             InvalidType: it is not a :class:`Planner`.
             InvalidValue: its name, or one of its controls' names, is taken.
+            PluginError: its model breaks the model contract (naming what it lacks).
 
         """
         if not isinstance(planner, Planner):
             raise InvalidType(f"register() takes a Planner or QuantumPlanner, got {type(planner).__name__}.")
+        if planner.origin == "qiskit-astar" and planner.name not in self._builtins:  # a notebook's own
+            origin = ", ".join(sorted(_plugin_packages(planner))) or "__main__"
+            planner = dataclasses.replace(planner, origin=f"module {origin}")
         planners = self._load()
         old = planners.get(planner.name)
         if old is not None:
@@ -572,6 +647,8 @@ class _Registry(Mapping[str, Planner]):
                     "or pass replace=True."
                 )
         _check_free(planner, planners)
+        if isinstance(planner, QuantumPlanner) and planner.name not in self._builtins:
+            planner.probe()
         planners[planner.name] = planner
 
     def reload(self) -> None:
@@ -717,6 +794,14 @@ PLAN_PARAMS = register_owner(
             help="cache folder of QAOA parameters and transpiled templates",
         ),
         Param(
+            name="progress",
+            kind="flag",
+            default=False,
+            effect="run",
+            applies=_QUANTUM,
+            help="a progress bar of the rows evaluated on stderr",
+        ),
+        Param(
             applies=Scope(planner="cached"),
             name="use_cache",
             kind="flag",
@@ -746,6 +831,7 @@ def plan(
     seed: int | None = None,
     cache_dir: str | None = None,
     use_cache: bool = True,
+    progress: bool = False,
 ) -> PlanResult:
     """Plan a path from ``env.start`` to ``env.goal`` with A* and the named heuristic.
 
@@ -781,6 +867,8 @@ def plan(
         cache_dir: cache folder (QAOA parameters; transpiled templates of a backend made from
             a name); None: ``$QISKIT_ASTAR_CACHE_DIR`` or the user cache.
         use_cache: read and write the QAOA parameter cache.
+        progress: show a progress bar of the rows a quantum planner's heuristic evaluated, on
+            stderr, its total every reachable node (tqdm).
 
     Raises:
         NoPathError: start and goal are not connected.
@@ -815,6 +903,7 @@ def plan(
         "seed": seed,
         "cache_dir": cache_dir,
         "use_cache": use_cache,
+        "progress": progress,
     }
     checked = given = given_arguments(PLAN_PARAMS, arguments)
     default_schedule = spec.default_schedule if spec is not None else str(planner.default_schedule)  # type: ignore[union-attr]
@@ -850,6 +939,7 @@ def plan(
             0 if seed is None else checked["seed"],
             cache_dir,
             use_cache,
+            progress,
         )
 
 
@@ -868,17 +958,96 @@ def _plan(
     seed: int,
     cache_dir: str | None,
     use_cache: bool,
+    progress: bool,
 ) -> PlanResult:
-    """:func:`plan` once its arguments are checked."""
+    """:func:`plan` once its arguments are checked: resolve the graph and the heuristic, search."""
     t0 = time.perf_counter()
+    g = _resolve_graph(env, graph)
+    graph_seconds = time.perf_counter() - t0
+    _check_references(refs, g)
+    usage = None
+    if isinstance(spec, QuantumPlanner):
+        config = _resolve_config(spec, config, preset)
+        if not spec.exact and _runs_no_circuits(backend):
+            raise InvalidValue(
+                f"planner {spec.name!r} has no exact reference (it is declared with exact=False): "
+                "choose a backend that runs circuits."
+            )
+        model = spec.checked_model(g, config)
+        cache = ParameterCache(cache_dir) if use_cache else None
+        with _backend_context("aer" if backend is None else backend, model, cache_dir) as be:
+            before = be.usage.copy()  # a runner used before reports only this plan's share
+            h = _maybe_bounded(spec.build(model, be, seed=seed, cache=cache), bound, g)
+            rows = be.frontier_rows if batch_rows is None else batch_rows
+            with _progress_bar(h, len(g.reachable) - 1, progress) as shown:
+                result = astar(g, shown, schedule=mode, batch_rows=rows)
+            stats = h.stats()
+            usage = be.usage.since(before)
+            if isinstance(stats, QuantumStats):
+                stats = dataclasses.replace(stats, **QuantumStats.usage_fields(usage))
+    else:
+        h = _maybe_bounded(planner if spec is None else spec.build(g), bound, g)
+        rows = DEFAULT_BATCH_ROWS if batch_rows is None else batch_rows
+        result = astar(g, h, schedule=mode, batch_rows=rows)
+        stats = h.stats()
+    return PlanResult.assemble(
+        env,
+        g,
+        result,
+        planner=h.name,
+        stats=stats,
+        usage=usage,
+        schedule=mode.value,
+        batch_rows=rows if mode is Schedule.FRONTIER else None,
+        refs=refs,
+        started=t0,
+        graph_seconds=graph_seconds,
+        settings=fields_dict(config) if isinstance(spec, QuantumPlanner) else None,
+        seed=seed if spec is not None and spec.seeded else None,
+    )
+
+
+class _Shown:
+    """A heuristic whose evaluations advance a progress bar."""
+
+    def __init__(self, heuristic: Heuristic, bar: Any) -> None:
+        self._heuristic, self._bar = heuristic, bar
+        self.name, self.default_schedule = heuristic.name, heuristic.default_schedule
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self._heuristic, name)
+
+    def evaluate(self, nodes: Any) -> Any:
+        values = self._heuristic.evaluate(nodes)
+        self._bar.update(len(nodes))
+        return values
+
+    def stats(self) -> HeuristicStats:
+        return self._heuristic.stats()
+
+
+@contextlib.contextmanager
+def _progress_bar(h: Heuristic, total: int, show: bool) -> Iterator[Heuristic]:
+    if not show:
+        yield h
+        return
+    from tqdm import tqdm  # only when a bar is asked for
+
+    with tqdm(total=max(total, 1), desc=h.name, unit="row", file=sys.stderr, leave=False) as bar:
+        yield _Shown(h, bar)
+
+
+def _resolve_graph(env: Environment, graph: Graph | GraphConfig | None) -> Graph:
+    """The graph to plan on: ``graph`` itself (built for ``env``), or built from its settings."""
     if isinstance(graph, Graph):
         _check_same_environment(graph.env, env)
-        g, graph_seconds = graph, 0.0
-    elif graph is None or isinstance(graph, GraphConfig):
-        g = build_graph(env, graph)
-        graph_seconds = time.perf_counter() - t0
-    else:
-        raise InvalidType(f"plan() graph must be a Graph or GraphConfig, got {type(graph).__name__}.")
+        return graph
+    if graph is None or isinstance(graph, GraphConfig):
+        return build_graph(env, graph)
+    raise InvalidType(f"plan() graph must be a Graph or GraphConfig, got {type(graph).__name__}.")
+
+
+def _check_references(refs: References | None, g: Graph) -> None:
     if refs is not None and not isinstance(refs, References):
         raise InvalidType(f"plan() refs must be References, got {type(refs).__name__}.")
     if refs is not None and refs.graph is not None and refs.graph != g.fingerprint:
@@ -886,73 +1055,27 @@ def _plan(
             "plan() refs were computed on another graph (another environment or graph settings): "
             "pass refs=references(graph) of the graph planned on, or leave refs out."
         )
-    if isinstance(spec, QuantumPlanner):
-        if config is None or isinstance(config, Mapping):
-            config = spec.make_config(preset, **dict(config or {}))
-        elif not isinstance(config, spec.config):
-            raise InvalidType(
-                f"plan() config of {spec.name} must be a {spec.config.__name__} or a mapping, "
-                f"got {type(config).__name__}."
-            )
-        else:
-            spec.check_config(config)
-        model = spec.model(g, config)
-        cache = ParameterCache(cache_dir) if use_cache else None
-        with _backend_context("aer" if backend is None else backend, model, cache_dir) as be:
-            before = be.usage.copy()  # a runner used before reports only this plan's share
-            h = _maybe_bounded(spec.build(model, be, seed=seed, cache=cache), bound, g)
-            rows = be.frontier_rows if batch_rows is None else batch_rows
-            result = astar(g, h, schedule=mode, batch_rows=rows)
-            stats = h.stats()
-            usage = be.usage.since(before)
-            if isinstance(stats, QuantumStats):
-                stats = dataclasses.replace(stats, **QuantumStats.usage_fields(usage))
-    else:
-        usage = None
-        h = _maybe_bounded(planner if spec is None else spec.build(g), bound, g)
-        rows = DEFAULT_BATCH_ROWS if batch_rows is None else batch_rows
-        result = astar(g, h, schedule=mode, batch_rows=rows)
-        stats = h.stats()
-    ref = refs if refs is not None else references(g)
-    s = result.stats
-    return PlanResult(
-        planner=h.name,
-        graph=g.kind.value,
-        graph_settings=g.config.to_dict(),
-        environment=env.name,
-        start=env.start,
-        goal=env.goal,
-        path=tuple((float(x), float(y)) for x, y in g.points[list(result.path)]),
-        path_nodes=result.path,
-        length=g.path_length(result.path),
-        optimal_length=ref.optimal_length,
-        exact_length=ref.exact_length,
-        expansions=s.expansions,
-        generated=s.generated,
-        reopenings=s.reopenings,
-        heuristic_evaluations=s.heuristic_evaluations,
-        heuristic_batches=s.heuristic_batches,
-        schedule=mode.value,
-        batch_rows=rows if mode is Schedule.FRONTIER else None,
-        density=env.density,
-        seconds=Timings(
-            graph=graph_seconds,
-            heuristic=s.heuristic_seconds,
-            search=s.search_seconds,
-            reference=ref.seconds,
-            total=time.perf_counter() - t0,
-        ),
-        backend=stats.backend,
-        jobs=stats.jobs,
-        circuits=stats.circuits,
-        shots=stats.shots,
-        extra=stats.extra(),
-        mean_h_over_d=result.mean_h_over_d(g),
-        settings=fields_dict(config) if isinstance(spec, QuantumPlanner) else None,
-        seed=seed if spec is not None and spec.seeded else None,
-        stats=stats,
-        usage=usage,
-    )
+
+
+def _resolve_config(spec: QuantumPlanner, config: Any, preset: str) -> Any:
+    """A quantum planner's config: the preset with a mapping's settings on top, or the object."""
+    if config is None or isinstance(config, Mapping):
+        return spec.make_config(preset, **dict(config or {}))
+    if not isinstance(config, spec.config):
+        raise InvalidType(
+            f"plan() config of {spec.name} must be a {spec.config.__name__} or a mapping, "
+            f"got {type(config).__name__}."
+        )
+    spec.check_config(config)
+    return config
+
+
+def _runs_no_circuits(backend: Any) -> bool:
+    """Whether ``backend`` (a name, a config or a runner) is the exact model's."""
+    if isinstance(backend, Runner):
+        return not backend.runs_circuits
+    name = backend.name if isinstance(backend, BackendConfig) else backend
+    return isinstance(name, str) and parse_backend(name, "plan() backend").kind == "exact"
 
 
 def _check_same_environment(built_for: Environment, env: Environment) -> None:

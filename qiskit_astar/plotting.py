@@ -79,7 +79,7 @@ def plot_plan(
         ax.plot(*graph.points.T, ".", color="0.6", markersize=2, zorder=1)
     paths = [(f"{r.planner}: {r.length:.2f} (graph optimum {r.optimal_length:.2f})", r.path) for r in results]
     _draw_scene(ax, env, paths, title if title is not None else (env.name or "plan"))
-    return fig  # type: ignore[return-value]
+    return fig
 
 
 def _draw_scene(ax: Axes, env: Environment, paths: Sequence[tuple[str, Any]], title: str) -> None:
@@ -226,12 +226,12 @@ def plot_grid(rows: Sequence[SummaryRow], settings: ReproductionSettings, key: s
     for i, (name, cols) in enumerate(series.items()):
         colour = _COLOURS[i % len(_COLOURS)]
         style = dict(marker="o", color=colour, label=name)
-        axes[0].plot(x, cols["ratio"], **style)  # type: ignore[arg-type]
-        axes[1].plot(x, cols["expansions"], **style)  # type: ignore[arg-type]
+        axes[0].plot(x, cols["ratio"], **style)
+        axes[1].plot(x, cols["expansions"], **style)
         if noisy:
             errors = [np.nan if e is None else e for e in cols["device_error"]]
             spread = [np.nan if e is None else e for e in cols["spread"]]
-            axes[2].plot(x, errors, **style)  # type: ignore[arg-type]
+            axes[2].plot(x, errors, **style)
             axes[2].plot(x, spread, linestyle="--", color=colour, label=f"{name}: exact h/d spread")
     for ax in axes:
         ax.set_xticks(x, [str(v) for v in values])

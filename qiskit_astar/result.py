@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 import time
+from collections import OrderedDict
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass, field
 from typing import Any
@@ -11,9 +12,11 @@ from typing import Any
 import numpy as np
 
 from .backends import Usage
+from .environment import Environment
 from .exceptions import GraphError
 from .graph import Graph, GraphKind
 from .heuristics import HeuristicStats
+from .search import SearchResult, SearchStats
 from .visibility import exact_shortest_path
 
 __all__ = ["PlanResult", "References", "Timings", "format_table", "references"]
@@ -29,15 +32,34 @@ class References:
     """The exact Euclidean shortest path's length: the ``vertices`` graph's optimum, found by
     :func:`~qiskit_astar.visibility.exact_shortest_path` (None beyond its corner limit)."""
     seconds: float
-    """Time it took to compute both."""
+    """Time it took to compute both (once: later plans on the graph share them)."""
     graph: str | None = None
     """:attr:`~qiskit_astar.graph.Graph.fingerprint` of the graph they were computed on (None:
     not computed on a graph, e.g. a benchmark's published optimum); ``plan`` refuses them for
     any other graph."""
 
 
+_KNOWN: OrderedDict[str, References] = OrderedDict()
+_KNOWN_SIZE = 64
+
+
 def references(graph: Graph) -> References:
-    """Compute the Dijkstra optimum of ``graph`` and the exact continuous optimum of its env."""
+    """The Dijkstra optimum of ``graph`` and the exact continuous optimum of its environment:
+    computed once per graph content (environment and settings) in a process, then shared by
+    every plan on it, so that a plan pays for its search, not for references already known.
+    """
+    known = _KNOWN.get(graph.fingerprint)
+    if known is not None:
+        _KNOWN.move_to_end(graph.fingerprint)
+        return known
+    refs = _compute_references(graph)
+    _KNOWN[graph.fingerprint] = refs
+    while len(_KNOWN) > _KNOWN_SIZE:
+        _KNOWN.popitem(last=False)
+    return refs
+
+
+def _compute_references(graph: Graph) -> References:
     t = time.perf_counter()
     optimal = graph.optimal_length()
     if graph.kind is GraphKind.VERTICES:
@@ -65,7 +87,8 @@ class Timings:
     search: float
     """The A* loop, heuristic time excluded."""
     reference: float
-    """Computing the Dijkstra and exact continuous optima for the report."""
+    """Computing the Dijkstra and exact continuous optima for the report (0 when they were
+    known: computed for the same graph earlier in the process, or passed in)."""
     total: float
     """The whole plan, end to end."""
 
@@ -101,16 +124,8 @@ class PlanResult:
     """Shortest start-goal length on the same graph (Dijkstra)."""
     exact_length: float | None
     """Exact continuous optimum (visibility graph over obstacle corners)."""
-    expansions: int
-    """Nodes expanded by A*."""
-    generated: int
-    """Open-list insertions."""
-    reopenings: int
-    """Closed nodes re-opened."""
-    heuristic_evaluations: int
-    """Nodes whose heuristic was computed."""
-    heuristic_batches: int
-    """Calls of the heuristic (one job each for a quantum heuristic)."""
+    search: SearchStats
+    """What the search did (expansions, evaluations, batches and their times)."""
     schedule: str
     """When A* asked for heuristic values: ``eager``, ``lazy`` or ``frontier``."""
     batch_rows: int | None = None
@@ -119,16 +134,6 @@ class PlanResult:
     """Fraction of the domain covered by obstacles."""
     seconds: Timings
     """Timings."""
-    jobs: int = 0
-    """Primitive jobs submitted."""
-    circuits: int = 0
-    """Circuit executions (parameter rows run)."""
-    shots: int = 0
-    """Shots taken in all (0 for exact simulation)."""
-    backend: str | None = None
-    """Backend name for quantum heuristics."""
-    extra: dict[str, Any] = field(default_factory=dict)
-    """Planner-specific numbers (cache, optimiser evaluations, Trotter error, ...)."""
     mean_h_over_d: float | None = None
     """Mean ``h(n) / d(n, g)`` over the nodes the heuristic evaluated, the goal excluded: its
     average strength (the weight of the weighted-A* control)."""
@@ -139,11 +144,112 @@ class PlanResult:
     """The seed of a planner that draws random numbers (QAOA-A*'s optimiser start); None for
     one that draws none."""
     stats: HeuristicStats = field(default_factory=HeuristicStats, compare=False, repr=False)
-    """The heuristic's own statistics, as its typed object (``QAOAStats``, ``CQRWStats``, a
-    plugin's class); ``extra`` and ``to_dict()`` hold the same numbers as plain values."""
+    """The heuristic's statistics, as its typed object (``QAOAStats``, ``CQRWStats``, a
+    plugin's class): the backend's counts of this plan and the planner's own numbers."""
     usage: Usage | None = field(default=None, compare=False, repr=False)
     """What this plan ran on its backend (jobs, circuits, shots, transpiles, QPU seconds);
     None for a closed-form heuristic."""
+
+    @classmethod
+    def assemble(
+        cls,
+        env: Environment,
+        graph: Graph,
+        found: SearchResult,
+        *,
+        planner: str,
+        stats: HeuristicStats,
+        usage: Usage | None,
+        schedule: str,
+        batch_rows: int | None,
+        refs: References | None,
+        started: float,
+        graph_seconds: float,
+        settings: dict[str, Any] | None,
+        seed: int | None,
+    ) -> PlanResult:
+        """The result of the search ``found`` on ``graph``, judged against its references
+        (``refs``, or those of :func:`references`); ``started`` is the plan's
+        ``time.perf_counter()`` at its start.
+        """
+        t = time.perf_counter()
+        ref = refs if refs is not None else references(graph)
+        reference_seconds = time.perf_counter() - t
+        s = found.stats
+        return cls(
+            planner=planner,
+            graph=graph.kind.value,
+            graph_settings=graph.config.to_dict(),
+            environment=env.name,
+            start=env.start,
+            goal=env.goal,
+            path=tuple((float(x), float(y)) for x, y in graph.points[list(found.path)]),
+            path_nodes=found.path,
+            length=graph.path_length(found.path),
+            optimal_length=ref.optimal_length,
+            exact_length=ref.exact_length,
+            search=s,
+            schedule=schedule,
+            batch_rows=batch_rows,
+            density=env.density,
+            seconds=Timings(
+                graph=graph_seconds,
+                heuristic=s.heuristic_seconds,
+                search=s.search_seconds,
+                reference=reference_seconds,
+                total=time.perf_counter() - started,
+            ),
+            mean_h_over_d=found.mean_h_over_d(graph),
+            settings=settings,
+            seed=seed,
+            stats=stats,
+            usage=usage,
+        )
+
+    @property
+    def expansions(self) -> int:
+        """Nodes expanded by A*."""
+        return self.search.expansions
+
+    @property
+    def generated(self) -> int:
+        """Open-list insertions."""
+        return self.search.generated
+
+    @property
+    def reopenings(self) -> int:
+        """Closed nodes re-opened."""
+        return self.search.reopenings
+
+    @property
+    def heuristic_evaluations(self) -> int:
+        """Nodes whose heuristic was computed."""
+        return self.search.heuristic_evaluations
+
+    @property
+    def heuristic_batches(self) -> int:
+        """Calls of the heuristic (one job each for a quantum heuristic)."""
+        return self.search.heuristic_batches
+
+    @property
+    def jobs(self) -> int:
+        """Primitive jobs submitted."""
+        return self.stats.jobs
+
+    @property
+    def circuits(self) -> int:
+        """Circuit executions (parameter rows run)."""
+        return self.stats.circuits
+
+    @property
+    def shots(self) -> int:
+        """Shots taken in all (0 for exact simulation)."""
+        return self.stats.shots
+
+    @property
+    def backend(self) -> str | None:
+        """Backend name for quantum heuristics."""
+        return self.stats.backend
 
     @property
     def ratio(self) -> float:
@@ -155,13 +261,16 @@ class PlanResult:
     def to_dict(self) -> dict[str, Any]:
         """A JSON-ready dictionary (the ``plan --json`` object)."""
         d = asdict(self)
-        del d["stats"], d["usage"]  # typed views of numbers the dictionary holds already
+        del d["stats"], d["usage"]
+        search = d.pop("search")
+        del search["heuristic_seconds"], search["search_seconds"]  # in "seconds" already
+        d.update(search)
+        d.update(self.stats.to_dict())  # the common counts and the planner's own, top level
         d["path"] = [list(p) for p in self.path]
         d["path_nodes"] = list(self.path_nodes)
         d["start"], d["goal"] = list(self.start), list(self.goal)
         d["ratio"] = self.ratio
         d["eager"] = self.schedule == "eager"  # the key plan --json had before schedules
-        d.update(d.pop("extra"))  # planner-specific numbers sit at the top level
         return d
 
 

@@ -125,7 +125,7 @@ class SearchResult:
 class _Memo:
     """Memoised, counted and timed heuristic values for one search (NaN: not evaluated yet)."""
 
-    def __init__(self, heuristic: Heuristic, n: int) -> None:  # noqa: D107
+    def __init__(self, heuristic: Heuristic, n: int) -> None:
         self.heuristic = heuristic
         self.values = np.full(n, np.nan)
         self.seconds = 0.0
@@ -326,7 +326,7 @@ class _Lookahead:
     the true values it would name exactly the next nodes lazy A* evaluates.
     """
 
-    def __init__(self, graph: Graph, budget: int, closed: np.ndarray, g: np.ndarray) -> None:  # noqa: D107
+    def __init__(self, graph: Graph, budget: int, closed: np.ndarray, g: np.ndarray) -> None:
         n = graph.num_nodes
         self.graph, self.budget, self.closed, self.g = graph, budget, closed, g
         self.dgoal = graph.distances_to_goal()

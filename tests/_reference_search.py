@@ -26,7 +26,7 @@ _REOPEN_TOL = 1e-12
 class _Memo:
     """Memoised, counted and timed heuristic values for one search."""
 
-    def __init__(self, heuristic: Heuristic, n: int, *, eager: bool) -> None:  # noqa: D107
+    def __init__(self, heuristic: Heuristic, n: int, *, eager: bool) -> None:
         self.heuristic = heuristic
         self.n = n
         self.values: list[float | None] = [] if eager else [None] * n

@@ -89,7 +89,7 @@ def test_aer_shots_within_five_standard_errors(model):
 def test_defaults_keep_trotter_error_below_one_percent(name):
     env = generate_scenario(name, seed=0)
     r = plan(env, planner="cqrw", backend="exact")
-    assert r.extra["trotter_error"] <= 0.01
+    assert r.stats.trotter_error <= 0.01
     g = build_graph(env)
     pts = np.asarray(r.path)
     segs = shapely.linestrings(np.stack((pts[:-1], pts[1:]), axis=1))

@@ -59,7 +59,7 @@ def test_plan_takes_a_config_object_or_a_mapping(tmp_path):
     env = generate_scenario("20-17", seed=0)
     a = plan(env, planner="cqrw", backend="exact", config=CQRWConfig(qubits=3))
     b = plan(env, planner="cqrw", backend="exact", config={"qubits": 3})
-    assert a.path == b.path and a.extra["cqrw"]["qubits"] == 3
+    assert a.path == b.path and a.stats.cqrw["qubits"] == 3
     with pytest.raises(TypeError, match="config of cqrw must be a CQRWConfig or a mapping, got QAOAConfig"):
         plan(env, planner="cqrw", backend="exact", config=QAOAConfig())
 

@@ -4,13 +4,13 @@ import matplotlib
 
 matplotlib.use("Agg")
 
-import numpy as np  # noqa: E402
-import pytest  # noqa: E402
-from matplotlib.image import imread  # noqa: E402
+import numpy as np
+import pytest
+from matplotlib.image import imread
 
-from qiskit_astar import generate_scenario, plan  # noqa: E402
-from qiskit_astar.experiments import ReproductionSettings, reproduce, summarize  # noqa: E402
-from qiskit_astar.plotting import plot_plan, plot_summary, save_figure, write_figures  # noqa: E402
+from qiskit_astar import generate_scenario, plan
+from qiskit_astar.experiments import ReproductionSettings, reproduce, summarize
+from qiskit_astar.plotting import plot_plan, plot_summary, save_figure, write_figures
 
 
 def test_plan_figure_draws_each_path(tmp_path):

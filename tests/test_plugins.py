@@ -71,8 +71,8 @@ def test_plugin_heuristic_on_exact_and_aer_against_statevector(coin):
     assert on_exact.path == on_aer.path and on_aer.jobs == on_aer.heuristic_batches > 0
     assert on_exact.optimal_length <= on_exact.length <= 1.1 * on_exact.optimal_length  # h <= 1.1 d
     sampled = plan(env, planner="coin", graph=g, config=config, backend="aer-shots")
-    error = sampled.extra["device_error"]  # from the shared quantum-heuristic base
-    assert 0 < error["mean"] <= error["max"] < 0.02 and on_exact.extra["device_error"] is None
+    error = sampled.stats.device_error  # from the shared quantum-heuristic base
+    assert 0 < error["mean"] <= error["max"] < 0.02 and on_exact.stats.device_error is None
 
 
 def test_plugin_in_the_reproduction_with_grid_and_generic_control(coin):

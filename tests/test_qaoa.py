@@ -138,13 +138,13 @@ def test_second_plan_hits_the_cache(tmp_path):
     opts = {"backend": "aer", "cache_dir": str(tmp_path)}
     first = plan(env, planner="qaoa", **opts)
     second = plan(env, planner="qaoa", **opts)
-    assert first.extra["cache"] == "miss" and first.extra["optimizer_evaluations"] > 0
-    assert second.extra["cache"] == "hit" and second.extra["optimizer_evaluations"] == 0
+    assert first.stats.cache == "miss" and first.stats.optimizer_evaluations > 0
+    assert second.stats.cache == "hit" and second.stats.optimizer_evaluations == 0
     assert second.path == first.path
     other = plan(env, planner="qaoa", config={"p": 2}, **opts)
-    assert other.extra["cache"] == "miss"
+    assert other.stats.cache == "miss"
     off = plan(env, planner="qaoa", use_cache=False, **opts)
-    assert off.extra["cache"] == "off"
+    assert off.stats.cache == "off"
 
 
 def test_corrupt_parameter_cache_is_recomputed(tmp_path):
@@ -244,13 +244,13 @@ def test_optimised_on_the_exact_model_by_default(tmp_path):
     env = generate_scenario("20-17", seed=2)
     shots = BackendConfig(name="aer-shots", shots=256, disk_cache=False)
     r = plan(env, planner="qaoa", backend=shots, cache_dir=str(tmp_path))
-    assert r.extra["optimized_on"] == "exact" and r.extra["cache"] == "miss"
+    assert r.stats.optimized_on == "exact" and r.stats.cache == "miss"
     assert r.jobs == r.heuristic_batches  # every job is a heuristic batch
     exact = plan(env, planner="qaoa", backend="exact", cache_dir=str(tmp_path))
-    assert exact.extra["cache"] == "hit" and exact.extra["qaoa_gamma"] == r.extra["qaoa_gamma"]
+    assert exact.stats.cache == "hit" and exact.stats.qaoa_gamma == r.stats.qaoa_gamma
     through = plan(env, planner="qaoa", backend=shots, config={"optimize_on": "backend"}, use_cache=False)
-    assert through.extra["optimized_on"] == "backend"
-    assert through.jobs == through.heuristic_batches + through.extra["optimizer_evaluations"]
+    assert through.stats.optimized_on == "backend"
+    assert through.jobs == through.heuristic_batches + through.stats.optimizer_evaluations
 
 
 @pytest.mark.parametrize("planner", ["qaoa", "cqrw"])
@@ -319,6 +319,6 @@ def test_flag_and_gray_plan_alike_on_aer(name):
     with get_backend("aer", disk_cache=False) as aer:
         runs = [plan(env, planner=QAOAHeuristic(m, aer, params), graph=graph) for m in (gray, flag)]
     assert runs[0].path == runs[1].path and runs[0].expansions == runs[1].expansions
-    assert runs[1].extra["device_error"]["max"] < 1e-9
+    assert runs[1].stats.device_error["max"] < 1e-9
     exact = plan(env, planner=QAOAHeuristic(flag, ExactBackend(flag), params), graph=graph)
     assert exact.path == runs[1].path

@@ -197,7 +197,7 @@ def test_a_resumed_cell_missing_a_row_is_recomputed(tmp_path):
 
 
 class _Http(BaseHTTPRequestHandler):
-    def do_GET(self):  # noqa: N802 - the stdlib's name
+    def do_GET(self):
         self.send_response(200)
         self.end_headers()
 

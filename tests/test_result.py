@@ -29,7 +29,7 @@ def test_ratio_and_strict_json_when_start_is_goal():
 def test_to_dict_flattens_the_planner_numbers():
     r = plan(ENV, planner="cqrw", backend="exact", preset="hardware")
     d = r.to_dict()
-    assert d["trotter_error"] == r.extra["trotter_error"] and "extra" not in d
+    assert d["trotter_error"] == r.stats.trotter_error and "extra" not in d
     assert d["ratio"] == pytest.approx(r.length / r.optimal_length)
     assert d["path"][0] == [1.0, 1.0] and d["path"][-1] == [9.0, 1.0]
 
@@ -48,7 +48,7 @@ def test_plan_result_carries_typed_stats_and_usage():
     from qiskit_astar.heuristics import HeuristicStats, QAOAStats
 
     r = plan(generate_scenario("20-17", seed=0), planner="qaoa", backend="aer")
-    assert isinstance(r.stats, QAOAStats) and list(r.stats.qaoa_gamma) == r.extra["qaoa_gamma"]
+    assert isinstance(r.stats, QAOAStats) and list(r.stats.qaoa_gamma) == r.stats.qaoa_gamma
     assert (r.usage.jobs, r.usage.circuits, r.usage.shots) == (r.jobs, r.circuits, r.shots)
     assert r.usage.jobs == r.heuristic_batches  # one job per batch on aer
     d = r.to_dict()

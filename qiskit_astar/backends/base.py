@@ -1,8 +1,10 @@
 """The runner: parametric template + parameter rows in, numpy arrays out, composed of parts.
 
 A :class:`Runner` runs a parametric ``QuantumCircuit`` (the *template*, without measurements)
-for a ``(N, P)`` array of parameter *rows*, ``P = template.num_parameters`` in the order of
-``template.parameters`` (sorted by name), as ONE job per batch, and returns
+for a ``(N, P)`` array of parameter *rows*, ``P = template.num_parameters``, as ONE job per
+batch. Columns are bound in the order the model declared (:func:`columns`: recorded on the
+template's metadata by :func:`~qiskit_astar.models.model.check_model`), else in
+``template.parameters`` order (Qiskit sorts it by name). It returns
 
 - :meth:`Runner.probabilities`: ``(N, 2**n)`` basis-state probabilities (Qiskit bit order:
   qubit 0 is the least significant bit), or
@@ -40,6 +42,7 @@ from qiskit import QuantumCircuit
 from qiskit.quantum_info import SparsePauliOp
 
 from ..exceptions import BackendError, InvalidValue
+from ..models.model import COLUMNS
 from .cache import TranspileCache, structure_key
 from .checkpoint import JobCheckpoints
 from .config import SETTING
@@ -55,7 +58,7 @@ from .mitigation import (
 )
 from .sampling import diagonal_expectations
 
-__all__ = ["Estimate", "Executor", "Ran", "Runner", "Usage", "bind_columns"]
+__all__ = ["Estimate", "Executor", "Ran", "Runner", "Usage", "bind_columns", "columns"]
 
 
 @dataclass
@@ -176,8 +179,7 @@ def _check_rows(template: QuantumCircuit, rows: np.ndarray) -> np.ndarray:
     if len(bad):
         r, c = bad[0]
         raise InvalidValue(
-            f"rows[{r}, {c}] (parameter {template.parameters[c].name!r}) is {rows[r, c]}, "
-            "not a finite number."
+            f"rows[{r}, {c}] (parameter {columns(template)[c]!r}) is {rows[r, c]}, not a finite number."
         )
     return rows
 
@@ -470,17 +472,25 @@ class Runner:
         if len(parts) == 1:
             return parts[0]
         values = np.concatenate([p.values for p in parts])
-        errs = None if parts[0].stderr is None else np.concatenate([p.stderr for p in parts])  # type: ignore[misc]
+        errs = None if parts[0].stderr is None else np.concatenate([p.stderr for p in parts])
         return Estimate(values, errs, parts[0].shots)
 
 
+def columns(template: QuantumCircuit) -> list[str]:
+    """The parameter names of the columns of rows for ``template``: the model's declared order
+    (``template.metadata["qiskit_astar.columns"]``), else ``template.parameters`` order.
+    """
+    declared = (template.metadata or {}).get(COLUMNS)
+    return list(declared) if declared is not None else [p.name for p in template.parameters]
+
+
 def bind_columns(template: QuantumCircuit, circuit: QuantumCircuit, rows: np.ndarray) -> np.ndarray:
-    """Columns of ``rows`` (ordered like ``template.parameters``) for ``circuit.parameters``.
+    """Columns of ``rows`` (ordered by :func:`columns`) for ``circuit.parameters``.
 
     A transpiled or reloaded circuit has new Parameter objects with the same names, and may
     have lost parameters that the optimiser removed; rows are matched by name.
     """
-    names = [p.name for p in template.parameters]
+    names = columns(template)
     try:
         cols = [names.index(p.name) for p in circuit.parameters]
     except ValueError as exc:

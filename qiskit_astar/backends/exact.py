@@ -103,7 +103,7 @@ class ReferenceExecutor:
         """Nothing to release."""
 
 
-def ExactBackend(reference: Reference, **common: Any) -> Runner:  # noqa: N802 - the name users know
+def ExactBackend(reference: Reference, **common: Any) -> Runner:
     """The ``exact`` runner of ``reference`` (a model): its numpy values, no circuits.
 
     Example:

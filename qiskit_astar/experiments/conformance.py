@@ -193,7 +193,7 @@ def _base_graph(map_path: str, kind: str) -> Graph:
     key = (map_path, kind)
     if key not in _WORKER_GRAPH:
         base = build_graph(load_movingai_map(map_path), GraphConfig(kind=GraphKind(kind)))
-        base.csr, base.reachable, base.connected()  # noqa: B018 - shared by every problem's graph
+        base.csr, base.reachable, base.connected()
         _WORKER_GRAPH.clear()
         _WORKER_GRAPH[key] = base
     return _WORKER_GRAPH[key]
@@ -504,7 +504,7 @@ def _summary(
     )
 
 
-def _backend_record(backend: str | BackendConfig) -> dict[str, Any]:  # noqa: D103
+def _backend_record(backend: str | BackendConfig) -> dict[str, Any]:
     return backend_record(backend if isinstance(backend, BackendConfig) else BackendConfig(name=backend))
 
 

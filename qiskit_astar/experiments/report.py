@@ -499,7 +499,7 @@ def device_rows(cells: Sequence[Cell], settings: ReproductionSettings) -> list[D
                 spec = get_planner(v.planner)
                 if not isinstance(spec, QuantumPlanner) or v.closed_form() is not None:
                     continue
-                model = spec.model(graph, spec.make_config(settings.preset, **v.settings))
+                model = spec.checked_model(graph, spec.make_config(settings.preset, **v.settings))
                 report = device_report(model.template, backend)
                 r = cell.planners[v.label]
                 out.append(

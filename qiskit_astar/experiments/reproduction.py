@@ -31,7 +31,7 @@ from ..backends import BackendConfig, Runner, backend_record, get_backend, is_ba
 from ..backends.names import kind_of
 from ..exceptions import FileFormatError, InputError, InvalidType, InvalidValue, MissingDependency
 from ..graph import build_graph
-from ..heuristics import EuclideanHeuristic
+from ..heuristics import CQRWStats, EuclideanHeuristic, QAOAStats, QuantumStats
 from ..io.geojson import environment_to_geojson
 from ..params import (
     Context,
@@ -305,7 +305,7 @@ class ReproductionSettings:
         """Every row of a cell, in report order: each planner (once per ``grid`` combination
         of the settings that apply to it), each followed by its controls when ``controls``.
         """
-        return self._variants  # type: ignore[attr-defined, no-any-return]
+        return self._variants  # type: ignore[attr-defined]
 
     def _expand(self) -> tuple[Variant, ...]:
         """:meth:`variants`, made and checked once, at construction.
@@ -598,6 +598,8 @@ def run_cell(scenario: str, seed: int, settings: ReproductionSettings) -> Cell:
                     **common,
                 )
         runs[v.label] = r
+        stats = r.stats
+        error = (stats.device_error if isinstance(stats, QuantumStats) else None) or {}
         results[v.label] = PlannerCell(
             length=r.length,
             optimal_length=r.optimal_length,
@@ -611,10 +613,10 @@ def run_cell(scenario: str, seed: int, settings: ReproductionSettings) -> Cell:
             shots=r.shots,
             seconds=r.seconds.total,
             path=[list(p) for p in r.path],
-            trotter_error=r.extra.get("trotter_error"),
-            device_error=(r.extra.get("device_error") or {}).get("max"),
-            exact_spread=(r.extra.get("device_error") or {}).get("spread"),
-            cache=r.extra.get("cache"),
+            trotter_error=stats.trotter_error if isinstance(stats, CQRWStats) else None,
+            device_error=error.get("max"),
+            exact_spread=error.get("spread"),
+            cache=stats.cache if isinstance(stats, QAOAStats) else None,
             control_value=value,
         )
     return Cell(

@@ -29,6 +29,11 @@ class Evaluations:
         """Record one batch."""
         self._batches.append((nodes, rows, values))
 
+    @property
+    def submitted(self) -> tuple[int, int]:
+        """``(batches, rows)`` recorded so far."""
+        return len(self._batches), sum(len(b[0]) for b in self._batches)
+
     def summarise(
         self, key: str, compute: Callable[[np.ndarray, np.ndarray, np.ndarray], _T], empty: _T
     ) -> _T:
@@ -42,7 +47,7 @@ class Evaluations:
             arrays = (np.concatenate([b[i] for b in self._batches]) for i in range(3))
             value = compute(*arrays)
             self._memo[key] = (len(self._batches), value)
-        return value  # type: ignore[no-any-return]
+        return value
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -92,13 +97,6 @@ class HeuristicStats:
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready form."""
         return asdict(self)
-
-    def extra(self) -> dict[str, Any]:
-        """The planner-specific numbers (everything but the four common counts)."""
-        d = self.to_dict()
-        for key in ("backend", "jobs", "circuits", "shots"):
-            d.pop(key)
-        return d
 
 
 @dataclass(frozen=True, kw_only=True)

@@ -84,7 +84,7 @@ class CQRWHeuristic(QuantumHeuristic):
             ideal = self.model.reference_probabilities(rows)
             return float((0.5 * np.abs(product - ideal).sum(axis=1)).max())
 
-        return self.summarise("trotter_error", tvd, 0.0)  # type: ignore[no-any-return]
+        return self.summarise("trotter_error", tvd, 0.0)
 
     def mean_p_goal(self) -> float | None:
         """Mean ``p_goal`` (as used, floor included) over the nodes evaluated so far: what the
@@ -99,7 +99,7 @@ class CQRWHeuristic(QuantumHeuristic):
             walk = values - (1 - alpha) * self.graph.distances_to_goal(nodes)  # alpha / p_goal
             return float(np.mean(alpha / walk))
 
-        return self.summarise("mean_p_goal", mean, None)  # type: ignore[no-any-return]
+        return self.summarise("mean_p_goal", mean, None)
 
     def stats_fields(self) -> dict[str, Any]:
         return {

@@ -9,9 +9,9 @@ import numpy as np
 
 from ..backends import Runner
 from ..exceptions import InvalidValue
-from ..models.qaoa import QAOAModel
+from ..models.qaoa import OptimizeOn, QAOAModel
 from .base import QuantumStats
-from .qaoa_parameters import OptimizedParameters
+from .qaoa_parameters import OptimizedParameters, ParameterSource
 from .quantum import QuantumHeuristic
 
 __all__ = ["QAOAHeuristic", "QAOAStats"]
@@ -21,9 +21,9 @@ __all__ = ["QAOAHeuristic", "QAOAStats"]
 class QAOAStats(QuantumStats):
     """What a QAOA-A* heuristic did."""
 
-    cache: str
+    cache: ParameterSource
     """Where the parameters came from: ``hit``, ``miss``, ``off`` (no cache) or ``given``."""
-    optimized_on: str
+    optimized_on: OptimizeOn
     """Where they were optimised: ``exact`` (the numpy model) or ``backend``."""
     optimizer_evaluations: int
     """Objective evaluations made for this plan (0 when the parameters were not optimised here)."""
@@ -65,13 +65,14 @@ class QAOAHeuristic(QuantumHeuristic):
         backend: Runner,
         parameters: OptimizedParameters,
         *,
-        provenance: str = "given",
+        provenance: ParameterSource | str = ParameterSource.GIVEN,
     ) -> None:
         super().__init__(model, backend)
         p = model.config.p
         if len(parameters.gamma) != p or len(parameters.beta) != p:
             raise InvalidValue(f"QAOAHeuristic() parameters must have {p} gamma and {p} beta values.")
-        self.parameters, self.provenance = parameters, provenance
+        self.parameters = parameters
+        self.provenance = ParameterSource.parse(provenance, "QAOAHeuristic() provenance")
 
     def rows(self, nodes: np.ndarray) -> np.ndarray:
         return self.model.rows(nodes, self.parameters.gamma, self.parameters.beta)
@@ -88,11 +89,10 @@ class QAOAHeuristic(QuantumHeuristic):
         return (1 + self.config.alpha * np.abs(z).sum(axis=1)) * self.graph.distances_to_goal(nodes)
 
     def stats_fields(self) -> dict[str, Any]:
-        made_here = self.provenance in ("miss", "off")
         return {
             "cache": self.provenance,
-            "optimized_on": self.config.optimize_on.value,
-            "optimizer_evaluations": self.parameters.evaluations if made_here else 0,
+            "optimized_on": self.config.optimize_on,
+            "optimizer_evaluations": self.parameters.evaluations if self.provenance.optimised_here else 0,
             "qaoa_energy": self.parameters.energy,
             "qaoa_gamma": list(self.parameters.gamma),
             "qaoa_beta": list(self.parameters.beta),

@@ -25,6 +25,7 @@ from typing import Any
 import numpy as np
 from scipy.optimize import minimize
 
+from .._choices import Choice
 from .._io import atomic_write_text
 from .._schema import AnyJSON, Number, Record, Seq, read_json
 from .._version import __version__
@@ -37,6 +38,7 @@ __all__ = [
     "ENTRY_SCHEMA",
     "OptimizedParameters",
     "ParameterCache",
+    "ParameterSource",
     "find_parameters",
     "optimize_qaoa",
 ]
@@ -187,6 +189,24 @@ class ParameterCache:
             warnings.warn(f"cannot write QAOA parameter cache: {exc}", RuntimeWarning, stacklevel=3)
 
 
+class ParameterSource(Choice):
+    """Where a QAOA-A* plan's parameters came from."""
+
+    HIT = "hit"
+    """Read from the parameter cache."""
+    MISS = "miss"
+    """Optimised for this plan and written to the cache."""
+    OFF = "off"
+    """Optimised for this plan; no cache."""
+    GIVEN = "given"
+    """Given by the caller."""
+
+    @property
+    def optimised_here(self) -> bool:
+        """Whether this plan ran the optimiser."""
+        return self in (ParameterSource.MISS, ParameterSource.OFF)
+
+
 def find_parameters(
     model: QAOAModel,
     backend: Runner,
@@ -194,11 +214,11 @@ def find_parameters(
     seed: int = 0,
     cache: ParameterCache | None = None,
     maxiter: int = DEFAULT_MAXITER,
-) -> tuple[OptimizedParameters, str]:
+) -> tuple[OptimizedParameters, ParameterSource]:
     """The QAOA parameters of ``model``'s start node and where they came from.
 
-    Returns ``(parameters, status)``: status ``"hit"`` (read from ``cache``), ``"miss"``
-    (optimised and written to ``cache``) or ``"off"`` (no cache). ``backend`` is used only
+    Returns ``(parameters, source)``: ``HIT`` (read from ``cache``), ``MISS`` (optimised and
+    written to ``cache``) or ``OFF`` (no cache). ``backend`` is used only
     when the model's config says ``optimize_on="backend"``; else the exact model is.
     """
     if model.config.optimize_on is OptimizeOn.EXACT:
@@ -214,9 +234,9 @@ def find_parameters(
     if cache is not None:
         found = cache.load(fields, model.config.p)
         if found is not None:
-            return found, "hit"
+            return found, ParameterSource.HIT
     params = optimize_qaoa(model, backend, seed=seed, maxiter=maxiter)
     if cache is None:
-        return params, "off"
+        return params, ParameterSource.OFF
     cache.store(fields, params)
-    return params, "miss"
+    return params, ParameterSource.MISS

@@ -18,6 +18,7 @@ import numpy as np
 
 from ..backends import Runner
 from ..exceptions import HeuristicError, InvalidType
+from ..models.model import Model
 from .base import DeviceError, Evaluations, QuantumStats
 
 __all__ = ["QuantumHeuristic"]
@@ -27,17 +28,17 @@ class QuantumHeuristic(abc.ABC):
     """Base of the heuristics whose values come from circuits run on a backend.
 
     Subclasses set :attr:`name`, :attr:`model_type` and :attr:`stats_type`, and implement
-    :meth:`rows` (nodes to parameter rows), :meth:`values` (one backend call for a batch) and
-    :meth:`exact_values` (the same values from the model's numpy reference, for the device
-    error); :meth:`stats_fields` adds their own statistics. Construction runs nothing.
+    :meth:`rows` (nodes to parameter rows), :meth:`values` (one backend call for a batch) and,
+    where the model has its numpy reference, :meth:`exact_values` (the same values from it, for
+    the device error); :meth:`stats_fields` adds their own statistics. Construction runs nothing.
     """
 
     name: str = ""
     """Short name used in reports."""
     default_schedule: str = "frontier"
     """Few jobs, rows close to lazy's (``benchmarks/bench_schedules.py``)."""
-    model_type: ClassVar[type[Any]] = object
-    """The model class the heuristic reads."""
+    model_type: ClassVar[type[Any]] = Model
+    """The model class the heuristic reads (any :class:`~qiskit_astar.models.Model`)."""
     stats_type: ClassVar[type[QuantumStats]] = QuantumStats
     """The statistics class :meth:`stats` returns."""
 
@@ -87,9 +88,16 @@ class QuantumHeuristic(abc.ABC):
     def values(self, nodes: np.ndarray, rows: np.ndarray) -> np.ndarray:
         """The heuristic's values of ``nodes`` from one backend call on ``rows``."""
 
-    @abc.abstractmethod
     def exact_values(self, nodes: np.ndarray, rows: np.ndarray) -> np.ndarray:
-        """The values an ideal device would give: the model's numpy reference of the template."""
+        """The values an ideal device would give: the model's numpy reference of the template
+        (a heuristic whose model has none leaves this out, and reports no device error).
+        """
+        raise NotImplementedError
+
+    @property
+    def submitted(self) -> tuple[int, int]:
+        """``(calls, rows)`` sent to the backend so far (the goal is never sent)."""
+        return self._evaluated.submitted
 
     def summarise(self, key: str, compute: Any, empty: Any) -> Any:
         """``compute(nodes, rows, values)`` over every node evaluated so far, once per new batch."""
@@ -99,13 +107,14 @@ class QuantumHeuristic(abc.ABC):
         """For a circuit backend, ``|h_backend - h_exact| / d(n, g)`` over the nodes evaluated so
         far; None on the exact backend. Computed once, when asked, never per batch.
         """
-        if not self.backend.runs_circuits:
+        has_reference = callable(getattr(self.model, "reference_probabilities", None))
+        if not self.backend.runs_circuits or not has_reference:
             return None
 
         def against_exact(nodes: np.ndarray, rows: np.ndarray, values: np.ndarray) -> DeviceError:
             return DeviceError.between(values, self.exact_values(nodes, rows), self.graph, nodes)
 
-        return self.summarise("device_error", against_exact, None)  # type: ignore[no-any-return]
+        return self.summarise("device_error", against_exact, None)
 
     def stats_fields(self) -> dict[str, Any]:
         """The subclass's own statistics (the fields :attr:`stats_type` adds)."""

@@ -190,7 +190,7 @@ def environment_from_geojson(
     origin = doc.get("origin")
     try:
         return Environment(
-            bounds=tuple(doc["bbox"]),  # type: ignore[arg-type]
+            bounds=tuple(doc["bbox"]),
             obstacles=tuple(obstacles),
             start=points["start"],
             goal=points["goal"],

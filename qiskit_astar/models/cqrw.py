@@ -28,6 +28,7 @@ from functools import cache, cached_property
 
 import numpy as np
 from qiskit import QuantumCircuit
+from qiskit.circuit import Parameter
 from qiskit.quantum_info import Pauli
 
 from ..circuits.cqrw import Formula, Rotations, cqrw_template, even_y_paulis, product_formula_schedule
@@ -102,6 +103,11 @@ class CQRWModel:
         read-only (``copy()`` to change it).
         """
         return _template(self.config.qubits, self.config.steps, self.config.formula, self.config.rotations)
+
+    @property
+    def parameters(self) -> tuple[Parameter, ...]:
+        """The template parameters of :meth:`rows`' columns: Qiskit's order of them."""
+        return tuple(self.template.parameters)
 
     @cached_property
     def paulis(self) -> list[Pauli]:

@@ -16,6 +16,7 @@ from functools import cache, cached_property
 
 import numpy as np
 from qiskit import QuantumCircuit
+from qiskit.circuit import Parameter
 from qiskit.quantum_info import SparsePauliOp
 
 from .._choices import Choice
@@ -123,6 +124,11 @@ class QAOAModel:
         backends reuse its transpiled form; treat it as read-only (``copy()`` to change it).
         """
         return _template(self.config.p, self.slots, self.config.synthesis)
+
+    @property
+    def parameters(self) -> tuple[Parameter, ...]:
+        """The template parameters of :meth:`rows`' columns: Qiskit's order of them."""
+        return tuple(self.template.parameters)
 
     @cached_property
     def observables(self) -> list[SparsePauliOp]:

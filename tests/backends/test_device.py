@@ -60,7 +60,7 @@ def test_a_backend_object_plans_with_isa_circuits_and_a_job_plan(device):
     r = plan(ENV, planner="cqrw", preset="hardware", graph=GRAPH, backend=device)
     assert r.backend == f"backend:{device.name}"
     assert r.length <= exact.length * 1.05 and r.shots == 1024 * r.circuits
-    assert r.extra["backend_settings"]["sampler"] == "BackendSamplerV2"
+    assert r.stats.backend_settings["sampler"] == "BackendSamplerV2"
     with get_backend(device) as runner:
         report = template_report(CQRW.model(GRAPH, HARDWARE).template, runner)["transpiled"]
         isa = runner.transpiled(CQRW.model(GRAPH, HARDWARE).template, measured=True)
@@ -113,7 +113,7 @@ def test_transpile_cache_is_keyed_on_the_target_not_the_name(tmp_path):
 
 def test_runtime_fake_passed_as_object_runs_through_the_compacted_sampler_or_the_runtimes():
     r = plan(ENV, planner="cqrw", preset="hardware", graph=GRAPH, backend=FakeManilaV2())
-    settings = r.extra["backend_settings"]
+    settings = r.stats.backend_settings
     assert r.backend == "fake:FakeManilaV2" and settings["sampler"] == "CompactSampler"
     assert settings["provider"]["package"] == "qiskit-ibm-runtime" and settings["seed"] == 0
     with get_backend(FakeManilaV2(), twirling=True) as twirled:  # only the runtime twirls

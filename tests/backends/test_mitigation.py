@@ -151,7 +151,7 @@ def test_job_plan_and_usage_count_the_mitigations_circuits_and_shots():
     assert jp.calibration_shots == 2 * CALIBRATION_SHOTS
     assert jp.total_shots == jp.rows * 3 * 64 + 2 * CALIBRATION_SHOTS == r.shots
     assert r.circuits == 3 * jp.rows + 2 and r.jobs == jp.heuristic_jobs == 3 + 1
-    assert r.extra["backend_settings"]["mitigation"]["estimates"] == Mitigation.parse("both").to_dict()
+    assert r.stats.backend_settings["mitigation"]["estimates"] == Mitigation.parse("both").to_dict()
 
 
 def test_mitigation_is_a_device_setting(capsys):

@@ -48,9 +48,9 @@ def test_statevector_estimator_plans_the_exact_path(planner, preset, graph):
     est = StatevectorEstimator()
     r = plan(ENV, planner=planner, preset=preset, graph=graph, backend=est)
     assert r.path_nodes == exact.path_nodes and r.expansions == exact.expansions
-    assert r.extra["device_error"]["max"] < 1e-9
+    assert r.stats.device_error["max"] < 1e-9
     assert r.backend == "estimator:StatevectorEstimator" and r.shots == 0
-    assert r.extra["backend_settings"]["primitive"]["class"].endswith("StatevectorEstimator")
+    assert r.stats.backend_settings["primitive"]["class"].endswith("StatevectorEstimator")
     # the caller's object is still usable, and still has its own settings
     assert est.default_precision == 0.0
     (res,) = est.run([(QuantumCircuit(1), SparsePauliOp("Z"))]).result()
@@ -64,7 +64,7 @@ def test_seeded_sampler_plans_within_its_shot_noise(planner, preset, graph):
     assert r.path_nodes == exact.path_nodes  # seeded: this run's noise does not reorder the nodes
     assert r.shots == 1024 * r.circuits  # the sampler's own default shots, as returned
     again = plan(ENV, planner=planner, preset=preset, graph=graph, backend=StatevectorSampler(seed=11))
-    assert again.extra["device_error"] == r.extra["device_error"]  # seeded: reproducible
+    assert again.stats.device_error == r.stats.device_error  # seeded: reproducible
 
 
 def test_sampler_shots_go_into_the_pub_not_into_its_options():
