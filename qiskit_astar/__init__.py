@@ -6,19 +6,60 @@ The workflow names: build an :class:`Environment` (or generate one of the paper'
 
 from __future__ import annotations
 
-from . import backends as _backends
+import importlib
+from typing import TYPE_CHECKING, Any
+
 from ._version import __version__
-from .backends import BackendConfig, Runner, get_backend
-from .environment import Environment
-from .exceptions import BackendError, EnvironmentError_, GraphError, NoPathError, QiskitAStarError
-from .graph import Graph, GraphConfig, GraphKind, build_graph
-from .heuristics import QuantumHeuristic, bounded
-from .io import load_geojson, load_movingai_map, load_movingai_scen, save_geojson
-from .models import CQRWConfig, ExactModel, Model, QAOAConfig
-from .planner import PLANNERS, Planner, QuantumPlanner, plan
-from .result import PlanResult
-from .scenarios import SCENARIOS, generate_scenario
-from .search import astar
+
+if TYPE_CHECKING:
+    from .backends import BackendConfig, Runner, get_backend
+    from .environment import Environment
+    from .exceptions import BackendError, EnvironmentError_, GraphError, NoPathError, QiskitAStarError
+    from .graph import Graph, GraphConfig, GraphKind, build_graph
+    from .heuristics import QuantumHeuristic, bounded
+    from .io import load_geojson, load_movingai_map, load_movingai_scen, save_geojson
+    from .models import CQRWConfig, ExactModel, Model, QAOAConfig
+    from .planner import PLANNERS, Planner, QuantumPlanner, plan
+    from .result import PlanResult
+    from .scenarios import SCENARIOS, generate_scenario
+    from .search import astar
+
+_LAZY = {
+    "BackendConfig": ".backends",
+    "BackendError": ".exceptions",
+    "CQRWConfig": ".models",
+    "Environment": ".environment",
+    "EnvironmentError_": ".exceptions",
+    "ExactModel": ".models",
+    "Graph": ".graph",
+    "GraphConfig": ".graph",
+    "GraphError": ".exceptions",
+    "GraphKind": ".graph",
+    "Model": ".models",
+    "NoPathError": ".exceptions",
+    "PLANNERS": ".planner",
+    "PlanResult": ".result",
+    "Planner": ".planner",
+    "QAOAConfig": ".models",
+    "QiskitAStarError": ".exceptions",
+    "QuantumHeuristic": ".heuristics",
+    "QuantumPlanner": ".planner",
+    "Runner": ".backends",
+    "SCENARIOS": ".scenarios",
+    "astar": ".search",
+    "bounded": ".heuristics",
+    "build_graph": ".graph",
+    "generate_scenario": ".scenarios",
+    "get_backend": ".backends",
+    "load_geojson": ".io",
+    "load_movingai_map": ".io",
+    "load_movingai_scen": ".io",
+    "plan": ".planner",
+    "save_geojson": ".io",
+}
+"""Where each public name lives: imported on first use (PEP 562), so that ``import
+qiskit_astar`` and the command line's ``--version`` do not import Qiskit."""
+
 
 __all__ = [
     "PLANNERS",
@@ -56,8 +97,18 @@ __all__ = [
 ]
 
 
-def __getattr__(name: str) -> object:
-    """``Backend``: the deprecated name of :class:`Runner`, kept for one release."""
+def __getattr__(name: str) -> Any:
+    """A public name, imported from its module on first use; ``Backend``: the deprecated name
+    of :class:`Runner`, kept for one release.
+    """
     if name == "Backend":
-        return _backends.__getattr__("Backend")
+        return importlib.import_module(".backends", __name__).__getattr__("Backend")
+    if name in _LAZY:
+        value = getattr(importlib.import_module(_LAZY[name], __name__), name)
+        globals()[name] = value
+        return value
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__))

@@ -14,6 +14,8 @@ from pathlib import Path
 
 import pytest
 
+import qiskit_astar
+
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGE = ROOT / "qiskit_astar"
 LINT = Path(sys.executable).with_name("lint-imports")
@@ -190,3 +192,15 @@ def test_backend_names_are_parsed_in_one_function():
 def test_the_name_check_sees_a_parse():
     tree = ast.parse('a = name.startswith("fake:")\nb, _, c = name.partition(":")\nd = "ibm:" in name\n')
     assert _name_parsing(tree) == [1, 2, 3]
+
+
+def test_version_and_the_package_import_no_qiskit():
+    code = (
+        "import sys, qiskit_astar\n"
+        "from qiskit_astar.cli import main\n"
+        "assert main(['--version']) == 0\n"
+        "tops = {m.split('.')[0] for m in sys.modules}\n"
+        "print(sorted(tops & {'qiskit', 'qiskit_aer', 'qiskit_ibm_runtime'}))\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.splitlines() == [f"qiskit-astar {qiskit_astar.__version__}", "[]"]

@@ -10,6 +10,7 @@ from shapely.geometry import box
 
 from qiskit_astar import BackendError, Environment, build_graph, plan
 from qiskit_astar.backends import BackendConfig, get_backend
+from qiskit_astar.backends.cache import TranspileCache
 from qiskit_astar.cli import main
 from qiskit_astar.models import CQRWConfig, CQRWModel
 from qiskit_astar.planner import PLANNERS
@@ -31,6 +32,7 @@ def tiny():
 
 
 def test_eager_plan_on_fake_fez_is_one_isa_job(tiny):
+    TranspileCache.forget()  # as in a new process: the plan transpiles
     backend = get_backend("fake:FakeFez", shots=400, disk_cache=False)
     r = plan(tiny, planner="cqrw", schedule="eager", preset="hardware", backend=backend)
     assert r.jobs == 1 and r.circuits == r.heuristic_evaluations - 1 and r.shots == 400 * r.circuits
@@ -44,7 +46,7 @@ def test_eager_plan_on_fake_fez_is_one_isa_job(tiny):
         qubits = tuple(isa.find_bit(q).index for q in inst.qubits)
         assert target.instruction_supported(inst.operation.name, qubits)
     assert r.length >= r.optimal_length - 1e-9
-    assert r.extra["backend_settings"]["mitigation_applied"] is False  # none was asked for
+    assert r.stats.backend_settings["mitigation_applied"] is False  # none was asked for
 
 
 def test_failed_second_of_three_jobs_then_resume(tiny, tmp_path):
@@ -71,7 +73,7 @@ def test_failed_second_of_three_jobs_then_resume(tiny, tmp_path):
     assert len(list((tmp_path / "jobs").glob("*.npz"))) == 1
     second = get_backend("aer-shots", **settings)
     r = plan(tiny, planner="cqrw", graph=graph, backend=second)
-    assert r.extra["resumed_jobs"] == 1 and r.jobs == 2  # exactly the missing jobs
+    assert r.stats.resumed_jobs == 1 and r.jobs == 2  # exactly the missing jobs
     assert len(list((tmp_path / "jobs").glob("*.npz"))) == 3
     uninterrupted = get_backend("aer-shots", **{**settings, "checkpoint_dir": None})
     full = plan(tiny, planner="cqrw", graph=graph, backend=uninterrupted)
@@ -92,9 +94,9 @@ def test_damaged_checkpoint_is_recomputed_not_fatal(tiny, tmp_path, damage):
     ckpt.write_bytes(damage(ckpt.read_bytes()))
     with pytest.warns(RuntimeWarning, match="ignoring damaged job checkpoint"):
         after = plan(tiny, planner="cqrw", graph=graph, backend=get_backend("aer-shots", **settings))
-    assert after.extra["resumed_jobs"] == 0 and after.jobs == 1 and after.path == before.path
+    assert after.stats.resumed_jobs == 0 and after.jobs == 1 and after.path == before.path
     again = plan(tiny, planner="cqrw", graph=graph, backend=get_backend("aer-shots", **settings))
-    assert again.extra["resumed_jobs"] == 1 and again.jobs == 0
+    assert again.stats.resumed_jobs == 1 and again.jobs == 0
 
 
 class _FakeService:
@@ -162,8 +164,8 @@ def test_job_plan_estimate_from_device_timing(tiny):
     assert qaoa.setup_jobs == 0 and qaoa.rows == rows  # optimised on the exact model
     on_device = PLANNERS["qaoa"].job_plan(graph, PLANNERS["qaoa"].make_config(optimize_on="backend"), fez)
     assert on_device.setup_jobs == 60 and on_device.rows == 60 + rows
-    with pytest.raises(ValueError, match="needs a runner with a Target"):
-        cqrw.job_plan(graph, cqrw.make_config(), get_backend("aer"))
+    local = cqrw.job_plan(graph, cqrw.make_config(), get_backend("aer"), schedule="eager")
+    assert not local.on_device and local.rows == rows and local.estimated_qpu_seconds is None
 
 
 @pytest.mark.filterwarnings("error::DeprecationWarning:qiskit_astar")

@@ -157,6 +157,8 @@ class JobPlan:
     """Shots of all calibration circuits."""
     total_shots: int = 0
     """Every shot the plan submits: rows x circuits per row x shots, plus the calibration's."""
+    on_device: bool = True
+    """Whether it runs on a device with a Target (else a local simulation: no QPU time)."""
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready form."""
@@ -175,28 +177,30 @@ def job_plan(
     setup: str = "",
 ) -> JobPlan:
     """The :class:`JobPlan` of running ``template`` for ``rows`` heuristic rows plus
-    ``setup_jobs`` one-row set-up jobs on a device backend.
+    ``setup_jobs`` one-row set-up jobs on a circuit backend.
 
-    QPU seconds = rows x shots x (the ISA circuit's duration + the device's repetition delay),
-    from the device's own timing data.
-
-    Raises:
-        ValueError: ``backend`` has no Target (it is not a device, a ``BackendV2`` or a
-            primitive with a backend).
-
+    On a device (a runner with a Target), QPU seconds = rows x shots x (the ISA circuit's
+    duration + the device's repetition delay), from the device's own timing data; elsewhere the
+    plan counts jobs, rows and shots, and the QPU time is None.
     """
-    if backend.target is None:
-        raise InvalidValue(
-            "job_plan needs a runner with a Target (fake:NAME, ibm[:NAME], a BackendV2); "
-            f"{backend.name} has none."
-        )
-    report = device_report(template, backend)
+    if backend.target is not None:
+        report = device_report(template, backend)
+    else:  # a simulator or a primitive without a backend: the counts, no QPU time
+        report = {
+            "device": backend.name,
+            "shot_seconds": None,
+            "estimated_success": None,
+            "two_qubit_gates": resource_counts(backend.transpiled(template))["two_qubit_gates"],
+            "unknown": "a local simulation (no Target, no QPU time)",
+        }
     total = setup_jobs + rows
     bound = setup_jobs + (rows if max_rows is None else max_rows)
     shots = int(backend.shots_per_row() or 0)
     shot = report["shot_seconds"]
     mitigation = backend.mitigation
-    if len(mitigation.scales) > 1 and shot is not None:  # the folded circuits run longer
+    if (
+        len(mitigation.scales) > 1 and shot is not None and backend.target is not None
+    ):  # the folded circuits run longer
         isa, target = backend.transpiled(template, measured=True), backend.target
         rep = shot - float(isa.estimate_duration(target, unit="s"))  # the repetition delay
         shot += sum(
@@ -226,4 +230,5 @@ def job_plan(
         calibration_circuits=mitigation.calibration_circuits,
         calibration_shots=cal_shots,
         total_shots=total * len(mitigation.scales) * shots + cal_shots,
+        on_device=backend.target is not None,
     )

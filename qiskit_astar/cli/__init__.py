@@ -7,12 +7,15 @@ import traceback
 import warnings
 from collections.abc import Sequence
 
+from .._version import __version__
 from ..exceptions import BackendError, InputError, NoPathError, PluginError
-from .commands import COMMANDS, EXIT_MISMATCH
-from .parser import EXIT_ERROR, build_parser, check_arguments, named
 
 __all__ = ["EXIT_ERROR", "EXIT_INTERNAL", "EXIT_INTERRUPTED", "EXIT_MISMATCH", "EXIT_NO_PATH", "main"]
 
+EXIT_MISMATCH = 1
+"""``scen``: some problems do not match the published optima (or have no path on our graph)."""
+EXIT_ERROR = 2
+"""A declared check refused the input (one line naming it)."""
 EXIT_NO_PATH = 3
 """No path between start and goal."""
 EXIT_INTERRUPTED = 130
@@ -39,9 +42,14 @@ def _one_line_warning(message: Warning | str, category: type[Warning], *_: objec
 
 
 def _main(argv: Sequence[str] | None) -> int:
-    parser = build_parser()
+    if list(sys.argv[1:] if argv is None else argv) == ["--version"]:  # before importing Qiskit
+        print(f"qiskit-astar {__version__}")
+        return 0
+    from . import commands, parser  # they import the planners, and Qiskit: not for --version
+
+    argparser = parser.build_parser()
     try:
-        args = parser.parse_args(argv)
+        args = argparser.parse_args(argv)
     except SystemExit as exc:  # --help, --version, or a one-line usage error
         return int(exc.code or 0) if not isinstance(exc.code, str) else EXIT_ERROR
     if sys.stdout is None:  # started with stdout closed: the results would go nowhere
@@ -51,7 +59,7 @@ def _main(argv: Sequence[str] | None) -> int:
         )
         return EXIT_ERROR
     try:
-        code = COMMANDS[args.command](check_arguments(args))
+        code = commands.COMMANDS[args.command](parser.check_arguments(args))
         sys.stdout.flush()
         return code
     except BrokenPipeError:
@@ -61,7 +69,7 @@ def _main(argv: Sequence[str] | None) -> int:
         print(f"qiskit-astar: no path: {exc}", file=sys.stderr)
         return EXIT_NO_PATH
     except (InputError, PluginError, BackendError) as exc:  # a declared refusal, naming what
-        text = named(exc, args.command)
+        text = parser.named(exc, args.command)
         print(f"qiskit-astar: error: {' '.join(text.split())}", file=sys.stderr)
         return EXIT_ERROR
     except KeyboardInterrupt:

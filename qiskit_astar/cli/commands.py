@@ -5,8 +5,11 @@ from __future__ import annotations
 import contextlib
 import json
 import sys
+import time
 from pathlib import Path
 from typing import Any
+
+import numpy as np
 
 from .._io import read_text
 from ..backends import BackendConfig, available_backends, get_backend
@@ -28,13 +31,12 @@ from ..io import load_geojson, load_movingai_map, save_geojson
 from ..planner import PLANNERS, Planner, QuantumPlanner, plan
 from ..result import format_table, references
 from ..scenarios import generate_scenario
+from . import EXIT_MISMATCH
 from .options import planner_options
 from .parser import Values
 
-__all__ = ["COMMANDS", "EXIT_MISMATCH"]
+__all__ = ["COMMANDS"]
 
-EXIT_MISMATCH = 1
-"""``scen``: some problems do not match the published optima (or have no path on our graph)."""
 
 ALL_FAKES = (
     "FakeFez",
@@ -99,10 +101,40 @@ def _number(value: float | None, spec: str) -> str:
     return "unknown" if value is None else format(value, spec)
 
 
-def _confirm_submission(plans: list[JobPlan], args: Values, *, repeat: int = 1) -> None:
-    """Print the job plan of IBM submissions; go on only with --yes or a yes on a terminal."""
-    for jp in plans:
+def _job_seconds(spec: QuantumPlanner, graph: Any, config: Any, backend_config: Any) -> tuple[float, float]:
+    """``(per job, per row)`` local wall time on a fresh runner of ``backend_config``, from jobs
+    of 1 and 3 rows after a warm-up (the transpile): what a dry run can measure of a
+    simulation without running the plan.
+    """
+    model = spec.checked_model(graph, config)
+    template = model.template
+    observable = ["I" * (template.num_qubits - 1) + "Z"]
+    rows = np.zeros((3, template.num_parameters))
+    with get_backend(backend_config, reference=model) as fresh:
+        fresh.expectation_values(template, rows[:1], observable)  # transpiles, warms up
+        seconds = []
+        for n in (1, 3):
+            t = time.perf_counter()
+            fresh.expectation_values(template, rows[:n], observable)
+            seconds.append(time.perf_counter() - t)
+    per_row = max((seconds[1] - seconds[0]) / 2, 0.0)
+    return max(seconds[0] - per_row, 0.0), per_row
+
+
+def _print_job_plans(
+    plans: list[JobPlan], *, repeat: int = 1, timings: list[tuple[float, float]] | None = None
+) -> None:
+    for k, jp in enumerate(plans):
         times = f"{repeat} plans, each: " if repeat > 1 else ""
+        local = ""
+        if timings is not None:
+            per_job, per_row = timings[k]
+            jobs = jp.setup_jobs + jp.heuristic_jobs
+            seconds = jobs * per_job + jp.rows * jp.circuits_per_row * per_row
+            local = (
+                f"; estimated local time {seconds:.0f} s ({per_job * 1e3:.0f} ms a job + "
+                f"{per_row * 1e3:.1f} ms a row, measured)"
+            )
         print(
             f"job plan on {jp.backend} ({jp.device}): {times}{jp.setup_jobs} set-up jobs "
             f"({jp.setup or 'none'}), {jp.schedule} schedule: {jp.heuristic_jobs} heuristic jobs, "
@@ -113,12 +145,22 @@ def _confirm_submission(plans: list[JobPlan], args: Values, *, repeat: int = 1) 
                 if jp.mitigation
                 else ""
             )
-            + "; "
-            f"estimated QPU time {_number(jp.estimated_qpu_seconds, '.1f')} s (at most "
-            f"{_number(jp.max_qpu_seconds, '.1f')} s; estimated success per shot "
-            f"{_number(jp.estimated_success, '.3g')})" + (f"; {jp.unknown}" if jp.unknown else ""),
+            + (
+                f"; estimated QPU time {_number(jp.estimated_qpu_seconds, '.1f')} s (at most "
+                f"{_number(jp.max_qpu_seconds, '.1f')} s; estimated success per shot "
+                f"{_number(jp.estimated_success, '.3g')})"
+                if jp.on_device
+                else ""
+            )
+            + (f"; {jp.unknown}" if jp.unknown else "")
+            + local,
             file=sys.stderr,
         )
+
+
+def _confirm_submission(plans: list[JobPlan], args: Values, *, repeat: int = 1) -> None:
+    """Print the job plan of IBM submissions; go on only with --yes or a yes on a terminal."""
+    _print_job_plans(plans, repeat=repeat)
     if args.yes:
         return
     if sys.stdin.isatty():
@@ -135,6 +177,8 @@ def _quantum_arguments(args: Values) -> dict[str, Any]:
         out["cache_dir"] = args.cache_dir
     if args.no_cache:
         out["use_cache"] = False
+    if sys.stderr.isatty() and not args.json:
+        out["progress"] = True
     return out
 
 
@@ -159,10 +203,12 @@ def _cmd_plan(args: Values) -> int:
     with contextlib.ExitStack() as stack:  # the CLI made these backends: it closes them
         quantum = {s.name: s for s in specs if isinstance(s, QuantumPlanner)}
         backends = {
-            name: stack.enter_context(get_backend(backend_config, reference=s.model(graph, configs[name])))
+            name: stack.enter_context(
+                get_backend(backend_config, reference=s.checked_model(graph, configs[name]))
+            )
             for name, s in quantum.items()
         }
-        if on_ibm and backends:
+        if (on_ibm or args.dry_run) and backends:
             plans = [
                 quantum[n].job_plan(
                     graph,
@@ -173,6 +219,12 @@ def _cmd_plan(args: Values) -> int:
                 )
                 for n, b in backends.items()
             ]
+            if args.dry_run:
+                timings = None
+                if not on_ibm:
+                    timings = [_job_seconds(quantum[n], graph, configs[n], backend_config) for n in backends]
+                _print_job_plans(plans, timings=timings)
+                return 0
             _confirm_submission(plans, args)
         results = [
             plan(
@@ -274,7 +326,7 @@ def _cmd_circuits(args: Values) -> int:
     assert isinstance(spec, QuantumPlanner)  # the --planner choices are the quantum ones
     config = args.configs[spec.name]
     graph = build_graph(generate_scenario(args.scenario, seed=0))
-    model = spec.model(graph, config)
+    model = spec.checked_model(graph, config)
     template = model.template
     diagnostics = getattr(model, "circuit_diagnostics", None)  # optional: what the counts leave out
     extra = diagnostics() if callable(diagnostics) else {}

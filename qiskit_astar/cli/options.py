@@ -16,7 +16,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from ..backends.config import BACKEND_PARAMS
-from ..backends.names import BACKEND_NAMES
+from ..backends.names import BACKEND_NAMES, CIRCUIT_KINDS
 from ..experiments.conformance import SCEN_PARAMS
 from ..experiments.reproduction import REPRODUCE_PARAMS, ReproductionSettings
 from ..graph import GraphConfig
@@ -91,7 +91,7 @@ _SCENARIO = _by_name(SCENARIO_PARAMS)
 _QUANTUM = Scope(planner="quantum")
 
 
-def _cli(name: str, kind: str, help: str, **declaration: Any) -> Param:  # noqa: A002
+def _cli(name: str, kind: str, help: str, **declaration: Any) -> Param:
     """A command-line-only parameter (its owner: the command line)."""
     return Param(name=name, kind=kind, help=help, owner="qiskit-astar", **declaration)
 
@@ -238,6 +238,17 @@ def _plan() -> Command:
             *_schedule_options(),
             _preset(),
             *_backend_options(default="aer", ibm=True),
+            Option(
+                param=_cli(
+                    "dry_run",
+                    "flag",
+                    "print the job plan (jobs, rows, shots, estimated QPU or local time) and stop",
+                    default=False,
+                    applies=Scope(planner="quantum", backends=CIRCUIT_KINDS, label="circuit backends"),
+                    effect="run",
+                ),
+                group="backend",
+            ),
             Option(
                 param=_cli(
                     "run_dir",
@@ -434,7 +445,7 @@ def _scen() -> Command:
     )
 
 
-def _listing(name: str, help: str) -> Command:  # noqa: A002
+def _listing(name: str, help: str) -> Command:
     return Command(name=name, help=help, options=(_JSON,), backend_default=None)
 
 

@@ -1,0 +1,65 @@
+"""Say how long before running: ``plan --dry-run`` prints the job plan of every circuit
+backend and runs nothing of the plan; its rows are those the plan then runs (exact values)."""
+
+from __future__ import annotations
+
+import re
+
+import pytest
+from qiskit.providers.fake_provider import GenericBackendV2
+
+from qiskit_astar import PLANNERS, build_graph, generate_scenario, get_backend, plan
+from qiskit_astar.cli import main
+
+_PLAN = re.compile(r"job plan on (\S+) .*?(\d+) heuristic jobs, 1 PUB each, (\d+) rows \(at most (\d+)\)")
+
+
+def _dry_run(capsys, *argv):
+    assert main(["plan", "--scenario", "20-17", *argv, "--dry-run"]) == 0
+    out = capsys.readouterr()
+    assert out.out == ""  # nothing planned, no table
+    return out.err
+
+
+def test_dry_run_rows_are_the_rows_the_plan_runs_on_aer(capsys):
+    err = _dry_run(capsys, "--planner", "cqrw", "--backend", "aer")
+    (found,) = _PLAN.findall(err)
+    assert "a local simulation" in err and "estimated local time" in err and "estimated QPU" not in err
+    r = plan(generate_scenario("20-17", seed=0), planner="cqrw", backend="aer")
+    assert (found[0], int(found[1]), int(found[2])) == ("aer", r.jobs, r.circuits)
+
+
+@pytest.mark.parametrize("backend", ["aer-shots", "fake:FakeManilaV2"])
+def test_dry_run_on_shots_and_fake_devices(capsys, backend):
+    err = _dry_run(
+        capsys, "--planner", "cqrw", "--preset", "hardware", "--backend", backend, "--shots", "128"
+    )
+    (found,) = _PLAN.findall(err)
+    assert found[0] == backend and "x 128 shots" in err
+    assert ("estimated QPU time" in err) == backend.startswith("fake:")
+
+
+def test_job_plan_of_a_generic_backend_object():
+    env = generate_scenario("20-17", seed=0)
+    graph = build_graph(env)
+    spec = PLANNERS["cqrw"]
+    config = spec.make_config("hardware")
+    with get_backend(GenericBackendV2(5, seed=1), shots=100) as runner:
+        jp = spec.job_plan(graph, config, runner, schedule="eager")
+    assert jp.on_device and jp.rows == len(graph.reachable) - 1 and jp.shots_per_row == 100
+    assert jp.estimated_qpu_seconds is not None and jp.estimated_qpu_seconds > 0
+
+
+def test_dry_run_does_not_apply_to_closed_forms(capsys):
+    assert main(["plan", "--scenario", "20-17", "--planner", "euclidean", "--dry-run"]) == 2
+    assert "--dry-run" in capsys.readouterr().err
+
+
+def test_a_plan_shows_its_progress_in_rows_when_asked(capsys):
+    env = generate_scenario("20-17", seed=0)
+    r = plan(env, planner="cqrw", backend="aer", schedule="lazy", progress=True)
+    err = capsys.readouterr().err
+    total = len(build_graph(env).reachable) - 1
+    assert r.heuristic_batches > 1 and f"{r.heuristic_evaluations}/{total}" in err and "row" in err
+    quiet = plan(env, planner="cqrw", backend="aer", schedule="lazy")
+    assert capsys.readouterr().err == "" and quiet.path == r.path
