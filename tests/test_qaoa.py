@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 from qiskit.circuit.library import DiagonalGate
 from qiskit.quantum_info import Operator, Statevector, partial_trace
+from scipy.optimize import minimize
 
 from qiskit_astar import (
     SCENARIOS,
@@ -21,6 +22,7 @@ from qiskit_astar.backends import ExactBackend, get_backend
 from qiskit_astar.circuits.qaoa import NUM_QUBITS, qaoa_template
 from qiskit_astar.graph import GraphConfig
 from qiskit_astar.heuristics import ParameterCache, QAOAHeuristic, find_parameters
+from qiskit_astar.heuristics.qaoa_parameters import ParameterSource
 from qiskit_astar.models import QAOAConfig, QAOAModel
 
 
@@ -322,3 +324,44 @@ def test_flag_and_gray_plan_alike_on_aer(name):
     assert runs[1].stats.device_error["max"] < 1e-9
     exact = plan(env, planner=QAOAHeuristic(flag, ExactBackend(flag), params), graph=graph)
     assert exact.path == runs[1].path
+
+
+@pytest.mark.parametrize("scenario", sorted(SCENARIOS))
+def test_flag_and_gray_synthesis_give_the_same_parameters_and_plan(scenario):
+    """One unitary, two circuits: energies differing in the last bits must not move the optimum."""
+    env = generate_scenario(scenario, seed=0)
+    graph = build_graph(env)
+    flag, gray = (
+        plan(env, planner="qaoa", graph=graph, backend="exact", config={"synthesis": s}, use_cache=False)
+        for s in ("flag", "gray")
+    )
+    assert np.allclose(flag.stats.qaoa_gamma, gray.stats.qaoa_gamma, atol=1e-4)
+    assert np.allclose(flag.stats.qaoa_beta, gray.stats.qaoa_beta, atol=1e-4)
+    assert flag.path == gray.path and flag.expansions == gray.expansions
+
+
+def test_a_minimizer_of_the_callers_is_used_and_nothing_it_finds_is_cached(tmp_path):
+    env = generate_scenario("20-17", seed=0)
+    model = QAOAModel(build_graph(env), QAOAConfig())
+    calls = []
+
+    def nelder_mead(fun, x0):
+        calls.append(x0)
+        return minimize(fun, x0, method="Nelder-Mead", options={"maxfev": 40})
+
+    cache = ParameterCache(tmp_path)
+    params, source = find_parameters(model, ExactBackend(model), cache=cache, minimizer=nelder_mead)
+    assert len(calls) == 1 and source is ParameterSource.OFF and params.evaluations <= 41
+    assert not (tmp_path / "qaoa").exists()
+    default, _ = find_parameters(model, ExactBackend(model), cache=None)
+    assert default.energy == pytest.approx(
+        float(
+            model.energy(
+                ExactBackend(model)
+                .probabilities(model.template, model.rows([model.graph.start], default.gamma, default.beta))
+                .values,
+                [model.graph.start],
+            )[0]
+        ),
+        abs=1e-9,
+    )

@@ -27,6 +27,9 @@ class QAOAStats(QuantumStats):
     """Where they were optimised: ``exact`` (the numpy model) or ``backend``."""
     optimizer_evaluations: int
     """Objective evaluations made for this plan (0 when the parameters were not optimised here)."""
+    optimizer_converged: bool
+    """Whether the optimiser that found the parameters met its tolerance (False: it stopped at
+    its evaluation limit; the parameters still do not depend on rounding)."""
     qaoa_energy: float
     """``<H_P>`` of the start node at the parameters."""
     qaoa_gamma: list[float]
@@ -93,6 +96,7 @@ class QAOAHeuristic(QuantumHeuristic):
             "cache": self.provenance,
             "optimized_on": self.config.optimize_on,
             "optimizer_evaluations": self.parameters.evaluations if self.provenance.optimised_here else 0,
+            "optimizer_converged": self.parameters.converged,
             "qaoa_energy": self.parameters.energy,
             "qaoa_gamma": list(self.parameters.gamma),
             "qaoa_beta": list(self.parameters.beta),

@@ -15,9 +15,11 @@ of each kind; anything else is reported once and recomputed, never used and neve
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import json
 import warnings
+from collections.abc import Callable
 from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
@@ -27,7 +29,7 @@ from scipy.optimize import minimize
 
 from .._choices import Choice
 from .._io import atomic_write_text
-from .._schema import AnyJSON, Number, Record, Seq, read_json
+from .._schema import AnyJSON, Flag, Number, Record, Seq, read_json
 from .._version import __version__
 from ..backends import ExactBackend, Runner, default_cache_dir
 from ..exceptions import FileFormatError, InputError, InvalidValue
@@ -36,9 +38,12 @@ from ..models.qaoa import OptimizeOn, QAOAModel
 __all__ = [
     "DEFAULT_MAXITER",
     "ENTRY_SCHEMA",
+    "OBJECTIVE_DIGITS",
+    "Minimizer",
     "OptimizedParameters",
     "ParameterCache",
     "ParameterSource",
+    "cobyla",
     "find_parameters",
     "optimize_qaoa",
 ]
@@ -48,6 +53,25 @@ DEFAULT_MAXITER = 60
 
 _TOL, _RHOBEG = 1e-3, 0.5
 """COBYLA's tolerance and initial step."""
+
+OBJECTIVE_DIGITS = 9
+"""Decimals of ``<H_P>`` the optimiser sees. Two circuits of one unitary (the flag and gray
+syntheses) give energies that agree to ~1e-16 and differ in the last bits; an optimiser that
+sees those bits takes other steps in a flat valley and stops elsewhere (gamma 5.36 against 5.42
+on 20-30). Rounded to 1e-9, far below any effect on a plan and far above rounding, both give
+the same values, so the optimiser takes the same steps and returns the same parameters."""
+
+Minimizer = Callable[[Callable[[np.ndarray], float], np.ndarray], Any]
+"""``minimizer(fun, x0)``: a result with ``x``, ``fun`` and ``success`` (scipy's
+``OptimizeResult``; wrap qiskit-algorithms' optimizers, whose ``Minimizer`` takes ``jac`` and
+``bounds`` too, as ``lambda fun, x0: opt.minimize(fun, x0)``)."""
+
+
+def cobyla(fun: Callable[[np.ndarray], float], x0: np.ndarray, *, maxiter: int = DEFAULT_MAXITER) -> Any:
+    """The default :data:`Minimizer`: scipy's COBYLA, ``tol = 1e-3``, ``rhobeg = 0.5``, at most
+    ``maxiter`` evaluations (``success`` is False when it stopped there, before ``tol``).
+    """
+    return minimize(fun, x0, method="COBYLA", tol=_TOL, options={"maxiter": maxiter, "rhobeg": _RHOBEG})
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -61,16 +85,27 @@ class OptimizedParameters:
     energy: float
     """``<H_P>`` of the start node at the optimum."""
     evaluations: int
-    """Objective evaluations COBYLA made."""
+    """Objective evaluations the optimiser made."""
+    converged: bool = False
+    """Whether the optimiser met its tolerance (False: it stopped at its evaluation limit)."""
 
 
 def optimize_qaoa(
-    model: QAOAModel, backend: Runner, *, seed: int = 0, maxiter: int = DEFAULT_MAXITER
+    model: QAOAModel,
+    backend: Runner,
+    *,
+    seed: int = 0,
+    maxiter: int = DEFAULT_MAXITER,
+    minimizer: Minimizer | None = None,
 ) -> OptimizedParameters:
-    """Minimise ``<H_P>`` of the start node over ``(gamma, beta)`` with COBYLA.
+    """Minimise ``<H_P>`` of the start node over ``(gamma, beta)``, from a start drawn with
+    ``seed``, with ``minimizer`` (None: :func:`cobyla` with ``maxiter``).
 
-    ``maxiter = 60`` and ``tol = 1e-3`` by default: on the 30-35 and 20-30 scenarios (seed 0)
-    150 iterations (tol 1e-4) lower the energy by 0.04 and 0.05 %, at 2.5 times the jobs.
+    The objective is rounded to :data:`OBJECTIVE_DIGITS` decimals, so the result does not depend
+    on floating-point rounding (the flag and gray syntheses give the same parameters). COBYLA's
+    ``maxiter = 60`` and ``tol = 1e-3``: on the 30-35 and 20-30 scenarios (seed 0) 150
+    iterations (tol 1e-4) lower the energy by 0.04 and 0.05 %, at 2.5 times the jobs; whether
+    it met ``tol`` is recorded (``converged``).
     """
     p = model.config.p
     start = np.array([model.graph.start])
@@ -87,15 +122,16 @@ def optimize_qaoa(
         count += 1
         rows = model.rows(start, *angles(x))
         probs = backend.probabilities(model.template, rows).values
-        return float(model.energy(probs, start)[0])
+        return round(float(model.energy(probs, start)[0]), OBJECTIVE_DIGITS)
 
-    res = minimize(objective, x0, method="COBYLA", tol=_TOL, options={"maxiter": maxiter, "rhobeg": _RHOBEG})
-    gamma, beta = angles(res.x)
+    res = (minimizer or functools.partial(cobyla, maxiter=maxiter))(objective, x0)
+    gamma, beta = angles(np.asarray(res.x, dtype=float))
     return OptimizedParameters(
         gamma=tuple(float(v) for v in gamma),
         beta=tuple(float(v) for v in beta),
         energy=float(res.fun),
         evaluations=count,
+        converged=bool(getattr(res, "success", False)),
     )
 
 
@@ -107,7 +143,13 @@ def _key_fields(model: QAOAModel, backend: Runner, seed: int, maxiter: int) -> d
     g = model.graph
     return {
         "config": model.config.to_dict(),
-        "optimizer": {"method": "COBYLA", "tol": _TOL, "rhobeg": _RHOBEG, "maxiter": maxiter},
+        "optimizer": {
+            "method": "COBYLA",
+            "tol": _TOL,
+            "rhobeg": _RHOBEG,
+            "maxiter": maxiter,
+            "objective_digits": OBJECTIVE_DIGITS,
+        },
         "environment": g.env.fingerprint(),
         "start": list(g.env.start),
         "goal": list(g.env.goal),
@@ -127,6 +169,7 @@ ENTRY_SCHEMA = Record(
         "beta": Seq(_ANGLE, min_len=1, max_len=16),
         "energy": Number(low=0, high=1),
         "evaluations": Number(low=0, high=10**6, integer=True),
+        "converged": Flag(),
         "key_fields": AnyJSON(),
     }
 )
@@ -169,6 +212,7 @@ class ParameterCache:
                 beta=tuple(float(v) for v in data["beta"]),
                 energy=float(data["energy"]),
                 evaluations=int(data["evaluations"]),
+                converged=bool(data["converged"]),
             )
         except InputError as exc:
             if key not in self._reported:
@@ -214,11 +258,13 @@ def find_parameters(
     seed: int = 0,
     cache: ParameterCache | None = None,
     maxiter: int = DEFAULT_MAXITER,
+    minimizer: Minimizer | None = None,
 ) -> tuple[OptimizedParameters, ParameterSource]:
     """The QAOA parameters of ``model``'s start node and where they came from.
 
     Returns ``(parameters, source)``: ``HIT`` (read from ``cache``), ``MISS`` (optimised and
-    written to ``cache``) or ``OFF`` (no cache). ``backend`` is used only
+    written to ``cache``) or ``OFF`` (no cache, or a ``minimizer`` of the caller's: what it does
+    cannot be written down in a key, so nothing it found is cached or read back). ``backend`` is used only
     when the model's config says ``optimize_on="backend"``; else the exact model is.
     """
     if model.config.optimize_on is OptimizeOn.EXACT:
@@ -231,11 +277,13 @@ def find_parameters(
             "BackendV2, or use optimize_on='exact'."
         )
     fields = _key_fields(model, backend, seed, maxiter)
+    if minimizer is not None:
+        cache = None
     if cache is not None:
         found = cache.load(fields, model.config.p)
         if found is not None:
             return found, ParameterSource.HIT
-    params = optimize_qaoa(model, backend, seed=seed, maxiter=maxiter)
+    params = optimize_qaoa(model, backend, seed=seed, maxiter=maxiter, minimizer=minimizer)
     if cache is None:
         return params, ParameterSource.OFF
     cache.store(fields, params)

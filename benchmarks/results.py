@@ -1,0 +1,116 @@
+"""Regenerate every published table and figure under ``docs/results/`` (``make results``).
+
+    python benchmarks/results.py [--quick] [--only NAME[,NAME]] [--out DIR]
+
+Each study runs its command and writes, beside what the command wrote, ``RECORD.json``: the
+command, the package version, the commit (and whether the tree had changes), the machine, the
+start time and the wall time. The docs include the tables from these folders, never retyped.
+``--quick`` runs a one-seed, one-scenario version of every study into ``build/results-quick``
+(minutes; CI runs it so that the pipeline cannot rot); the full run is made for a release and
+takes about an hour and a half on 2 cores, most of it the two noisy studies.
+"""
+
+from __future__ import annotations
+
+import argparse
+import datetime
+import json
+import os
+import platform
+import shlex
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+CLI = [sys.executable, "-m", "qiskit_astar.cli"]
+BENCH = ROOT / "benchmarks"
+
+_NOISY = ["--backend", "fake:FakeFez", "--preset", "hardware", "--planners", "qaoa,cqrw", "--shots", "256"]
+
+
+def studies(quick: bool) -> dict[str, list[str]]:
+    """Each published folder and the command that makes it (``{out}``: the folder)."""
+    seeds = ["--seeds", "1"] if quick else ["--seeds", "10"]
+    one = ["--scenarios", "20-17"] if quick else []
+    return {
+        "reproduction": [*CLI, "reproduce", *seeds, "--backend", "aer", "--jobs", "2", "--controls"]
+        + ["--out", "{out}", "--overwrite"],
+        "noise-scale": [*CLI, "reproduce", "--seeds", "1", *one, *_NOISY, "--batch-rows", "48"]
+        + ["--grid", "noise=0,1" if quick else "noise=0,0.25,0.5,1,2", "--out", "{out}", "--overwrite"],
+        "noise-mitigation": [*CLI, "reproduce", "--seeds", "1", *one, *_NOISY, "--batch-rows", "48"]
+        + ["--grid", "mitigation=none,zne" if quick else "mitigation=none,readout,zne,both"]
+        + ["--out", "{out}", "--overwrite"],
+        "schedules": [sys.executable, str(BENCH / "bench_schedules.py")],
+        "synthesis": [sys.executable, str(BENCH / "bench_synthesis.py")],
+        "mitigation-bias": [sys.executable, str(BENCH / "bench_mitigation.py")]
+        + (["--scene", "20-17", "--nodes", "4"] if quick else []),
+    }
+
+
+def _git(*args: str) -> str:
+    try:
+        return subprocess.run(
+            ["git", *args], cwd=ROOT, capture_output=True, text=True, check=True
+        ).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown"
+
+
+def _version() -> str:
+    code = "import qiskit_astar; print(qiskit_astar.__version__)"
+    return subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True
+    ).stdout.strip()
+
+
+def run(name: str, command: list[str], folder: Path) -> float:
+    """Run one study into ``folder`` (a benchmark's output to ``output.txt``); write its record."""
+    folder.mkdir(parents=True, exist_ok=True)
+    argv = [a.replace("{out}", str(folder)) for a in command]
+    started = datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")
+    t = time.perf_counter()
+    done = subprocess.run(argv, cwd=ROOT, capture_output=True, text=True, check=False)
+    seconds = time.perf_counter() - t
+    if "{out}" not in " ".join(command):
+        (folder / "output.txt").write_text(done.stdout)
+    if done.returncode != 0:
+        sys.exit(f"{name}: exit {done.returncode}\n{done.stderr[-4000:]}")
+    record = {
+        "study": name,
+        "command": shlex.join(os.path.relpath(a, ROOT) if a.startswith(str(ROOT)) else a for a in argv),
+        "version": _version(),
+        "commit": _git("rev-parse", "HEAD"),
+        "tree_changed": bool(_git("status", "--porcelain", "--untracked-files=no")),
+        "machine": {
+            "platform": platform.platform(),
+            "python": platform.python_version(),
+            "cpus": os.cpu_count(),
+        },
+        "started": started,
+        "wall_seconds": round(seconds, 1),
+    }
+    (folder / "RECORD.json").write_text(json.dumps(record, indent=1) + "\n")
+    return seconds
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--quick", action="store_true", help="one seed, one scenario, into build/results-quick")
+    ap.add_argument("--only", default="", help="comma-separated study names (default: all)")
+    ap.add_argument("--out", default=None, help="folder of the studies (default docs/results)")
+    args = ap.parse_args()
+    base = Path(args.out or (ROOT / "build" / "results-quick" if args.quick else ROOT / "docs" / "results"))
+    todo = studies(args.quick)
+    names = [n for n in args.only.split(",") if n] or list(todo)
+    unknown = sorted(set(names) - set(todo))
+    if unknown:
+        sys.exit(f"unknown studies {', '.join(unknown)}; choose from {', '.join(todo)}")
+    for name in names:
+        seconds = run(name, todo[name], base / name)
+        print(f"{name}: {seconds:.0f} s -> {base / name}")
+
+
+if __name__ == "__main__":
+    main()
