@@ -4,7 +4,7 @@ PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed-stamp
 OUT    ?= demo-out
 
-.PHONY: demo test lint docs dist-check bench clean
+.PHONY: demo test lint docs dist-check bench results clean
 
 $(STAMP): pyproject.toml
 	test -x $(PY) || python3 -m venv $(VENV)
@@ -46,6 +46,12 @@ dist-check: $(STAMP)
 	$(DIST_VENV)/bin/python -m pip install --quiet --force-reinstall --no-deps dist/*.tar.gz
 	cd $(DIST_VENV) && bin/qiskit-astar plan --scenario 20-17 --planner euclidean,qaoa --backend aer --no-cache
 	rm -rf $(DIST_VENV)
+
+# Every table and figure under docs/results, each folder with its RECORD.json (about 1.5 h on
+# 2 cores); QUICK=1: a one-seed version into build/results-quick in minutes (CI runs it).
+results: $(STAMP)
+	$(PY) -m pip install --quiet -e '.[mitigation]'
+	$(PY) benchmarks/results.py $(if $(QUICK),--quick)
 
 bench: $(STAMP)
 	$(PY) benchmarks/bench_search.py

@@ -79,7 +79,9 @@ def main():
     where = f"{args.planner} hardware preset on {args.device}"
     print(f"{where}: {args.rows} rows x {args.shots} shots, ISA {two} two-qubit gates")
     print(f"local testing mode   {runtime_s:8.2f} s")
-    print(f"compacted fast path  {fast_s:8.2f} s (transpile and set-up included; the next job {again_s:.2f} s)")
+    print(
+        f"compacted fast path  {fast_s:8.2f} s (transpile and set-up included; the next job {again_s:.2f} s)"
+    )
     print(f"ratio                {runtime_s / fast_s:8.2f}x")
     print(f"agreement: chi-square {stat:.1f} on {dof} degrees of freedom, p = {chi2.sf(stat, dof):.3f}")
     # the compacted circuit on each of Aer's methods, with Aer's defaults, with fusion alone (the

@@ -5,7 +5,8 @@
 Each study runs its command and writes, beside what the command wrote, ``RECORD.json``: the
 command, the package version, the commit (and whether the tree had changes), the machine, the
 start time and the wall time. The docs include the tables from these folders, never retyped.
-``--quick`` runs a one-seed, one-scenario version of every study into ``build/results-quick``
+``--quick`` runs a one-seed, one-scenario version of every study (CQRW-A* alone on the fake
+device) into ``build/results-quick``
 (minutes; CI runs it so that the pipeline cannot rot); the full run is made for a release and
 takes about an hour and a half on 2 cores, most of it the two noisy studies.
 """
@@ -27,23 +28,36 @@ ROOT = Path(__file__).resolve().parent.parent
 CLI = [sys.executable, "-m", "qiskit_astar.cli"]
 BENCH = ROOT / "benchmarks"
 
-_NOISY = ["--backend", "fake:FakeFez", "--preset", "hardware", "--planners", "qaoa,cqrw", "--shots", "256"]
+_NOISY = [
+    "--backend",
+    "fake:FakeFez",
+    "--preset",
+    "hardware",
+    "--shots",
+    "256",
+    "--batch-rows",
+    "48",
+    "--jobs",
+    "2",
+]
 
 
 def studies(quick: bool) -> dict[str, list[str]]:
     """Each published folder and the command that makes it (``{out}``: the folder)."""
     seeds = ["--seeds", "1"] if quick else ["--seeds", "10"]
-    one = ["--scenarios", "20-17"] if quick else []
+    one = ["--scenarios", "20-17", "--planners", "cqrw"] if quick else ["--planners", "qaoa,cqrw"]
     return {
         "reproduction": [*CLI, "reproduce", *seeds, "--backend", "aer", "--jobs", "2", "--controls"]
         + ["--out", "{out}", "--overwrite"],
-        "noise-scale": [*CLI, "reproduce", "--seeds", "1", *one, *_NOISY, "--batch-rows", "48"]
+        "noise-scale": [*CLI, "reproduce", "--seeds", "1", *one, *_NOISY]
         + ["--grid", "noise=0,1" if quick else "noise=0,0.25,0.5,1,2", "--out", "{out}", "--overwrite"],
-        "noise-mitigation": [*CLI, "reproduce", "--seeds", "1", *one, *_NOISY, "--batch-rows", "48"]
+        "noise-mitigation": [*CLI, "reproduce", "--seeds", "1", *one, *_NOISY]
         + ["--grid", "mitigation=none,zne" if quick else "mitigation=none,readout,zne,both"]
         + ["--out", "{out}", "--overwrite"],
         "schedules": [sys.executable, str(BENCH / "bench_schedules.py")],
         "synthesis": [sys.executable, str(BENCH / "bench_synthesis.py")],
+        "search": [sys.executable, str(BENCH / "bench_search.py")],
+        "floor": [sys.executable, str(BENCH / "bench_floor.py")],
         "mitigation-bias": [sys.executable, str(BENCH / "bench_mitigation.py")]
         + (["--scene", "20-17", "--nodes", "4"] if quick else []),
     }

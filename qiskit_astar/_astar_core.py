@@ -145,7 +145,7 @@ def _less4(a0, a1, a2, a3, b0, b1, b2, b3):
 
 
 @njit(cache=True, nogil=True)
-def lookahead(
+def lookahead(  # long: one compiled loop (numba), split only at the cost of a call per node
     indptr,
     indices,
     data,

@@ -370,24 +370,10 @@ class Param:
                 return None
             raise self._refuse(value, label, wrong_type=True)
         kind = self.kind
-        if kind == "int":
-            if isinstance(value, bool) or not isinstance(value, numbers.Integral):
-                raise self._refuse(value, label, wrong_type=True)
-            v = int(value)
-            if not self._in_range(v):
-                raise self._refuse(value, label)
-            return v
-        if kind == "real":
-            if isinstance(value, bool) or not isinstance(value, numbers.Real):
-                raise self._refuse(value, label, wrong_type=True)
-            x = float(value)
-            if not math.isfinite(x) or not self._in_range(x):
-                raise self._refuse(value, label)
-            if x != 0 and abs(x) < _TINY:
-                raise self._refuse(
-                    value, label, why=f" and not subnormal (0, or at least {_TINY:.3g} in size)"
-                )
-            return x + 0.0  # -0.0 is 0.0
+        if kind in ("int", "real"):
+            return self._check_number(value, label)
+        if kind in ("point", "seq"):
+            return self._check_items(value, label)
         if kind == "flag":
             if not isinstance(value, bool):
                 if type(value).__name__ == "bool_":  # numpy's
@@ -419,7 +405,33 @@ class Param:
             if self.pattern is not None and re.fullmatch(self.pattern, text) is None:
                 raise self._refuse(value, label)
             return text
-        if kind == "point":
+        return value
+
+    def _check_number(self, value: Any, label: str | None) -> Any:
+        """An int or a real, in range."""
+        if self.kind == "int":
+            if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+                raise self._refuse(value, label, wrong_type=True)
+            v = int(value)
+            if not self._in_range(v):
+                raise self._refuse(value, label)
+            return v
+        if self.kind == "real":
+            if isinstance(value, bool) or not isinstance(value, numbers.Real):
+                raise self._refuse(value, label, wrong_type=True)
+            x = float(value)
+            if not math.isfinite(x) or not self._in_range(x):
+                raise self._refuse(value, label)
+            if x != 0 and abs(x) < _TINY:
+                raise self._refuse(
+                    value, label, why=f" and not subnormal (0, or at least {_TINY:.3g} in size)"
+                )
+            return x + 0.0  # -0.0 is 0.0
+        raise AssertionError(self.kind)  # only called for its kinds
+
+    def _check_items(self, value: Any, label: str | None) -> Any:
+        """A point or a sequence, item by item."""
+        if self.kind == "point":
             if isinstance(value, str) or not isinstance(value, Sequence | tuple) or len(value) != 2:
                 raise self._refuse(value, label, wrong_type=True)
             xy = []
@@ -430,7 +442,7 @@ class Param:
                     raise self._refuse(value, label)
                 xy.append(float(v) + 0.0)
             return (xy[0], xy[1])
-        if kind == "seq":
+        if self.kind == "seq":
             if isinstance(value, str | bytes) or not isinstance(value, Iterable):
                 raise self._refuse(value, label, wrong_type=True)
             items = tuple(value)
@@ -443,7 +455,7 @@ class Param:
             if self.distinct and len(set(map(_plain, items))) != len(items):
                 raise self._refuse(value, label, why=" (one is given twice)")
             return items
-        return value
+        raise AssertionError(self.kind)  # only called for its kinds
 
     def _in_range(self, v: float) -> bool:
         if self.low is not None and (v <= self.low if self.low_open else v < self.low):

@@ -25,6 +25,7 @@ from importlib.metadata import entry_points
 from typing import Any, Generic, TypeVar, cast
 
 from shapely.geometry import box
+from tqdm import tqdm
 
 from .backends import BackendConfig, ExactBackend, Runner, get_backend, is_backend_object
 from .backends.names import parse_backend
@@ -1031,8 +1032,6 @@ def _progress_bar(h: Heuristic, total: int, show: bool) -> Iterator[Heuristic]:
     if not show:
         yield h
         return
-    from tqdm import tqdm  # only when a bar is asked for
-
     with tqdm(total=max(total, 1), desc=h.name, unit="row", file=sys.stderr, leave=False) as bar:
         yield _Shown(h, bar)
 

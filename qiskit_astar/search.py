@@ -269,10 +269,6 @@ def astar(
             f"no path from start {graph.env.start} to goal {graph.env.goal} in the "
             f"{graph.kind.value} graph ({expansions} nodes expanded)."
         )
-    path = [goal]
-    while path[-1] != start:
-        path.append(int(parent[path[-1]]))
-    path.reverse()
     stats = SearchStats(
         expansions=expansions,
         generated=int(istate[COUNTER]),
@@ -282,7 +278,15 @@ def astar(
         heuristic_seconds=memo.seconds,
         search_seconds=elapsed - memo.seconds,
     )
-    return SearchResult(path=tuple(path), cost=float(g[goal]), stats=stats, values=h)
+    return SearchResult(path=_path_to(goal, start, parent), cost=float(g[goal]), stats=stats, values=h)
+
+
+def _path_to(goal: int, start: int, parent: np.ndarray) -> tuple[int, ...]:
+    """The path from ``start`` to ``goal`` by following ``parent`` back from the goal."""
+    path = [goal]
+    while path[-1] != start:
+        path.append(int(parent[path[-1]]))
+    return tuple(reversed(path))
 
 
 class _Heap:

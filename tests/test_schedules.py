@@ -149,8 +149,8 @@ def test_job_plan_of_the_frontier_is_the_exact_search(monkeypatch):
     device = get_backend("fake:FakeManilaV2", shots=100)
     jp = cqrw.job_plan(graph, config, device, schedule="frontier")
     jp_rows = device.frontier_rows  # the device's batch size, 48
-    exact = plan(env, planner="cqrw", graph=graph, config=config, backend="exact", batch_rows=jp_rows)
-    assert (jp.heuristic_jobs, jp.rows) == (exact.heuristic_batches, exact.heuristic_evaluations)
+    ideal = plan(env, planner="cqrw", graph=graph, config=config, backend="aer", batch_rows=jp_rows)
+    assert (jp.heuristic_jobs, jp.rows) == (ideal.jobs, ideal.circuits)  # the goal is never sent
     assert jp.max_rows == len(graph.reachable) - 1 and jp.max_qpu_seconds >= jp.estimated_qpu_seconds
 
 

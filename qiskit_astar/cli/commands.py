@@ -208,24 +208,8 @@ def _cmd_plan(args: Values) -> int:
             )
             for name, s in quantum.items()
         }
-        if (on_ibm or args.dry_run) and backends:
-            plans = [
-                quantum[n].job_plan(
-                    graph,
-                    configs[n],
-                    b,
-                    schedule=args.schedule.value if args.schedule else quantum[n].default_schedule,
-                    batch_rows=args.batch_rows,
-                )
-                for n, b in backends.items()
-            ]
-            if args.dry_run:
-                timings = None
-                if not on_ibm:
-                    timings = [_job_seconds(quantum[n], graph, configs[n], backend_config) for n in backends]
-                _print_job_plans(plans, timings=timings)
-                return 0
-            _confirm_submission(plans, args)
+        if (on_ibm or args.dry_run) and backends and _job_plans(args, graph, quantum, backends, on_ibm):
+            return 0  # a dry run: the plan printed, nothing run
         results = [
             plan(
                 env,
@@ -249,6 +233,39 @@ def _cmd_plan(args: Values) -> int:
                     "job.usage()), against the estimate above",
                     file=sys.stderr,
                 )
+    _report_plans(args, env, graph, results)
+    return 0
+
+
+def _job_plans(
+    args: Values, graph: Any, quantum: dict[str, Any], backends: dict[str, Any], on_ibm: bool
+) -> bool:
+    """Print the job plan of every quantum planner's backend; True for a dry run (stop there),
+    else go on only once an IBM submission is confirmed.
+    """
+    plans = [
+        quantum[n].job_plan(
+            graph,
+            args.configs[n],
+            b,
+            schedule=args.schedule.value if args.schedule else quantum[n].default_schedule,
+            batch_rows=args.batch_rows,
+        )
+        for n, b in backends.items()
+    ]
+    if not args.dry_run:
+        _confirm_submission(plans, args)
+        return False
+    timings = None
+    if not on_ibm:
+        config = _backend_config(args)
+        timings = [_job_seconds(quantum[n], graph, args.configs[n], config) for n in backends]
+    _print_job_plans(plans, timings=timings)
+    return True
+
+
+def _report_plans(args: Values, env: Environment, graph: Any, results: list[Any]) -> None:
+    """The figure, and the table (or JSON) of ``results``."""
     if args.plot:
         from ..plotting import plot_plan, save_figure  # matplotlib only when a figure is asked for
 
@@ -259,13 +276,12 @@ def _cmd_plan(args: Values) -> int:
     else:
         print(
             f"{env.name or 'environment'}: {len(env.obstacles)} obstacles, density "
-            f"{env.density:.1%}, {graph_config.kind.value} graph with {graph.num_nodes} nodes, "
+            f"{env.density:.1%}, {graph.kind.value} graph with {graph.num_nodes} nodes, "
             f"{len(graph.edges)} edges"
         )
         print(format_table(results))
         if args.plot:
             print(f"figure written to {args.plot}")
-    return 0
 
 
 def _frontier(args: Values, spec: Planner) -> bool:

@@ -171,6 +171,104 @@ def _preset() -> Option:
     return Option(param=param, group="quantum planner settings (default: the preset's)")
 
 
+def _source_options(source: str) -> tuple[Option, ...]:
+    """Where ``plan``'s environment comes from, and its start and goal."""
+    return (
+        Option(
+            param=dataclasses.replace(_SCENARIO["name"], name="scenario", flag="--scenario"),
+            exclusive="source",
+            group=source,
+        ),
+        Option(
+            param=_cli("env", "path", "a GeoJSON environment", optional=True),
+            exclusive="source",
+            metavar="FILE.geojson",
+            group=source,
+        ),
+        Option(
+            param=_cli("map", "path", "a Moving AI map", optional=True),
+            exclusive="source",
+            metavar="FILE.map",
+            group=source,
+        ),
+        Option(
+            param=dataclasses.replace(
+                _SCENARIO["seed"],
+                applies=Scope(sources={"scenario"}),
+                help="the scenario's seed (default 0)",
+            ),
+            group=source,
+        ),
+        Option(
+            param=_cli("start", "point", "start point (default: the environment's)", optional=True),
+            metavar="X,Y",
+            group=source,
+        ),
+        Option(
+            param=_cli("goal", "point", "goal point (default: the environment's)", optional=True),
+            metavar="X,Y",
+            group=source,
+        ),
+        Option(
+            param=_cli(
+                "save_env", "path", "write the environment as GeoJSON", optional=True, effect="output"
+            ),
+            metavar="FILE.geojson",
+            group=source,
+        ),
+    )
+
+
+def _run_options() -> tuple[Option, ...]:
+    """``plan``'s dry run, run folder and cache switches."""
+    return (
+        Option(
+            param=_cli(
+                "dry_run",
+                "flag",
+                "print the job plan (jobs, rows, shots, estimated QPU or local time) and stop",
+                default=False,
+                applies=Scope(planner="quantum", backends=CIRCUIT_KINDS, label="circuit backends"),
+                effect="run",
+            ),
+            group="backend",
+        ),
+        Option(
+            param=_cli(
+                "run_dir",
+                "path",
+                "write each finished job's results here",
+                optional=True,
+                applies=_QUANTUM,
+                effect="output",
+            ),
+            metavar="DIR",
+            group="runs and caches",
+        ),
+        Option(
+            param=_cli(
+                "resume",
+                "flag",
+                "continue the run in --run-dir",
+                default=False,
+                applies=Scope(needs=("run_dir",)),
+                effect="output",
+            ),
+            group="runs and caches",
+        ),
+        Option(
+            param=_cli(
+                "no_cache",
+                "flag",
+                "do not read or write cached QAOA parameters",
+                default=False,
+                applies=Scope(planner="cached"),
+            ),
+            group="runs and caches",
+        ),
+    )
+
+
 def _plan() -> Command:
     source = "environment (default: --scenario 30-35)"
     return Command(
@@ -178,48 +276,7 @@ def _plan() -> Command:
         help="plan a path and report it next to the optima",
         planner_settings=True,
         options=(
-            Option(
-                param=dataclasses.replace(_SCENARIO["name"], name="scenario", flag="--scenario"),
-                exclusive="source",
-                group=source,
-            ),
-            Option(
-                param=_cli("env", "path", "a GeoJSON environment", optional=True),
-                exclusive="source",
-                metavar="FILE.geojson",
-                group=source,
-            ),
-            Option(
-                param=_cli("map", "path", "a Moving AI map", optional=True),
-                exclusive="source",
-                metavar="FILE.map",
-                group=source,
-            ),
-            Option(
-                param=dataclasses.replace(
-                    _SCENARIO["seed"],
-                    applies=Scope(sources={"scenario"}),
-                    help="the scenario's seed (default 0)",
-                ),
-                group=source,
-            ),
-            Option(
-                param=_cli("start", "point", "start point (default: the environment's)", optional=True),
-                metavar="X,Y",
-                group=source,
-            ),
-            Option(
-                param=_cli("goal", "point", "goal point (default: the environment's)", optional=True),
-                metavar="X,Y",
-                group=source,
-            ),
-            Option(
-                param=_cli(
-                    "save_env", "path", "write the environment as GeoJSON", optional=True, effect="output"
-                ),
-                metavar="FILE.geojson",
-                group=source,
-            ),
+            *_source_options(source),
             Option(param=_GRAPH["kind"], dest="graph", flags=("--graph",), group="graph"),
             Option(param=_GRAPH["k"], group="graph"),
             Option(param=_GRAPH["resolution"], group="graph"),
@@ -238,50 +295,7 @@ def _plan() -> Command:
             *_schedule_options(),
             _preset(),
             *_backend_options(default="aer", ibm=True),
-            Option(
-                param=_cli(
-                    "dry_run",
-                    "flag",
-                    "print the job plan (jobs, rows, shots, estimated QPU or local time) and stop",
-                    default=False,
-                    applies=Scope(planner="quantum", backends=CIRCUIT_KINDS, label="circuit backends"),
-                    effect="run",
-                ),
-                group="backend",
-            ),
-            Option(
-                param=_cli(
-                    "run_dir",
-                    "path",
-                    "write each finished job's results here",
-                    optional=True,
-                    applies=_QUANTUM,
-                    effect="output",
-                ),
-                metavar="DIR",
-                group="runs and caches",
-            ),
-            Option(
-                param=_cli(
-                    "resume",
-                    "flag",
-                    "continue the run in --run-dir",
-                    default=False,
-                    applies=Scope(needs=("run_dir",)),
-                    effect="output",
-                ),
-                group="runs and caches",
-            ),
-            Option(
-                param=_cli(
-                    "no_cache",
-                    "flag",
-                    "do not read or write cached QAOA parameters",
-                    default=False,
-                    applies=Scope(planner="cached"),
-                ),
-                group="runs and caches",
-            ),
+            *_run_options(),
             _JSON,
             Option(
                 param=_cli(
@@ -305,9 +319,43 @@ def _plan() -> Command:
     )
 
 
+def _device_options() -> tuple[Option, ...]:
+    """``circuits``' choice of devices whose Targets it reports ISA counts for."""
+    device = Scope(needs=("backend", "all_fakes"))
+    return (
+        Option(
+            param=dataclasses.replace(
+                _BACKEND_NAME,
+                default=None,
+                optional=True,
+                applies=Scope(),
+                help=f"{BACKEND_NAMES}: ISA counts for its Target",
+            ),
+            group="backend",
+        ),
+        Option(
+            param=dataclasses.replace(
+                _BACKEND["optimization_level"],
+                applies=_BACKEND["optimization_level"].applies.also(needs=device.needs),
+            ),
+            group="backend",
+        ),
+        Option(param=dataclasses.replace(_BACKEND["cache_dir"], applies=device), group="backend"),
+        Option(
+            param=_cli(
+                "all_fakes",
+                "flag",
+                "report for a set of current fake devices (Heron and Eagle)",
+                default=False,
+                applies=Scope(excludes=("backend",)),
+            ),
+            group="backend",
+        ),
+    )
+
+
 def _circuits() -> Command:
     quantum = [n for n, spec in PLANNERS.items() if spec.quantum]
-    device = Scope(needs=("backend", "all_fakes"))
     return Command(
         name="circuits",
         help="resource counts of a planner's template (logical and ISA)",
@@ -326,34 +374,7 @@ def _circuits() -> Command:
                 )
             ),
             _preset(),
-            Option(
-                param=dataclasses.replace(
-                    _BACKEND_NAME,
-                    default=None,
-                    optional=True,
-                    applies=Scope(),
-                    help=f"{BACKEND_NAMES}: ISA counts for its Target",
-                ),
-                group="backend",
-            ),
-            Option(
-                param=dataclasses.replace(
-                    _BACKEND["optimization_level"],
-                    applies=_BACKEND["optimization_level"].applies.also(needs=device.needs),
-                ),
-                group="backend",
-            ),
-            Option(param=dataclasses.replace(_BACKEND["cache_dir"], applies=device), group="backend"),
-            Option(
-                param=_cli(
-                    "all_fakes",
-                    "flag",
-                    "report for a set of current fake devices (Heron and Eagle)",
-                    default=False,
-                    applies=Scope(excludes=("backend",)),
-                ),
-                group="backend",
-            ),
+            *_device_options(),
             _JSON,
             Option(
                 param=_cli(

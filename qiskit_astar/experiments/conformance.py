@@ -331,7 +331,7 @@ SCEN_PARAMS = register_owner(
 """The declared parameters of :func:`check_scen` (besides its two files)."""
 
 
-def check_scen(
+def check_scen(  # long: argument checks, the resume store and the pool in one place; to share with reproduce
     map_path: str | Path,
     scen_path: str | Path,
     *,

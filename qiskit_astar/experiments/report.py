@@ -180,7 +180,7 @@ def summarize(cells: Sequence[Cell], planners: tuple[str, ...]) -> list[SummaryR
     return rows
 
 
-def markdown_report(
+def markdown_report(  # long: the report's sections in reading order, each a few lines of text
     rows: Sequence[SummaryRow], settings: ReproductionSettings, cells: Sequence[Cell] = ()
 ) -> str:
     """The results table with the paper's numbers beside ours, then the audit (and, with

@@ -23,6 +23,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from tqdm import tqdm
 
 from .._io import atomic_write_text, read_text
 from .._schema import POINT, AnyJSON, MapOf, Number, Record, Seq, Text, parse_json
@@ -45,7 +46,7 @@ from ..params import (
     setting,
 )
 from ..planner import PAPER_PLANNERS, PLANNERS, Control, QuantumPlanner, find_control, get_planner, plan
-from ..result import references
+from ..result import PlanResult, references
 from ..scenarios import SCENARIOS, generate_scenario
 from ..search import Schedule, astar
 from ._pool import stop_workers, worker_pool
@@ -448,6 +449,31 @@ class PlannerCell:
     control_value: float | None = None
     """A control's constant: ``w`` of ``weighted``, the mean ``p_goal`` of ``cqrw-flat``."""
 
+    @classmethod
+    def of(cls, r: PlanResult, control_value: float | None = None) -> PlannerCell:
+        """The numbers of the plan ``r`` that a cell keeps."""
+        stats = r.stats
+        error = (stats.device_error if isinstance(stats, QuantumStats) else None) or {}
+        return cls(
+            length=r.length,
+            optimal_length=r.optimal_length,
+            exact_length=r.exact_length,
+            ratio=r.ratio,
+            expansions=r.expansions,
+            heuristic_evaluations=r.heuristic_evaluations,
+            heuristic_batches=r.heuristic_batches,
+            jobs=r.jobs,
+            circuits=r.circuits,
+            shots=r.shots,
+            seconds=r.seconds.total,
+            path=[list(p) for p in r.path],
+            trotter_error=stats.trotter_error if isinstance(stats, CQRWStats) else None,
+            device_error=error.get("max"),
+            exact_spread=error.get("spread"),
+            cache=stats.cache if isinstance(stats, QAOAStats) else None,
+            control_value=control_value,
+        )
+
 
 @dataclass(frozen=True, kw_only=True)
 class Cell:
@@ -598,27 +624,7 @@ def run_cell(scenario: str, seed: int, settings: ReproductionSettings) -> Cell:
                     **common,
                 )
         runs[v.label] = r
-        stats = r.stats
-        error = (stats.device_error if isinstance(stats, QuantumStats) else None) or {}
-        results[v.label] = PlannerCell(
-            length=r.length,
-            optimal_length=r.optimal_length,
-            exact_length=r.exact_length,
-            ratio=r.ratio,
-            expansions=r.expansions,
-            heuristic_evaluations=r.heuristic_evaluations,
-            heuristic_batches=r.heuristic_batches,
-            jobs=r.jobs,
-            circuits=r.circuits,
-            shots=r.shots,
-            seconds=r.seconds.total,
-            path=[list(p) for p in r.path],
-            trotter_error=stats.trotter_error if isinstance(stats, CQRWStats) else None,
-            device_error=error.get("max"),
-            exact_spread=error.get("spread"),
-            cache=stats.cache if isinstance(stats, QAOAStats) else None,
-            control_value=value,
-        )
+        results[v.label] = PlannerCell.of(r, value)
     return Cell(
         scenario=scenario,
         seed=seed,
@@ -809,12 +815,34 @@ def reproduce(
     if folder is not None and out_dir is not None:
         cells = [_cell_path(out_dir, scenario, seed) for scenario, seed in settings.cells()]
         folder.prepare(planned_files(settings, out_dir), resume=resume, overwrite=overwrite, ours=cells)
+    done, todo = _resumed(settings, out_dir if resume else None, report)
+
+    def finish(cell: Cell) -> None:
+        key = (cell.scenario, cell.seed)
+        done[key] = cell
+        if out_dir is not None and folder is not None:
+            path = _cell_path(out_dir, *key)
+            atomic_write_text(path, json.dumps(cell.to_dict(), allow_nan=False))
+            folder.record([path])
+        bar.update()
+
+    with tqdm(
+        total=len(todo), desc="cells", unit="cell", file=sys.stderr, disable=not (progress and todo)
+    ) as bar:
+        _compute(todo, settings, jobs, dask, finish)
+    return [done[c] for c in settings.cells() if c in done]
+
+
+def _resumed(
+    settings: ReproductionSettings, resume_from: Path | None, report: Callable[[str], None] | None
+) -> tuple[dict[tuple[str, int], Cell], list[tuple[str, int]]]:
+    """The stored cells of ``resume_from`` that match this run, and the cells still to compute."""
     done: dict[tuple[str, int], Cell] = {}
     todo = []
     stale: dict[str, int] = {}
     for scenario, seed in settings.cells():
-        path = _cell_path(out_dir, scenario, seed) if out_dir else None
-        if resume and path is not None and path.exists():
+        path = _cell_path(resume_from, scenario, seed) if resume_from is not None else None
+        if path is not None and path.exists():
             cell, why = _stored_cell(path, settings.produced_by(scenario, seed))
             if cell is not None:
                 done[(scenario, seed)] = cell
@@ -824,54 +852,46 @@ def reproduce(
     if stale and report is not None:
         reasons = ", ".join(f"{n} {why}" for why, n in stale.items())
         report(f"resume: recomputing {sum(stale.values())} stored cell(s): {reasons}")
+    return done, todo
 
-    def finish(cell: Cell) -> None:
-        key = (cell.scenario, cell.seed)
-        done[key] = cell
-        if out_dir is not None and folder is not None:
-            path = _cell_path(out_dir, *key)
-            atomic_write_text(path, json.dumps(cell.to_dict(), allow_nan=False))
-            folder.record([path])
 
-    bar = None
-    if progress and todo:
-        from tqdm import tqdm
-
-        bar = tqdm(total=len(todo), desc="cells", unit="cell", file=sys.stderr)
+def _compute(
+    todo: list[tuple[str, int]],
+    settings: ReproductionSettings,
+    jobs: int,
+    dask: str | None,
+    finish: Callable[[Cell], Any],
+) -> None:
+    """``finish`` each cell of ``todo`` as it completes: on Dask, serially, or in a process pool
+    whose finished cells are all finished when the run is interrupted (its workers then stop at
+    once, not after their cells).
+    """
+    if dask is not None:
+        for cell in _on_dask(dask, jobs, todo, settings):
+            finish(cell)
+        return
+    if jobs == 1:
+        for scenario, seed in todo:
+            finish(run_cell(scenario, seed, settings))
+        return
+    pool = worker_pool(jobs)
+    futures = []
+    given: set[tuple[str, int]] = set()
     try:
-        if dask is not None:
-            for cell in _on_dask(dask, jobs, todo, settings):
-                finish(cell)
-                if bar is not None:
-                    bar.update()
-        elif jobs == 1:
-            for scenario, seed in todo:
-                finish(run_cell(scenario, seed, settings))
-                if bar is not None:
-                    bar.update()
-        else:
-            pool = worker_pool(jobs)
-            futures = []
-            try:
-                futures = [pool.submit(run_cell, sc, sd, settings) for sc, sd in todo]
-                for fut in as_completed(futures):
-                    finish(fut.result())
-                    if bar is not None:
-                        bar.update()
-            except BaseException:
-                # keep every cell that finished, then stop the workers now (not after their cells)
-                for fut in futures:
-                    if fut.done() and not fut.cancelled() and fut.exception() is None:
-                        cell = fut.result()
-                        if (cell.scenario, cell.seed) not in done:
-                            finish(cell)
-                stop_workers(pool)
-                raise
-            pool.shutdown(wait=True)
-    finally:
-        if bar is not None:
-            bar.close()
-    return [done[c] for c in settings.cells() if c in done]
+        futures = [pool.submit(run_cell, sc, sd, settings) for sc, sd in todo]
+        for fut in as_completed(futures):
+            cell = fut.result()
+            finish(cell)
+            given.add((cell.scenario, cell.seed))
+    except BaseException:
+        for fut in futures:
+            if fut.done() and not fut.cancelled() and fut.exception() is None:
+                cell = fut.result()
+                if (cell.scenario, cell.seed) not in given:
+                    finish(cell)
+        stop_workers(pool)
+        raise
+    pool.shutdown(wait=True)
 
 
 def _probe_scheduler(address: str) -> None:

@@ -67,8 +67,8 @@ def test_a_backend_object_plans_with_isa_circuits_and_a_job_plan(device):
         names = set(device.target.operation_names)
         assert {i.operation.name for i in isa.data} <= names | {"barrier", "measure"}
         jp = CQRW.job_plan(GRAPH, HARDWARE, runner, schedule="frontier")
-    dry = plan(ENV, planner="cqrw", preset="hardware", graph=GRAPH, backend="exact", batch_rows=48)
-    assert runner.frontier_rows == 48 and jp.rows == dry.heuristic_evaluations  # the exact search's rows
+    ideal = plan(ENV, planner="cqrw", preset="hardware", graph=GRAPH, backend="aer", batch_rows=48)
+    assert runner.frontier_rows == 48 and jp.rows == ideal.circuits  # the rows of the exact search
     assert jp.device == device.name and jp.shots_per_row == 1024
     assert report["two_qubit_gates"] == sum(
         len(i.qubits) == 2 for i in isa.data if i.operation.name != "barrier"
