@@ -38,10 +38,12 @@ from ..exceptions import (
 from ..graph import Graph, GraphConfig, GraphKind, build_graph
 from ..io.movingai import ScenarioProblem, load_movingai_map, load_movingai_scen
 from ..params import Context, Param, Scope, fields_dict, given_arguments, refuse_inapplicable, register_owner
-from ..planner import admissible_planner, get_planner, plan
+from ..planner import PLAN_PARAMS, admissible_planner, get_planner, plan
 from ..result import References
-from ..search import Schedule
 from ._pool import stop_workers, worker_pool
+from .run_folder import store_params
+
+_PLAN = {p.name: p for p in PLAN_PARAMS}
 
 __all__ = ["ScenReport", "ScenRow", "check_scen"]
 
@@ -283,16 +285,8 @@ SCEN_PARAMS = register_owner(
             applies=_QUANTUM,
             help="where a quantum planner's circuits run (default exact)",
         ),
-        Param(name="schedule", kind="choice", enum=Schedule, optional=True, help="the search's schedule"),
-        Param(
-            name="batch_rows",
-            kind="int",
-            low=1,
-            high=1_000_000,
-            optional=True,
-            applies=Scope(schedules={"frontier"}),
-            help="the most nodes in one frontier batch",
-        ),
+        _PLAN["schedule"],
+        _PLAN["batch_rows"],
         Param(
             name="cache_dir",
             effect="output",
@@ -309,22 +303,7 @@ SCEN_PARAMS = register_owner(
             optional=True,
             help="append each problem's row to this file",
         ),
-        Param(
-            name="resume",
-            effect="output",
-            kind="flag",
-            default=False,
-            applies=Scope(needs=("out",), excludes=("overwrite",)),
-            help="reuse the rows in out that match this run",
-        ),
-        Param(
-            name="overwrite",
-            effect="output",
-            kind="flag",
-            default=False,
-            applies=Scope(needs=("out",)),
-            help="replace an earlier run's rows in out",
-        ),
+        *store_params("rows"),
         Param(name="progress", effect="run", kind="flag", default=False, help="a progress bar on stderr"),
     ),
 )

@@ -50,7 +50,7 @@ from ..result import PlanResult, references
 from ..scenarios import SCENARIOS, generate_scenario
 from ..search import Schedule, astar
 from ._pool import stop_workers, worker_pool
-from .run_folder import RunFolder
+from .run_folder import RunFolder, store_params
 
 __all__ = [
     "PAPER_PLANNERS",
@@ -734,22 +734,7 @@ REPRODUCE_PARAMS = register_owner(
             default=1,
             help="parallel processes (or Dask workers)",
         ),
-        Param(
-            name="resume",
-            effect="output",
-            kind="flag",
-            default=False,
-            applies=Scope(needs=("out",), excludes=("overwrite",)),
-            help="reuse the cells in out that match this run",
-        ),
-        Param(
-            name="overwrite",
-            effect="output",
-            kind="flag",
-            default=False,
-            applies=Scope(needs=("out",)),
-            help="replace an earlier run's cells, tables and figures in out",
-        ),
+        *store_params("cells, tables and figures"),
         Param(name="progress", effect="run", kind="flag", default=False, help="a progress bar on stderr"),
         Param(
             pattern=r"local|[a-z]+://\S+|[^\s:/]+:\d+",

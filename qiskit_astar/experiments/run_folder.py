@@ -17,6 +17,7 @@ from .._io import atomic_write_text, read_text
 from .._schema import Number, Record, Seq, Text, parse_json
 from .._version import __version__
 from ..exceptions import FileAccessError, InputError, InvalidValue
+from ..params import Param, Scope
 
 __all__ = ["MANIFEST", "MANIFEST_SCHEMA", "RunFolder"]
 
@@ -110,3 +111,27 @@ class RunFolder:
         if set(added) - set(self.files):
             self.files = sorted(set(self.files) | set(added))
             self._write()
+
+
+def store_params(rows: str) -> tuple[Param, Param]:
+    """``resume`` and ``overwrite`` of a study that keeps its ``rows`` (cells, problems) in
+    ``out``: declared once for every study.
+    """
+    return (
+        Param(
+            name="resume",
+            effect="output",
+            kind="flag",
+            default=False,
+            applies=Scope(needs=("out",), excludes=("overwrite",)),
+            help=f"reuse the {rows} in out that match this run",
+        ),
+        Param(
+            name="overwrite",
+            effect="output",
+            kind="flag",
+            default=False,
+            applies=Scope(needs=("out",)),
+            help=f"replace an earlier run's {rows} in out",
+        ),
+    )
