@@ -24,6 +24,7 @@ from shapely.geometry import box
 
 from qiskit_astar import Environment, GraphConfig, build_graph, generate_scenario, plan
 from qiskit_astar.io import load_movingai_map
+from qiskit_astar.result import _KNOWN as _KNOWN_REFERENCES
 
 MAZE = Path(__file__).resolve().parent.parent / "tests" / "data" / "movingai" / "maze512-32-9.map"
 
@@ -148,14 +149,14 @@ def main():
             g = build_graph(env)
             nodes.append(g.num_nodes)
             for name in series:
-                backend = "exact" if name == "qaoa" else "aer"
-                plan(env, planner=name, backend=backend, cache_dir=warm)  # warm the parameter cache
-                _, r = best(
-                    lambda env=env, name=name, backend=backend: plan(
-                        env, planner=name, backend=backend, cache_dir=warm
-                    ),
-                    args.repeat,
-                )
+                options = {"backend": "exact", "cache_dir": warm} if name == "qaoa" else {}
+                plan(env, planner=name, **options)  # warm the parameter cache (and the references)
+
+                def first_plan(env=env, name=name, options=options):
+                    _KNOWN_REFERENCES.clear()  # what a plan on a new scene pays: its references too
+                    return plan(env, planner=name, **options)
+
+                _, r = best(first_plan, args.repeat)
                 s = r.seconds
                 series[name].append((s.graph, s.reference, s.heuristic, s.search, s.total))
                 print(

@@ -49,6 +49,25 @@ def studies(quick: bool) -> dict[str, list[str]]:
     return {
         "reproduction": [*CLI, "reproduce", *seeds, "--backend", "aer", "--jobs", "2", "--controls"]
         + ["--out", "{out}", "--overwrite"],
+        "optimiser-starts": [
+            *CLI,
+            "reproduce",
+            *seeds,
+            "--planners",
+            "qaoa",
+            "--backend",
+            "aer",
+            "--jobs",
+            "2",
+        ]
+        + [
+            "--controls",
+            "--grid",
+            "start=0,1" if quick else "start=0,1,2,3,4",
+            "--out",
+            "{out}",
+            "--overwrite",
+        ],
         "noise-scale": [*CLI, "reproduce", "--seeds", "1", *one, *_NOISY]
         + ["--grid", "noise=0,1" if quick else "noise=0,0.25,0.5,1,2", "--out", "{out}", "--overwrite"],
         "noise-mitigation": [*CLI, "reproduce", "--seeds", "1", *one, *_NOISY]

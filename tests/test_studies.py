@@ -256,3 +256,31 @@ def test_dask_without_distributed_names_the_extra(monkeypatch, capsys):
     monkeypatch.setattr(builtins, "__import__", no_distributed)
     code = main(["reproduce", "--scenarios", "20-17", "--planners", "euclidean", "--dask", "local"])
     assert code == 2 and "qiskit-astar[cluster]" in capsys.readouterr().err
+
+
+def test_grid_start_runs_each_optimiser_start_and_reports_its_spread(tmp_path):
+    settings = ReproductionSettings(
+        scenarios=("20-30",),
+        seeds=(0, 1),
+        planners=("qaoa", "cqrw"),
+        backend="exact",
+        grid=(("start", (0, 3)),),
+    )
+    labels = [v.label for v in settings.variants()]
+    assert labels == ["qaoa[start=0]", "qaoa[start=3]", "cqrw"]  # cqrw draws no random numbers
+    cells = reproduce(settings)
+    env = generate_scenario("20-30", seed=1)
+    for start in (0, 3):  # each row is plan(seed=start): the optimiser's start
+        r = plan(env, planner="qaoa", backend="exact", seed=start, use_cache=False)
+        assert cells[1].planners[f"qaoa[start={start}]"].length == pytest.approx(r.length)
+    ratios = [[c.planners[f"qaoa[start={s}]"].ratio for c in cells] for s in (0, 3)]
+    text = markdown_report(summarize(cells, tuple(labels)), settings, cells)
+    row = next(line for line in text.splitlines() if line.startswith("| QAOA-A* | "))
+    means = [np.mean(r) for r in ratios]
+    assert f"{means[0]:.4f}, {means[1]:.4f}" in row and f"{np.std(means, ddof=1):.4f}" in row
+    assert cells[0].produced_by["planners"]["qaoa[start=3]"]["start"] == 3
+
+
+def test_grid_start_is_refused_without_a_seeded_planner():
+    with pytest.raises(ValueError, match="grid start is no setting of cqrw"):
+        ReproductionSettings(scenarios=("20-17",), seeds=(0,), planners=("cqrw",), grid=(("start", (0, 1)),))

@@ -19,6 +19,8 @@ from ..backends.resources import JobPlan, template_report
 from ..environment import Environment
 from ..exceptions import InvalidValue
 from ..experiments import (
+    GRID_START,
+    GRID_START_PARAM,
     ReproductionSettings,
     check_scen,
     markdown_report,
@@ -401,6 +403,10 @@ def _grid(args: Values) -> tuple[tuple[str, tuple[Any, ...]], ...]:
         key = key.strip().replace("-", "_")
         if not sep or not values.strip():
             raise InvalidValue(f"--grid must be KEY=V1,V2,..., got {text!r}.")
+        if key == GRID_START:  # a seeded planner's own seed: no flag of its own to collide with
+            start = GRID_START_PARAM
+            out.append((key, tuple(start.parse(v.strip(), label=f"--grid {key}") for v in values.split(","))))
+            continue
         if key in _GRID_BACKEND_FLAGS:
             param = next(p for p in BACKEND_PARAMS if p.name == _GRID_BACKEND_FLAGS[key])
             flag = param.flag
@@ -410,7 +416,7 @@ def _grid(args: Values) -> tuple[tuple[str, tuple[Any, ...]], ...]:
             param, flag = option.param, option.flag
             name = key if option.dest == option.param.name else f"{option.planner}.{option.param.name}"
         else:
-            known = sorted(k.replace("_", "-") for k in set(by_key) | set(_GRID_BACKEND_FLAGS))
+            known = sorted(k.replace("_", "-") for k in set(by_key) | set(_GRID_BACKEND_FLAGS) | {GRID_START})
             raise InvalidValue(f"--grid {key} is no setting; choose one of {', '.join(known)}.")
         dest = _GRID_BACKEND_FLAGS.get(key) or by_key[key].dest
         if dest in args.given or (key in by_key and args.raw_settings.get(by_key[key].dest) is not None):

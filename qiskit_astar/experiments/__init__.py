@@ -4,9 +4,20 @@ from __future__ import annotations
 
 from .conformance import ScenReport, check_scen
 from .report import PAPER_RESULTS, SummaryRow, markdown_report, summarize, write_outputs
-from .reproduction import PAPER_PLANNERS, Cell, PlannerCell, ReproductionSettings, reproduce, run_cell
+from .reproduction import (
+    GRID_START,
+    GRID_START_PARAM,
+    PAPER_PLANNERS,
+    Cell,
+    PlannerCell,
+    ReproductionSettings,
+    reproduce,
+    run_cell,
+)
 
 __all__ = [
+    "GRID_START",
+    "GRID_START_PARAM",
     "PAPER_PLANNERS",
     "PAPER_RESULTS",
     "Cell",

@@ -20,7 +20,7 @@ from ..backends.resources import device_report
 from ..graph import build_graph
 from ..io.geojson import environment_from_geojson
 from ..planner import PLANNERS, REFERENCE_PLANNER, QuantumPlanner, find_control, get_planner, label_of
-from .reproduction import Cell, ReproductionSettings
+from .reproduction import GRID_START, Cell, ReproductionSettings
 from .run_folder import RunFolder
 
 __all__ = [
@@ -180,6 +180,42 @@ def summarize(cells: Sequence[Cell], planners: tuple[str, ...]) -> list[SummaryR
     return rows
 
 
+def starts_markdown(cells: Sequence[Cell], settings: ReproductionSettings) -> list[str]:
+    """A seeded planner's spread over optimiser starts (``--grid start=...``) beside its spread
+    over scenes: per start, the mean length ratio and expansions over every cell; and the
+    standard deviation over scenes of the ratio, within one start.
+    """
+    starts = dict(settings.grid)[GRID_START]
+    lines = [
+        "### Optimiser starts against scenes",
+        "",
+        f"Each start (`--grid start={','.join(map(str, starts))}`) is one optimiser start of every "
+        "scene; the spread over starts is what one start's result carries on top of the spread "
+        "over scenes.",
+        "",
+        *_table_head(
+            "planner",
+            "ratio per start (mean over scenes)",
+            "spread over starts (sd)",
+            "spread over scenes (sd, mean over starts)",
+            "expansions per start",
+        ),
+    ]
+    rows = [v for v in settings.variants() if v.control is None and v.start is not None]
+    for base in dict.fromkeys(v.planner for v in rows):
+        mine = [v for v in rows if v.planner == base]
+        ratios = [np.array([c.planners[v.label].ratio for c in cells]) for v in mine]
+        expansions = [np.mean([c.planners[v.label].expansions for c in cells]) for v in mine]
+        means = [float(r.mean()) for r in ratios]
+        over_scenes = float(np.mean([r.std(ddof=1) if len(r) > 1 else 0.0 for r in ratios]))
+        lines.append(
+            f"| {label_of(base)} | {', '.join(f'{m:.4f}' for m in means)} | "
+            f"{np.std(means, ddof=1) if len(means) > 1 else 0.0:.4f} | {over_scenes:.4f} | "
+            f"{', '.join(f'{e:.1f}' for e in expansions)} |"
+        )
+    return lines
+
+
 def markdown_report(  # long: the report's sections in reading order, each a few lines of text
     rows: Sequence[SummaryRow], settings: ReproductionSettings, cells: Sequence[Cell] = ()
 ) -> str:
@@ -267,6 +303,8 @@ def markdown_report(  # long: the report's sections in reading order, each a few
     )
     if settings.controls and cells:
         lines += ["", *controls_markdown(compare_controls(cells, settings))]
+    if cells and any(key == GRID_START for key, _ in settings.grid):
+        lines += ["", *starts_markdown(cells, settings)]
     devices = device_rows(cells, settings) if cells else []
     if devices:
         lines += ["", *devices_markdown(devices, settings.backend_summary()[0])]

@@ -45,7 +45,16 @@ from ..params import (
     register_owner,
     setting,
 )
-from ..planner import PAPER_PLANNERS, PLANNERS, Control, QuantumPlanner, find_control, get_planner, plan
+from ..planner import (
+    PAPER_PLANNERS,
+    PLAN_PARAMS,
+    PLANNERS,
+    Control,
+    QuantumPlanner,
+    find_control,
+    get_planner,
+    plan,
+)
 from ..result import PlanResult, references
 from ..scenarios import SCENARIOS, generate_scenario
 from ..search import Schedule, astar
@@ -66,6 +75,15 @@ DASK_CONNECT_SECONDS = 5
 """How long ``dask=ADDRESS`` waits for the scheduler before giving up."""
 
 GRID_BACKEND_KEYS = {"shots": "shots", "noise": "noise_scale", "mitigation": "mitigation"}
+
+GRID_START = "start"
+"""The grid key of a seeded planner's own seed (QAOA-A*'s optimiser start, ``plan(seed=...)``):
+``--grid start=0,1,2,3`` puts the spread over optimiser starts beside the spread over scenes."""
+
+GRID_START_PARAM = dataclasses.replace(
+    {p.name: p for p in PLAN_PARAMS}["seed"], name=GRID_START, help="the planner's seed: its optimiser start"
+)
+"""The declaration of the ``start`` grid key."""
 """``--grid`` keys that are backend settings rather than planner settings, and the
 :class:`~qiskit_astar.backends.BackendConfig` field each sets (``noise``: scale every error
 rate of a fake device's noise model; ``mitigation``: none, readout, zne or both)."""
@@ -83,6 +101,8 @@ class Variant:
     """Settings over the preset's (a ``--grid`` combination, and a quantum control's own)."""
     backend: Mapping[str, Any] = field(default_factory=dict)
     """Backend settings over the run's (``shots``, ``noise_scale``), when a ``--grid`` sets them."""
+    start: int | None = None
+    """The planner's seed (its optimiser start) when ``--grid start=...`` sets it; None: 0."""
     control: str | None = None
     """The name of the control this row is (one of its planner's ``controls``), or None."""
     base: str | None = None
@@ -289,6 +309,8 @@ class ReproductionSettings:
         if key in GRID_BACKEND_KEYS:
             name = GRID_BACKEND_KEYS[key]
             return [p for p in declared(BackendConfig) if p.name == name]
+        if key == GRID_START:
+            return [GRID_START_PARAM] if any(get_planner(s.name).seeded for s in specs) else []
         owner, dot, name = key.rpartition(".")
         found = []
         for spec in specs:
@@ -300,7 +322,8 @@ class ReproductionSettings:
         """The ``grid`` settings that apply to planner ``spec``."""
         if not isinstance(spec, QuantumPlanner):
             return set()
-        return {f.name for f in fields(spec.config)} | set(GRID_BACKEND_KEYS)
+        start = {GRID_START} if spec.seeded else set()
+        return {f.name for f in fields(spec.config)} | set(GRID_BACKEND_KEYS) | start
 
     def variants(self) -> tuple[Variant, ...]:
         """Every row of a cell, in report order: each planner (once per ``grid`` combination
@@ -326,8 +349,9 @@ class ReproductionSettings:
         return tuple(out)
 
     def _rows(self, name: str, swept: dict[str, Any]) -> Iterator[Variant]:
-        settings = {k: v for k, v in swept.items() if k not in GRID_BACKEND_KEYS}
+        settings = {k: v for k, v in swept.items() if k not in GRID_BACKEND_KEYS and k != GRID_START}
         backend = {GRID_BACKEND_KEYS[k]: v for k, v in swept.items() if k in GRID_BACKEND_KEYS}
+        start = swept.get(GRID_START)
         spec = get_planner(name)
         if spec.quantum:
             where = f" (ReproductionSettings.grid {_suffix(swept)[1:-1]})" if swept else ""
@@ -340,7 +364,7 @@ class ReproductionSettings:
             except InputError as exc:
                 raise InvalidValue(f"{name}{where}: {exc}") from None
         label = name + _suffix(swept)
-        yield Variant(label=label, planner=name, settings=settings, backend=backend, swept=swept)
+        yield Variant(label=label, planner=name, settings=settings, backend=backend, start=start, swept=swept)
         if self.controls:
             for control in spec.controls:
                 yield Variant(
@@ -348,6 +372,7 @@ class ReproductionSettings:
                     planner=name,
                     settings={**settings, **control.settings},
                     backend=backend,
+                    start=start,
                     control=control.name,
                     base=label,
                     swept=swept,
@@ -393,6 +418,7 @@ class ReproductionSettings:
                 "control": v.control,
                 "config": spec.make_config(self.preset, **v.settings).to_dict() if spec.quantum else None,
                 "backend_settings": dict(v.backend),
+                "start": v.start,
             }
         if not hasattr(self, "_backend_record"):  # described once: an object's options do not change
             object.__setattr__(self, "_backend_record", backend_record(self.backend))
@@ -621,6 +647,7 @@ def run_cell(scenario: str, seed: int, settings: ReproductionSettings) -> Cell:
                     config=config,
                     backend=backend,
                     cache_dir=settings.cache_dir,
+                    seed=v.start,
                     **common,
                 )
         runs[v.label] = r
