@@ -103,6 +103,7 @@ def run(name: str, command: list[str], folder: Path) -> float:
     folder.mkdir(parents=True, exist_ok=True)
     argv = [a.replace("{out}", str(folder)) for a in command]
     started = datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")
+    load = [round(x, 2) for x in os.getloadavg()] if hasattr(os, "getloadavg") else None  # a shared machine?
     t = time.perf_counter()
     done = subprocess.run(argv, cwd=ROOT, capture_output=True, text=True, check=False)
     seconds = time.perf_counter() - t
@@ -120,6 +121,7 @@ def run(name: str, command: list[str], folder: Path) -> float:
             "platform": platform.platform(),
             "python": platform.python_version(),
             "cpus": os.cpu_count(),
+            "load_average_at_start": load,
         },
         "started": started,
         "wall_seconds": round(seconds, 1),
