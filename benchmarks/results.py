@@ -76,6 +76,8 @@ def studies(quick: bool) -> dict[str, list[str]]:
         "schedules": [sys.executable, str(BENCH / "bench_schedules.py")],
         "synthesis": [sys.executable, str(BENCH / "bench_synthesis.py")],
         "search": [sys.executable, str(BENCH / "bench_search.py")],
+        "objects": [sys.executable, str(BENCH / "bench_objects.py"), *(["--quick"] if quick else [])],
+        "noise-sampler": [sys.executable, str(BENCH / "bench_noise.py")],
         "floor": [sys.executable, str(BENCH / "bench_floor.py")],
         "mitigation-bias": [sys.executable, str(BENCH / "bench_mitigation.py")]
         + (["--scene", "20-17", "--nodes", "4"] if quick else []),

@@ -55,11 +55,24 @@ def test_dry_run_does_not_apply_to_closed_forms(capsys):
     assert "--dry-run" in capsys.readouterr().err
 
 
-def test_a_plan_shows_its_progress_in_rows_when_asked(capsys):
+def test_a_plan_shows_its_progress_in_rows_when_asked(capsys, monkeypatch):
+    import tqdm as tqdm_module
+
+    import qiskit_astar.planner as planner_module
+
+    bars = []
+
+    class Recorded(tqdm_module.tqdm):
+        def __init__(self, *args, **kwargs):
+            super().__init__(*args, **kwargs)
+            bars.append(self)
+
+    monkeypatch.setattr(planner_module, "tqdm", Recorded)
     env = generate_scenario("20-17", seed=0)
-    r = plan(env, planner="cqrw", backend="aer", schedule="lazy", progress=True)
+    r = plan(env, planner="cqrw", backend="exact", schedule="lazy", progress=True)
     err = capsys.readouterr().err
-    total = len(build_graph(env).reachable) - 1
-    assert r.heuristic_batches > 1 and f"{r.heuristic_evaluations}/{total}" in err and "row" in err
-    quiet = plan(env, planner="cqrw", backend="aer", schedule="lazy")
+    (bar,) = bars
+    assert bar.total == len(build_graph(env).reachable) - 1 and bar.n == r.heuristic_evaluations
+    assert r.heuristic_batches > 1 and "cqrw:" in err and "row/s" in err
+    quiet = plan(env, planner="cqrw", backend="exact", schedule="lazy")
     assert capsys.readouterr().err == "" and quiet.path == r.path
