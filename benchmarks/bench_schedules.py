@@ -24,10 +24,12 @@ PROBLEMS = {  # (start, goal, published optimum) from maze512-32-9.map.scen; the
 }
 
 
-def _problems():
+def _problems(quick: bool = False):
     env = generate_scenario("30-35", seed=0)
     g = build_graph(env)
     yield "30-35", env, g, references(g)
+    if quick:
+        return
     maze = load_movingai_map(MAZE)
     base = build_graph(maze, GraphConfig(kind="grid8"))
     for label, (start, goal, best) in PROBLEMS.items():
@@ -38,6 +40,7 @@ def _problems():
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--full", action="store_true", help="also run the cells that take minutes")
+    ap.add_argument("--quick", action="store_true", help="30-35 only (no maze problems)")
     ap.add_argument(
         "--batch-rows", type=int, default=None, help="frontier batch size (default: the package's)"
     )
@@ -46,7 +49,7 @@ def main() -> None:
     head = ("problem", "planner", "backend", "schedule", "jobs", "rows", "seconds", "ratio")
     print("{:<9} {:<5} {:<6} {:<9} {:>6} {:>7} {:>8} {:>7}".format(*head))
     with tempfile.TemporaryDirectory() as cache:
-        for label, env, g, refs in _problems():
+        for label, env, g, refs in _problems(args.quick):
             maze = label.startswith("maze")
             for planner in ("qaoa", "cqrw"):
                 for backend in ("exact", "aer"):

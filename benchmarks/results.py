@@ -73,12 +73,18 @@ def studies(quick: bool) -> dict[str, list[str]]:
         "noise-mitigation": [*CLI, "reproduce", "--seeds", "1", *one, *_NOISY]
         + ["--grid", "mitigation=none,zne" if quick else "mitigation=none,readout,zne,both"]
         + ["--out", "{out}", "--overwrite"],
-        "schedules": [sys.executable, str(BENCH / "bench_schedules.py")],
+        "schedules": [sys.executable, str(BENCH / "bench_schedules.py"), *(["--quick"] if quick else [])],
         "synthesis": [sys.executable, str(BENCH / "bench_synthesis.py")],
-        "search": [sys.executable, str(BENCH / "bench_search.py")],
-        "objects": [sys.executable, str(BENCH / "bench_objects.py"), *(["--quick"] if quick else [])],
-        "noise-sampler": [sys.executable, str(BENCH / "bench_noise.py")],
-        "floor": [sys.executable, str(BENCH / "bench_floor.py")],
+        "search": [
+            sys.executable,
+            str(BENCH / "bench_search.py"),
+            *(["--maze-problems", "1"] if quick else []),
+        ],
+        "objects": [sys.executable, str(BENCH / "bench_objects.py")]
+        + (["--quick", "--scenario", "20-17"] if quick else []),
+        "noise-sampler": [sys.executable, str(BENCH / "bench_noise.py"), *(["--rows", "2"] if quick else [])],
+        "floor": [sys.executable, str(BENCH / "bench_floor.py")]
+        + (["--repeat", "1", "--sizes", "20,30"] if quick else []),
         "mitigation-bias": [sys.executable, str(BENCH / "bench_mitigation.py")]
         + (["--scene", "20-17", "--nodes", "4"] if quick else []),
     }
