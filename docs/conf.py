@@ -33,6 +33,7 @@ exclude_patterns = [
     "results/*.md",
     "results/*/*.md",
     "tutorials/.ipynb_checkpoints",
+    "tutorials/data",  # the examples' input files, not pages
 ]
 
 
