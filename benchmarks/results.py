@@ -24,6 +24,8 @@ import sys
 import time
 from pathlib import Path
 
+from qiskit_astar import __version__
+
 ROOT = Path(__file__).resolve().parent.parent
 CLI = [sys.executable, "-m", "qiskit_astar.cli"]
 BENCH = ROOT / "benchmarks"
@@ -99,13 +101,6 @@ def _git(*args: str) -> str:
         return "unknown"
 
 
-def _version() -> str:
-    code = "import qiskit_astar; print(qiskit_astar.__version__)"
-    return subprocess.run(
-        [sys.executable, "-c", code], capture_output=True, text=True, check=True
-    ).stdout.strip()
-
-
 def run(name: str, command: list[str], folder: Path) -> float:
     """Run one study into ``folder`` (a benchmark's output to ``output.txt``); write its record."""
     folder.mkdir(parents=True, exist_ok=True)
@@ -122,7 +117,7 @@ def run(name: str, command: list[str], folder: Path) -> float:
     record = {
         "study": name,
         "command": shlex.join(os.path.relpath(a, ROOT) if a.startswith(str(ROOT)) else a for a in argv),
-        "version": _version(),
+        "version": __version__,
         "commit": _git("rev-parse", "HEAD"),
         "tree_changed": bool(_git("status", "--porcelain", "--untracked-files=no")),
         "machine": {

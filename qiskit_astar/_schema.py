@@ -14,6 +14,7 @@ writing a test for it.
 
 from __future__ import annotations
 
+import abc
 import json
 import math
 import numbers
@@ -43,7 +44,7 @@ __all__ = [
 ]
 
 
-class Spec:
+class Spec(abc.ABC):
     """What one value of a document must be."""
 
     optional: bool = False
@@ -57,12 +58,13 @@ class Spec:
             raise FileFormatError(f"{where} is null, expected {self.describe()}.")
         return self._check(value, where)
 
+    @abc.abstractmethod
     def _check(self, value: Any, where: str) -> Any:
-        raise NotImplementedError
+        """``value`` as this spec takes it (not null), else FileFormatError naming ``where``."""
 
+    @abc.abstractmethod
     def describe(self) -> str:
         """What a valid value is, in words."""
-        raise NotImplementedError
 
     def wrong_values(self) -> list[Any]:
         """Values this spec refuses (a wrong type, each side of a range, NaN, null)."""

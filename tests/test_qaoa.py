@@ -365,3 +365,17 @@ def test_a_minimizer_of_the_callers_is_used_and_nothing_it_finds_is_cached(tmp_p
         ),
         abs=1e-9,
     )
+
+
+def test_without_the_rounding_the_syntheses_give_other_parameters(monkeypatch):
+    """The negative control of the test above: the optimiser does see the last bits."""
+    import qiskit_astar.heuristics.qaoa_parameters as qaoa_parameters
+
+    monkeypatch.setattr(qaoa_parameters, "OBJECTIVE_DIGITS", 17)
+    env = generate_scenario("20-35", seed=0)
+    graph = build_graph(env)
+    flag, gray = (
+        plan(env, planner="qaoa", graph=graph, backend="exact", config={"synthesis": s}, use_cache=False)
+        for s in ("flag", "gray")
+    )
+    assert np.abs(np.subtract(flag.stats.qaoa_gamma, gray.stats.qaoa_gamma)).max() > 1e-3

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import builtins
 import json
+from typing import Any
 
 import networkx as nx
 import numpy as np
@@ -11,9 +12,10 @@ import pytest
 from _figures import assert_figure
 from scipy.stats import binomtest
 
-from qiskit_astar import astar, build_graph, generate_scenario, plan
+from qiskit_astar import PLANNERS, astar, build_graph, generate_scenario, plan
 from qiskit_astar.backends import ExactBackend
 from qiskit_astar.cli import main
+from qiskit_astar.exceptions import InputError
 from qiskit_astar.experiments import ReproductionSettings, reproduce
 from qiskit_astar.experiments.report import compare_controls, markdown_report, summarize
 from qiskit_astar.heuristics import AffineHeuristic, CQRWHeuristic, QAOAHeuristic, find_parameters
@@ -284,3 +286,24 @@ def test_grid_start_runs_each_optimiser_start_and_reports_its_spread(tmp_path):
 def test_grid_start_is_refused_without_a_seeded_planner():
     with pytest.raises(ValueError, match="grid start is no setting of cqrw"):
         ReproductionSettings(scenarios=("20-17",), seeds=(0,), planners=("cqrw",), grid=(("start", (0, 1)),))
+
+
+def _grid_cases() -> list[tuple[str, Any]]:
+    """Every grid key of every quantum planner, with every value its declarations refuse."""
+    specs = [PLANNERS[n] for n in PLANNERS if PLANNERS[n].quantum]
+    keys = sorted({k for spec in specs for k in ReproductionSettings.grid_keys(spec)})
+    return [
+        (key, value)
+        for key in keys
+        for param in ReproductionSettings.grid_params(key, specs)
+        for value in param.invalid_values()
+    ]
+
+
+@pytest.mark.parametrize(("key", "value"), _grid_cases())
+def test_every_grid_key_refuses_what_its_declaration_refuses(key, value):
+    planners = tuple(
+        n for n in PLANNERS if PLANNERS[n].quantum and key in ReproductionSettings.grid_keys(PLANNERS[n])
+    )
+    with pytest.raises(InputError, match=rf"grid {key}\b"):
+        ReproductionSettings(scenarios=("20-17",), seeds=(0,), planners=planners, grid=((key, (value,)),))

@@ -12,16 +12,7 @@ from ..exceptions import BackendError, InputError, NoPathError, PluginError
 
 __all__ = ["EXIT_ERROR", "EXIT_INTERNAL", "EXIT_INTERRUPTED", "EXIT_MISMATCH", "EXIT_NO_PATH", "main"]
 
-EXIT_MISMATCH = 1
-"""``scen``: some problems do not match the published optima (or have no path on our graph)."""
-EXIT_ERROR = 2
-"""A declared check refused the input (one line naming it)."""
-EXIT_NO_PATH = 3
-"""No path between start and goal."""
-EXIT_INTERRUPTED = 130
-"""Ctrl-C (SIGINT)."""
-EXIT_INTERNAL = 70
-"""An unexpected error (a bug): the traceback is printed. No other status means this."""
+from .status import EXIT_ERROR, EXIT_INTERNAL, EXIT_INTERRUPTED, EXIT_MISMATCH, EXIT_NO_PATH
 
 
 def main(argv: Sequence[str] | None = None) -> int:

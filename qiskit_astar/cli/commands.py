@@ -33,9 +33,9 @@ from ..io import load_geojson, load_movingai_map, save_geojson
 from ..planner import PLANNERS, Planner, QuantumPlanner, plan
 from ..result import format_table, references
 from ..scenarios import generate_scenario
-from . import EXIT_MISMATCH
 from .options import planner_options
 from .parser import Values
+from .status import EXIT_MISMATCH
 
 __all__ = ["COMMANDS"]
 

@@ -22,8 +22,8 @@ from ..backends.names import parse_backend
 from ..exceptions import InvalidValue
 from ..params import Context, Param, ParamError, refuse_inapplicable
 from ..planner import Planner, admissible_planner, get_planner
-from . import EXIT_ERROR
 from .options import Command, Option, commands, planner_options, source_of
+from .status import EXIT_ERROR
 
 __all__ = ["Values", "build_parser", "check_arguments", "flag_names"]
 

@@ -273,10 +273,10 @@ class ReproductionSettings:
                     f"{type(values).__name__} {values!r} (a string is not read one character at a time)."
                 )
             values = tuple(values)
-            params = self._grid_params(key, specs)
+            params = self.grid_params(key, specs)
             label = f"ReproductionSettings.grid {key}"
             if not params:
-                known = sorted({k for spec in specs for k in self._keys(spec)})
+                known = sorted({k for spec in specs for k in self.grid_keys(spec)})
                 raise InvalidValue(
                     f"{label} is no setting of {', '.join(p.name for p in specs)}"
                     + (f"; theirs are {', '.join(known)}." if known else " (no quantum planner).")
@@ -302,7 +302,8 @@ class ReproductionSettings:
             out.append((key, tuple(plain)))
         return tuple(out)
 
-    def _grid_params(self, key: str, specs: list[Any]) -> list[Param]:
+    @staticmethod
+    def grid_params(key: str, specs: list[Any]) -> list[Param]:
         """The declarations a grid key sets: a backend setting's, or the field of every chosen
         quantum planner that has it (``PLANNER.FIELD``: that planner's only).
         """
@@ -318,8 +319,9 @@ class ReproductionSettings:
                 found += [p for p in declared(spec.config) if p.name == name]
         return found
 
-    def _keys(self, spec: Any) -> set[str]:
-        """The ``grid`` settings that apply to planner ``spec``."""
+    @staticmethod
+    def grid_keys(spec: Any) -> set[str]:
+        """The ``grid`` settings that apply to planner ``spec`` (each declared by :meth:`grid_params`)."""
         if not isinstance(spec, QuantumPlanner):
             return set()
         start = {GRID_START} if spec.seeded else set()
@@ -341,7 +343,7 @@ class ReproductionSettings:
         out: list[Variant] = []
         for name in self.planners:
             spec = get_planner(name)
-            keys = [(k, vs) for k, vs in self.grid if self._grid_params(k, [spec]) or k in GRID_BACKEND_KEYS]
+            keys = [(k, vs) for k, vs in self.grid if self.grid_params(k, [spec]) or k in GRID_BACKEND_KEYS]
             keys = keys if spec.quantum else []
             for combo in itertools.product(*(vs for _, vs in keys)) if keys else [()]:
                 swept = {k.rpartition(".")[2]: v for (k, _), v in zip(keys, combo, strict=True)}

@@ -28,9 +28,10 @@ class QuantumHeuristic(abc.ABC):
     """Base of the heuristics whose values come from circuits run on a backend.
 
     Subclasses set :attr:`name`, :attr:`model_type` and :attr:`stats_type`, and implement
-    :meth:`rows` (nodes to parameter rows), :meth:`values` (one backend call for a batch) and,
-    where the model has its numpy reference, :meth:`exact_values` (the same values from it, for
-    the device error); :meth:`stats_fields` adds their own statistics. Construction runs nothing.
+    :meth:`rows` (nodes to parameter rows), :meth:`values` (one backend call for a batch) and
+    :meth:`exact_values` (the same values from the model's numpy reference, for the device
+    error; asked only where the model has one); :meth:`stats_fields` adds their own statistics.
+    Construction runs nothing.
     """
 
     name: str = ""
@@ -88,11 +89,12 @@ class QuantumHeuristic(abc.ABC):
     def values(self, nodes: np.ndarray, rows: np.ndarray) -> np.ndarray:
         """The heuristic's values of ``nodes`` from one backend call on ``rows``."""
 
+    @abc.abstractmethod
     def exact_values(self, nodes: np.ndarray, rows: np.ndarray) -> np.ndarray:
         """The values an ideal device would give: the model's numpy reference of the template
-        (a heuristic whose model has none leaves this out, and reports no device error).
+        (asked only where the model has ``reference_probabilities``; without one the heuristic
+        reports no device error).
         """
-        raise NotImplementedError
 
     @property
     def submitted(self) -> tuple[int, int]:
