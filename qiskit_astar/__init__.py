@@ -9,6 +9,7 @@ from __future__ import annotations
 import importlib
 from typing import TYPE_CHECKING, Any
 
+from ._lazy import lazy_exports
 from ._version import __version__
 
 if TYPE_CHECKING:
@@ -24,7 +25,9 @@ if TYPE_CHECKING:
     from .scenarios import SCENARIOS, generate_scenario
     from .search import astar
 
-_LAZY = {
+
+_LAZY = {  # where each public name lives: imported on first use, so that ``import qiskit_astar``
+    # and ``--version`` import no Qiskit
     "BackendConfig": ".backends",
     "BackendError": ".exceptions",
     "CQRWConfig": ".models",
@@ -57,9 +60,6 @@ _LAZY = {
     "plan": ".planner",
     "save_geojson": ".io",
 }
-"""Where each public name lives: imported on first use (PEP 562), so that ``import
-qiskit_astar`` and the command line's ``--version`` do not import Qiskit."""
-
 
 __all__ = [
     "PLANNERS",
@@ -97,18 +97,13 @@ __all__ = [
 ]
 
 
+_getattr, __dir__ = lazy_exports(__name__, _LAZY)
+
+
 def __getattr__(name: str) -> Any:
     """A public name, imported from its module on first use; ``Backend``: the deprecated name
     of :class:`Runner`, kept for one release.
     """
     if name == "Backend":
         return importlib.import_module(".backends", __name__).__getattr__("Backend")
-    if name in _LAZY:
-        value = getattr(importlib.import_module(_LAZY[name], __name__), name)
-        globals()[name] = value
-        return value
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-
-
-def __dir__() -> list[str]:
-    return sorted(set(globals()) | set(__all__))
+    return _getattr(name)

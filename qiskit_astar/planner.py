@@ -22,14 +22,14 @@ import warnings
 from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass, field
 from importlib.metadata import entry_points
-from typing import Any, Generic, TypeVar, cast
+from typing import TYPE_CHECKING, Any, Generic, TypeVar, cast
 
 from shapely.geometry import box
 from tqdm import tqdm
 
-from .backends import BackendConfig, ExactBackend, Runner, get_backend, is_backend_object
+from . import backends
+from .backends.config import BackendConfig
 from .backends.names import parse_backend
-from .backends.resources import JobPlan, job_plan
 from .environment import Environment
 from .exceptions import HeuristicError, InputError, InvalidType, InvalidValue, NoPathError, PluginError
 from .graph import Graph, GraphConfig, GraphKind, build_graph
@@ -68,6 +68,9 @@ from .params import (
 )
 from .result import PlanResult, References
 from .search import DEFAULT_BATCH_ROWS, Schedule, astar
+
+if TYPE_CHECKING:
+    from .backends import JobPlan, Runner
 
 __all__ = [
     "PAPER_PLANNERS",
@@ -436,14 +439,14 @@ class QuantumPlanner(Planner, Generic[ConfigT, ModelT]):
             rows = reachable
             jobs: int = -(-rows // backend.max_rows) if backend.max_rows else 1
         else:
-            h = self.build(model, ExactBackend(model), seed=0, cache=None)
+            h = self.build(model, backends.ExactBackend(model), seed=0, cache=None)
             rows = backend.frontier_rows if batch_rows is None else batch_rows
             dry = astar(graph, h, schedule=mode, batch_rows=rows)
             if isinstance(h, QuantumHeuristic):  # the goal is evaluated, never sent
                 jobs, rows = h.submitted
             else:
                 jobs, rows = dry.stats.heuristic_batches, dry.stats.heuristic_evaluations
-        return job_plan(
+        return backends.job_plan(
             model.template,
             backend,
             rows=rows,
@@ -724,10 +727,10 @@ def _backend_context(
     a name, a config or a Qiskit object is closed here (an IBM Batch it opened must not stay
     open; the Qiskit object itself is the caller's and is never closed).
     """
-    if isinstance(backend, Runner):
+    if isinstance(backend, backends.Runner):
         return contextlib.nullcontext(backend)
-    if is_backend_object(backend):
-        return get_backend(backend, cache_dir=cache_dir)
+    if backends.is_backend_object(backend):
+        return backends.get_backend(backend, cache_dir=cache_dir)
     if isinstance(backend, str):
         runs_circuits = parse_backend(backend, "plan() backend").kind != "exact"
         backend = BackendConfig(name=backend, cache_dir=cache_dir if runs_circuits else None)
@@ -736,7 +739,7 @@ def _backend_context(
             "plan() backend must be a name, a BackendConfig, a Runner, a BackendV2, a BaseSamplerV2 "
             f"or a BaseEstimatorV2, got {type(backend).__name__}."
         )
-    return get_backend(backend, reference=model)
+    return backends.get_backend(backend, reference=model)
 
 
 _QUANTUM = Scope(planner="quantum")
@@ -980,7 +983,7 @@ def _plan(
             before = be.usage.copy()  # a runner used before reports only this plan's share
             h = _maybe_bounded(spec.build(model, be, seed=seed, cache=cache), bound, g)
             rows = be.frontier_rows if batch_rows is None else batch_rows
-            with _progress_bar(h, len(g.reachable) - 1, progress) as shown:
+            with _watched(h, len(g.reachable) - 1, progress) as shown:
                 result = astar(g, shown, schedule=mode, batch_rows=rows)
             stats = h.stats()
             usage = be.usage.since(before)
@@ -1008,19 +1011,42 @@ def _plan(
     )
 
 
-class _Shown:
-    """A heuristic whose evaluations advance a progress bar."""
+LONG_RUN_SECONDS = 60.0
+"""A plan whose remaining rows would take longer than this, at the rate of its batches so far,
+says so once (a warning naming the rate and the remedies)."""
 
-    def __init__(self, heuristic: Heuristic, bar: Any) -> None:
-        self._heuristic, self._bar = heuristic, bar
+
+class _Watched:
+    """A quantum heuristic whose evaluations advance a progress bar (if shown) and are timed:
+    after each batch, if the rows that may still come (every reachable node not evaluated yet)
+    would take longer than :data:`LONG_RUN_SECONDS` at the rate so far, one warning says so.
+    """
+
+    def __init__(self, heuristic: Heuristic, total: int, bar: Any) -> None:
+        self._heuristic, self._total, self._bar = heuristic, total, bar
         self.name, self.default_schedule = heuristic.name, heuristic.default_schedule
+        self._rows, self._seconds, self._warned = 0, 0.0, False
 
     def __getattr__(self, name: str) -> Any:
         return getattr(self._heuristic, name)
 
     def evaluate(self, nodes: Any) -> Any:
+        t = time.perf_counter()
         values = self._heuristic.evaluate(nodes)
-        self._bar.update(len(nodes))
+        self._seconds += time.perf_counter() - t
+        self._rows += len(nodes)
+        if self._bar is not None:
+            self._bar.update(len(nodes))
+        left = max(self._total - self._rows, 0)
+        more = self._seconds / max(self._rows, 1) * left
+        if not self._warned and more > LONG_RUN_SECONDS:
+            self._warned = True
+            warnings.warn(
+                f"qiskit-astar: {self.name} took {self._seconds:.0f} s for its first {self._rows} rows; "
+                f"the {left} rows that may follow would take up to {more:.0f} s more at that rate "
+                "(progress=True or a terminal shows a bar; --dry-run estimates a plan before it runs).",
+                stacklevel=2,
+            )
         return values
 
     def stats(self) -> HeuristicStats:
@@ -1028,12 +1054,12 @@ class _Shown:
 
 
 @contextlib.contextmanager
-def _progress_bar(h: Heuristic, total: int, show: bool) -> Iterator[Heuristic]:
+def _watched(h: Heuristic, total: int, show: bool) -> Iterator[Heuristic]:
     if not show:
-        yield h
+        yield _Watched(h, total, None)
         return
     with tqdm(total=max(total, 1), desc=h.name, unit="row", file=sys.stderr, leave=False) as bar:
-        yield _Shown(h, bar)
+        yield _Watched(h, total, bar)
 
 
 def _resolve_graph(env: Environment, graph: Graph | GraphConfig | None) -> Graph:
@@ -1071,7 +1097,7 @@ def _resolve_config(spec: QuantumPlanner, config: Any, preset: str) -> Any:
 
 def _runs_no_circuits(backend: Any) -> bool:
     """Whether ``backend`` (a name, a config or a runner) is the exact model's."""
-    if isinstance(backend, Runner):
+    if isinstance(backend, backends.Runner):
         return not backend.runs_circuits
     name = backend.name if isinstance(backend, BackendConfig) else backend
     return isinstance(name, str) and parse_backend(name, "plan() backend").kind == "exact"

@@ -62,7 +62,12 @@ def _imports():
                     )
                 else:
                     base = node.module or ""
-                if base.startswith("qiskit_astar"):
+                if not base.startswith("qiskit_astar"):
+                    continue
+                if node.module is None:  # ``from .. import backends``: the subpackages named
+                    for alias in node.names:
+                        yield path, node, f"{base}.{alias.name}", id(node) in local
+                else:
                     yield path, node, base, id(node) in local
 
 
@@ -77,7 +82,7 @@ def test_no_module_imports_the_package_root():
 
 
 def test_function_local_imports_are_a_commented_handful():
-    local = [(p, n) for p, n, _, inside in _imports() if inside]
+    local = list({id(n): (p, n) for p, n, _, inside in _imports() if inside}.values())  # statements
     assert len(local) <= 6, [f"{p.name}:{n.lineno}" for p, n in local]
     for path, node in local:
         line = path.read_text().splitlines()[node.lineno - 1]
@@ -204,3 +209,112 @@ def test_version_and_the_package_import_no_qiskit():
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.splitlines() == [f"qiskit-astar {qiskit_astar.__version__}", "[]"]
+
+
+QISKIT = ("qiskit", "qiskit_aer", "qiskit_ibm_runtime")
+BOUNDARY = ("backends", "circuits")
+"""The subpackages whose modules may import Qiskit when they are imported."""
+
+
+def _qiskit_imports_at_import_time(tree: ast.Module) -> list[int]:
+    """Lines of the module-level imports of Qiskit (a ``TYPE_CHECKING`` block is none)."""
+    found = []
+    for node in tree.body:
+        if isinstance(node, ast.If) and "TYPE_CHECKING" in ast.unparse(node.test):
+            continue
+        for sub in ast.walk(node) if not isinstance(node, ast.FunctionDef | ast.ClassDef) else ():
+            names = (
+                [a.name for a in sub.names]
+                if isinstance(sub, ast.Import)
+                else [sub.module or ""]
+                if isinstance(sub, ast.ImportFrom) and not sub.level
+                else []
+            )
+            if any(n.split(".")[0] in QISKIT for n in names):
+                found.append(sub.lineno)
+    return found
+
+
+def test_only_the_backends_and_circuits_import_qiskit_when_imported():
+    offenders = [
+        f"{path.relative_to(ROOT)}:{line}"
+        for path in sorted(PACKAGE.rglob("*.py"))
+        if path.relative_to(PACKAGE).parts[0] not in BOUNDARY
+        for line in _qiskit_imports_at_import_time(ast.parse(path.read_text()))
+    ]
+    assert offenders == []
+
+
+def test_the_qiskit_import_check_sees_one():
+    tree = ast.parse(
+        "from typing import TYPE_CHECKING\nif TYPE_CHECKING:\n    from qiskit import QuantumCircuit\n"
+        "import qiskit_aer.noise\ntry:\n    from qiskit.circuit import Parameter\nexcept ImportError:\n"
+        "    pass\ndef f():\n    import qiskit\n"
+    )
+    assert _qiskit_imports_at_import_time(tree) == [4, 6]
+
+
+def test_the_commands_that_run_no_circuit_import_no_qiskit(tmp_path):
+    """Every subcommand's ``--help``, the listings, and classical plans, reproductions and
+    Moving AI checks load no Qiskit, Aer or runtime module (the cold start of the command line)."""
+    from qiskit_astar.cli import parser
+
+    data = ROOT / "examples" / "data"
+    subcommands = [a for a in parser.build_parser()._actions if a.dest == "command"][0].choices
+    runs = [["--help"], *([name, "--help"] for name in subcommands), ["backends"], ["planners"]]
+    runs += [
+        ["plan", "--scenario", "20-17", "--planner", "euclidean,influence,zero", "--json"],
+        ["plan", "--map", str(data / "arena.map"), "--graph", "grid8", "--planner", "octile"],
+        ["scen", str(data / "arena.map"), str(data / "arena.map.scen"), "--limit", "3"],
+        ["reproduce", "--planners", "euclidean,influence", "--scenarios", "20-17", "--seeds", "1",
+         "--out", str(tmp_path / "run")],
+    ]  # fmt: skip
+    code = (
+        "import contextlib, io, sys\nfrom qiskit_astar.cli import main\n"
+        f"for argv in {runs!r}:\n"
+        "    out, err = io.StringIO(), io.StringIO()\n"
+        "    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):\n"
+        "        code = main(argv)\n"
+        "    loaded = sorted({m.split('.')[0] for m in sys.modules} & set(" + repr(QISKIT) + "))\n"
+        "    print(code, loaded, ' '.join(argv), err.getvalue().strip()[-300:] if code else '')\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    lines = out.splitlines()
+    assert len(lines) == len(runs), out
+    for line in lines:
+        assert line.startswith("0 [] "), line
+
+
+LAZY_PACKAGES = sorted(p.parent for p in PACKAGE.rglob("__init__.py") if "lazy_exports(" in p.read_text())
+
+
+def _declared_exports(tree: ast.Module) -> tuple[dict[str, str], dict[str, str]]:
+    """(the names imported under TYPE_CHECKING, the names given to lazy_exports): name -> module."""
+    typed, assigned = {}, {}
+    for node in tree.body:
+        if isinstance(node, ast.If) and "TYPE_CHECKING" in ast.unparse(node.test):
+            for imp in node.body:
+                assert isinstance(imp, ast.ImportFrom)
+                typed.update({a.name: "." * imp.level + (imp.module or "") for a in imp.names})
+        if isinstance(node, ast.Assign) and isinstance(node.value, ast.Dict):
+            assigned[ast.unparse(node.targets[0])] = node.value
+    calls = [n for n in ast.walk(tree) if isinstance(n, ast.Call) and ast.unparse(n.func) == "lazy_exports"]
+    (call,) = calls
+    where = call.args[1]
+    return typed, ast.literal_eval(assigned[where.id] if isinstance(where, ast.Name) else where)
+
+
+@pytest.mark.parametrize("package", LAZY_PACKAGES, ids=lambda p: p.relative_to(ROOT).as_posix())
+def test_a_lazy_package_declares_each_name_once(package):
+    """What type checkers see (the TYPE_CHECKING imports), what is imported on first use, and
+    ``__all__`` name the same names, and each resolves to its module's object."""
+    import importlib
+
+    name = ".".join(package.relative_to(ROOT).parts)
+    typed, where = _declared_exports(ast.parse((package / "__init__.py").read_text()))
+    module = importlib.import_module(name)
+    assert typed == where
+    assert set(module.__all__) - {"__version__"} == set(where)
+    for export, source in where.items():
+        assert getattr(module, export) is getattr(importlib.import_module(source, name), export)
+    assert set(where) <= set(dir(module))

@@ -76,3 +76,45 @@ def test_a_plan_shows_its_progress_in_rows_when_asked(capsys, monkeypatch):
     assert r.heuristic_batches > 1 and "cqrw:" in err and "row/s" in err
     quiet = plan(env, planner="cqrw", backend="exact", schedule="lazy")
     assert capsys.readouterr().err == "" and quiet.path == r.path
+
+
+class _Clocked:
+    """A heuristic whose every row takes two seconds of a fake clock."""
+
+    name, default_schedule = "clocked", "lazy"
+
+    def __init__(self, clock):
+        self.clock = clock
+
+    def evaluate(self, nodes):
+        self.clock[0] += 2.0 * len(nodes)
+        return [0.0] * len(nodes)
+
+
+@pytest.mark.parametrize(("total", "warned"), [(100, True), (32, False), (33, True)])
+def test_a_plan_whose_rows_left_would_take_over_a_minute_says_so_once(monkeypatch, total, warned):
+    import warnings
+
+    import qiskit_astar.planner as planner_module
+
+    clock = [0.0]
+    monkeypatch.setattr(planner_module.time, "perf_counter", lambda: clock[0])
+    watched = planner_module._Watched(_Clocked(clock), total, None)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        for batch in ([1, 2], [3], [4, 5, 6]):
+            watched.evaluate(batch)
+    texts = [str(w.message) for w in caught]
+    left = total - 2
+    expected = f"took 4 s for its first 2 rows; the {left} rows that may follow would take up to {2 * left} s"
+    assert [expected in t for t in texts] == ([True] if warned else [])
+
+
+def test_the_long_run_warning_is_one_line_of_the_command_line(capsys, monkeypatch):
+    import qiskit_astar.planner as planner_module
+
+    monkeypatch.setattr(planner_module, "LONG_RUN_SECONDS", 0.0)
+    argv = ["plan", "--scenario", "20-17", "--planner", "cqrw", "--schedule", "lazy", "--json"]
+    assert main(argv) == 0
+    lines = [line for line in capsys.readouterr().err.splitlines() if "rows that may follow" in line]
+    assert len(lines) == 1 and lines[0].startswith("qiskit-astar: warning: cqrw took ")

@@ -19,7 +19,8 @@ from qiskit_astar import (
     plan,
 )
 from qiskit_astar.backends import ExactBackend, get_backend
-from qiskit_astar.circuits.qaoa import NUM_QUBITS, qaoa_template
+from qiskit_astar.circuits.qaoa import qaoa_template
+from qiskit_astar.circuits.shape import NUM_QUBITS
 from qiskit_astar.graph import GraphConfig
 from qiskit_astar.heuristics import ParameterCache, QAOAHeuristic, find_parameters
 from qiskit_astar.heuristics.qaoa_parameters import ParameterSource

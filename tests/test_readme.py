@@ -60,3 +60,10 @@ def test_the_python_blocks_run(page):
     for lang, body in BLOCKS[page]:
         if lang == "python":
             exec(compile(body, page, "exec"), namespace)
+
+
+def test_the_release_notes_name_the_version_being_made():
+    """The notes since the last tag are listed under the version of pyproject.toml."""
+    version = re.search(r'^version = "(.+)"$', (ROOT / "pyproject.toml").read_text(), re.M).group(1)
+    text = (ROOT / "docs" / "release_notes.rst").read_text()
+    assert f":unreleased-version-title: {version} (unreleased)" in text

@@ -7,27 +7,31 @@ object (any ``BackendV2``: :mod:`.device`; a ``BaseSamplerV2`` or ``BaseEstimato
 transpiled once per target (:mod:`.cache`); finished jobs can be kept on disk
 (:mod:`.checkpoint`); what produced a number is recorded by content (:mod:`.provenance`);
 :mod:`.resources` counts gates, estimates success and QPU time.
+
+The names are imported on first use, and Qiskit with the first that needs it: the settings
+(:mod:`.config`, :mod:`.names`) and the accounting (:mod:`.usage`) need none.
 """
 
 from __future__ import annotations
 
 import warnings
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from .base import Runner, Usage
-from .cache import TranspileCache, default_cache_dir
-from .checkpoint import JobCheckpoints
-from .compact import CompactSampler
-from .estimate import Estimate
-from .exact import ExactBackend, Reference
-from .registry import (
-    BACKEND_NAMES,
-    BackendConfig,
-    available_backends,
-    backend_record,
-    get_backend,
-    is_backend_object,
-)
+from .._lazy import lazy_exports
+
+if TYPE_CHECKING:
+    from .available import available_backends
+    from .base import Runner
+    from .cache import TranspileCache, default_cache_dir
+    from .checkpoint import JobCheckpoints
+    from .compact import CompactSampler
+    from .config import BackendConfig
+    from .estimate import Estimate
+    from .exact import ExactBackend, Reference
+    from .names import BACKEND_NAMES
+    from .registry import backend_record, get_backend, is_backend_object
+    from .resources import JobPlan, device_report, job_plan, template_report
+    from .usage import Usage
 
 __all__ = [
     "BACKEND_NAMES",
@@ -36,6 +40,7 @@ __all__ = [
     "Estimate",
     "ExactBackend",
     "JobCheckpoints",
+    "JobPlan",
     "Reference",
     "Runner",
     "TranspileCache",
@@ -43,14 +48,42 @@ __all__ = [
     "available_backends",
     "backend_record",
     "default_cache_dir",
+    "device_report",
     "get_backend",
     "is_backend_object",
+    "job_plan",
+    "template_report",
 ]
+
+_getattr, __dir__ = lazy_exports(
+    __name__,
+    {
+        "BACKEND_NAMES": ".names",
+        "BackendConfig": ".config",
+        "CompactSampler": ".compact",
+        "Estimate": ".estimate",
+        "ExactBackend": ".exact",
+        "JobCheckpoints": ".checkpoint",
+        "JobPlan": ".resources",
+        "Reference": ".exact",
+        "Runner": ".base",
+        "TranspileCache": ".cache",
+        "Usage": ".usage",
+        "available_backends": ".available",
+        "backend_record": ".registry",
+        "default_cache_dir": ".cache",
+        "device_report": ".resources",
+        "get_backend": ".registry",
+        "is_backend_object": ".registry",
+        "job_plan": ".resources",
+        "template_report": ".resources",
+    },
+)
 
 
 def __getattr__(name: str) -> Any:
-    """``Backend``: the deprecated name of :class:`Runner` (it collided with
-    ``qiskit.providers.Backend``), kept for one release.
+    """A public name, imported on first use; ``Backend``: the deprecated name of
+    :class:`Runner` (it collided with ``qiskit.providers.Backend``), kept for one release.
     """
     if name == "Backend":
         warnings.warn(
@@ -59,5 +92,5 @@ def __getattr__(name: str) -> Any:
             DeprecationWarning,
             stacklevel=2,
         )
-        return Runner
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+        return _getattr("Runner")
+    return _getattr(name)

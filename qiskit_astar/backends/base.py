@@ -20,7 +20,7 @@ subclasses another (qiskit-algorithms' ``QAOA(sampler, optimizer, transpiler)`` 
 - a :class:`~qiskit_astar.backends.mitigation.Mitigation` policy, applied around whatever
   executes, so that no path can skip it; each sample of one mitigated estimate (each noise
   scale, each calibration) draws its own seed, spawned from the runner's;
-- the accounting (:class:`Usage`): jobs, circuits, shots, QPU seconds.
+- the accounting (:class:`~.usage.Usage`): jobs, circuits, shots, QPU seconds.
 
 :meth:`Runner.describe` is built from the parts, so two runners that differ in any part
 describe themselves differently (job checkpoints and caches never mix them), and a part whose
@@ -32,7 +32,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable, Sequence
-from dataclasses import asdict, dataclass, fields, replace
+from dataclasses import dataclass
 from functools import partial
 from types import TracebackType
 from typing import Any, Protocol
@@ -57,48 +57,9 @@ from .mitigation import (
     readout_corrected,
 )
 from .sampling import diagonal_expectations
+from .usage import Usage
 
-__all__ = ["Estimate", "Executor", "Ran", "Runner", "Usage", "bind_columns", "columns"]
-
-
-@dataclass
-class Usage:
-    """Running totals of what a runner did (accumulated over its lifetime)."""
-
-    jobs: int = 0
-    """Primitive jobs submitted."""
-    pubs: int = 0
-    """PUBs in those jobs."""
-    rows: int = 0
-    """Parameter rows bound."""
-    circuits: int = 0
-    """Circuit executions (one per row, per noise scale, per calibration circuit)."""
-    shots: int = 0
-    """Shots taken in all."""
-    transpiles: int = 0
-    """Templates transpiled (cache misses)."""
-    cache_hits: int = 0
-    """Templates found in the transpile cache."""
-    transpile_seconds: float = 0.0
-    """Time spent transpiling or loading transpiled templates."""
-    run_seconds: float = 0.0
-    """Time spent in jobs (submission to result)."""
-    resumed_jobs: int = 0
-    """Jobs whose results were read from checkpoints instead of being submitted."""
-    qpu_seconds: float = 0.0
-    """Quantum time the service reported for its jobs (``job.usage()``; 0 locally)."""
-
-    def to_dict(self) -> dict[str, Any]:
-        """A JSON-ready copy."""
-        return asdict(self)
-
-    def copy(self) -> Usage:
-        """A snapshot of the totals so far."""
-        return replace(self)
-
-    def since(self, earlier: Usage) -> Usage:
-        """What was done after ``earlier`` (a :meth:`copy` of these totals)."""
-        return Usage(**{f.name: getattr(self, f.name) - getattr(earlier, f.name) for f in fields(self)})
+__all__ = ["Estimate", "Executor", "Ran", "Runner", "bind_columns", "columns"]
 
 
 @dataclass(frozen=True)

@@ -22,6 +22,7 @@ from qiskit import QuantumCircuit
 from qiskit.quantum_info import SparsePauliOp
 
 from ..exceptions import BackendError
+from .available import credentials_source
 from .base import Executor, Ran, Runner
 from .cache import TranspileCache
 from .compile import TargetCompiler
@@ -33,7 +34,6 @@ from .primitives import EstimatorExecutor, SamplerExecutor
 __all__ = [
     "HOW_TO_CONFIGURE",
     "ResilientExecutor",
-    "credentials_source",
     "fake_device",
     "fake_device_names",
     "ibm_runner",
@@ -43,23 +43,6 @@ HOW_TO_CONFIGURE = (
     "set QISKIT_IBM_TOKEN (and QISKIT_IBM_INSTANCE) in the environment, or save an account once "
     "with QiskitRuntimeService.save_account(token=..., instance=..., set_as_default=True)"
 )
-
-
-def credentials_source() -> str | None:
-    """Where IBM Quantum credentials would come from, without reading them out or calling the
-    network; ``None`` when there are none.
-    """
-    if os.environ.get("QISKIT_IBM_TOKEN"):
-        return "environment variable QISKIT_IBM_TOKEN"
-    try:
-        from qiskit_ibm_runtime import QiskitRuntimeService
-
-        accounts = QiskitRuntimeService.saved_accounts()
-    except Exception:  # an unreadable account file means no usable account
-        return None
-    if accounts:
-        return f"saved account {', '.join(sorted(accounts))}"
-    return None
 
 
 def fake_device_names() -> list[str]:

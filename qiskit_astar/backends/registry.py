@@ -33,22 +33,17 @@ from .checkpoint import JobCheckpoints
 from .config import BACKEND_PARAMS, DEFAULT_SHOTS, BackendConfig
 from .device import device_runner
 from .exact import ExactBackend, Reference
-from .ibm import credentials_source, fake_device, fake_device_names, ibm_runner
+from .ibm import fake_device, ibm_runner
 from .mitigation import Mitigation
 from .names import BACKEND_NAMES, kind_of, runner_name
 
 __all__ = [
     "BACKEND_NAMES",
-    "RUNTIME_SUPPORTED",
     "BackendConfig",
-    "available_backends",
     "backend_record",
     "get_backend",
     "is_backend_object",
 ]
-
-RUNTIME_SUPPORTED = "0.50-0.51"
-"""qiskit-ibm-runtime versions the fake and ibm backends are tested with (client-side primitives)."""
 
 
 def is_backend_object(obj: Any) -> bool:
@@ -222,51 +217,6 @@ def get_backend(config: Any = "aer", *, reference: Reference | None = None, **se
     return ibm_runner(
         parsed.device, session=c.session, resilience_level=c.resilience_level, **device_settings, **common
     )
-
-
-def available_backends() -> list[dict[str, Any]]:
-    """Each backend kind with whether it can run here and, if not, why (no network calls)."""
-    from importlib.metadata import version
-
-    from qiskit_aer import AerSimulator
-
-    devices = AerSimulator().available_devices()
-    fakes = [n for n in fake_device_names() if "V2" not in n]
-    creds = credentials_source()
-    runtime = f"qiskit-ibm-runtime {version('qiskit-ibm-runtime')} (supported: {RUNTIME_SUPPORTED})"
-    return [
-        {"name": "exact", "available": True, "detail": "numpy/scipy reference, no circuits"},
-        {"name": "aer", "available": True, "detail": f"Aer statevector on {', '.join(devices)}"},
-        {"name": "aer-shots", "available": True, "detail": "Aer SamplerV2, seeded shots"},
-        {
-            "name": "fake:NAME",
-            "available": True,
-            "detail": f"{len(fakes)} fake devices, e.g. {', '.join(fakes[:4])}; {runtime}",
-        },
-        {
-            "name": "ibm[:NAME]",
-            "available": creds is not None,
-            "detail": (f"credentials from {creds}" if creds else "no credentials found") + f"; {runtime}",
-        },
-        {
-            "name": "BackendV2 object",
-            "available": True,
-            "detail": "Python API: any provider's backend (service.backend(...), AerSimulator, "
-            "GenericBackendV2, a fake device), ISA for its Target",
-        },
-        {
-            "name": "BaseSamplerV2 object",
-            "available": True,
-            "detail": "Python API: a sampler you configured (StatevectorSampler, runtime SamplerV2, "
-            "Aer SamplerV2); its options are kept",
-        },
-        {
-            "name": "BaseEstimatorV2 object",
-            "available": True,
-            "detail": "Python API: an estimator you configured; probabilities (CQRW) through Z-strings "
-            "for at most 8 qubits",
-        },
-    ]
 
 
 def backend_record(backend: Any) -> dict[str, Any]:

@@ -18,18 +18,9 @@ from qiskit.circuit import ParameterVector
 from qiskit.circuit.library import PauliProductRotationGate
 from qiskit.quantum_info import Pauli
 
-from .._choices import Choice
+from .shape import Formula, Rotations, product_formula_schedule
 
-__all__ = ["Formula", "Rotations", "cqrw_template", "even_y_paulis", "product_formula_schedule"]
-
-
-class Formula(Choice):
-    """Product formulas for ``exp(-i H T)``."""
-
-    LIE = "lie"
-    """First order: ``(prod_k e^{-i c_k dt P_k})^N``."""
-    SUZUKI2 = "suzuki2"
-    """Second order (symmetric): half steps forward, full step on the last term, back."""
+__all__ = ["cqrw_template", "even_y_paulis"]
 
 
 def even_y_paulis(qubits: int) -> list[Pauli]:
@@ -64,24 +55,6 @@ def _pauli_rotation(qc: QuantumCircuit, pauli: Pauli, angle: object) -> None:
             qc.s(q)
         elif pauli.x[q]:
             qc.h(q)
-
-
-def product_formula_schedule(terms: int, formula: Formula) -> list[tuple[int, float]]:
-    """One step of the product formula: (term index, fraction of ``c_k dt``)."""
-    if formula is Formula.LIE:
-        return [(k, 1.0) for k in range(terms)]
-    forward = [(k, 0.5) for k in range(terms - 1)]
-    return forward + [(terms - 1, 1.0)] + forward[::-1]
-
-
-class Rotations(Choice):
-    """How each Pauli rotation ``exp(-i c dt P)`` of the product formula is written."""
-
-    LADDER = "ladder"
-    """Basis change, a CX parity ladder, RZ, undone: smallest for the 2-qubit hardware walk."""
-    PPR = "ppr"
-    """qiskit's ``PauliProductRotationGate`` over the term's support, synthesised by the
-    transpiler: 1,774 instead of 3,258 two-qubit gates for the default walk on FakeFez."""
 
 
 def cqrw_template(

@@ -20,53 +20,10 @@ from qiskit.circuit import ParameterVector
 from qiskit.circuit.library import RCCXGate
 from qiskit.quantum_info import SparsePauliOp
 
-from .._choices import Choice
 from ..exceptions import InvalidValue
+from .shape import NUM_QUBITS, Synthesis, index_qubits, phase_terms, uses_flag
 
-__all__ = [
-    "NUM_QUBITS",
-    "TERMS",
-    "Synthesis",
-    "index_qubits",
-    "phase_terms",
-    "qaoa_template",
-    "uses_flag",
-    "z_observables",
-]
-
-NUM_QUBITS = 8
-"""Register size (eq 18)."""
-
-TERMS = (1 << NUM_QUBITS) - 1
-"""Non-identity Z-strings of the 8-qubit diagonal: phase parameters per layer (gray)."""
-
-
-class Synthesis(Choice):
-    """Two exact syntheses of ``exp(-i gamma H_P)``."""
-
-    GRAY = "gray"
-    """All 255 Z-strings of the 8-qubit diagonal in Gray-code order: 254 CX per layer."""
-    FLAG = "flag"
-    """``H_P = 1 - F (x) D'``: the projector F of the unused index bits onto ``|0...0>`` computed
-    into an ancilla flag, the m-qubit diagonal D' on the index qubits plus the flag, uncomputed
-    (74 CX per layer for m = 5; 8 + 7 - m qubits)."""
-
-
-def index_qubits(slots: int) -> int:
-    """M = ceil(log2(slots)): the qubits that hold a neighbour's slot."""
-    return max(0, (int(slots) - 1).bit_length())
-
-
-def uses_flag(synthesis: Synthesis | str, slots: int) -> bool:
-    """Whether the flag synthesis applies: it needs at least two unused index bits (m <= 6);
-    with more neighbours the template falls back to the gray synthesis.
-    """
-    return Synthesis.parse(synthesis, "synthesis") is Synthesis.FLAG and index_qubits(slots) <= NUM_QUBITS - 2
-
-
-def phase_terms(synthesis: Synthesis | str, slots: int) -> int:
-    """Phase parameters per layer: 255 for gray, ``2**(m + 1) - 1`` for flag."""
-    return (1 << (index_qubits(slots) + 1)) - 1 if uses_flag(synthesis, slots) else TERMS
+__all__ = ["qaoa_template", "z_observables"]
 
 
 def _diagonal_phases(qc: QuantumCircuit, phase: Sequence, qubits: Sequence[int]) -> None:

@@ -7,15 +7,14 @@ import json
 import sys
 import time
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from .. import backends
 from .._io import read_text
-from ..backends import BackendConfig, available_backends, get_backend
-from ..backends.config import BACKEND_PARAMS
+from ..backends.config import BACKEND_PARAMS, BackendConfig
 from ..backends.names import parse_backend
-from ..backends.resources import JobPlan, template_report
 from ..environment import Environment
 from ..exceptions import InvalidValue
 from ..experiments import (
@@ -36,6 +35,9 @@ from ..scenarios import generate_scenario
 from .options import planner_options
 from .parser import Values
 from .status import EXIT_MISMATCH
+
+if TYPE_CHECKING:
+    from ..backends import JobPlan
 
 __all__ = ["COMMANDS"]
 
@@ -112,7 +114,7 @@ def _job_seconds(spec: QuantumPlanner, graph: Any, config: Any, backend_config: 
     template = model.template
     observable = ["I" * (template.num_qubits - 1) + "Z"]
     rows = np.zeros((3, template.num_parameters))
-    with get_backend(backend_config, reference=model) as fresh:
+    with backends.get_backend(backend_config, reference=model) as fresh:
         fresh.expectation_values(template, rows[:1], observable)  # transpiles, warms up
         seconds = []
         for n in (1, 3):
@@ -204,13 +206,13 @@ def _cmd_plan(args: Values) -> int:
     on_ibm = backend_config is not None and backend_config.parsed.kind == "ibm"
     with contextlib.ExitStack() as stack:  # the CLI made these backends: it closes them
         quantum = {s.name: s for s in specs if isinstance(s, QuantumPlanner)}
-        backends = {
+        runners = {
             name: stack.enter_context(
-                get_backend(backend_config, reference=s.checked_model(graph, configs[name]))
+                backends.get_backend(backend_config, reference=s.checked_model(graph, configs[name]))
             )
             for name, s in quantum.items()
         }
-        if (on_ibm or args.dry_run) and backends and _job_plans(args, graph, quantum, backends, on_ibm):
+        if (on_ibm or args.dry_run) and runners and _job_plans(args, graph, quantum, runners, on_ibm):
             return 0  # a dry run: the plan printed, nothing run
         results = [
             plan(
@@ -218,7 +220,7 @@ def _cmd_plan(args: Values) -> int:
                 planner=s.name,
                 graph=graph,
                 config=configs[s.name],
-                backend=backends.get(s.name),
+                backend=runners.get(s.name),
                 bound=args.bound,
                 schedule=args.schedule,
                 batch_rows=args.batch_rows if _frontier(args, s) else None,
@@ -240,7 +242,7 @@ def _cmd_plan(args: Values) -> int:
 
 
 def _job_plans(
-    args: Values, graph: Any, quantum: dict[str, Any], backends: dict[str, Any], on_ibm: bool
+    args: Values, graph: Any, quantum: dict[str, Any], runners: dict[str, Any], on_ibm: bool
 ) -> bool:
     """Print the job plan of every quantum planner's backend; True for a dry run (stop there),
     else go on only once an IBM submission is confirmed.
@@ -253,7 +255,7 @@ def _job_plans(
             schedule=args.schedule.value if args.schedule else quantum[n].default_schedule,
             batch_rows=args.batch_rows,
         )
-        for n, b in backends.items()
+        for n, b in runners.items()
     ]
     if not args.dry_run:
         _confirm_submission(plans, args)
@@ -261,7 +263,7 @@ def _job_plans(
     timings = None
     if not on_ibm:
         config = _backend_config(args)
-        timings = [_job_seconds(quantum[n], graph, args.configs[n], config) for n in backends]
+        timings = [_job_seconds(quantum[n], graph, args.configs[n], config) for n in runners]
     _print_job_plans(plans, timings=timings)
     return True
 
@@ -352,11 +354,11 @@ def _cmd_circuits(args: Values) -> int:
     reports = []
     for name in names:
         if name is None:  # the logical template alone
-            report = template_report(template)
+            report = backends.template_report(template)
         else:
             settings = {k: args.values[k] for k in ("optimization_level", "cache_dir") if k in args.given}
-            with get_backend(name, reference=model, **settings) as backend:
-                report = template_report(template, backend)
+            with backends.get_backend(name, reference=model, **settings) as backend:
+                report = backends.template_report(template, backend)
         reports.append({**report, **extra, "settings": config.to_dict()})
     if args.draw:
         from ..plotting import save_figure  # matplotlib only when a figure is asked for
@@ -441,7 +443,7 @@ def _cmd_reproduce(args: Values) -> int:
     quantum = [s for s in args.planners if isinstance(s, QuantumPlanner)]
     if isinstance(settings.backend, BackendConfig) and settings.backend.parsed.kind == "ibm" and quantum:
         graph = build_graph(generate_scenario(settings.scenarios[-1], seed=0))
-        with get_backend(settings.backend) as backend:
+        with backends.get_backend(settings.backend) as backend:
             plans = [
                 s.job_plan(
                     graph,
@@ -479,7 +481,7 @@ def _cmd_reproduce(args: Values) -> int:
 
 
 def _cmd_backends(args: Values) -> int:
-    rows = available_backends()
+    rows = backends.available_backends()
     if args.json:
         print(_dumps(rows, indent=1))
     else:

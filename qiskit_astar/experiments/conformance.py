@@ -23,10 +23,11 @@ from typing import Any
 
 import numpy as np
 
+from .. import backends
 from .._io import LineAppender, atomic_write_text, read_bytes, read_text
 from .._schema import POINT, AnyJSON, Number, Record, parse_json
 from .._version import __version__
-from ..backends import BackendConfig, backend_record
+from ..backends.config import BackendConfig
 from ..exceptions import (
     EnvironmentError_,
     FileAccessError,
@@ -484,7 +485,9 @@ def _summary(
 
 
 def _backend_record(backend: str | BackendConfig) -> dict[str, Any]:
-    return backend_record(backend if isinstance(backend, BackendConfig) else BackendConfig(name=backend))
+    return backends.backend_record(
+        backend if isinstance(backend, BackendConfig) else BackendConfig(name=backend)
+    )
 
 
 def _sha256(path: str | Path) -> str:

@@ -14,9 +14,8 @@ from typing import Any
 
 import numpy as np
 
+from .. import backends
 from .._io import atomic_write_text
-from ..backends import get_backend
-from ..backends.resources import device_report
 from ..graph import build_graph
 from ..io.geojson import environment_from_geojson
 from ..planner import PLANNERS, REFERENCE_PLANNER, QuantumPlanner, find_control, get_planner, label_of
@@ -530,7 +529,7 @@ def device_rows(cells: Sequence[Cell], settings: ReproductionSettings) -> list[D
     if not settings.backend_summary()[2]:
         return []
     out = []
-    with get_backend(settings.backend) as backend:
+    with backends.get_backend(settings.backend) as backend:
         for cell in cells:
             graph = build_graph(environment_from_geojson(cell.environment))
             for v in settings.variants():
@@ -538,7 +537,7 @@ def device_rows(cells: Sequence[Cell], settings: ReproductionSettings) -> list[D
                 if not isinstance(spec, QuantumPlanner) or v.closed_form() is not None:
                     continue
                 model = spec.checked_model(graph, spec.make_config(settings.preset, **v.settings))
-                report = device_report(model.template, backend)
+                report = backends.device_report(model.template, backend)
                 r = cell.planners[v.label]
                 out.append(
                     DeviceRow(

@@ -25,10 +25,11 @@ from typing import Any
 import numpy as np
 from tqdm import tqdm
 
+from .. import backends
 from .._io import atomic_write_text, read_text
 from .._schema import POINT, AnyJSON, MapOf, Number, Record, Seq, Text, parse_json
 from .._version import __version__
-from ..backends import BackendConfig, Runner, backend_record, get_backend, is_backend_object
+from ..backends.config import BackendConfig
 from ..backends.names import kind_of
 from ..exceptions import FileFormatError, InputError, InvalidType, InvalidValue, MissingDependency
 from ..graph import build_graph
@@ -209,7 +210,7 @@ class ReproductionSettings:
             object.__setattr__(self, "backend", BackendConfig())
         elif isinstance(self.backend, str):
             object.__setattr__(self, "backend", BackendConfig(name=self.backend, cache_dir=self.cache_dir))
-        if not isinstance(self.backend, BackendConfig) and not is_backend_object(self.backend):
+        if not isinstance(self.backend, BackendConfig) and not backends.is_backend_object(self.backend):
             raise InvalidType(
                 "ReproductionSettings.backend must be a name, a BackendConfig, a BackendV2, a "
                 f"BaseSamplerV2 or a BaseEstimatorV2, got {type(self.backend).__name__}."
@@ -361,7 +362,7 @@ class ReproductionSettings:
                 spec.make_config(self.preset, **settings)
                 if backend:
                     made = self.backend_for(**backend)
-                    if isinstance(made, Runner):
+                    if isinstance(made, backends.Runner):
                         made.close()
             except InputError as exc:
                 raise InvalidValue(f"{name}{where}: {exc}") from None
@@ -389,7 +390,7 @@ class ReproductionSettings:
             return dataclasses.replace(self.backend, **overrides) if overrides else self.backend
         if not overrides:
             return self.backend
-        return get_backend(self.backend, **overrides, cache_dir=self.cache_dir)
+        return backends.get_backend(self.backend, **overrides, cache_dir=self.cache_dir)
 
     def backend_summary(self) -> tuple[str, int | None, bool]:
         """The run's backend for reports: its name, shots per row (None: exact values) and
@@ -398,7 +399,7 @@ class ReproductionSettings:
         if isinstance(self.backend, BackendConfig):
             b = self.backend
             return b.name, b.sampled_shots, b.is_device
-        with get_backend(self.backend, disk_cache=False) as runner:
+        with backends.get_backend(self.backend, disk_cache=False) as runner:
             shots = runner.shots_per_row()
             return runner.name, shots, runner.target is not None
 
@@ -422,17 +423,16 @@ class ReproductionSettings:
                 "backend_settings": dict(v.backend),
                 "start": v.start,
             }
-        if not hasattr(self, "_backend_record"):  # described once: an object's options do not change
-            object.__setattr__(self, "_backend_record", backend_record(self.backend))
-        backend = self._backend_record  # type: ignore[attr-defined]
         uses_backend = any(get_planner(n).quantum for n in self.planners)
+        if uses_backend and not hasattr(self, "_backend_record"):  # described once: options stay
+            object.__setattr__(self, "_backend_record", backends.backend_record(self.backend))
         return {
             "scenario": scenario,
             "seed": seed,
             "schedule": self.schedule,
             "batch_rows": self.batch_rows,
             "planners": planners,
-            "backend": backend if uses_backend else None,
+            "backend": self._backend_record if uses_backend else None,  # type: ignore[attr-defined]
             "version": __version__,
         }
 
@@ -641,7 +641,7 @@ def run_cell(scenario: str, seed: int, settings: ReproductionSettings) -> Cell:
             config = spec.make_config(settings.preset, **v.settings)
             with contextlib.ExitStack() as stack:
                 backend = settings.backend_for(**v.backend)
-                if isinstance(backend, Runner):  # made for this row's settings: closed here
+                if isinstance(backend, backends.Runner):  # made for this row's settings: closed here
                     stack.enter_context(backend)
                 r = plan(
                     env,

@@ -4,11 +4,12 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass
-from typing import Any, Protocol, TypeVar, runtime_checkable
+from typing import TYPE_CHECKING, Any, Protocol, TypeVar, runtime_checkable
 
 import numpy as np
 
-from ..backends import Runner, Usage
+if TYPE_CHECKING:
+    from ..backends import Runner, Usage
 
 __all__ = ["DeviceError", "Evaluations", "Heuristic", "HeuristicStats", "QuantumStats"]
 

@@ -3,16 +3,18 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from ..backends import Runner
 from ..exceptions import InvalidValue
 from ..models.qaoa import OptimizeOn, QAOAModel
 from .base import QuantumStats
 from .qaoa_parameters import OptimizedParameters, ParameterSource
 from .quantum import QuantumHeuristic
+
+if TYPE_CHECKING:
+    from ..backends import Runner
 
 __all__ = ["QAOAHeuristic", "QAOAStats"]
 

@@ -22,18 +22,21 @@ import warnings
 from collections.abc import Callable
 from dataclasses import asdict, dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from scipy.optimize import minimize
 
+from .. import backends
 from .._choices import Choice
 from .._io import atomic_write_text
 from .._schema import AnyJSON, Flag, Number, Record, Seq, read_json
 from .._version import __version__
-from ..backends import ExactBackend, Runner, default_cache_dir
 from ..exceptions import FileFormatError, InputError, InvalidValue
 from ..models.qaoa import OptimizeOn, QAOAModel
+
+if TYPE_CHECKING:
+    from ..backends import Runner
 
 __all__ = [
     "DEFAULT_MAXITER",
@@ -181,7 +184,7 @@ class ParameterCache:
     """Optimised QAOA parameters on disk, one JSON file per key, under ``directory/qaoa``."""
 
     def __init__(self, directory: str | Path | None = None) -> None:
-        base = Path(directory) if directory is not None else default_cache_dir()
+        base = Path(directory) if directory is not None else backends.default_cache_dir()
         self.directory = base / "qaoa"
         self._reported: set[str] = set()
 
@@ -268,7 +271,7 @@ def find_parameters(
     when the model's config says ``optimize_on="backend"``; else the exact model is.
     """
     if model.config.optimize_on is OptimizeOn.EXACT:
-        backend = ExactBackend(model)
+        backend = backends.ExactBackend(model)
     limit, width = backend.max_probability_qubits, model.template.num_qubits
     if limit is not None and width > limit:
         raise InvalidValue(

@@ -12,14 +12,17 @@ from __future__ import annotations
 import abc
 from collections.abc import Sequence
 from dataclasses import fields
-from typing import Any, ClassVar
+from typing import TYPE_CHECKING, Any, ClassVar
 
 import numpy as np
 
-from ..backends import Runner
+from .. import backends
 from ..exceptions import HeuristicError, InvalidType
 from ..models.model import Model
 from .base import DeviceError, Evaluations, QuantumStats
+
+if TYPE_CHECKING:
+    from ..backends import Runner
 
 __all__ = ["QuantumHeuristic"]
 
@@ -49,7 +52,7 @@ class QuantumHeuristic(abc.ABC):
             raise InvalidType(
                 f"{cls}() model must be a {self.model_type.__name__}, got {type(model).__name__}."
             )
-        if not isinstance(backend, Runner):
+        if not isinstance(backend, backends.Runner):
             raise InvalidType(f"{cls}() backend must be a Runner, got {type(backend).__name__}.")
         self.model: Any = model
         self.backend: Runner = backend

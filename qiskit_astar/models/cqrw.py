@@ -25,20 +25,30 @@ from collections import deque
 from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cache, cached_property
+from typing import TYPE_CHECKING
 
 import numpy as np
-from qiskit import QuantumCircuit
-from qiskit.circuit import Parameter
-from qiskit.quantum_info import Pauli
 
-from ..circuits.cqrw import Formula, Rotations, cqrw_template, even_y_paulis, product_formula_schedule
+from .. import circuits
+from ..circuits.shape import Formula, Rotations, product_formula_schedule
 from ..graph import Graph, check_influence_defined
 from ..params import check_fields, fields_dict, setting
 
+if TYPE_CHECKING:
+    from qiskit import QuantumCircuit
+    from qiskit.circuit import Parameter
+    from qiskit.quantum_info import Pauli
+
 __all__ = ["MAX_QUBITS", "MAX_STEPS", "CQRWConfig", "CQRWModel"]
 
-_template = cache(cqrw_template)
-"""The template builder, memoised: one circuit object per settings in a process."""
+
+@cache
+def _template(qubits: int, steps: int, formula: Formula, rotations: Rotations) -> QuantumCircuit:
+    """The template, memoised: one circuit object per settings in a process (Qiskit is
+    imported here, at the first template, not with the settings).
+    """
+    return circuits.cqrw_template(qubits, steps, formula, rotations)
+
 
 MAX_QUBITS = 6
 """Largest q: 64 local nodes, 2,080 Pauli terms (q = 8 would hold 17 GB of Pauli matrices)."""
@@ -112,7 +122,7 @@ class CQRWModel:
     @cached_property
     def paulis(self) -> list[Pauli]:
         """The Pauli terms, in the order of ``theta``."""
-        return even_y_paulis(self.config.qubits)
+        return circuits.even_y_paulis(self.config.qubits)
 
     @cached_property
     def _pauli_matrices(self) -> np.ndarray:

@@ -15,11 +15,13 @@ anything runs, instead of failing inside a backend.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Any, Protocol, runtime_checkable
+from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
 
 import numpy as np
-from qiskit import QuantumCircuit
-from qiskit.circuit import Parameter
+
+if TYPE_CHECKING:
+    from qiskit import QuantumCircuit
+    from qiskit.circuit import Parameter
 
 __all__ = ["COLUMNS", "ExactModel", "Model", "ModelError", "check_model", "row_parameters"]
 
@@ -78,6 +80,9 @@ def check_model(model: Any, *, exact: bool) -> None:
         ModelError: what the model lacks, in one line.
 
     """
+    from qiskit import QuantumCircuit  # the check of a model's circuit: a quantum planner's plans only
+    from qiskit.circuit import Parameter
+
     kind = type(model).__name__
     template = getattr(model, "template", None)
     if not isinstance(template, QuantumCircuit):

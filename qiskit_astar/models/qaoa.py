@@ -13,30 +13,31 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cache, cached_property
+from typing import TYPE_CHECKING
 
 import numpy as np
-from qiskit import QuantumCircuit
-from qiskit.circuit import Parameter
-from qiskit.quantum_info import SparsePauliOp
 
+from .. import circuits
 from .._choices import Choice
-from ..circuits.qaoa import (
-    NUM_QUBITS,
-    Synthesis,
-    index_qubits,
-    phase_terms,
-    qaoa_template,
-    uses_flag,
-    z_observables,
-)
+from ..circuits.shape import NUM_QUBITS, Synthesis, index_qubits, phase_terms, uses_flag
 from ..exceptions import InvalidValue
 from ..graph import Graph, check_influence_defined
 from ..params import Param, check_fields, fields_dict, setting
 
+if TYPE_CHECKING:
+    from qiskit import QuantumCircuit
+    from qiskit.circuit import Parameter
+    from qiskit.quantum_info import SparsePauliOp
+
 __all__ = ["MAX_LAYERS", "OptimizeOn", "QAOAConfig", "QAOAModel"]
 
-_template = cache(qaoa_template)
-"""The template builder, memoised: one circuit object per settings in a process."""
+
+@cache
+def _template(p: int, slots: int, synthesis: Synthesis) -> QuantumCircuit:
+    """The template, memoised: one circuit object per settings in a process (Qiskit is
+    imported here, at the first template, not with the settings).
+    """
+    return circuits.qaoa_template(p, slots, synthesis)
 
 
 class OptimizeOn(Choice):
@@ -133,7 +134,7 @@ class QAOAModel:
     @cached_property
     def observables(self) -> list[SparsePauliOp]:
         """The eight ``Z_j`` of the model qubits (identity on the flag synthesis' ancillas)."""
-        return z_observables(self.template.num_qubits)
+        return circuits.z_observables(self.template.num_qubits)
 
     @property
     def _flag(self) -> bool:
