@@ -1,7 +1,7 @@
 """The shape of the templates, as plain values: the register size, the choices a template is
 built from, and the counts that follow from them. No Qiskit here, so the planners' settings (and
-the command line's options declared from them) load without it; :mod:`.qaoa` and :mod:`.cqrw`
-build the circuits.
+the command line's options declared from them) load without it; the circuits are built by
+:mod:`qiskit_astar.circuits.qaoa` and :mod:`qiskit_astar.circuits.cqrw`.
 """
 
 from __future__ import annotations
