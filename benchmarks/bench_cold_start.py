@@ -23,6 +23,8 @@ COMMANDS = {
     "backends": [*CLI, "backends"],
     "plan 20-17 euclidean": [*CLI, "plan", "--scenario", "20-17", "--planner", "euclidean"],
 }
+TARGETS = {"--version": 1.5, "plan 20-17 euclidean": 3.0}
+"""The ratios the command line aims at (the others: no Qiskit)."""
 PROBE = """import runpy, sys
 sys.argv = {argv!r}
 try:
@@ -60,7 +62,9 @@ def main() -> None:
         spread = f"{min(mine):.2f} / {statistics.median(mine):.2f} / {max(mine):.2f}"
         print(
             f"{name:22} {spread} s (min / median / max); baseline median {statistics.median(base):.2f} s; "
-            f"ratio {ratio:.1f}x; imports Qiskit: {'yes' if _imports_qiskit(cmd) else 'no'}"
+            f"ratio {ratio:.1f}x"
+            + (f" (target {TARGETS[name]:.1f}x)" if name in TARGETS else "")
+            + f"; imports Qiskit: {'yes' if _imports_qiskit(cmd) else 'no'}"
         )
 
 
