@@ -14,7 +14,7 @@ from typing import Any
 from .._io import read_text
 from ..exceptions import InputError
 
-__all__ = ["RUNTIME_SUPPORTED", "SAVED_ACCOUNTS", "available_backends", "credentials_source"]
+__all__ = ["GPU_BUILDS", "RUNTIME_SUPPORTED", "SAVED_ACCOUNTS", "available_backends", "credentials_source"]
 
 RUNTIME_SUPPORTED = "0.50-0.51"
 """qiskit-ibm-runtime versions the fake and ibm backends are tested with (client-side primitives)."""
@@ -22,6 +22,9 @@ RUNTIME_SUPPORTED = "0.50-0.51"
 SAVED_ACCOUNTS = Path("~", ".qiskit", "qiskit-ibm.json")
 """Where ``QiskitRuntimeService.save_account`` keeps accounts by default (and where
 ``QiskitRuntimeService()`` looks for them)."""
+
+GPU_BUILDS = ("qiskit-aer-gpu", "qiskit-aer-gpu-cu11")
+"""The distributions of Aer built for CUDA."""
 
 FAKE_EXAMPLES = ("FakeFez", "FakeTorino", "FakeMarrakesh", "FakeKingston")
 """Current Heron devices among qiskit-ibm-runtime's fake devices."""
@@ -53,9 +56,10 @@ def credentials_source() -> str | None:
 
 def available_backends() -> list[dict[str, Any]]:
     """Each backend kind with whether it can run here and, if not, why (no network calls)."""
-    gpu = _installed("qiskit-aer-gpu")
-    devices = f"CPU, or GPU (qiskit-aer-gpu {gpu}, where CUDA finds one)" if gpu else "CPU"
-    aer = f"qiskit-aer {_installed('qiskit-aer') or gpu}"
+    builds = [f"{d} {v}" for d in ("qiskit-aer", *GPU_BUILDS) if (v := _installed(d))]
+    gpu = [b for b in builds if b.split()[0] in GPU_BUILDS]
+    devices = f"CPU, or GPU where CUDA finds one ({gpu[0]})" if gpu else "CPU"
+    aer = ", ".join(builds) or "qiskit-aer not installed"
     creds = credentials_source()
     runtime = f"qiskit-ibm-runtime {_installed('qiskit-ibm-runtime')} (supported: {RUNTIME_SUPPORTED})"
     return [

@@ -171,3 +171,26 @@ def test_resilience_level_goes_to_ibms_own_estimator_and_excludes_ours():
         ValueError, match="resilience_level applies without BackendConfig.mitigation, not beside"
     ):
         BackendConfig(name="ibm:ibm_fez", resilience_level=1, mitigation="readout")
+
+
+def test_the_credentials_found_are_the_accounts_the_runtime_saved(tmp_path, monkeypatch):
+    from qiskit_ibm_runtime import QiskitRuntimeService
+
+    from qiskit_astar.backends.available import credentials_source
+
+    monkeypatch.delenv("QISKIT_IBM_TOKEN", raising=False)
+    monkeypatch.setenv("HOME", str(tmp_path))
+    assert credentials_source() is None
+    filename = tmp_path / ".qiskit" / "qiskit-ibm.json"
+    for name in ("second", "first"):
+        QiskitRuntimeService.save_account(token=TOKEN, instance="crn:x", name=name, filename=str(filename))
+    saved = QiskitRuntimeService.saved_accounts(filename=str(filename))
+    assert (
+        credentials_source() == f"saved account {', '.join(sorted(saved))}" == "saved account first, second"
+    )
+    monkeypatch.setenv("QISKIT_IBM_TOKEN", TOKEN)
+    assert credentials_source() == "environment variable QISKIT_IBM_TOKEN"
+    monkeypatch.delenv("QISKIT_IBM_TOKEN")
+    for broken in ("{not json", "[1, 2]", ""):
+        filename.write_text(broken)
+        assert credentials_source() is None
