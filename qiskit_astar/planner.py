@@ -45,7 +45,6 @@ from .heuristics import (
     ParameterCache,
     QAOAHeuristic,
     QuantumHeuristic,
-    QuantumStats,
     ZeroHeuristic,
     bounded,
     find_parameters,
@@ -969,7 +968,6 @@ def _plan(
     g = _resolve_graph(env, graph)
     graph_seconds = time.perf_counter() - t0
     _check_references(refs, g)
-    usage = None
     if isinstance(spec, QuantumPlanner):
         config = _resolve_config(spec, config, preset)
         if not spec.exact and _runs_no_circuits(backend):
@@ -986,9 +984,8 @@ def _plan(
             with _watched(h, len(g.reachable) - 1, progress) as shown:
                 result = astar(g, shown, schedule=mode, batch_rows=rows)
             stats = h.stats()
-            usage = be.usage.since(before)
-            if isinstance(stats, QuantumStats):
-                stats = dataclasses.replace(stats, **QuantumStats.usage_fields(usage))
+            if isinstance(stats, HeuristicStats):  # this plan's share of the runner's totals
+                stats = dataclasses.replace(stats, usage=be.usage.since(before))
     else:
         h = _maybe_bounded(planner if spec is None else spec.build(g), bound, g)
         rows = DEFAULT_BATCH_ROWS if batch_rows is None else batch_rows
@@ -1000,7 +997,6 @@ def _plan(
         result,
         planner=h.name,
         stats=stats,
-        usage=usage,
         schedule=mode.value,
         batch_rows=rows if mode is Schedule.FRONTIER else None,
         refs=refs,

@@ -146,9 +146,6 @@ class PlanResult:
     stats: HeuristicStats = field(default_factory=HeuristicStats, compare=False, repr=False)
     """The heuristic's statistics, as its typed object (``QAOAStats``, ``CQRWStats``, a
     plugin's class): the backend's counts of this plan and the planner's own numbers."""
-    usage: Usage | None = field(default=None, compare=False, repr=False)
-    """What this plan ran on its backend (jobs, circuits, shots, transpiles, QPU seconds);
-    None for a closed-form heuristic."""
 
     @classmethod
     def assemble(
@@ -159,7 +156,6 @@ class PlanResult:
         *,
         planner: str,
         stats: HeuristicStats,
-        usage: Usage | None,
         schedule: str,
         batch_rows: int | None,
         refs: References | None,
@@ -203,7 +199,6 @@ class PlanResult:
             settings=settings,
             seed=seed,
             stats=stats,
-            usage=usage,
         )
 
     @property
@@ -252,6 +247,13 @@ class PlanResult:
         return self.stats.backend
 
     @property
+    def usage(self) -> Usage | None:
+        """What this plan ran on its backend (jobs, circuits, shots, transpiles, QPU seconds);
+        None for a closed-form heuristic.
+        """
+        return self.stats.usage if self.stats.backend is not None else None
+
+    @property
     def ratio(self) -> float:
         """``length / optimal_length``: 1 for an optimal planner (and for start == goal)."""
         if self.optimal_length > 0:
@@ -261,7 +263,7 @@ class PlanResult:
     def to_dict(self) -> dict[str, Any]:
         """A JSON-ready dictionary (the ``plan --json`` object)."""
         d = asdict(self)
-        del d["stats"], d["usage"]
+        del d["stats"]
         search = d.pop("search")
         del search["heuristic_seconds"], search["search_seconds"]  # in "seconds" already
         d.update(search)

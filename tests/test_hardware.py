@@ -73,7 +73,7 @@ def test_failed_second_of_three_jobs_then_resume(tiny, tmp_path):
     assert len(list((tmp_path / "jobs").glob("*.npz"))) == 1
     second = get_backend("aer-shots", **settings)
     r = plan(tiny, planner="cqrw", graph=graph, backend=second)
-    assert r.stats.resumed_jobs == 1 and r.jobs == 2  # exactly the missing jobs
+    assert r.stats.usage.resumed_jobs == 1 and r.jobs == 2  # exactly the missing jobs
     assert len(list((tmp_path / "jobs").glob("*.npz"))) == 3
     uninterrupted = get_backend("aer-shots", **{**settings, "checkpoint_dir": None})
     full = plan(tiny, planner="cqrw", graph=graph, backend=uninterrupted)
@@ -94,9 +94,9 @@ def test_damaged_checkpoint_is_recomputed_not_fatal(tiny, tmp_path, damage):
     ckpt.write_bytes(damage(ckpt.read_bytes()))
     with pytest.warns(RuntimeWarning, match="ignoring damaged job checkpoint"):
         after = plan(tiny, planner="cqrw", graph=graph, backend=get_backend("aer-shots", **settings))
-    assert after.stats.resumed_jobs == 0 and after.jobs == 1 and after.path == before.path
+    assert after.stats.usage.resumed_jobs == 0 and after.jobs == 1 and after.path == before.path
     again = plan(tiny, planner="cqrw", graph=graph, backend=get_backend("aer-shots", **settings))
-    assert again.stats.resumed_jobs == 1 and again.jobs == 0
+    assert again.stats.usage.resumed_jobs == 1 and again.jobs == 0
 
 
 class _FakeService:

@@ -3,10 +3,12 @@
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, field
 from typing import TYPE_CHECKING, Any, Protocol, TypeVar, runtime_checkable
 
 import numpy as np
+
+from .. import backends
 
 if TYPE_CHECKING:
     from ..backends import Runner, Usage
@@ -88,34 +90,42 @@ class HeuristicStats:
 
     backend: str | None = None
     """Backend name (quantum heuristics)."""
-    jobs: int = 0
-    """Primitive jobs submitted."""
-    circuits: int = 0
-    """Circuit executions (parameter rows run)."""
-    shots: int = 0
-    """Shots taken in all, as the primitives returned them."""
+    usage: Usage = field(default_factory=lambda: backends.Usage())
+    """What its backend ran for it: jobs, circuits, shots, transpiles, times (all zero for a
+    closed form)."""
+
+    @property
+    def jobs(self) -> int:
+        """Primitive jobs submitted."""
+        return self.usage.jobs
+
+    @property
+    def circuits(self) -> int:
+        """Circuit executions (parameter rows run, per noise scale and calibration circuit)."""
+        return self.usage.circuits
+
+    @property
+    def shots(self) -> int:
+        """Shots taken in all, as the primitives returned them."""
+        return self.usage.shots
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON-ready form."""
-        return asdict(self)
+        """JSON-ready form: the backend and its common counts first, then the class's own fields."""
+        own = asdict(self)
+        del own["usage"]
+        counts = {key: getattr(self.usage, name) for key, name in self._published_usage().items()}
+        return {"backend": own.pop("backend"), **counts, **own}
+
+    @staticmethod
+    def _published_usage() -> dict[str, str]:
+        """The usage counts :meth:`to_dict` publishes: key -> :class:`~qiskit_astar.backends.Usage` field."""
+        return {"jobs": "jobs", "circuits": "circuits", "shots": "shots"}
 
 
 @dataclass(frozen=True, kw_only=True)
 class QuantumStats(HeuristicStats):
     """What a heuristic's backend did, beside the common counts."""
 
-    transpiles: int = 0
-    """Templates transpiled (cache misses)."""
-    transpile_cache_hits: int = 0
-    """Templates found in the transpile cache."""
-    transpile_seconds: float = 0.0
-    """Time spent transpiling or loading transpiled templates."""
-    run_seconds: float = 0.0
-    """Time spent in jobs."""
-    resumed_jobs: int = 0
-    """Jobs read back from checkpoints instead of being submitted."""
-    qpu_seconds: float = 0.0
-    """Quantum time the service reported (0 locally)."""
     backend_settings: dict[str, Any]
     """The backend's own description (what produced the numbers)."""
     device_error: dict[str, float] | None = None
@@ -124,27 +134,26 @@ class QuantumStats(HeuristicStats):
     ``h_exact / d(n, g)`` over them; None on the exact backend."""
 
     @staticmethod
-    def backend_fields(backend: Runner) -> dict[str, Any]:
-        """The fields of this class, read from ``backend``'s usage (its totals so far)."""
+    def _published_usage() -> dict[str, str]:
         return {
-            "backend": backend.name,
-            **QuantumStats.usage_fields(backend.usage),
-            "backend_settings": backend.describe(),
+            **HeuristicStats._published_usage(),
+            "transpiles": "transpiles",
+            "transpile_cache_hits": "cache_hits",
+            "transpile_seconds": "transpile_seconds",
+            "run_seconds": "run_seconds",
+            "resumed_jobs": "resumed_jobs",
+            "qpu_seconds": "qpu_seconds",
         }
 
     @staticmethod
-    def usage_fields(u: Usage) -> dict[str, Any]:
-        """The counting fields of this class from one :class:`~qiskit_astar.backends.Usage`."""
+    def backend_fields(backend: Runner) -> dict[str, Any]:
+        """The fields of this class read from ``backend``: its name, a snapshot of its usage
+        (its totals so far) and its description.
+        """
         return {
-            "jobs": u.jobs,
-            "circuits": u.circuits,
-            "shots": u.shots,
-            "transpiles": u.transpiles,
-            "transpile_cache_hits": u.cache_hits,
-            "transpile_seconds": u.transpile_seconds,
-            "run_seconds": u.run_seconds,
-            "resumed_jobs": u.resumed_jobs,
-            "qpu_seconds": u.qpu_seconds,
+            "backend": backend.name,
+            "usage": backend.usage.copy(),
+            "backend_settings": backend.describe(),
         }
 
 
