@@ -20,6 +20,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+from _timing import Spread, timed  # benchmarks/_timing.py, beside this script
 from shapely.geometry import box
 
 from qiskit_astar import Environment, GraphConfig, build_graph, generate_scenario, plan
@@ -47,16 +48,6 @@ def square_scene(size: int, density: float = 0.3, seed: int = 0) -> Environment:
     return env
 
 
-def best(fn, repeat):
-    """Minimum wall time of ``fn()`` over ``repeat`` calls, and its last result."""
-    times, out = [], None
-    for _ in range(repeat):
-        t = time.perf_counter()
-        out = fn()
-        times.append(time.perf_counter() - t)
-    return min(times), out
-
-
 def exponent(x, y):
     """Slope of log y against log x (least squares)."""
     return float(np.polyfit(np.log(x), np.log(np.maximum(y, 1e-6)), 1)[0])
@@ -75,36 +66,38 @@ def main():
         env3035 = generate_scenario("30-35", seed=0)
 
         big = square_scene(100)
-        t, _ = best(lambda: plan(big, planner="euclidean"), args.repeat)
+        t, _ = timed(lambda: plan(big, planner="euclidean"), args.repeat)
         rows.append(("100x100 squares 30 %, whole plan(), euclidean", t, 5.0, None))
         small = square_scene(64)
-        t64, _ = best(lambda: plan(small, planner="euclidean"), args.repeat)
+        t64, _ = timed(lambda: plan(small, planner="euclidean"), args.repeat)
         n64, n100 = build_graph(small).num_nodes, build_graph(big).num_nodes
         rows.append(
             (
                 f"growth exponent in nodes, 64 -> 100 ({n64} -> {n100} nodes)",
-                exponent([n64, n100], [t64, t]),
+                exponent([n64, n100], [t64.min, t.min]),
                 1.2,
                 None,
             )
         )
 
         plan(env3035, planner="qaoa", backend="aer", cache_dir=warm)  # fills the warm cache
-        t_exact, _ = best(lambda: plan(env3035, planner="qaoa", backend="exact", cache_dir=warm), args.repeat)
-        t, _ = best(lambda: plan(env3035, planner="qaoa", backend="aer", cache_dir=warm), args.repeat)
+        t_exact, _ = timed(
+            lambda: plan(env3035, planner="qaoa", backend="exact", cache_dir=warm), args.repeat
+        )
+        t, _ = timed(lambda: plan(env3035, planner="qaoa", backend="aer", cache_dir=warm), args.repeat)
         rows.append(("QAOA-A* 30-35 on aer, warm cache", t, 0.3, t_exact))
-        t, _ = best(  # a new, empty cache folder each time: the parameters are optimised again
+        t, _ = timed(  # a new, empty cache folder each time: the parameters are optimised again
             lambda: plan(env3035, planner="qaoa", backend="aer", cache_dir=tempfile.mkdtemp(dir=tmp)),
             args.repeat,
         )
         rows.append(("QAOA-A* 30-35 on aer, cold (no cache)", t, 0.6, t_exact))
-        t_exact, _ = best(lambda: plan(env3035, planner="cqrw", backend="exact"), args.repeat)
-        t, _ = best(lambda: plan(env3035, planner="cqrw", backend="aer"), args.repeat)
+        t_exact, _ = timed(lambda: plan(env3035, planner="cqrw", backend="exact"), args.repeat)
+        t, _ = timed(lambda: plan(env3035, planner="cqrw", backend="aer"), args.repeat)
         rows.append(("CQRW-A* 30-35 on aer", t, 0.7, t_exact))
         rows.append(("CQRW-A* 30-35 on exact", t_exact, 0.15, None))
 
         maze = load_movingai_map(MAZE)
-        t, _ = best(lambda: build_graph(maze, GraphConfig(kind="grid8")), args.repeat)
+        t, _ = timed(lambda: build_graph(maze, GraphConfig(kind="grid8")), args.repeat)
         rows.append(("grid8 build of maze512-32-9", t, 0.4, None))
 
         cmd = [
@@ -130,12 +123,17 @@ def main():
             )
         )
 
-        print("| figure | measured | target | measured / target | exact backend (floor) |")
-        print("|---|---|---|---|---|")
+        print(
+            f"| figure | measured (min of {args.repeat}) | min / median / max | target | measured / target "
+            "| exact backend (floor, min) |"
+        )
+        print("|---|---|---|---|---|---|")
         for name, value, target, floor in rows:
+            spread = value.text() + " s" if isinstance(value, Spread) else ""
+            value, floor = (v.min if isinstance(v, Spread) else v for v in (value, floor))
             unit = "" if name.startswith("growth") else " s"
             print(
-                f"| {name} | {value:.3f}{unit} | {target:g}{unit} | {value / target:.2f} | "
+                f"| {name} | {value:.3f}{unit} | {spread} | {target:g}{unit} | {value / target:.2f} | "
                 f"{'' if floor is None else f'{floor:.3f} s'} |"
             )
 
@@ -156,7 +154,7 @@ def main():
                     _KNOWN_REFERENCES.clear()  # what a plan on a new scene pays: its references too
                     return plan(env, planner=name, **options)
 
-                _, r = best(first_plan, args.repeat)
+                _, r = timed(first_plan, args.repeat)
                 s = r.seconds
                 series[name].append((s.graph, s.reference, s.heuristic, s.search, s.total))
                 print(

@@ -30,6 +30,7 @@ from pathlib import Path
 import networkx as nx
 import numpy as np
 import rustworkx as rx
+from _timing import side_by_side  # benchmarks/_timing.py, beside this script
 
 from qiskit_astar import SCENARIOS, astar, build_graph, generate_scenario, load_movingai_map
 from qiskit_astar.graph import Graph, GraphConfig
@@ -42,24 +43,6 @@ except ImportError:  # optional: the pyastar2d columns are left out
     pyastar2d = None
 
 MOVINGAI = Path(__file__).resolve().parents[1] / "tests" / "data" / "movingai"
-
-
-def side_by_side(fns, rounds=7, budget=0.03):
-    """Per function, the best over ``rounds`` of the mean time per call. The functions take
-    turns within each round, so machine noise hits them alike; fast calls are looped."""
-    number = []
-    for fn in fns:
-        t = time.perf_counter()
-        fn()
-        number.append(max(1, int(budget / max(time.perf_counter() - t, 1e-9))))
-    best = [float("inf")] * len(fns)
-    for _ in range(rounds):
-        for i, fn in enumerate(fns):
-            t = time.perf_counter()
-            for _ in range(number[i]):
-                fn()
-            best[i] = min(best[i], (time.perf_counter() - t) / number[i])
-    return best
 
 
 def _closed_form(g, octile):
@@ -98,10 +81,12 @@ def compare(label, g, heuristic_cls, rounds):
     r = ours()
     for other in (networkx(), list(rustworkx())):
         assert abs(g.path_length(other) - r.cost) < 1e-6, label
-    ours_s, nx_s, rx_s = side_by_side([ours, networkx, rustworkx], rounds=rounds)
+    ours_t, nx_t, rx_t = side_by_side([ours, networkx, rustworkx], rounds=rounds)
+    ours_s, nx_s, rx_s = ours_t.min, nx_t.min, rx_t.min
     print(
-        f"{label:<16} {g.num_nodes:>8} {r.stats.expansions:>8} {ours_s:>9.5f} {nx_s:>9.4f} {rx_s:>9.4f} "
-        f"{nx_s / ours_s:>8.1f}x {rx_s / ours_s:>8.1f}x"
+        f"{label:<16} {g.num_nodes:>8} {r.stats.expansions:>8} {ours_s:>9.5f} {ours_t.max / ours_s:>9.2f} "
+        f"{nx_s:>9.4f} {rx_s:>9.4f} {nx_s / ours_s:>8.1f}x {rx_s / ours_s:>8.1f}x "
+        f"{nx_t.median / ours_t.median:>9.1f}x"
     )
     return nx_s / ours_s
 
@@ -157,7 +142,7 @@ def compare_pyastar(label, env, free, rounds):
 
     r = ours()
     assert abs(r.cost - (len(theirs()) - 1)) < 1e-9, label  # both optimal: the same number of moves
-    ours_s, pa_s = side_by_side([ours, theirs], rounds=rounds)
+    ours_s, pa_s = (t.min for t in side_by_side([ours, theirs], rounds=rounds))
     n = r.stats.expansions
     print(
         f"{label:<16} {n:>8} {ours_s:>9.4f} {pa_s:>9.4f} {1e6 * ours_s / n:>9.3f} "
@@ -202,9 +187,10 @@ def main():
     ap.add_argument("--maze-problems", type=int, default=4)
     args = ap.parse_args()
     print(
-        f"{'problem':<16} {'nodes':>8} {'expanded':>8} {'ours s':>9} {'nx s':>9} {'rx s':>9} "
-        f"{'nx/ours':>9} {'rx/ours':>9}"
+        f"{'problem':<16} {'nodes':>8} {'expanded':>8} {'ours s':>9} {'max/min':>9} {'nx s':>9} {'rx s':>9} "
+        f"{'nx/ours':>9} {'rx/ours':>9} {'nx/ours md':>10}"
     )
+    print("(the min over rounds of the mean per call; max/min: our spread over rounds; md: of the medians)")
     for name in SCENARIOS:
         g = build_graph(generate_scenario(name, seed=0), GraphConfig())
         compare(name, g, EuclideanHeuristic, 9)

@@ -1,5 +1,5 @@
 """QAOA-A*'s two syntheses of eq 15 side by side in one run: the whole plan on Aer (30-35 seed 0,
-warm caches, min of 3, frontier and eager), the template's logical size, and the ratio
+warm caches, 3 rounds, frontier and eager: min / median / max), the template's logical size, and the ratio
 gray / flag. The flag synthesis is the simulators' default because this ratio is above 1.
 """
 
@@ -7,6 +7,8 @@ from __future__ import annotations
 
 import tempfile
 import time
+
+from _timing import Spread  # benchmarks/_timing.py, beside this script
 
 from qiskit_astar import build_graph, generate_scenario, plan
 from qiskit_astar.models import QAOAConfig, QAOAModel
@@ -23,7 +25,7 @@ def main() -> None:
         print(f"{synthesis:<5} template: {size}")
     with tempfile.TemporaryDirectory() as cache:
         for schedule in ("frontier", "eager"):
-            best: dict[str, float] = {}
+            times: dict[str, list[float]] = {"gray": [], "flag": []}
             for round_ in range(4):  # the first round transpiles and optimises: not timed
                 for synthesis in ("gray", "flag"):
                     t0 = time.perf_counter()
@@ -32,10 +34,12 @@ def main() -> None:
                         config={"synthesis": synthesis}, cache_dir=cache,
                     )  # fmt: skip
                     if round_:
-                        best[synthesis] = min(best.get(synthesis, float("inf")), time.perf_counter() - t0)
+                        times[synthesis].append(time.perf_counter() - t0)
+            gray, flag = Spread(tuple(times["gray"])), Spread(tuple(times["flag"]))
             print(
-                f"{schedule:<8} gray {best['gray']:.3f} s, flag {best['flag']:.3f} s, "
-                f"gray / flag {best['gray'] / best['flag']:.2f}x (path length {r.length:.3f})"
+                f"{schedule:<8} gray {gray.text()} s, flag {flag.text()} s (min / median / max), "
+                f"gray / flag {gray.min / flag.min:.2f}x of the mins, {gray.median / flag.median:.2f}x "
+                f"of the medians (path length {r.length:.3f})"
             )
 
 

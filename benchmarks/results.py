@@ -89,7 +89,12 @@ def studies(quick: bool) -> dict[str, list[str]]:
         + (["--repeat", "1", "--sizes", "20,30"] if quick else []),
         "mitigation-bias": [sys.executable, str(BENCH / "bench_mitigation.py")]
         + (["--scene", "20-17", "--nodes", "4"] if quick else []),
-        "cold-start": [sys.executable, str(BENCH / "bench_cold_start.py"), "--repeats", "2" if quick else "7"],
+        "cold-start": [
+            sys.executable,
+            str(BENCH / "bench_cold_start.py"),
+            "--repeats",
+            "2" if quick else "7",
+        ],
     }
 
 
