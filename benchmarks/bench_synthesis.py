@@ -1,6 +1,7 @@
 """QAOA-A*'s two syntheses of eq 15 side by side in one run: the whole plan on Aer (30-35 seed 0,
 warm caches, 3 rounds, frontier and eager: min / median / max), the template's logical size, and the ratio
-gray / flag. The flag synthesis is the simulators' default because this ratio is above 1.
+gray / flag. On Aer the two take about as long; the flag synthesis is the default for its
+smaller circuits on devices (``qiskit-astar circuits``).
 """
 
 from __future__ import annotations

@@ -76,7 +76,8 @@ class QAOAConfig:
     """Where ``(gamma, beta)`` are optimised: ``exact`` (default) or ``backend``."""
     synthesis: Synthesis = setting(Synthesis.FLAG, help="exp(-i gamma H_P) as flag or gray")
     """How ``exp(-i gamma H_P)`` is built: ``flag`` (default: fewer gates, 7 - m ancillas; a whole
-    30-35 plan on Aer 1.1-1.5x faster, benchmarks/bench_synthesis.py) or ``gray`` (8 qubits); the
+    30-35 plan on Aer takes about as long, gray / flag 0.96-1.12x in benchmarks/bench_synthesis.py;
+    on a device, 162 two-qubit gates on FakeFez against 608) or ``gray`` (8 qubits); the
     same unitary on the model qubits, so the same heuristic values."""
     cost_layer: bool = setting(True, cli=False, help="False: gamma = 0 (the qaoa-gamma0 control)")
     """False: gamma = 0, no problem unitary at all, beta still optimised: the ``qaoa-gamma0``
