@@ -1,6 +1,8 @@
 """The architecture contract: imports run one way (the layers of ``[tool.importlinter]`` in
-pyproject.toml, from environment up to cli), none imports the package root, and
-function-local imports of the package's own modules stay a commented handful.
+pyproject.toml, from environment up to cli), none imports the package root,
+function-local imports of the package's own modules stay a commented handful, and only
+``backends/`` and ``circuits/`` import Qiskit (so the commands that run no circuit start
+without it).
 """
 
 from __future__ import annotations
