@@ -107,14 +107,26 @@ def _git(*args: str) -> str:
         return "unknown"
 
 
-def run(name: str, command: list[str], folder: Path) -> float:
-    """Run one study into ``folder`` (a benchmark's output to ``output.txt``); write its record."""
+def _code_changed() -> bool:
+    """Whether this checkout's tracked files differ from its commit, outside the published
+    results (which the studies themselves rewrite)."""
+    return bool(_git("status", "--porcelain", "--untracked-files=no", "--", ".", ":!docs/results"))
+
+
+def run(name: str, command: list[str], folder: Path, changed: bool) -> float:
+    """Run one study into ``folder`` (a benchmark's output to ``output.txt``) with this
+    checkout's package (not another on the path); write its record (``changed``: the code
+    differed from the commit when the run began)."""
     folder.mkdir(parents=True, exist_ok=True)
     argv = [a.replace("{out}", str(folder)) for a in command]
     started = datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")
     load = [round(x, 2) for x in os.getloadavg()] if hasattr(os, "getloadavg") else None  # a shared machine?
     t = time.perf_counter()
-    done = subprocess.run(argv, cwd=ROOT, capture_output=True, text=True, check=False)
+    env = {
+        **os.environ,
+        "PYTHONPATH": os.pathsep.join(filter(None, [str(ROOT), os.environ.get("PYTHONPATH")])),
+    }
+    done = subprocess.run(argv, cwd=ROOT, env=env, capture_output=True, text=True, check=False)
     seconds = time.perf_counter() - t
     if "{out}" not in " ".join(command):
         (folder / "output.txt").write_text(done.stdout)
@@ -125,7 +137,7 @@ def run(name: str, command: list[str], folder: Path) -> float:
         "command": shlex.join(os.path.relpath(a, ROOT) if a.startswith(str(ROOT)) else a for a in argv),
         "version": __version__,
         "commit": _git("rev-parse", "HEAD"),
-        "tree_changed": bool(_git("status", "--porcelain", "--untracked-files=no")),
+        "tree_changed": changed,
         "machine": {
             "platform": platform.platform(),
             "python": platform.python_version(),
@@ -151,8 +163,9 @@ def main() -> None:
     unknown = sorted(set(names) - set(todo))
     if unknown:
         sys.exit(f"unknown studies {', '.join(unknown)}; choose from {', '.join(todo)}")
+    changed = _code_changed()  # before the first study rewrites its results
     for name in names:
-        seconds = run(name, todo[name], base / name)
+        seconds = run(name, todo[name], base / name, changed)
         print(f"{name}: {seconds:.0f} s -> {base / name}")
 
 
