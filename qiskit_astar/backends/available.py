@@ -14,7 +14,14 @@ from typing import Any
 from .._io import read_text
 from ..exceptions import InputError
 
-__all__ = ["GPU_BUILDS", "RUNTIME_SUPPORTED", "SAVED_ACCOUNTS", "available_backends", "credentials_source"]
+__all__ = [
+    "CURRENT_FAKES",
+    "GPU_BUILDS",
+    "RUNTIME_SUPPORTED",
+    "SAVED_ACCOUNTS",
+    "available_backends",
+    "credentials_source",
+]
 
 RUNTIME_SUPPORTED = "0.50-0.51"
 """qiskit-ibm-runtime versions the fake and ibm backends are tested with (client-side primitives)."""
@@ -26,8 +33,16 @@ SAVED_ACCOUNTS = Path("~", ".qiskit", "qiskit-ibm.json")
 GPU_BUILDS = ("qiskit-aer-gpu", "qiskit-aer-gpu-cu11")
 """The distributions of Aer built for CUDA."""
 
-FAKE_EXAMPLES = ("FakeFez", "FakeTorino", "FakeMarrakesh", "FakeKingston")
-"""Current Heron devices among qiskit-ibm-runtime's fake devices."""
+CURRENT_FAKES = (
+    "FakeFez",
+    "FakeTorino",
+    "FakeMarrakesh",
+    "FakeKingston",
+    "FakeSherbrooke",
+    "FakeBrisbane",
+    "FakeKyiv",
+)
+"""Current Heron (first four) and Eagle devices among qiskit-ibm-runtime's fake devices."""
 
 
 def _installed(distribution: str) -> str | None:
@@ -69,7 +84,7 @@ def available_backends() -> list[dict[str, Any]]:
         {
             "name": "fake:NAME",
             "available": True,
-            "detail": f"qiskit-ibm-runtime's fake devices, e.g. {', '.join(FAKE_EXAMPLES)}; {runtime}",
+            "detail": f"qiskit-ibm-runtime's fake devices, e.g. {', '.join(CURRENT_FAKES[:4])}; {runtime}",
         },
         {
             "name": "ibm[:NAME]",

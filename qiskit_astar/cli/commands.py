@@ -13,6 +13,7 @@ import numpy as np
 
 from .. import backends
 from .._io import read_text
+from ..backends.available import CURRENT_FAKES
 from ..backends.config import BACKEND_PARAMS, BackendConfig
 from ..backends.names import parse_backend
 from ..environment import Environment
@@ -40,18 +41,6 @@ if TYPE_CHECKING:
     from ..backends import JobPlan
 
 __all__ = ["COMMANDS"]
-
-
-ALL_FAKES = (
-    "FakeFez",
-    "FakeTorino",
-    "FakeMarrakesh",
-    "FakeKingston",
-    "FakeSherbrooke",
-    "FakeBrisbane",
-    "FakeKyiv",
-)
-"""Current Heron (first four) and Eagle devices for ``circuits --all-fakes``."""
 
 
 def _dumps(obj: Any, **kwargs: Any) -> str:
@@ -350,7 +339,7 @@ def _cmd_circuits(args: Values) -> int:
     template = model.template
     diagnostics = getattr(model, "circuit_diagnostics", None)  # optional: what the counts leave out
     extra = diagnostics() if callable(diagnostics) else {}
-    names = [f"fake:{n}" for n in ALL_FAKES] if args.all_fakes else [args.backend]
+    names = [f"fake:{n}" for n in CURRENT_FAKES] if args.all_fakes else [args.backend]
     reports = []
     for name in names:
         if name is None:  # the logical template alone

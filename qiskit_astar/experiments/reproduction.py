@@ -11,6 +11,7 @@ from __future__ import annotations
 import asyncio
 import contextlib
 import dataclasses
+import functools
 import itertools
 import json
 import math
@@ -411,6 +412,11 @@ class ReproductionSettings:
         """(scenario, seed) pairs, in the order of the report."""
         return [(s, seed) for s in self.scenarios for seed in self.seeds]
 
+    @functools.cached_property
+    def _backend_record(self) -> dict[str, Any]:
+        """The backend's record, described once (an object's options do not change)."""
+        return backends.backend_record(self.backend)
+
     def produced_by(self, scenario: str, seed: int) -> dict[str, Any]:
         """What a cell of this run records about how it was made (compared on resume)."""
         planners: dict[str, Any] = {}
@@ -424,15 +430,13 @@ class ReproductionSettings:
                 "start": v.start,
             }
         uses_backend = any(get_planner(n).quantum for n in self.planners)
-        if uses_backend and not hasattr(self, "_backend_record"):  # described once: options stay
-            object.__setattr__(self, "_backend_record", backends.backend_record(self.backend))
         return {
             "scenario": scenario,
             "seed": seed,
             "schedule": self.schedule,
             "batch_rows": self.batch_rows,
             "planners": planners,
-            "backend": self._backend_record if uses_backend else None,  # type: ignore[attr-defined]
+            "backend": self._backend_record if uses_backend else None,
             "version": __version__,
         }
 

@@ -4,14 +4,14 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass, field
-from typing import TYPE_CHECKING, Any, Protocol, TypeVar, runtime_checkable
+from typing import TYPE_CHECKING, Any, ClassVar, Protocol, TypeVar, runtime_checkable
 
 import numpy as np
 
-from .. import backends
+from ..backends.usage import Usage
 
 if TYPE_CHECKING:
-    from ..backends import Runner, Usage
+    from ..backends import Runner
 
 __all__ = ["DeviceError", "Evaluations", "Heuristic", "HeuristicStats", "QuantumStats"]
 
@@ -90,9 +90,12 @@ class HeuristicStats:
 
     backend: str | None = None
     """Backend name (quantum heuristics)."""
-    usage: Usage = field(default_factory=lambda: backends.Usage())
+    usage: Usage = field(default_factory=Usage)
     """What its backend ran for it: jobs, circuits, shots, transpiles, times (all zero for a
     closed form)."""
+
+    PUBLISHED_USAGE: ClassVar[dict[str, str]] = {"jobs": "jobs", "circuits": "circuits", "shots": "shots"}
+    """The usage counts :meth:`to_dict` publishes: its key -> the :class:`Usage` field."""
 
     @property
     def jobs(self) -> int:
@@ -113,13 +116,8 @@ class HeuristicStats:
         """JSON-ready form: the backend and its common counts first, then the class's own fields."""
         own = asdict(self)
         del own["usage"]
-        counts = {key: getattr(self.usage, name) for key, name in self._published_usage().items()}
+        counts = {key: getattr(self.usage, name) for key, name in self.PUBLISHED_USAGE.items()}
         return {"backend": own.pop("backend"), **counts, **own}
-
-    @staticmethod
-    def _published_usage() -> dict[str, str]:
-        """The usage counts :meth:`to_dict` publishes: key -> :class:`~qiskit_astar.backends.Usage` field."""
-        return {"jobs": "jobs", "circuits": "circuits", "shots": "shots"}
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -133,17 +131,15 @@ class QuantumStats(HeuristicStats):
     from the model's numpy reference, and ``spread``, the standard deviation of
     ``h_exact / d(n, g)`` over them; None on the exact backend."""
 
-    @staticmethod
-    def _published_usage() -> dict[str, str]:
-        return {
-            **HeuristicStats._published_usage(),
-            "transpiles": "transpiles",
-            "transpile_cache_hits": "cache_hits",
-            "transpile_seconds": "transpile_seconds",
-            "run_seconds": "run_seconds",
-            "resumed_jobs": "resumed_jobs",
-            "qpu_seconds": "qpu_seconds",
-        }
+    PUBLISHED_USAGE: ClassVar[dict[str, str]] = {
+        **HeuristicStats.PUBLISHED_USAGE,
+        "transpiles": "transpiles",
+        "transpile_cache_hits": "cache_hits",
+        "transpile_seconds": "transpile_seconds",
+        "run_seconds": "run_seconds",
+        "resumed_jobs": "resumed_jobs",
+        "qpu_seconds": "qpu_seconds",
+    }
 
     @staticmethod
     def backend_fields(backend: Runner) -> dict[str, Any]:
