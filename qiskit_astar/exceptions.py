@@ -31,6 +31,7 @@ __all__ = [
     "InputError",
     "InvalidType",
     "InvalidValue",
+    "JobsInterrupted",
     "MissingDependency",
     "NoPathError",
     "PluginError",
@@ -94,3 +95,9 @@ class PluginError(QiskitAStarError):
 
 class HeuristicError(QiskitAStarError):
     """A heuristic returned values that break its contract (shape, finiteness, sign)."""
+
+
+class JobsInterrupted(KeyboardInterrupt):
+    """Ctrl-C while jobs on a service were running: the message names each by id and says
+    what became of it (cancelled, or left running for ``--resume`` to fetch).
+    """

@@ -117,6 +117,15 @@ def _fmt(x: float) -> str:
     return f"{x:g}" if isinstance(x, float) else str(x)
 
 
+PLANNER_PROPERTIES = {
+    "quantum": ("quantum planners", "quantum planners"),
+    "seeded": ("seeded planners", "planners that draw random numbers"),
+    "cached": ("qaoa", "planners that cache optimised parameters"),
+    "estimates": ("qaoa", "planners whose heuristic asks for expectation values"),
+}
+"""The planner properties a scope may ask for: how ``--help`` names them, and how a refusal does."""
+
+
 @dataclass(frozen=True, kw_only=True)
 class Scope:
     """Where a parameter means something. Every field left at None (or empty) holds anywhere;
@@ -158,11 +167,7 @@ class Scope:
         """Where it applies, in a few words (for ``--help`` and the docs); "" for everywhere."""
         parts = []
         if self.planner is not None:
-            parts.append(
-                {"quantum": "quantum planners", "seeded": "seeded planners", "cached": "qaoa"}.get(
-                    self.planner, self.planner
-                )
-            )
+            parts.append(PLANNER_PROPERTIES.get(self.planner, (self.planner,))[0])
         if self.backends is not None:
             parts.append(self.label or self.backend_text())
         if self.schedules is not None:
@@ -188,12 +193,7 @@ class Scope:
             having = [n for n, props in ctx.planners.items() if self.planner in props]
             if not having:
                 chosen = ", ".join(ctx.planners) or "none"
-                what = {
-                    "quantum": "quantum planners",
-                    "seeded": "planners that draw random numbers",
-                    "cached": "planners that cache optimised parameters",
-                }
-                return f"applies to {what.get(self.planner, self.planner)}, not to {chosen}"
+                return f"applies to {PLANNER_PROPERTIES.get(self.planner, ('', self.planner))[1]}, not to {chosen}"
         if self.backends is not None and ctx.backend is not None and ctx.backend not in self.backends:
             return f"applies to {self.backend_text()}, not to {ctx.backend_text or ctx.backend}"
         if self.schedules is not None and ctx.schedules is not None and not (ctx.schedules & self.schedules):

@@ -234,6 +234,7 @@ class Planner:
             ("quantum", self.quantum),
             ("seeded", self.seeded),
             ("cached", getattr(self, "cached", False)),
+            ("estimates", getattr(self, "estimates", False)),
         )
         return frozenset(n for n, v in props if v)
 
@@ -313,6 +314,9 @@ class QuantumPlanner(Planner, Generic[ConfigT, ModelT]):
     cached: bool = True
     """Whether its build reads and writes the parameter cache it is given (QAOA's optimum):
     ``plan(use_cache=...)``."""
+    estimates: bool = True
+    """Whether its heuristic asks the backend for expectation values (where an IBM Estimator's
+    ``resilience_level`` acts); False: probabilities only, so that setting is refused."""
 
     def __post_init__(self) -> None:
         super().__post_init__()
@@ -544,6 +548,7 @@ _BUILTIN: dict[str, Planner] = {
             label="CQRW-A*",
             seeded=False,  # the walk draws no random numbers (a sampling backend has its own seed)
             cached=False,  # and optimises nothing
+            estimates=False,  # its heuristic reads probabilities only
             controls=(
                 Control(
                     name="cqrw-flat",
@@ -922,6 +927,16 @@ def plan(
             given=frozenset(given),
         ),
     )
+    if isinstance(backend, BackendConfig) and spec is not None:  # its settings that act on this planner
+        check_fields(
+            backend,
+            Context(
+                backend=backend.parsed.kind,
+                backend_text=f"backend {backend.name!r}",
+                planners={name: spec.properties},
+            ),
+            write=False,
+        )
     if isinstance(spec, QuantumPlanner) and preset not in spec.presets:
         raise InvalidValue(
             f"plan() preset must be one of {', '.join(spec.presets)} for {spec.name}, got {preset!r}."

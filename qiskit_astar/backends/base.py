@@ -43,10 +43,11 @@ from qiskit.quantum_info import SparsePauliOp
 
 from ..exceptions import BackendError, InvalidValue
 from ..models.model import COLUMNS
-from .cache import TranspileCache, structure_key
-from .checkpoint import JobCheckpoints
+from .cache import TranspileCache
+from .checkpoint import JobCheckpoints, recording
 from .config import SETTING
 from .estimate import Estimate
+from .identity import CALIBRATION, JOB
 from .mitigation import (
     CALIBRATION_SHOTS,
     Mitigation,
@@ -74,8 +75,11 @@ class Ran:
     """Circuits it ran (one per row, unless the executor is no circuit runner)."""
     pubs: int = 1
     """PUBs it held."""
-    qpu_seconds: float = 0.0
-    """The service's own count of quantum time (0 locally)."""
+    qpu_seconds: float | None = 0.0
+    """The service's own count of quantum time (0 locally; None while the service still
+    reports it as pending)."""
+    retrieved: bool = False
+    """Whether the job was one an earlier run submitted, found again by its id."""
 
 
 class Executor(Protocol):
@@ -320,7 +324,7 @@ class Runner:
             partial(self._mitigated, template, None),
             rows,
             width=1 << template.num_qubits,
-            key=lambda: ["probabilities", structure_key(template)],
+            key={"kind": "probabilities", "circuit": template, "observables": None},
         )
 
     def expectation_values(
@@ -333,7 +337,11 @@ class Runner:
             partial(self._mitigated, template, obs),
             rows,
             width=len(obs),
-            key=lambda: ["expectation_values", structure_key(template), [str(o) for o in obs]],
+            key={
+                "kind": "expectation_values",
+                "circuit": template,
+                "observables": [[[p, c.real, c.imag] for p, c in o.to_list()] for o in obs],
+            },
         )
 
     # ------------------------------------------------------------------ one job (or a few)
@@ -382,7 +390,7 @@ class Runner:
         circuit (one job of two circuits, :data:`~.mitigation.CALIBRATION_SHOTS` shots each).
         """
         isa = self.transpiled(template, measured=True)
-        key = structure_key(isa)
+        key = CALIBRATION(circuit=isa)
         if key not in self._calibrations:
             zeros, ones = calibration_circuits(isa)
             ran = self.executor.sample_circuits([zeros, ones], shots=CALIBRATION_SHOTS, seed=seed)
@@ -399,7 +407,11 @@ class Runner:
         u.circuits += ran.circuits
         u.shots += ran.circuits * int(ran.estimate.shots or 0)
         u.run_seconds += ran.seconds
-        u.qpu_seconds += ran.qpu_seconds
+        if ran.qpu_seconds is None:
+            u.qpu_pending += 1
+        else:
+            u.qpu_seconds += ran.qpu_seconds
+        u.retrieved_jobs += ran.retrieved
 
     def _chunked(
         self,
@@ -407,10 +419,12 @@ class Runner:
         rows: np.ndarray,
         *,
         width: int,
-        key: Callable[[], list[Any]],
+        key: dict[str, Any],
     ) -> Estimate:
         """Run ``rows`` in jobs of at most ``max_rows``, through the checkpoints if any (and if
-        the runner can be described: an undescribable one never reads a checkpoint back).
+        the runner can be described: an undescribable one never reads a checkpoint back). A
+        checkpoint is keyed on :data:`~.identity.JOB`: this runner's description, ``key`` (what
+        is asked, of which template), the job's rows and the seeds its samples draw.
         """
         size = self.max_rows or len(rows)
         chunks = [rows[i : i + size] for i in range(0, len(rows), size)]
@@ -419,13 +433,17 @@ class Runner:
         if self.checkpoints is None or description is None or not description["describable"]:
             parts = [run(c, first + i) for i, c in enumerate(chunks)]
         else:
-            job_key = [description, key()]
+            # a device runner is what runs on its device, however it was asked for ("ibm" then,
+            # "ibm:DEVICE" on the resume that the run folder pinned): the device is named below
+            runner = {k: v for k, v in description.items() if not (k == "name" and "device" in description)}
             parts = []
             for i, c in enumerate(chunks):
-                job = self.checkpoints.key(job_key, c)
+                seeds = self._seeds(len(self.mitigation.scales) + 1, first + i)
+                job = JOB(runner=runner, rows=c, seeds=seeds, **key)[:32]
                 est = self.checkpoints.load(job, (len(c), width))
                 if est is None:
-                    est = run(c, first + i)
+                    with recording(self.checkpoints, job):  # a service's jobs are recorded by id
+                        est = run(c, first + i)
                     self.checkpoints.store(job, est)
                 else:
                     self.usage.resumed_jobs += 1

@@ -1,8 +1,9 @@
 """Transpile once per target: the one cache of transpiled templates, keyed on content.
 
-The key is a SHA-256 of the template's structure (instructions, qubits, parameter
-expressions by name), the target's identity (a fingerprint of its ``Target``'s content, the
-optimisation level and seeds) and the qiskit version. The circuits are held in memory, one
+The key is :data:`~.identity.TRANSPILED`: the circuit's whole content (its canonical QPY
+serialisation: gate definitions, operators and registers included), the target's identity (a
+fingerprint of its ``Target``'s content, the optimisation level and seeds) and the qiskit
+version. The circuits are held in memory, one
 store per process that every runner shares (an equal template built twice, a new runner for
 the same target: no second transpile), and on disk as QPY, so a second process loads them
 instead of transpiling. Disk writes are atomic; a corrupt or stale file is reported with a
@@ -11,12 +12,9 @@ warning, ignored and rewritten; other entries are never touched.
 
 from __future__ import annotations
 
-import hashlib
 import io
-import json
 import os
 import warnings
-import weakref
 from collections import OrderedDict
 from collections.abc import Callable
 from pathlib import Path
@@ -26,10 +24,11 @@ import qiskit
 from qiskit import QuantumCircuit, qpy
 
 from .._io import atomic_write_bytes, read_bytes
+from .identity import TRANSPILED, digest
 
-__all__ = ["TranspileCache", "default_cache_dir", "structure_key", "template_structure"]
+__all__ = ["TranspileCache", "default_cache_dir"]
 
-_FORMAT = 1
+_FORMAT = 2
 CACHE_ENV = "QISKIT_ASTAR_CACHE_DIR"
 _MEMORY_MAX = 64
 """Transpiled circuits kept in memory per process (the oldest go first)."""
@@ -42,44 +41,6 @@ def default_cache_dir() -> Path:
     import platformdirs
 
     return Path(platformdirs.user_cache_dir("qiskit-astar"))
-
-
-def template_structure(circuit: QuantumCircuit) -> list[Any]:
-    """A JSON-able description of the circuit that two identical builds share.
-
-    QPY bytes are no good as a key: they hold the parameters' random UUIDs.
-    """
-    out: list[Any] = [circuit.num_qubits, circuit.num_clbits]
-    for inst in circuit.data:
-        out.append(
-            [
-                inst.operation.name,
-                [circuit.find_bit(q).index for q in inst.qubits],
-                [circuit.find_bit(c).index for c in inst.clbits],
-                [str(p) for p in inst.operation.params],
-            ]
-        )
-    return out
-
-
-_STRUCTURES: dict[int, tuple[int, str]] = {}
-"""Structure keys by circuit object (``id``), each dropped when its circuit is collected (a
-circuit is unhashable: it defines ``__eq__``)."""
-
-
-def structure_key(circuit: QuantumCircuit) -> str:
-    """SHA-256 of :func:`template_structure`, computed once per circuit object (and again only
-    if the circuit grew): what the cache, checkpoints and calibrations are keyed by.
-    """
-    held = _STRUCTURES.get(id(circuit))
-    size = len(circuit.data)
-    if held is None or held[0] != size:
-        text = json.dumps(template_structure(circuit), default=str)
-        if held is None:
-            weakref.finalize(circuit, _STRUCTURES.pop, id(circuit), None)
-        held = (size, hashlib.sha256(text.encode()).hexdigest())
-        _STRUCTURES[id(circuit)] = held
-    return held[1]
 
 
 class TranspileCache:
@@ -106,9 +67,7 @@ class TranspileCache:
 
     def key(self, circuit: QuantumCircuit, target: dict[str, Any]) -> str:
         """The cache key of ``circuit`` transpiled for ``target``."""
-        payload = {"format": _FORMAT, "qiskit": qiskit.__version__, "target": target}
-        text = json.dumps(payload, sort_keys=True, default=str) + structure_key(circuit)
-        return hashlib.sha256(text.encode()).hexdigest()
+        return TRANSPILED(circuit=circuit, target=target, qiskit=qiskit.__version__, format=_FORMAT)
 
     def get(
         self,
@@ -136,7 +95,7 @@ class TranspileCache:
         """``build()`` of a circuit made from ``isa`` (ZNE's folded versions of it), made once
         per ISA circuit and variant, in memory (they are fast and deterministic to make).
         """
-        key = (str((isa.metadata or {}).get("qiskit_astar_key") or structure_key(isa)), variant)
+        key = (digest("circuit", isa), variant)
         if key not in cls._derived:
             cls._derived[key] = build()
             while len(cls._derived) > _MEMORY_MAX:

@@ -1,28 +1,60 @@
-"""Job checkpoints: each finished job's results on disk, so that a resumed run submits only
-the jobs that did not finish (``plan --run-dir DIR --resume``).
+"""A run folder's jobs: each finished job's results on disk, so that a resumed run submits only
+the jobs that did not finish (``plan --run-dir DIR --resume``), and each job submitted to a
+service recorded by the id the service gave it, the moment the service gave it.
 
-A checkpoint is a content-addressed ``.npz`` file: its name hashes the backend, its settings,
-the template's structure, the observables and the parameter rows, and the file records that
-key again. A file that does not parse, records another key, or holds arrays of the wrong
+A checkpoint is a content-addressed ``.npz`` file: its name is the job's
+:data:`~.identity.JOB` key (the runner's description, the template's content, the
+observables, the parameter rows and the seeds), and the file records that key again. A file that does not parse, records another key, or holds arrays of the wrong
 shape or non-finite values is reported once and the job runs again; it is never fatal.
+
+A submission (``job-KEY-N.submitted.json``: the N-th primitive job of checkpoint KEY) records
+the service's job id, the device, the shots, the digests of the ISA circuits sent and when; it
+is written before the result is waited for, so a run killed while its job is queued or
+running finds it again by id (:func:`recording` is how a runner tells the executor which
+checkpoint a job belongs to). The folder's ``run.json`` pins the device and its calibration
+(the Target's fingerprint) at the first submission: a resume runs on that device, with the
+circuits transpiled then.
 """
 
 from __future__ import annotations
 
-import hashlib
+import contextlib
+import contextvars
 import io
 import json
+import time
 import warnings
+from collections.abc import Iterator
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from .._io import atomic_write_bytes, read_bytes
-from ..exceptions import FileFormatError
+from .._io import atomic_write_bytes, atomic_write_text, read_bytes
+from .._schema import AnyJSON, Number, Record, Seq, Text, read_json
+from ..exceptions import FileFormatError, InputError
 from .estimate import Estimate
 
-__all__ = ["JobCheckpoints"]
+__all__ = ["PINNED_SCHEMA", "SUBMISSION_SCHEMA", "JobCheckpoints", "Slot", "current_slot", "recording"]
+
+_HEX = Text(pattern=r"[0-9a-f]{16,64}")
+
+SUBMISSION_SCHEMA = Record(
+    {
+        "job_id": Text(pattern=r"[A-Za-z0-9_.:-]{1,128}"),
+        "device": Text(),
+        "submitted": Text(),
+        "shots": Seq(Number(low=0, high=10**9, integer=True)),
+        "circuits": Seq(_HEX),
+        "options": AnyJSON(),
+    }
+)
+"""A job as it was submitted: the service's id, the device, shots per PUB, the digests of the
+ISA circuits sent, the time and the primitive's options."""
+
+PINNED_SCHEMA = Record({"device": Text(), "target": _HEX})
+"""``run.json``: the device a run folder's jobs run on, and its Target's fingerprint then."""
 
 
 ARRAYS = {"key": "U", "values": "f", "stderr": "f", "shots": "i"}
@@ -60,17 +92,69 @@ def _parse(data: bytes, key: str, shape: tuple[int, ...]) -> tuple[np.ndarray, n
 
 
 class JobCheckpoints:
-    """Finished jobs' estimates in ``directory``, one file per job."""
+    """Finished jobs' estimates in ``directory``, one file per job, and the jobs submitted to a
+    service, by id.
+    """
 
     def __init__(self, directory: str | Path) -> None:
         self.directory = Path(directory)
         self._reported: set[str] = set()
 
-    @staticmethod
-    def key(description: list[Any], rows: np.ndarray) -> str:
-        """The job's key: a hash of what produced it and of its rows."""
-        text = json.dumps(description, default=str, sort_keys=True).encode()
-        return hashlib.sha256(text + np.ascontiguousarray(rows, dtype=float).tobytes()).hexdigest()[:32]
+    # ------------------------------------------------------------------ submitted jobs
+    def _submission_path(self, key: str, call: int) -> Path:
+        return self.directory / f"job-{key}-{call}.submitted.json"
+
+    def submission(self, key: str, call: int) -> dict[str, Any] | None:
+        """The record of the ``call``-th job of checkpoint ``key`` if one was submitted; a record
+        that does not parse is reported and treated as none.
+        """
+        path = self._submission_path(key, call)
+        if not path.exists():
+            return None
+        try:
+            return dict(read_json(path, SUBMISSION_SCHEMA))
+        except InputError as exc:
+            warnings.warn(f"ignoring damaged job record {path.name} ({exc})", RuntimeWarning, stacklevel=4)
+            return None
+
+    def record_submission(
+        self, key: str, call: int, *, job_id: str, device: str, shots: list[int], circuits: list[str],
+        options: Any,
+    ) -> None:  # fmt: skip
+        """Write what was submitted, atomically, before its result is waited for."""
+        record = {
+            "job_id": job_id,
+            "device": device,
+            "submitted": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
+            "shots": shots,
+            "circuits": circuits,
+            "options": options,
+        }
+        atomic_write_text(self._submission_path(key, call), json.dumps(record, indent=1, default=str))
+
+    def submissions(self) -> list[dict[str, Any]]:
+        """Every job this folder records as submitted (the damaged ones left out)."""
+        out = []
+        for path in sorted(self.directory.glob("job-*.submitted.json")):
+            with contextlib.suppress(InputError):
+                out.append(dict(read_json(path, SUBMISSION_SCHEMA)))
+        return out
+
+    def pinned(self) -> dict[str, str] | None:
+        """The device this folder's jobs run on and its Target's fingerprint at the first
+        submission (None: nothing submitted yet).
+        """
+        path = self.directory / "run.json"
+        if not path.exists():
+            return None
+        return dict(read_json(path, PINNED_SCHEMA))
+
+    def pin(self, device: str, target: str) -> None:
+        """Record the device and its calibration, once (the first submission's)."""
+        if self.pinned() is None:
+            atomic_write_text(
+                self.directory / "run.json", json.dumps({"device": device, "target": target}, indent=1)
+            )
 
     def _path(self, key: str) -> Path:
         return self.directory / f"job-{key}.npz"
@@ -104,3 +188,38 @@ class JobCheckpoints:
         buf = io.BytesIO()
         np.savez(buf, **arrays)
         atomic_write_bytes(self._path(key), buf.getvalue())
+
+
+@dataclass
+class Slot:
+    """The checkpoint a runner is computing now: the executor records the jobs it submits for
+    it, and finds again the ones an earlier run submitted.
+    """
+
+    checkpoints: JobCheckpoints
+    key: str
+    calls: int = 0
+
+    def next_call(self) -> int:
+        """The place of the next primitive job within this checkpoint."""
+        self.calls += 1
+        return self.calls - 1
+
+
+_SLOT: contextvars.ContextVar[Slot | None] = contextvars.ContextVar("qiskit_astar_slot", default=None)
+
+
+@contextlib.contextmanager
+def recording(checkpoints: JobCheckpoints, key: str) -> Iterator[Slot]:
+    """Within this block, the jobs submitted belong to checkpoint ``key``."""
+    slot = Slot(checkpoints, key)
+    token = _SLOT.set(slot)
+    try:
+        yield slot
+    finally:
+        _SLOT.reset(token)
+
+
+def current_slot() -> Slot | None:
+    """The checkpoint being computed (None: no run folder, or no job of one)."""
+    return _SLOT.get()

@@ -26,7 +26,7 @@ from qiskit.providers import QubitProperties
 from qiskit.transpiler import InstructionProperties, Target
 
 from ..exceptions import BackendError
-from .cache import structure_key
+from .identity import COMPACTED
 from .config import SETTING
 
 __all__ = ["CompactSampler", "Compacted", "active_qubits", "compact"]
@@ -234,7 +234,7 @@ class CompactSampler(BaseSamplerV2):
         return other
 
     def _for(self, circuit: QuantumCircuit) -> Compacted:
-        key = structure_key(circuit)
+        key = COMPACTED(circuit=circuit)
         if key not in self._compacted:
             made = compact(
                 circuit, self.backend.target, getattr(self.backend, "name", "device"), self.noise_scale

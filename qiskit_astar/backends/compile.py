@@ -15,6 +15,7 @@ template: the Target's content, the level, the seed).
 from __future__ import annotations
 
 import functools
+import warnings
 from collections.abc import Callable
 from typing import Any
 
@@ -99,7 +100,10 @@ class TargetCompiler:
 
     ``device`` is a ``BackendV2``, or a function that returns one when it is first needed (an
     IBM device is looked up on the service only then: constructing a runner opens no
-    connection).
+    connection). ``calibration`` pins the Target's fingerprint that keys and descriptions say
+    (a resumed hardware run's, recorded at its first submission): circuits and results made
+    then are reused after the device was recalibrated, and one warning says the calibration
+    moved.
     """
 
     def __init__(
@@ -109,11 +113,13 @@ class TargetCompiler:
         optimization_level: int = 2,
         seed: int | None = 0,
         seeds: int = SUCCESS_SEEDS,
+        calibration: str | None = None,
     ) -> None:
         self._device = device
         self.optimization_level = optimization_level
         self.seed = seed
         self.seeds = seeds
+        self.calibration = calibration
         self._fingerprint: tuple[int, str] | None = None
 
     @property
@@ -129,11 +135,21 @@ class TargetCompiler:
         return self.device.target
 
     def fingerprint(self) -> str:
-        """The fingerprint of the device's Target (computed once per Target object)."""
+        """The fingerprint of the device's Target (computed once per Target object), or the
+        pinned ``calibration``.
+        """
         target = self.target
         if self._fingerprint is None or self._fingerprint[0] != id(target):
             self._fingerprint = (id(target), target_fingerprint(target))
-        return self._fingerprint[1]
+            if self.calibration is not None and self.calibration != self._fingerprint[1]:
+                warnings.warn(
+                    f"{self.device.name}'s calibration moved since this run folder's first job "
+                    f"(Target {self.calibration} then, {self._fingerprint[1]} now); reusing the "
+                    "circuits and results recorded then",
+                    RuntimeWarning,
+                    stacklevel=2,
+                )
+        return self.calibration or self._fingerprint[1]
 
     def key(self) -> dict[str, Any]:
         return {

@@ -92,10 +92,11 @@ class BackendConfig:
         low=0,
         high=2,
         optional=True,
-        applies=_IBM.also(excludes=("mitigation",)),
+        applies=_IBM.also(excludes=("mitigation",), planner="estimates"),
         help="IBM Estimator resilience level 0-2 (IBM's own mitigation of expectation values)",
     )
-    """IBM Estimator resilience level 0-2."""
+    """IBM Estimator resilience level 0-2 (for planners whose heuristic asks for expectation
+    values: QAOA-A*; CQRW-A* reads probabilities, which no Estimator gives)."""
     twirling: bool = setting(False, applies=_RUNTIME, help="gate and measurement twirling")
     """Gate and measurement twirling (qiskit-ibm-runtime devices)."""
     dd: str | None = setting(
@@ -109,6 +110,15 @@ class BackendConfig:
     """Dynamical decoupling sequence (qiskit-ibm-runtime devices: XX, XpXm, XY4)."""
     session: bool = setting(False, applies=_IBM, help="one IBM Session instead of a Batch")
     """One IBM Session instead of a Batch."""
+    resubmit_failed: bool = setting(
+        False,
+        applies=_IBM,
+        effect="output",
+        help="on a resumed run, submit again the recorded jobs that failed or were cancelled",
+    )
+    """On a resumed run, submit again the jobs the run folder records that failed or were
+    cancelled on the service (by default such a job is reported by its id and nothing is
+    submitted)."""
     cache_dir: str | None = setting(
         None,
         effect="output",

@@ -32,7 +32,7 @@ from .compact import CompactSampler
 from .compile import TargetCompiler
 from .mitigation import Mitigation
 from .names import kind_of
-from .primitives import SamplerExecutor
+from .primitives import SamplerExecutor, ServiceJobs
 
 __all__ = ["device_executor", "device_runner", "runtime_sampler"]
 
@@ -68,12 +68,13 @@ def device_executor(
     mode: Callable[[], Any] | None = None,
     close: Callable[[], None] | None = None,
     described: dict[str, Any] | None = None,
+    jobs: ServiceJobs | None = None,
 ) -> SamplerExecutor:
     """The sampler that fits the compiler's device, of ``kind`` (``fake``, ``ibm`` or
     ``backend``), made per job with the job's seed where the device is simulated and the caller
     set no seed of its own. ``mode`` gives what the runtime's sampler runs in (an IBM Batch or
     Session; None: the device); ``close`` is what closing the runner releases; ``described``
-    joins the executor's description.
+    joins the executor's description; ``jobs`` records an IBM runner's jobs by id.
     """
     extra = dict(described or {})
     if kind == "fake" and not (twirling or dd):
@@ -96,6 +97,7 @@ def device_executor(
             make=sampler,
             description={"sampler": "qiskit-ibm-runtime Sampler", "mitigation": applied, **extra},
             close=close,
+            jobs=jobs,
         )
     if twirling or dd:
         raise InvalidValue(

@@ -14,6 +14,7 @@ logged, cached or stored in results.
 from __future__ import annotations
 
 import os
+import warnings
 from collections.abc import Callable
 from typing import Any
 
@@ -21,18 +22,21 @@ import numpy as np
 from qiskit import QuantumCircuit
 from qiskit.quantum_info import SparsePauliOp
 
-from ..exceptions import BackendError
+from ..exceptions import BackendError, JobsInterrupted
 from .available import credentials_source
 from .base import Executor, Ran, Runner
 from .cache import TranspileCache
+from .checkpoint import Slot
 from .compile import TargetCompiler
 from .device import device_executor
+from .identity import digest
 from .mitigation import Mitigation
 from .names import fake_device_key, runner_name
 from .primitives import EstimatorExecutor, SamplerExecutor
 
 __all__ = [
     "HOW_TO_CONFIGURE",
+    "IBMJobs",
     "ResilientExecutor",
     "fake_device",
     "fake_device_names",
@@ -123,6 +127,118 @@ class _Mode:
             self._opened = None
 
 
+_FAILED = ("ERROR", "CANCELLED")
+"""Final states of a job on the service that give no result."""
+
+
+class IBMJobs:
+    """An IBM runner's jobs on the service, by the id the service gave each.
+
+    Within a run folder (:mod:`.checkpoint`), each job is recorded the moment the service
+    accepts it, with its device, shots and the digests of the ISA circuits sent; the first
+    also pins the device and its calibration. A resumed run asks the service for each recorded
+    job by id (``QiskitRuntimeService.job``): a finished one gives its result, a queued or
+    running one is waited for, a failed or cancelled one is reported by id (and submitted
+    again only with ``resubmit_failed``). A Ctrl-C while waiting leaves the job running where a
+    run folder can fetch it later, and cancels it where nothing could (it would be paid for
+    nothing); the message names it either way. On a fake device (the runtime's local testing
+    mode) there is no service to ask: nothing is recorded.
+    """
+
+    def __init__(
+        self, compiler: TargetCompiler, *, options: dict[str, Any], resubmit_failed: bool = False
+    ) -> None:
+        self.compiler = compiler
+        self.options = options
+        self.resubmit_failed = resubmit_failed
+
+    @property
+    def _service(self) -> Any:
+        return getattr(self.compiler.device, "service", None)
+
+    def label(self, job: Any) -> str:
+        return f"job {job.job_id()} on {self.compiler.device.name}"
+
+    def record(self, slot: Slot, call: int, job: Any, pubs: list[Any]) -> None:
+        if self._service is None:
+            return
+        device = self.compiler.device.name
+        slot.checkpoints.pin(device, self.compiler.fingerprint())
+        slot.checkpoints.record_submission(
+            slot.key,
+            call,
+            job_id=job.job_id(),
+            device=device,
+            shots=[int(p[2]) if len(p) > 2 and p[2] is not None else 0 for p in pubs],
+            circuits=[digest("circuit", p[0]) for p in pubs],
+            options=self.options,
+        )
+
+    def retrieve(self, record: dict[str, Any], who: str) -> Any:
+        job_id, device = record["job_id"], record["device"]
+        service = self._service
+        if service is None:
+            return None
+        if device != self.compiler.device.name:
+            raise BackendError(
+                f"{who}: the run folder's job {job_id} ran on {device}, this run is on "
+                f"{self.compiler.device.name}; resume on {device} (the folder's run.json pins it)."
+            )
+        try:
+            job = service.job(job_id)
+            status = str(job.status())
+        except Exception as exc:
+            raise BackendError(
+                f"{who}: cannot find the run folder's job {job_id} on {device}: {type(exc).__name__}: "
+                f"{str(exc).splitlines()[0] if str(exc) else 'no reason given'}"
+            ) from None
+        if status not in _FAILED:
+            return job  # finished: its result; queued or running: waited for
+        reason = _error_message(job)
+        if self.resubmit_failed:
+            warnings.warn(
+                f"job {job_id} on {device} is {status} ({reason}); submitting it again", RuntimeWarning,
+                stacklevel=4,
+            )
+            return None
+        raise BackendError(
+            f"{who} job {job_id} on {device} is {status} ({reason}); nothing was submitted again: "
+            "pass --resubmit-failed (resubmit_failed=True) to submit it again."
+        )
+
+    def interrupted(self, job: Any, *, kept: bool) -> JobsInterrupted:
+        label = self.label(job)
+        if kept and self._service is not None:
+            return JobsInterrupted(
+                f"{label} is left running on the service: --resume fetches its result "
+                f"(or cancel it: QiskitRuntimeService().job({job.job_id()!r}).cancel())."
+            )
+        try:
+            job.cancel()
+        except Exception as exc:
+            return JobsInterrupted(f"{label} could not be cancelled ({type(exc).__name__}): it may run on.")
+        return JobsInterrupted(f"{label} cancelled (no run folder could fetch its result later).")
+
+    def usage(self, job: Any) -> float | None:
+        if self._service is None:
+            return 0.0  # a local simulation uses no quantum time
+        try:
+            usage = job.metrics().get("usage", {})
+        except Exception:
+            return None
+        if usage.get("status", "pending") == "pending" or usage.get("qpu_charge_time_seconds") is None:
+            return None
+        return float(usage["qpu_charge_time_seconds"])
+
+
+def _error_message(job: Any) -> str:
+    try:
+        text = job.error_message()
+    except Exception:
+        text = None
+    return str(text).splitlines()[0] if text else "no reason given"
+
+
 class ResilientExecutor:
     """IBM's own mitigation of expectation values: the runtime's ``Estimator`` at a resilience
     level (its TREX, ZNE or PEC), on the unmeasured ISA circuit; probabilities and calibrations
@@ -135,6 +251,7 @@ class ResilientExecutor:
 
     def __init__(self, sampling: SamplerExecutor, mode: Callable[[], Any], resilience_level: int) -> None:
         self.sampling = sampling
+        self.jobs = sampling.jobs
         self.name = sampling.name
         self._mode = mode
         self.resilience_level = resilience_level
@@ -158,7 +275,7 @@ class ResilientExecutor:
         estimator.options.resilience_level = self.resilience_level
         if shots is not None:
             estimator.options.default_shots = shots
-        executor = EstimatorExecutor(estimator, name=self.name, description={})
+        executor = EstimatorExecutor(estimator, name=self.name, description={}, jobs=self.jobs)
         return executor.expectation_values(unmeasured, values, observables, shots=shots, seed=seed)
 
     def shots_per_row(self, shots: int | None) -> int | None:
@@ -185,6 +302,7 @@ def ibm_runner(
     mitigation: str | Mitigation | None = None,
     session: bool = False,
     resilience_level: int | None = None,
+    resubmit_failed: bool = False,
     min_qubits: int = 8,
     **common: Any,
 ) -> Runner:
@@ -205,18 +323,44 @@ def ibm_runner(
         session: one Session instead of a Batch.
         resilience_level: IBM's own Estimator for expectation values, at this level (instead of
             ``mitigation``).
+        resubmit_failed: on a resumed run, submit again the recorded jobs that failed or were
+            cancelled (default: report them by id and stop).
         min_qubits: the least busy device has at least this many qubits.
         **common: as :class:`~qiskit_astar.backends.base.Runner`.
 
+    A run folder (``checkpoints``) that holds submitted jobs pins its device: a resume runs
+    there (never on another least busy one), with the circuits transpiled for the calibration
+    of the first submission (a later calibration is said in one warning, not rerun).
+
     Raises:
-        BackendError: no device object is given and no credentials are found.
+        BackendError: no device object is given and no credentials are found, or the run
+            folder's jobs ran on another device than ``device_name``.
 
     """
+    checkpoints = common.get("checkpoints")
+    pinned = checkpoints.pinned() if checkpoints is not None and device is None else None
+    if pinned is not None:
+        if device_name not in (None, pinned["device"]):
+            raise BackendError(
+                f"ibm: the run folder {checkpoints.directory} holds jobs of {pinned['device']}, not "
+                f"of {device_name}: resume with --backend ibm:{pinned['device']}."
+            )
+        device_name = pinned["device"]
     if device is None and credentials_source() is None:
         raise BackendError(f"ibm: no IBM Quantum credentials found; {HOW_TO_CONFIGURE}.")
     name = runner_name("ibm", device_name if device is None else device.name)
     found: Any = device if device is not None else (lambda: _service_device(name, device_name, min_qubits))
-    compiler = TargetCompiler(found, optimization_level=optimization_level, seed=seed)
+    compiler = TargetCompiler(
+        found,
+        optimization_level=optimization_level,
+        seed=seed,
+        calibration=None if pinned is None else pinned["target"],
+    )
+    jobs = IBMJobs(
+        compiler,
+        options={"shots": shots, "twirling": twirling, "dd": dd, "session": session},
+        resubmit_failed=resubmit_failed,
+    )
     mode = _Mode(lambda: compiler.device, session)
     sampling = device_executor(
         compiler,
@@ -228,6 +372,7 @@ def ibm_runner(
         mode=mode,
         close=mode.close,
         described={"mode": "session" if session else "batch"},
+        jobs=jobs,
     )
     executor: Executor = sampling
     if resilience_level is not None:

@@ -18,7 +18,7 @@ from __future__ import annotations
 import time
 import warnings
 from collections.abc import Callable
-from typing import Any
+from typing import Any, Protocol
 
 import numpy as np
 from qiskit import QuantumCircuit
@@ -26,8 +26,9 @@ from qiskit.primitives import BaseSamplerV2
 from qiskit.providers import BackendV2
 from qiskit.quantum_info import Pauli, SparsePauliOp
 
-from ..exceptions import BackendError, InvalidValue
+from ..exceptions import BackendError, InvalidValue, JobsInterrupted
 from .base import Ran, Runner, checked
+from .checkpoint import Slot, current_slot
 from .compile import AerCompiler, TargetCompiler
 from .estimate import Estimate
 from .mitigation import Mitigation
@@ -39,6 +40,7 @@ __all__ = [
     "ESTIMATOR_PROBABILITY_QUBITS",
     "EstimatorExecutor",
     "SamplerExecutor",
+    "ServiceJobs",
     "primitive_backend",
     "primitive_description",
     "primitive_runner",
@@ -75,26 +77,75 @@ def primitive_description(primitive: Any) -> dict[str, Any]:
     }
 
 
-def _run(primitive: Any, pubs: list[Any], who: str) -> tuple[Any, float, float]:
-    """One job of ``pubs``: its results (one per PUB, checked), seconds, QPU seconds."""
+class ServiceJobs(Protocol):
+    """How an executor's jobs on a service are recorded and found again (:mod:`.ibm`)."""
+
+    def record(self, slot: Slot, call: int, job: Any, pubs: list[Any]) -> None:
+        """Write down the job the service just accepted, before waiting for it."""
+        ...
+
+    def retrieve(self, record: dict[str, Any], who: str) -> Any:
+        """The recorded job, from the service (None: submit it again)."""
+        ...
+
+    def label(self, job: Any) -> str:
+        """``job ID on DEVICE``."""
+        ...
+
+    def interrupted(self, job: Any, *, kept: bool) -> JobsInterrupted:
+        """What a Ctrl-C while waiting for ``job`` does to it, said by id."""
+        ...
+
+    def usage(self, job: Any) -> float | None:
+        """The job's quantum seconds; None while the service reports them as pending."""
+        ...
+
+
+def _run(
+    primitive: Any, pubs: list[Any], who: str, jobs: ServiceJobs | None = None
+) -> tuple[Any, float, float | None, bool]:
+    """One job of ``pubs``: its results (one per PUB, checked), seconds, QPU seconds (None:
+    pending) and whether an earlier run's job was found again instead of submitting one.
+
+    On a service (``jobs``), within a run folder's checkpoint, a job an earlier run recorded is
+    asked for by id; a new one is recorded the moment the service accepts it.
+    """
     t = time.perf_counter()
+    slot = current_slot() if jobs is not None else None
+    call = slot.next_call() if slot is not None else 0
+    record = slot.checkpoints.submission(slot.key, call) if slot is not None else None
+    job = jobs.retrieve(record, who) if jobs is not None and record is not None else None
+    retrieved = job is not None
+    if job is None:
+        try:
+            job = primitive.run(pubs)
+        except Exception as exc:
+            raise BackendError(f"{who}: the job was not accepted: {type(exc).__name__}: {exc}") from exc
+        if jobs is not None and slot is not None:
+            jobs.record(slot, call, job, pubs)
+    label = f"{who} {jobs.label(job)}" if jobs is not None else f"{who} job"
     try:
-        job = primitive.run(pubs)
         result = job.result()
+    except KeyboardInterrupt:
+        if jobs is None:
+            raise
+        raise jobs.interrupted(job, kept=slot is not None) from None
     except Exception as exc:
-        raise BackendError(f"{who} job failed: {type(exc).__name__}: {exc}") from exc
+        raise BackendError(f"{label} failed: {type(exc).__name__}: {_first_line(exc)}") from exc
     seconds = time.perf_counter() - t
     try:
         results = list(result)
     except TypeError:
-        raise BackendError(f"{who} returned {type(result).__name__}, not a PrimitiveResult.") from None
+        raise BackendError(f"{label} returned {type(result).__name__}, not a PrimitiveResult.") from None
     if len(results) != len(pubs):
-        raise BackendError(f"{who} returned {len(results)} results for {len(pubs)} PUBs.")
-    try:
-        qpu = float(job.usage())  # IBM's own count; simulators have none
-    except Exception:
-        qpu = 0.0
-    return results, seconds, qpu
+        raise BackendError(f"{label} returned {len(results)} results for {len(pubs)} PUBs.")
+    qpu = jobs.usage(job) if jobs is not None else 0.0
+    return results, seconds, qpu, retrieved
+
+
+def _first_line(exc: BaseException) -> str:
+    text = str(exc).strip()
+    return text.splitlines()[0] if text else "no reason given"
 
 
 def _bits(pub_result: Any, who: str) -> Any:
@@ -115,6 +166,7 @@ class SamplerExecutor:
             the sampler to run one job with that seed (None: unseeded).
         description: what describes it (default: :func:`primitive_description` of ``sampler``).
         close: what to call when the runner closes (an IBM Batch it opened).
+        jobs: how its jobs on a service are recorded by id and found again (IBM runners).
 
     """
 
@@ -130,6 +182,7 @@ class SamplerExecutor:
         make: Callable[[int | None], Any] | None = None,
         description: dict[str, Any] | None = None,
         close: Callable[[], None] | None = None,
+        jobs: ServiceJobs | None = None,
     ) -> None:
         if (sampler is None) == (make is None):
             raise BackendError("internal: a sampler executor takes a sampler or a way to make one")
@@ -138,6 +191,7 @@ class SamplerExecutor:
         self._make = make
         self._description = description
         self._close = close
+        self.jobs = jobs
 
     def _for(self, seed: int | None) -> Any:
         return self.sampler if self._make is None else self._make(seed)
@@ -147,17 +201,19 @@ class SamplerExecutor:
         *, shots: int | None, seed: int | None,
     ) -> Ran:  # fmt: skip
         pub = (circuit, values) if shots is None else (circuit, values, shots)
-        (result,), seconds, qpu = _run(self._for(seed), [pub], self.name)
+        (result,), seconds, qpu, retrieved = _run(self._for(seed), [pub], self.name, self.jobs)
         est = sampled_estimate(_bits(result, self.name), len(rows), template.num_qubits)
         checked(est, (len(rows), 1 << template.num_qubits), self.name, probabilities=True)
-        return Ran(est, seconds, circuits=len(rows), qpu_seconds=qpu)
+        return Ran(est, seconds, circuits=len(rows), qpu_seconds=qpu, retrieved=retrieved)
 
     def expectation_values(self, *args: Any, **kwargs: Any) -> None:
         """None: the runner derives I/Z expectation values from the probabilities."""
         return None
 
     def sample_circuits(self, circuits: list[QuantumCircuit], *, shots: int, seed: int | None) -> Ran:
-        results, seconds, qpu = _run(self._for(seed), [(c, None, shots) for c in circuits], self.name)
+        results, seconds, qpu, retrieved = _run(
+            self._for(seed), [(c, None, shots) for c in circuits], self.name, self.jobs
+        )
         n = circuits[0].num_clbits
         rows = [sampled_estimate(_bits(r, self.name), 1, n).values[0] for r in results]
         return Ran(
@@ -166,6 +222,7 @@ class SamplerExecutor:
             circuits=len(circuits),
             pubs=len(circuits),
             qpu_seconds=qpu,
+            retrieved=retrieved,
         )
 
     def shots_per_row(self, shots: int | None) -> int | None:
@@ -205,17 +262,23 @@ class EstimatorExecutor:
     runs_circuits = True
     max_probability_qubits = ESTIMATOR_PROBABILITY_QUBITS
 
-    def __init__(self, estimator: Any, *, name: str, description: dict[str, Any] | None = None) -> None:
+    def __init__(
+        self, estimator: Any, *, name: str, description: dict[str, Any] | None = None,
+        jobs: ServiceJobs | None = None,
+    ) -> None:  # fmt: skip
         self.estimator = estimator
         self.name = name
         self._description = description
+        self.jobs = jobs
 
     def expectation_values(
         self, circuit: QuantumCircuit, values: np.ndarray, observables: list[SparsePauliOp],
         *, shots: int | None, seed: int | None,
     ) -> Ran:  # fmt: skip
         mapped = [o.apply_layout(circuit.layout) if circuit.layout is not None else o for o in observables]
-        (result,), seconds, qpu = _run(self.estimator, [(circuit, mapped, values[:, None, :])], self.name)
+        (result,), seconds, qpu, retrieved = _run(
+            self.estimator, [(circuit, mapped, values[:, None, :])], self.name, self.jobs
+        )
         n, k = len(values), len(observables)
         evs = np.asarray(result.data.evs, dtype=float)
         if evs.size != n * k:
@@ -224,7 +287,7 @@ class EstimatorExecutor:
         stds = getattr(result.data, "stds", None)
         stderr = None if stds is None else np.asarray(stds, dtype=float).reshape(n, k)
         meta = result.metadata or {}
-        got = meta.get("shots")
+        got = meta.get("shots", shots)  # the shots asked for, where the result does not say
         precision = meta.get("target_precision")
         if got is None and isinstance(precision, int | float) and precision >= _FINEST_PRECISION:
             got = max(1, round(1 / float(precision) ** 2))
@@ -232,7 +295,7 @@ class EstimatorExecutor:
             stderr = None  # an exact estimator reports zero deviations
         est = Estimate(evs, stderr, None if got is None else int(got))
         checked(est, (n, k), self.name)
-        return Ran(est, seconds, circuits=n, qpu_seconds=qpu)
+        return Ran(est, seconds, circuits=n, qpu_seconds=qpu, retrieved=retrieved)
 
     def probabilities(
         self, template: QuantumCircuit, rows: np.ndarray, circuit: QuantumCircuit, values: np.ndarray,
@@ -254,7 +317,7 @@ class EstimatorExecutor:
         probs /= total
         shots_got = ran.estimate.shots
         est = Estimate(probs) if shots_got is None else frequencies_estimate(probs, shots_got)
-        return Ran(est, ran.seconds, ran.circuits, qpu_seconds=ran.qpu_seconds)
+        return Ran(est, ran.seconds, ran.circuits, qpu_seconds=ran.qpu_seconds, retrieved=ran.retrieved)
 
     def sample_circuits(self, circuits: list[QuantumCircuit], *, shots: int, seed: int | None) -> Ran:
         raise BackendError(f"{self.name} is an estimator: it samples no calibration circuits.")

@@ -119,6 +119,7 @@ def _from_object(obj: Any, settings: dict[str, Any]) -> Runner:
             device=obj,
             resilience_level=given.get("resilience_level"),
             session=given.get("session", False),
+            resubmit_failed=given.get("resubmit_failed", False),
             **device_settings,
             **common,
         )
@@ -215,7 +216,12 @@ def get_backend(config: Any = "aer", *, reference: Reference | None = None, **se
             device, name=name, kind="fake", noise_scale=c.noise_scale, **device_settings, **common
         )
     return ibm_runner(
-        parsed.device, session=c.session, resilience_level=c.resilience_level, **device_settings, **common
+        parsed.device,
+        session=c.session,
+        resilience_level=c.resilience_level,
+        resubmit_failed=c.resubmit_failed,
+        **device_settings,
+        **common,
     )
 
 
@@ -225,6 +231,10 @@ def backend_record(backend: Any) -> dict[str, Any]:
     or a Qiskit object's description by content (class, provider version, options, Target).
     """
     if isinstance(backend, BackendConfig):
-        return {k: v for k, v in backend.to_dict().items() if k not in ("cache_dir", "checkpoint_dir")}
+        return {
+            k: v
+            for k, v in backend.to_dict().items()
+            if k not in ("cache_dir", "checkpoint_dir", "resubmit_failed")
+        }
     with get_backend(backend, disk_cache=False) as runner:
         return runner.describe()

@@ -35,7 +35,20 @@ class Usage:
     resumed_jobs: int = 0
     """Jobs whose results were read from checkpoints instead of being submitted."""
     qpu_seconds: float = 0.0
-    """Quantum time the service reported for its jobs (``job.usage()``; 0 locally)."""
+    """Quantum time the service reported for its jobs (its job metrics; 0 locally), those
+    whose usage it still reports as pending left out."""
+    qpu_pending: int = 0
+    """Jobs whose quantum time the service still reported as pending when their result came."""
+    retrieved_jobs: int = 0
+    """Jobs an earlier run submitted, found again on the service by their recorded id (not
+    submitted again)."""
+
+    def qpu_text(self) -> str:
+        """The quantum time as a person reads it: pending usage said as pending, never as 0."""
+        if self.qpu_pending and self.qpu_seconds == 0:
+            return f"pending ({self.qpu_pending} job(s) not yet counted by the service)"
+        pending = f" (+ {self.qpu_pending} job(s) still pending)" if self.qpu_pending else ""
+        return f"{self.qpu_seconds:.1f} s{pending}"
 
     def to_dict(self) -> dict[str, Any]:
         """A JSON-ready copy."""

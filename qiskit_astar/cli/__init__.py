@@ -63,8 +63,8 @@ def _main(argv: Sequence[str] | None) -> int:
         text = parser.named(exc, args.command)
         print(f"qiskit-astar: error: {' '.join(text.split())}", file=sys.stderr)
         return EXIT_ERROR
-    except KeyboardInterrupt:
-        print("qiskit-astar: interrupted", file=sys.stderr)
+    except KeyboardInterrupt as exc:  # a JobsInterrupted says what became of the jobs in flight
+        print(f"qiskit-astar: interrupted{': ' + str(exc) if str(exc) else ''}", file=sys.stderr)
         return EXIT_INTERRUPTED
     except (Exception, SystemExit):  # a bug of ours: never exit with a status that means something else
         traceback.print_exc()

@@ -62,6 +62,7 @@ _BACKEND_OPTIONS = (
     "session",
     "noise_scale",
     "mitigation",
+    "resubmit_failed",
 )
 
 
@@ -186,9 +187,10 @@ def _cmd_plan(args: Values) -> int:
             "to continue it, or choose another folder."
         )
     specs, configs = args.planners, args.configs
-    backend_config = _backend_config(
-        args, **({"checkpoint_dir": str(jobs_dir)} if jobs_dir is not None else {})
-    )
+    extra: dict[str, Any] = {"checkpoint_dir": str(jobs_dir)} if jobs_dir is not None else {}
+    if jobs_dir is not None and parse_backend(args.backend).kind == "ibm" and "cache_dir" not in args.given:
+        extra["cache_dir"] = str(args.run_dir)  # the ISA circuits sent stay with the run's jobs
+    backend_config = _backend_config(args, **extra)
     graph_config = GraphConfig(kind=args.graph, k=args.k, resolution=args.resolution)
     graph = build_graph(env, graph_config)
     refs = references(graph)
@@ -221,9 +223,14 @@ def _cmd_plan(args: Values) -> int:
     if on_ibm:
         for r in results:
             if r.backend and r.usage is not None:
+                reused = (
+                    f"; {r.usage.retrieved_jobs} job(s) an earlier run submitted were fetched by id"
+                    if r.usage.retrieved_jobs
+                    else ""
+                )
                 print(
-                    f"{r.planner}: QPU time used {r.usage.qpu_seconds:.1f} s (the service's "
-                    "job.usage()), against the estimate above",
+                    f"{r.planner}: QPU time used {r.usage.qpu_text()} (the service's job metrics), "
+                    f"against the estimate above{reused}",
                     file=sys.stderr,
                 )
     _report_plans(args, env, graph, results)

@@ -257,6 +257,12 @@ def _run_options() -> tuple[Option, ...]:
             group="runs and caches",
         ),
         Option(
+            param=dataclasses.replace(
+                _BACKEND["resubmit_failed"], applies=_BACKEND["resubmit_failed"].applies.also(needs=("resume",))
+            ),
+            group="runs and caches",
+        ),
+        Option(
             param=_cli(
                 "no_cache",
                 "flag",

@@ -138,7 +138,9 @@ class QuantumStats(HeuristicStats):
         "transpile_seconds": "transpile_seconds",
         "run_seconds": "run_seconds",
         "resumed_jobs": "resumed_jobs",
+        "retrieved_jobs": "retrieved_jobs",
         "qpu_seconds": "qpu_seconds",
+        "qpu_pending_jobs": "qpu_pending",
     }
 
     @staticmethod

@@ -16,7 +16,6 @@ of each kind; anything else is reported once and recomputed, never used and neve
 from __future__ import annotations
 
 import functools
-import hashlib
 import json
 import warnings
 from collections.abc import Callable
@@ -28,6 +27,7 @@ import numpy as np
 from scipy.optimize import minimize
 
 from .. import backends
+from ..backends.identity import QAOA_PARAMETERS
 from .._choices import Choice
 from .._io import atomic_write_text
 from .._schema import AnyJSON, Flag, Number, Record, Seq, read_json
@@ -190,8 +190,10 @@ class ParameterCache:
 
     @staticmethod
     def key(fields: dict[str, Any]) -> str:
-        """SHA-256 of the canonical JSON of ``fields``."""
-        return hashlib.sha256(json.dumps(fields, sort_keys=True, default=str).encode()).hexdigest()
+        """The entry's :data:`~qiskit_astar.backends.identity.QAOA_PARAMETERS` key (every field
+        declared there, no other).
+        """
+        return QAOA_PARAMETERS(**fields)
 
     def _canonical(self, fields: dict[str, Any]) -> Any:
         return json.loads(json.dumps(fields, sort_keys=True, default=str))
