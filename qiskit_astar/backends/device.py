@@ -98,6 +98,7 @@ def device_executor(
             description={"sampler": "qiskit-ibm-runtime Sampler", "mitigation": applied, **extra},
             close=close,
             jobs=jobs,
+            twirled=twirling,
         )
     if twirling or dd:
         raise InvalidValue(

@@ -167,6 +167,8 @@ class SamplerExecutor:
         description: what describes it (default: :func:`primitive_description` of ``sampler``).
         close: what to call when the runner closes (an IBM Batch it opened).
         jobs: how its jobs on a service are recorded by id and found again (IBM runners).
+        twirled: the runtime's sampler twirls: each PUB takes the shots its randomizations
+            round up to (qiskit-ibm-runtime's own rule: 100 asked, 2 x 64 = 128 taken).
 
     """
 
@@ -183,6 +185,7 @@ class SamplerExecutor:
         description: dict[str, Any] | None = None,
         close: Callable[[], None] | None = None,
         jobs: ServiceJobs | None = None,
+        twirled: bool = False,
     ) -> None:
         if (sampler is None) == (make is None):
             raise BackendError("internal: a sampler executor takes a sampler or a way to make one")
@@ -192,6 +195,7 @@ class SamplerExecutor:
         self._description = description
         self._close = close
         self.jobs = jobs
+        self.twirled = twirled
 
     def _for(self, seed: int | None) -> Any:
         return self.sampler if self._make is None else self._make(seed)
@@ -226,6 +230,11 @@ class SamplerExecutor:
         )
 
     def shots_per_row(self, shots: int | None) -> int | None:
+        if shots is not None and self.twirled:
+            from qiskit_ibm_runtime.executor.calculate_twirling_shots import calculate_twirling_shots
+
+            randomizations, each = calculate_twirling_shots(shots, "auto", "auto")
+            return randomizations * each
         if shots is not None or self.sampler is None:
             return shots
         opts = object_options(self.sampler)

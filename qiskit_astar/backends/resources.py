@@ -11,7 +11,7 @@ from qiskit import QuantumCircuit
 
 from ..exceptions import InvalidValue
 from .base import Runner
-from .mitigation import CALIBRATION_SHOTS, fold_two_qubit_gates
+from .mitigation import CALIBRATION_SHOTS, calibration_circuits, fold_two_qubit_gates
 
 __all__ = ["JobPlan", "device_report", "estimated_success", "job_plan", "resource_counts", "template_report"]
 
@@ -138,7 +138,8 @@ class JobPlan:
     """Duration of one shot: the ISA circuit's schedule plus the repetition delay (None: the
     Target has no durations); with ZNE, one shot of each folded circuit as well."""
     estimated_qpu_seconds: float | None
-    """rows x shots x shot_seconds; the service's overheads come on top."""
+    """rows x shots x shot_seconds, plus the readout calibration's shots at their own
+    duration; the service's overheads come on top."""
     max_qpu_seconds: float | None
     """The same for ``max_rows``."""
     estimated_success: float | None
@@ -208,6 +209,14 @@ def job_plan(
             for s in mitigation.scales[1:]
         )  # one shot at every scale, per row
     cal_shots = mitigation.calibration_circuits * CALIBRATION_SHOTS
+    cal_seconds = 0.0  # the readout calibration's own shots: each circuit's schedule and delay
+    if cal_shots and shot is not None and backend.target is not None:
+        isa, target = backend.transpiled(template, measured=True), backend.target
+        rep = report["shot_seconds"] - float(isa.estimate_duration(target, unit="s"))
+        cal_seconds = sum(
+            CALIBRATION_SHOTS * (float(c.estimate_duration(target, unit="s")) + rep)
+            for c in calibration_circuits(isa)
+        )
     return JobPlan(
         backend=backend.name,
         device=report["device"],
@@ -220,8 +229,8 @@ def job_plan(
         max_rows=bound,
         shots_per_row=shots,
         shot_seconds=shot,
-        estimated_qpu_seconds=None if shot is None else total * shots * shot,
-        max_qpu_seconds=None if shot is None else bound * shots * shot,
+        estimated_qpu_seconds=None if shot is None else total * shots * shot + cal_seconds,
+        max_qpu_seconds=None if shot is None else bound * shots * shot + cal_seconds,
         estimated_success=report["estimated_success"],
         two_qubit_gates=report["two_qubit_gates"],
         unknown=report["unknown"],
