@@ -24,12 +24,18 @@ def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item
 
 
 def pytest_configure(config: pytest.Config) -> None:
-    """Keep the suite's transpile and parameter caches out of the user's cache folder; the
-    notebook kernels inherit the variable too.
+    """Keep the suite's transpile and parameter caches out of the user's cache folder (each
+    test gets a folder of its own below; the notebook kernels inherit this one).
     """
     config._qiskit_astar_cache = tempfile.TemporaryDirectory(prefix="qiskit-astar-tests-")
     config._qiskit_astar_old_cache = os.environ.get("QISKIT_ASTAR_CACHE_DIR")
     os.environ["QISKIT_ASTAR_CACHE_DIR"] = config._qiskit_astar_cache.name
+
+
+@pytest.fixture(autouse=True)
+def _own_cache_folder(tmp_path_factory: pytest.TempPathFactory, monkeypatch: pytest.MonkeyPatch) -> None:
+    """Each test (and doctest) its own cache folder: no test reads what another one wrote."""
+    monkeypatch.setenv("QISKIT_ASTAR_CACHE_DIR", str(tmp_path_factory.mktemp("cache")))
 
 
 def pytest_unconfigure(config: pytest.Config) -> None:

@@ -192,8 +192,12 @@ def test_twirled_plan_on_a_fake_device_takes_the_shots_it_returns(capsys):
     per_row = d["shots"] / d["circuits"]
     assert per_row >= 1000 and per_row == int(per_row)  # what came back, not what was asked
     assert d["device_error"]["mean"] < 0.5
-    code = main([*argv, "--resilience-level", "1"])
+    qaoa = [*argv[:4], "qaoa", *argv[5:]]
+    code = main([*qaoa, "--resilience-level", "1"])
     assert code == 2 and "--resilience-level applies to IBM Quantum" in capsys.readouterr().err
+    code = main([*argv, "--backend", "ibm:ibm_fez", "--resilience-level", "1"])  # cqrw estimates nothing
+    err = capsys.readouterr().err
+    assert code == 2 and "--resilience-level applies to planners whose heuristic asks for expectation" in err
 
 
 def test_run_dir_needs_resume(tmp_path, capsys):

@@ -31,8 +31,8 @@ from qiskit_astar.experiments import ReproductionSettings, check_scen, reproduce
 from qiskit_astar.heuristics import AffineHeuristic, EuclideanHeuristic
 from qiskit_astar.io import save_geojson
 from qiskit_astar.models import CQRWConfig, QAOAConfig
-from qiskit_astar.params import BACKEND_KINDS, Param, Scope, declared, owners
-from qiskit_astar.planner import PLANNERS, QuantumPlanner
+from qiskit_astar.params import BACKEND_KINDS, Context, Param, Scope, check_fields, declared, owners
+from qiskit_astar.planner import _BUILTIN, PLANNERS, QuantumPlanner
 from qiskit_astar.scenarios import generate_scenario
 from qiskit_astar.search import astar
 
@@ -91,7 +91,10 @@ def _without_timings(d: Any) -> Any:
 
 
 def _planner_for(scope: Scope, default: str = "euclidean") -> str:
-    return {"quantum": "cqrw", "seeded": "qaoa"}.get(scope.planner or "", default)
+    """A built-in planner with the property ``scope`` asks for (its declaration says which)."""
+    if scope.planner is None:
+        return default
+    return next(name for name, spec in _BUILTIN.items() if scope.planner in spec.properties)
 
 
 def _backend_for(scope: Scope) -> str | None:
@@ -184,6 +187,8 @@ def _graph_config(kw: dict[str, Any], ctx: dict[str, Any], tmp: Path) -> Any:
 def _backend_config(kw: dict[str, Any], ctx: dict[str, Any], tmp: Path) -> Any:
     kw = {"name": ctx.get("backend") or "aer", **kw}
     config = BackendConfig(**kw)
+    spec = PLANNERS[ctx.get("planner") or "cqrw"]  # what plan() checks the settings against
+    check_fields(config, Context(backend=config.parsed.kind, planners={spec.name: spec.properties}), write=False)
     model = PLANNERS["cqrw"].model(GRAPH, PLANNERS["cqrw"].make_config())
     if config.parsed.kind == "ibm":  # no account here: the IBM runner over a fake device
         skip = ("name", "cache_dir", "disk_cache", "checkpoint_dir")
@@ -337,6 +342,8 @@ def test_a_changed_value_changes_what_the_result_records_or_is_refused(owner, pa
         ctx["schedule"] = sorted(param.applies.schedules)[0]
     if param.kind == "object" and param.name not in OBJECT_SAMPLES:
         pytest.skip("an object parameter without a sample")
+    if param.applies.planner == "cached":  # what it changes is whether a warm cache is read
+        HARNESS[owner]({}, ctx, tmp_path)
     base = HARNESS[owner]({}, ctx, tmp_path)
     try:
         changed = HARNESS[owner]({param.name: _valid(param, tmp_path)}, ctx, tmp_path)
@@ -407,6 +414,7 @@ def _argv(
             "out": ["--out", str(tmp / ("rows.jsonl" if command == "scen" else "run"))],
             "plot": ["--plot", str(tmp / "p.png")],
             "run_dir": ["--run-dir", str(tmp / "jobs")],
+            "resume": ["--run-dir", str(tmp / "jobs"), "--resume"],
             "backend": ["--backend", "fake:FakeManilaV2"],
         }[need]
     if "excludes" in violate:

@@ -254,7 +254,7 @@ def test_ctrl_c_with_jobs_keeps_the_finished_cells_and_stops_at_once(tmp_path, m
             "--dd applies to qiskit-ibm-runtime devices",
         ),
         (
-            ["plan", "--planner", "cqrw", "--backend", "aer", "--resilience-level", "1"],
+            ["plan", "--planner", "qaoa", "--backend", "aer", "--resilience-level", "1"],
             "--resilience-level applies to IBM Quantum",
         ),
         (

@@ -123,7 +123,7 @@ def _run(
             raise BackendError(f"{who}: the job was not accepted: {type(exc).__name__}: {exc}") from exc
         if jobs is not None and slot is not None:
             jobs.record(slot, call, job, pubs)
-    label = f"{who} {jobs.label(job)}" if jobs is not None else f"{who} job"
+    label = f"{who} {jobs.label(job)}" if jobs is not None else who
     try:
         result = job.result()
     except KeyboardInterrupt:
@@ -131,7 +131,8 @@ def _run(
             raise
         raise jobs.interrupted(job, kept=slot is not None) from None
     except Exception as exc:
-        raise BackendError(f"{label} failed: {type(exc).__name__}: {_first_line(exc)}") from exc
+        failed = label if jobs is not None else f"{who} job"
+        raise BackendError(f"{failed} failed: {type(exc).__name__}: {_first_line(exc)}") from exc
     seconds = time.perf_counter() - t
     try:
         results = list(result)
