@@ -193,7 +193,8 @@ class Scope:
             having = [n for n, props in ctx.planners.items() if self.planner in props]
             if not having:
                 chosen = ", ".join(ctx.planners) or "none"
-                return f"applies to {PLANNER_PROPERTIES.get(self.planner, ('', self.planner))[1]}, not to {chosen}"
+                what = PLANNER_PROPERTIES.get(self.planner, ("", self.planner))[1]
+                return f"applies to {what}, not to {chosen}"
         if self.backends is not None and ctx.backend is not None and ctx.backend not in self.backends:
             return f"applies to {self.backend_text()}, not to {ctx.backend_text or ctx.backend}"
         if self.schedules is not None and ctx.schedules is not None and not (ctx.schedules & self.schedules):

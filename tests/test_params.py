@@ -188,7 +188,9 @@ def _backend_config(kw: dict[str, Any], ctx: dict[str, Any], tmp: Path) -> Any:
     kw = {"name": ctx.get("backend") or "aer", **kw}
     config = BackendConfig(**kw)
     spec = PLANNERS[ctx.get("planner") or "cqrw"]  # what plan() checks the settings against
-    check_fields(config, Context(backend=config.parsed.kind, planners={spec.name: spec.properties}), write=False)
+    check_fields(
+        config, Context(backend=config.parsed.kind, planners={spec.name: spec.properties}), write=False
+    )
     model = PLANNERS["cqrw"].model(GRAPH, PLANNERS["cqrw"].make_config())
     if config.parsed.kind == "ibm":  # no account here: the IBM runner over a fake device
         skip = ("name", "cache_dir", "disk_cache", "checkpoint_dir")

@@ -4,8 +4,9 @@ service recorded by the id the service gave it, the moment the service gave it.
 
 A checkpoint is a content-addressed ``.npz`` file: its name is the job's
 :data:`~.identity.JOB` key (the runner's description, the template's content, the
-observables, the parameter rows and the seeds), and the file records that key again. A file that does not parse, records another key, or holds arrays of the wrong
-shape or non-finite values is reported once and the job runs again; it is never fatal.
+observables, the parameter rows and the seeds), and the file records that key again. A file
+that does not parse, records another key, or holds arrays of the wrong shape or non-finite
+values is reported once and the job runs again; it is never fatal.
 
 A submission (``job-KEY-N.submitted.json``: the N-th primitive job of checkpoint KEY) records
 the service's job id, the device, the shots, the digests of the ISA circuits sent and when; it

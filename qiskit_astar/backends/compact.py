@@ -26,8 +26,8 @@ from qiskit.providers import QubitProperties
 from qiskit.transpiler import InstructionProperties, Target
 
 from ..exceptions import BackendError
-from .identity import COMPACTED
 from .config import SETTING
+from .identity import COMPACTED
 
 __all__ = ["CompactSampler", "Compacted", "active_qubits", "compact"]
 

@@ -26,7 +26,7 @@ from ..exceptions import BackendError, JobsInterrupted
 from .available import credentials_source
 from .base import Executor, Ran, Runner
 from .cache import TranspileCache
-from .checkpoint import Slot
+from .checkpoint import JobCheckpoints, Slot
 from .compile import TargetCompiler
 from .device import device_executor
 from .identity import digest
@@ -197,7 +197,8 @@ class IBMJobs:
         reason = _error_message(job)
         if self.resubmit_failed:
             warnings.warn(
-                f"job {job_id} on {device} is {status} ({reason}); submitting it again", RuntimeWarning,
+                f"job {job_id} on {device} is {status} ({reason}); submitting it again",
+                RuntimeWarning,
                 stacklevel=4,
             )
             return None
@@ -218,17 +219,6 @@ class IBMJobs:
         except Exception as exc:
             return JobsInterrupted(f"{label} could not be cancelled ({type(exc).__name__}): it may run on.")
         return JobsInterrupted(f"{label} cancelled (no run folder could fetch its result later).")
-
-    def usage(self, job: Any) -> float | None:
-        if self._service is None:
-            return 0.0  # a local simulation uses no quantum time
-        try:
-            usage = job.metrics().get("usage", {})
-        except Exception:
-            return None
-        if usage.get("status", "pending") == "pending" or usage.get("qpu_charge_time_seconds") is None:
-            return None
-        return float(usage["qpu_charge_time_seconds"])
 
 
 def _error_message(job: Any) -> str:
@@ -337,9 +327,9 @@ def ibm_runner(
             folder's jobs ran on another device than ``device_name``.
 
     """
-    checkpoints = common.get("checkpoints")
+    checkpoints: JobCheckpoints | None = common.get("checkpoints")
     pinned = checkpoints.pinned() if checkpoints is not None and device is None else None
-    if pinned is not None:
+    if checkpoints is not None and pinned is not None:
         if device_name not in (None, pinned["device"]):
             raise BackendError(
                 f"ibm: the run folder {checkpoints.directory} holds jobs of {pinned['device']}, not "

@@ -32,7 +32,17 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["CALIBRATION", "COMPACTED", "JOB", "KEYS", "KINDS", "QAOA_PARAMETERS", "TRANSPILED", "Key", "digest"]
+__all__ = [
+    "CALIBRATION",
+    "COMPACTED",
+    "JOB",
+    "KEYS",
+    "KINDS",
+    "QAOA_PARAMETERS",
+    "TRANSPILED",
+    "Key",
+    "digest",
+]
 
 _NAMESPACE = uuid.UUID("2b9d5f0e-3c41-4a8e-9f27-6d1e8c0a4b73")
 """The namespace of the canonical parameter UUIDs (any fixed value: it only has to be fixed)."""
@@ -84,7 +94,12 @@ def _text(value: Any) -> bytes:
     return value.encode()
 
 
-KINDS: dict[str, Callable[[Any], bytes]] = {"array": _array, "circuit": _circuit, "json": _json, "text": _text}
+KINDS: dict[str, Callable[[Any], bytes]] = {
+    "array": _array,
+    "circuit": _circuit,
+    "json": _json,
+    "text": _text,
+}
 """How each kind of input is turned into the bytes its key hashes."""
 
 
@@ -114,7 +129,9 @@ class Key:
         missing = sorted(set(self.inputs) - set(values))
         extra = sorted(set(values) - set(self.inputs))
         if missing or extra:
-            raise TypeError(f"key {self.name!r} takes {sorted(self.inputs)}; missing {missing}, unknown {extra}.")
+            raise TypeError(
+                f"key {self.name!r} takes {sorted(self.inputs)}; missing {missing}, unknown {extra}."
+            )
         h = hashlib.sha256(self.name.encode())
         for name in sorted(self.inputs):
             h.update(f"\0{name}\0".encode())

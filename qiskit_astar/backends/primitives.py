@@ -44,6 +44,7 @@ __all__ = [
     "primitive_backend",
     "primitive_description",
     "primitive_runner",
+    "qpu_seconds",
 ]
 
 ESTIMATOR_PROBABILITY_QUBITS = 8
@@ -96,10 +97,6 @@ class ServiceJobs(Protocol):
         """What a Ctrl-C while waiting for ``job`` does to it, said by id."""
         ...
 
-    def usage(self, job: Any) -> float | None:
-        """The job's quantum seconds; None while the service reports them as pending."""
-        ...
-
 
 def _run(
     primitive: Any, pubs: list[Any], who: str, jobs: ServiceJobs | None = None
@@ -140,8 +137,27 @@ def _run(
         raise BackendError(f"{label} returned {type(result).__name__}, not a PrimitiveResult.") from None
     if len(results) != len(pubs):
         raise BackendError(f"{label} returned {len(results)} results for {len(pubs)} PUBs.")
-    qpu = jobs.usage(job) if jobs is not None else 0.0
-    return results, seconds, qpu, retrieved
+    return results, seconds, qpu_seconds(job), retrieved
+
+
+def qpu_seconds(job: Any) -> float | None:
+    """The quantum seconds a service's job reports in its metrics (0 for a local job, which
+    has none; None while the service reports them as pending, where ``job.usage()`` says 0).
+    """
+    metrics = getattr(job, "metrics", None)
+    if not callable(metrics):
+        return 0.0
+    try:
+        usage = metrics().get("usage", {})
+    except Exception:  # the service cannot say yet: not counted, never counted as 0
+        return None
+    if (
+        not usage
+        or usage.get("status", "pending") == "pending"
+        or usage.get("qpu_charge_time_seconds") is None
+    ):
+        return None
+    return float(usage["qpu_charge_time_seconds"])
 
 
 def _first_line(exc: BaseException) -> str:

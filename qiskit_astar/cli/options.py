@@ -258,7 +258,8 @@ def _run_options() -> tuple[Option, ...]:
         ),
         Option(
             param=dataclasses.replace(
-                _BACKEND["resubmit_failed"], applies=_BACKEND["resubmit_failed"].applies.also(needs=("resume",))
+                _BACKEND["resubmit_failed"],
+                applies=_BACKEND["resubmit_failed"].applies.also(needs=("resume",)),
             ),
             group="runs and caches",
         ),

@@ -27,11 +27,11 @@ import numpy as np
 from scipy.optimize import minimize
 
 from .. import backends
-from ..backends.identity import QAOA_PARAMETERS
 from .._choices import Choice
 from .._io import atomic_write_text
 from .._schema import AnyJSON, Flag, Number, Record, Seq, read_json
 from .._version import __version__
+from ..backends.identity import QAOA_PARAMETERS
 from ..exceptions import FileFormatError, InputError, InvalidValue
 from ..models.qaoa import OptimizeOn, QAOAModel
 

@@ -31,9 +31,10 @@ def test_a_twirled_plan_says_the_shots_the_runtime_takes():
 
 def test_the_readout_calibration_is_in_the_plans_qpu_time():
     template = _template()
-    with get_backend("fake:FakeManilaV2", shots=200) as plain, get_backend(
-        "fake:FakeManilaV2", shots=200, mitigation="readout"
-    ) as readout:
+    with (
+        get_backend("fake:FakeManilaV2", shots=200) as plain,
+        get_backend("fake:FakeManilaV2", shots=200, mitigation="readout") as readout,
+    ):
         bare = job_plan(template, plain, rows=10, heuristic_jobs=1)
         mitigated = job_plan(template, readout, rows=10, heuristic_jobs=1)
         isa, target = readout.transpiled(template, measured=True), readout.target
@@ -65,6 +66,9 @@ def test_resilience_level_is_refused_for_a_planner_that_asks_for_no_expectation_
     from qiskit_astar.backends import BackendConfig
 
     config = BackendConfig(name="ibm:ibm_fez", resilience_level=1)
-    with pytest.raises(ValueError, match="resilience_level applies to planners whose heuristic asks for expectation values, not to cqrw"):
+    with pytest.raises(
+        ValueError,
+        match="resilience_level applies to planners whose heuristic asks for expectation values, not to cqrw",
+    ):
         plan(generate_scenario("20-17", seed=0), planner="cqrw", backend=config)
     assert FakeManilaV2().num_qubits == 5

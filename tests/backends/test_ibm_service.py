@@ -108,7 +108,9 @@ def test_a_job_that_ends_without_a_result_is_named_and_resubmitted_only_when_ask
     code, _, err = _plan(capsys, "--run-dir", run)
     (job_id,) = server.submitted
     last = err.splitlines()[-1]  # after the job plan: one line
-    assert code == 2 and last.startswith("qiskit-astar: error: ") and f"job {job_id} on {DEVICE} failed" in last
+    assert (
+        code == 2 and last.startswith("qiskit-astar: error: ") and f"job {job_id} on {DEVICE} failed" in last
+    )
     code, _, err = _plan(capsys, "--run-dir", run, "--resume")
     status = "ERROR" if final == "FAILED" else "CANCELLED"
     assert code == 2 and f"job {job_id} on {DEVICE} is {status}" in err and "--resubmit-failed" in err

@@ -168,7 +168,9 @@ print(float(r.expectation_values(_mixer({gate!r}), np.array([[0.0]]), ["Z"]).val
 def test_named_subcircuits_are_told_apart_across_processes(tmp_path):
     def z_after(gate: str) -> float:
         code = _MIXER_PROCESS.format(here=os.path.dirname(__file__), cache=str(tmp_path), gate=gate)
-        return float(subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout)
+        return float(
+            subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+        )
 
     assert z_after("x") == pytest.approx(-1.0)  # X|0> = |1>
     assert z_after("z") == pytest.approx(1.0)  # written after the other, into the same folder

@@ -73,7 +73,9 @@ class Job:
 class Server(BaseFakeRuntimeClient):
     """The mocks' runtime client, as the service's server: it runs the executor's programs."""
 
-    def __init__(self, backend_specs: list[FakeApiBackendSpecs], models: dict[str, Any], **kwargs: Any) -> None:
+    def __init__(
+        self, backend_specs: list[FakeApiBackendSpecs], models: dict[str, Any], **kwargs: Any
+    ) -> None:
         super().__init__(backend_specs=backend_specs, **kwargs)
         self.models = models
         """Backend name -> the fake device whose noise the server simulates it with."""
@@ -170,7 +172,12 @@ class Server(BaseFakeRuntimeClient):
     def job_metadata(self, job_id: str) -> dict[str, Any]:
         job = self._get_job(job_id)
         done = job.status == "COMPLETED" and not self.usage_pending
-        return {"usage": {"status": "completed" if done else "pending", "qpu_charge_time_seconds": self.qpu_seconds}}
+        return {
+            "usage": {
+                "status": "completed" if done else "pending",
+                "qpu_charge_time_seconds": self.qpu_seconds,
+            }
+        }
 
     def _get_job(self, job_id: str, exclude_params: bool | None = None) -> Any:
         if job_id not in self._jobs:
