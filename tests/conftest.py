@@ -25,3 +25,15 @@ def template():
 def rows():
     """1000 parameter rows for ``template``."""
     return np.random.default_rng(1).uniform(-np.pi, np.pi, (1000, 40))
+
+
+@pytest.fixture
+def new_process():
+    """This process's memory of transpiled circuits emptied, before and after, as in a new
+    process: for a test that counts transpiles or looks for what was written to disk (the suite
+    runs in a random order, and an earlier test may have transpiled the same circuit)."""
+    from qiskit_astar.backends import TranspileCache
+
+    TranspileCache.forget()
+    yield
+    TranspileCache.forget()

@@ -31,6 +31,7 @@ def tiny():
     )
 
 
+@pytest.mark.usefixtures("new_process")
 def test_eager_plan_on_fake_fez_is_one_isa_job(tiny):
     TranspileCache.forget()  # as in a new process: the plan transpiles
     backend = get_backend("fake:FakeFez", shots=400, disk_cache=False)

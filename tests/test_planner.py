@@ -38,7 +38,7 @@ def test_unknown_planner():
 def test_registry_is_the_one_list_of_planners():
     ours = [n for n, p in PLANNERS.items() if p.origin == "qiskit-astar"]  # plugins come after
     assert ours == ["zero", "euclidean", "octile", "influence", "qaoa", "cqrw"] == list(PLANNERS)[:6]
-    assert [n for n, p in PLANNERS.items() if p.quantum] == ["qaoa", "cqrw"]
+    assert [n for n in ours if PLANNERS[n].quantum] == ["qaoa", "cqrw"]
     assert PLANNERS["qaoa"].config is QAOAConfig and PLANNERS["cqrw"].config is CQRWConfig
 
 

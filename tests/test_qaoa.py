@@ -380,3 +380,33 @@ def test_without_the_rounding_the_syntheses_give_other_parameters(monkeypatch):
         for s in ("flag", "gray")
     )
     assert np.abs(np.subtract(flag.stats.qaoa_gamma, gray.stats.qaoa_gamma)).max() > 1e-3
+
+
+_ENV = generate_scenario("20-17", seed=2)
+MISSES = {
+    "config": {"config": {"p": 2}},
+    "graph": {"graph": GraphConfig(k=6)},
+    "environment": {"env": generate_scenario("20-17", seed=3)},
+    "start": {"env": _ENV.replace(start=(_ENV.start[0] + 0.5, _ENV.start[1]))},
+    "goal": {"env": _ENV.replace(goal=(_ENV.goal[0] - 0.5, _ENV.goal[1]))},
+    "backend": {"backend": "aer", "config": {"optimize_on": "backend"}},  # optimised through it
+    "seed": {"seed": 1},
+}
+"""A plan that differs from the first in one input of the parameter cache's key; the optimiser's
+settings and the package version are constants of a release."""
+
+
+def test_every_input_of_the_parameter_key_has_a_plan_that_changes_it():
+    from qiskit_astar.backends.identity import QAOA_PARAMETERS
+
+    assert set(MISSES) | {"optimizer", "version"} == set(QAOA_PARAMETERS.inputs)
+
+
+@pytest.mark.parametrize("changed", sorted(MISSES))
+def test_a_plan_that_differs_in_what_its_optimum_depends_on_misses_the_cache(tmp_path, changed):
+    base = {"env": _ENV, "backend": "exact", "cache_dir": str(tmp_path)}
+    if changed == "backend":  # the default optimises on the model, whatever the backend
+        base["config"] = {"optimize_on": "backend"}
+    assert plan(planner="qaoa", **base).stats.cache == "miss"
+    assert plan(planner="qaoa", **base).stats.cache == "hit"
+    assert plan(planner="qaoa", **{**base, **MISSES[changed]}).stats.cache == "miss"

@@ -3,11 +3,13 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 from _circuits import Z8, statevector_values
 
 from qiskit_astar.backends import get_backend
 
 
+@pytest.mark.usefixtures("new_process")
 def test_aer_agrees_with_statevector_in_one_job(template, rows, tmp_path):
     aer = get_backend("aer", cache_dir=str(tmp_path))
     evs = aer.expectation_values(template, rows, Z8)

@@ -36,6 +36,7 @@ def test_second_process_reuses_disk_cache(tmp_path):
     assert runs[1]["transpiles"] == 0 and runs[1]["cache_hits"] == 1
 
 
+@pytest.mark.usefixtures("new_process")
 def test_truncated_cache_entry_is_rebuilt(tmp_path):
     qc = random_template(4, 6)
     get_backend("fake:FakeManilaV2", cache_dir=str(tmp_path)).transpiled(qc)
@@ -57,6 +58,7 @@ def test_truncated_cache_entry_is_rebuilt(tmp_path):
     assert again.usage.cache_hits == 1
 
 
+@pytest.mark.usefixtures("new_process")
 def test_a_template_is_transpiled_once_per_process_and_target(tmp_path):
     qc = random_template(4, 6)
     first = get_backend("fake:FakeManilaV2", cache_dir=str(tmp_path))

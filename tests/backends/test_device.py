@@ -97,6 +97,7 @@ def test_generic_backend_values_agree_with_statevector_within_shot_noise():
     assert_within_shot_noise(qc, rows, obs, est)
 
 
+@pytest.mark.usefixtures("new_process")
 def test_transpile_cache_is_keyed_on_the_target_not_the_name(tmp_path):
     template = CQRW.model(GRAPH, HARDWARE).template
     a, b = GenericBackendV2(num_qubits=5, seed=3), GenericBackendV2(num_qubits=5, seed=9)
