@@ -18,7 +18,7 @@ from types import SimpleNamespace
 from typing import Any
 
 import numpy as np
-from qiskit import QuantumCircuit, QuantumRegister
+from qiskit import ClassicalRegister, QuantumCircuit, QuantumRegister
 from qiskit.primitives import BaseSamplerV2, BitArray, DataBin, PrimitiveResult, SamplerPubResult
 from qiskit.primitives.containers.sampler_pub import SamplerPub
 from qiskit.primitives.primitive_job import PrimitiveJob
@@ -120,22 +120,25 @@ class Compacted:
     ) -> None:
         qubits = active_qubits(isa)
         remap = {q: i for i, q in enumerate(qubits)}
-        circuit = QuantumCircuit(QuantumRegister(len(qubits), "q"), *isa.cregs, name=isa.name)
-        loose = [c for c in isa.clbits if not isa.find_bit(c).registers]
-        if loose:  # bits in no register (after the registers, as QuantumCircuit orders them)
-            circuit.add_bits(loose)
+        clbits = ClassicalRegister(isa.num_clbits, "c") if isa.num_clbits else None
+        circuit = QuantumCircuit(
+            QuantumRegister(len(qubits), "q"), *([clbits] if clbits else []), name=isa.name
+        )
         for inst in isa.data:
             if inst.operation.name == "barrier":
                 continue
             circuit.append(
                 inst.operation,
                 [remap[isa.find_bit(q).index] for q in inst.qubits],
-                inst.clbits,  # the same bits: the registers are shared
+                [isa.find_bit(c).index for c in inst.clbits],  # one flat register: bit j is isa's bit j
             )
         self.qubits = qubits
         """The physical qubits, in the order of the compacted circuit's."""
         self.circuit = circuit
-        """The compacted circuit."""
+        """The compacted circuit, its classical bits in one register in ``isa``'s order (so that
+        aliased registers and bits in no register read the same shots)."""
+        self.measured = any(inst.operation.name == "measure" for inst in isa.data)
+        """Whether anything is measured (else every bit reads 0, as Qiskit's samplers give)."""
         self.noise_model = _noise_model(device_key, qubits, target, noise_scale)
         """Aer's noise model of the device on :attr:`qubits`."""
         self._simulators: dict[str, Any] = {}
@@ -150,8 +153,14 @@ class Compacted:
         n = len(self.qubits)
         return "density_matrix" if n <= 6 or (n <= 12 and shots >= 2000) else "statevector"
 
-    def counts(self, values: np.ndarray, *, shots: int, seed: int | None) -> list[dict[str, int]]:
-        """Counts of each row of ``values`` (columns as ``self.circuit.parameters``), one Aer job."""
+    def samples(self, values: np.ndarray, *, shots: int, seed: int | None) -> np.ndarray:
+        """The classical bits of every shot of each row of ``values`` (columns as
+        ``self.circuit.parameters``), ``(rows, shots, clbits)`` with bit j of the ISA circuit in
+        column j, in the order the shots were taken: one Aer job.
+        """
+        rows, width = len(values), self.circuit.num_clbits
+        if not self.measured or width == 0:
+            return np.zeros((rows, shots, width), dtype=bool)
         method = self.method(shots)
         if method not in self._simulators:
             from qiskit_aer import AerSimulator  # Aer only where a fake device is simulated
@@ -161,10 +170,12 @@ class Compacted:
         params = self.circuit.parameters
         binds = [{p: values[:, j] for j, p in enumerate(params)}] if values.shape[1] else None
         job = self._simulators[method].run(
-            self.circuit, parameter_binds=binds, shots=shots, seed_simulator=seed
+            self.circuit, parameter_binds=binds, shots=shots, seed_simulator=seed, memory=True
         )
         result = job.result()
-        return [result.get_counts(i) for i in range(len(values))]
+        text = "".join("".join(result.get_memory(i)) for i in range(rows)).encode()
+        bits = (np.frombuffer(text, dtype=np.uint8) == ord("1")).reshape(rows, shots, width)
+        return bits[:, :, ::-1]  # the strings print bit 0 last
 
 
 def compact(
@@ -236,6 +247,7 @@ class CompactSampler(BaseSamplerV2):
     def _for(self, circuit: QuantumCircuit) -> Compacted:
         key = COMPACTED(circuit=circuit)
         if key not in self._compacted:
+            self._check_isa(circuit)
             made = compact(
                 circuit, self.backend.target, getattr(self.backend, "name", "device"), self.noise_scale
             )
@@ -246,6 +258,28 @@ class CompactSampler(BaseSamplerV2):
                 )
             self._compacted[key] = made
         return self._compacted[key]
+
+    def _check_isa(self, circuit: QuantumCircuit) -> None:
+        """Refuse what the device could not run, as qiskit-ibm-runtime's sampler does: a circuit
+        wider than the device, or an instruction its Target lacks on those qubits (it would be
+        simulated without the noise it has nowhere).
+        """
+        target, name = self.backend.target, getattr(self.backend, "name", "the device")
+        if circuit.num_qubits > target.num_qubits:
+            raise BackendError(
+                f"{circuit.name!r} has {circuit.num_qubits} qubits, {name} has {target.num_qubits}: "
+                "transpile it for the device first."
+            )
+        for inst in circuit.data:
+            op = inst.operation.name
+            if op == "barrier":
+                continue
+            qargs = tuple(circuit.find_bit(q).index for q in inst.qubits)
+            if not target.instruction_supported(op, qargs):
+                raise BackendError(
+                    f"{circuit.name!r} is not an ISA circuit of {name}: {op} on qubits {qargs} is not "
+                    "in its Target; transpile it for the device first."
+                )
 
     def run(
         self, pubs: Iterable[Any], *, shots: int | None = None
@@ -270,17 +304,11 @@ class CompactSampler(BaseSamplerV2):
                 else np.zeros((int(np.prod(shape, dtype=int)), 0))
             )
             seed = None if children is None else int(children[i].generate_state(1, dtype=np.uint32)[0])
-            counts = compacted.counts(flat, shots=pub.shots, seed=seed)
+            bits = compacted.samples(flat, shots=pub.shots, seed=seed)
             data = {}
-            registers = list(circuit.cregs)
-            for position, creg in enumerate(reversed(registers)):  # counts keys: last register leftmost
-                per_row = []
-                for row in counts:
-                    mine: dict[str, int] = {}
-                    for key, k in row.items():
-                        part = key.split(" ")[position] if " " in key else key
-                        mine[part] = mine.get(part, 0) + k
-                    per_row.append(mine)
-                data[creg.name] = BitArray.from_counts(per_row, num_bits=creg.size).reshape(shape)
-            results.append(SamplerPubResult(DataBin(**data, shape=shape), metadata={"shots": pub.shots}))
+            for creg in circuit.cregs:  # every register reads the same shots, in order
+                columns = [circuit.find_bit(b).index for b in creg]
+                data[creg.name] = BitArray.from_bool_array(bits[:, :, columns], order="little").reshape(shape)
+            metadata = {"shots": pub.shots, "circuit_metadata": circuit.metadata}  # as Qiskit's samplers
+            results.append(SamplerPubResult(DataBin(**data, shape=shape), metadata=metadata))
         return PrimitiveResult(results, metadata={"version": 2})

@@ -6,6 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from qiskit import QuantumCircuit
+from qiskit_aer import AerSimulator
 from qiskit_ibm_runtime.fake_provider import FakeManilaV2
 from scipy.stats import chi2
 
@@ -14,6 +15,7 @@ from qiskit_astar.backends import BackendConfig, CompactSampler, Runner, Transpi
 from qiskit_astar.backends.compact import active_qubits, compact
 from qiskit_astar.backends.compile import TargetCompiler
 from qiskit_astar.backends.device import device_executor
+from qiskit_astar.exceptions import BackendError
 from qiskit_astar.experiments import ReproductionSettings, reproduce
 from qiskit_astar.planner import PLANNERS
 
@@ -160,3 +162,97 @@ def test_a_grid_over_noise_scales_the_fake_devices_noise():
     quiet, loud = cell.planners["cqrw[noise=0.0]"], cell.planners["cqrw[noise=4.0]"]
     assert quiet.device_error < loud.device_error
     assert cell.produced_by["planners"]["cqrw[noise=4.0]"]["backend_settings"] == {"noise_scale": 4.0}
+
+
+def _transpiled(qc):
+    from qiskit import transpile
+
+    return transpile(qc, FakeManilaV2(), seed_transpiler=0)
+
+
+def test_every_register_reads_the_same_shots_ghz_against_backend_sampler():
+    """A GHZ state measured into three 1-bit registers: shot i of one register is shot i of the
+    others, so the joint outcomes are mostly 000 and 111, as Qiskit's BackendSamplerV2 gives
+    on the same noisy device (each register rebuilt from its own counts gave 1 % of them)."""
+    from qiskit import ClassicalRegister, QuantumRegister
+    from qiskit.primitives import BackendSamplerV2
+
+    regs = [ClassicalRegister(1, n) for n in "abc"]
+    qc = QuantumCircuit(QuantumRegister(3), *regs)
+    qc.h(0)
+    qc.cx(0, 1)
+    qc.cx(1, 2)
+    for i in range(3):
+        qc.measure(i, regs[i][0])
+    isa = _transpiled(qc)
+
+    def together(result):
+        a, b, c = (np.asarray(result.data[n].array).ravel() for n in "abc")
+        return float(np.mean((a == b) & (b == c)))
+
+    ours = together(CompactSampler(FakeManilaV2(), seed=1).run([isa], shots=4000).result()[0])
+    theirs = together(
+        BackendSamplerV2(backend=FakeManilaV2(), options={"seed_simulator": 1})
+        .run([isa], shots=4000)
+        .result()[0]
+    )
+    assert theirs > 0.8 and abs(ours - theirs) < 0.03
+
+
+def test_samples_come_in_shot_order_not_sorted_by_outcome():
+    qc = QuantumCircuit(1, 1)
+    qc.h(0)
+    qc.measure(0, 0)
+    (result,) = (
+        CompactSampler(FakeManilaV2(), seed=2, noise_scale=0.0).run([_transpiled(qc)], shots=400).result()
+    )
+    shots = result.data.c.array.ravel()
+    changes = int(np.count_nonzero(np.diff(shots)))
+    assert 150 < changes < 250  # a fair coin changes about every other shot; sorted: once
+
+
+def test_aliased_unmeasured_and_empty_registers_as_qiskits_samplers_give_them():
+    from qiskit import ClassicalRegister, QuantumRegister
+    from qiskit.primitives import BackendSamplerV2
+
+    c0 = ClassicalRegister(2, "c0")
+    aliased = QuantumCircuit(QuantumRegister(2), c0)
+    aliased.add_register(ClassicalRegister(name="c1", bits=c0[:1]))  # c1 is c0's bit 0
+    aliased.x(0)
+    aliased.measure([0, 1], c0)
+    unmeasured = QuantumCircuit(2, 2, metadata={"who": "unmeasured"})
+    unmeasured.x(0)
+    empty = QuantumCircuit(QuantumRegister(1), ClassicalRegister(0, "z"), ClassicalRegister(1, "m"))
+    empty.x(0)
+    empty.measure(0, 0)
+    pubs = [_transpiled(c) for c in (aliased, unmeasured, empty)]
+    ours = CompactSampler(FakeManilaV2(), noise_scale=0.0).run(pubs, shots=50).result()
+    theirs = BackendSamplerV2(backend=AerSimulator()).run(pubs, shots=50).result()
+    for mine, reference in zip(ours, theirs, strict=True):
+        assert list(mine.data) == list(reference.data)
+        for name in mine.data:
+            assert mine.data[name].num_bits == reference.data[name].num_bits
+            if mine.data[name].num_bits:
+                assert mine.data[name].get_counts() == reference.data[name].get_counts()
+    assert ours[0].data.c1.get_counts() == {"1": 50} and ours[1].data.c.get_counts() == {"00": 50}
+    assert ours[1].metadata["circuit_metadata"] == {"who": "unmeasured"}
+
+
+@pytest.mark.parametrize(
+    ("build", "message"),
+    [
+        (lambda: QuantumCircuit(6, name="wide"), "'wide' has 6 qubits, fake_manila has 5"),
+        (lambda: _hadamard(), "'not-isa' is not an ISA circuit of fake_manila: h on qubits \\(0,\\)"),
+    ],
+    ids=["too-wide", "not-isa"],
+)
+def test_what_the_device_could_not_run_is_refused_naming_it(build, message):
+    with pytest.raises(BackendError, match=message):
+        CompactSampler(FakeManilaV2()).run([build()]).result()
+
+
+def _hadamard() -> QuantumCircuit:
+    qc = QuantumCircuit(1, 1, name="not-isa")
+    qc.h(0)
+    qc.measure(0, 0)
+    return qc
