@@ -94,6 +94,7 @@ class Environment:
                 f"{ymax - ymin}), got {self.bounds!r}."
             )
         object.__setattr__(self, "bounds", (xmin, ymin, xmax, ymax))
+        _check_scale(self.bounds)
         _check_precision(self.bounds)
         object.__setattr__(self, "obstacles", _checked_obstacles(self.obstacles))
         if self.origin is not None:
@@ -117,6 +118,14 @@ class Environment:
     def offset(self) -> tuple[float, float]:
         """The domain's lower-left corner: the origin of :meth:`local` coordinates."""
         return (self.bounds[0], self.bounds[1])
+
+    @property
+    def tolerance(self) -> float:
+        """:data:`TOLERANCE` times the domain's larger side: the distance below which two points
+        are one, in the environment's own units.
+        """
+        xmin, ymin, xmax, ymax = self.bounds
+        return TOLERANCE * max(xmax - xmin, ymax - ymin)
 
     def local(self) -> Environment:
         """The same environment with the domain's lower-left corner at ``(0, 0)``.
@@ -191,7 +200,7 @@ class Environment:
             near = np.zeros(len(points), dtype=bool)
             near[self.tree.query(shapely.points(points), predicate="dwithin", distance=distance)[0]] = True
             return near
-        grown = self.union.buffer(distance * 1.01 + 1e-9)
+        grown = self.union.buffer(distance * 1.01 + self.tolerance)
         shapely.prepare(grown)
         return shapely.intersects_xy(grown, points[:, 0], points[:, 1])
 
@@ -306,6 +315,27 @@ class Environment:
                 new.__dict__[cached] = self.__dict__[cached]
         new._check_endpoints()
         return new
+
+
+SIZES = (1e-100, 1e100)
+"""The widths and heights a domain may have: geometry is computed to :data:`TOLERANCE` of the
+domain's size, and its area, density and tolerances must be ordinary floats."""
+
+TOLERANCE = 1e-9
+"""How close two points are to count as one, and how far a buffer reaches past a distance, as
+a fraction of the domain's size (:attr:`Environment.tolerance`): a scene and its copy scaled by
+any factor give the same graph."""
+
+
+def _check_scale(bounds: tuple[float, float, float, float]) -> None:
+    """Refuse a domain whose size a float cannot compute with (its area or tolerances)."""
+    low, high = SIZES
+    width, height = bounds[2] - bounds[0], bounds[3] - bounds[1]
+    if not (low <= width <= high and low <= height <= high):
+        raise EnvironmentError_(
+            f"Environment.bounds {bounds!r}: width {width:g} and height {height:g} must each lie in "
+            f"[{low:g}, {high:g}] (give the coordinates in other units)."
+        )
 
 
 def _check_precision(bounds: tuple[float, float, float, float]) -> None:

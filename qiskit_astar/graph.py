@@ -207,8 +207,9 @@ class Graph:
         ends = []
         for name in ("start", "goal"):
             p = getattr(env.local(), name)
-            dist, node = self._point_tree.query(p, distance_upper_bound=_EPS * 2)
-            if not (dist < math.inf and np.all(np.abs(self.local[node] - p) <= _EPS)):
+            tol = env.tolerance
+            dist, node = self._point_tree.query(p, distance_upper_bound=tol * 2)
+            if not (dist < math.inf and np.all(np.abs(self.local[node] - p) <= tol)):
                 raise GraphError(f"{name} {getattr(env, name)} is not a vertex of this graph.")
             ends.append(int(node))
         new = Graph(
@@ -418,8 +419,8 @@ def _visible(env: Environment, points: np.ndarray, pairs: np.ndarray) -> np.ndar
     return ok
 
 
-def _locate(points: np.ndarray, p: tuple[float, float]) -> int:
-    hits = np.flatnonzero(np.all(np.abs(points - np.asarray(p)) <= _EPS, axis=1))
+def _locate(points: np.ndarray, p: tuple[float, float], tol: float) -> int:
+    hits = np.flatnonzero(np.all(np.abs(points - np.asarray(p)) <= tol, axis=1))
     return int(hits[0]) if len(hits) else -1
 
 
@@ -427,7 +428,7 @@ def _join_endpoints(env: Environment, points: np.ndarray) -> tuple[np.ndarray, l
     """Eq 6: start and goal join the vertex set (added unless they are vertices already)."""
     ends = []
     for p in (env.start, env.goal):
-        node = _locate(points, p)
+        node = _locate(points, p, env.tolerance)
         if node < 0:
             points = np.vstack((points, p))
             node = len(points) - 1
@@ -449,7 +450,7 @@ def _grid8_graph(
     points = lattice[free]
     ends = []
     for name in ("start", "goal"):
-        node = _locate(points, getattr(env, name))
+        node = _locate(points, getattr(env, name), env.tolerance)
         if node < 0:
             raise GraphError(
                 f"{name} {getattr(env, name)} is not a point of the grid8 lattice (origin "
@@ -478,7 +479,7 @@ def _knn_graph(env: Environment, config: GraphConfig, points: np.ndarray) -> Gra
     k = min(int(config.k), n - 1)
     tree = cKDTree(points)
     dist, _ = tree.query(points, k=k + 1)
-    radius = dist[:, k] * (1 + 1e-9) + 1e-12  # every vertex no farther than the k-th nearest
+    radius = dist[:, k] * (1 + 1e-9) + env.tolerance * 1e-3  # every vertex no farther than the k-th nearest
     balls = tree.query_ball_point(points, r=radius, return_sorted=False)
     counts = np.fromiter((len(b) for b in balls), dtype=np.intp, count=n)
     u = np.repeat(np.arange(n), counts)

@@ -70,7 +70,7 @@ def free_space(env: Environment) -> FreeSpace:
     found = found[np.sort(first)]
     pinch_arr = np.unique(np.asarray(pinch).reshape(-1, 2), axis=0)
     if len(pinch_arr) and len(found):
-        far = np.min(np.linalg.norm(found[:, 0, None] - pinch_arr[None], axis=2), axis=1) > _EPS
+        far = np.min(np.linalg.norm(found[:, 0, None] - pinch_arr[None], axis=2), axis=1) > env.tolerance
         found = found[far]
     shapely.prepare(free)
     parts = shapely.get_parts(env.union) if env.obstacles else np.array([], dtype=object)
@@ -241,7 +241,9 @@ def exact_shortest_path(
 
     h = np.hypot(*(points - points[goal]).T)
     bound = (
-        np.inf if through is None else _pulled_length(space, np.asarray(through, float)) * (1 + 1e-9) + 1e-9
+        np.inf
+        if through is None
+        else _pulled_length(space, np.asarray(through, float)) * (1 + 1e-9) + env.tolerance
     )
     g = np.full(len(points), np.inf)
     parent = np.full(len(points), -1, dtype=np.intp)

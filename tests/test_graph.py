@@ -1,5 +1,6 @@
 from __future__ import annotations
 
+import json
 import math
 
 import networkx as nx
@@ -9,6 +10,7 @@ import shapely
 from shapely.geometry import box
 
 from qiskit_astar import Environment, GraphError, generate_scenario
+from qiskit_astar.exceptions import InputError
 from qiskit_astar.graph import GraphConfig, GraphKind, build_graph
 
 
@@ -125,3 +127,45 @@ def test_shortest_path_is_dijkstras(scenario):
     assert g.path_length(path) == pytest.approx(
         nx.dijkstra_path_length(g.to_networkx(), g.start, g.goal, weight="weight")
     )
+
+
+def _wall(f: float) -> Environment:
+    """The 20 x 20 scene with a wall from the bottom edge, every length times ``f``."""
+    return Environment(
+        bounds=(0, 0, 20 * f, 20 * f),
+        obstacles=[box(9 * f, 0, 11 * f, 16 * f)],
+        start=(2 * f, 2 * f),
+        goal=(18 * f, 2 * f),
+        name="wall",
+    )
+
+
+@pytest.mark.parametrize("kind", ["knn", "grid8"])
+@pytest.mark.parametrize("f", [1e-12, 1e-6, 1e6])
+def test_a_scaled_scene_gives_the_same_graph_and_the_same_paths_scaled(kind, f):
+    """Geometry has no scale: every tolerance is relative to the domain (at 1e-10 the absolute
+    ones planned through the wall, at 1e-11 merged start and goal, at 1e-13 joined everything)."""
+    from qiskit_astar import plan
+
+    results = []
+    for scale in (1.0, f):
+        env = _wall(scale)
+        g = build_graph(env, GraphConfig(kind=kind, resolution=scale))
+        r = plan(env, graph=g, planner="euclidean")
+        results.append(
+            (g.num_nodes, len(g.edges), r.length / scale, r.optimal_length / scale, r.exact_length / scale)
+        )
+    (n1, e1, *lengths1), (n2, e2, *lengths2) = results
+    assert (n1, e1) == (n2, e2)
+    assert lengths2 == pytest.approx(lengths1, rel=1e-9)
+    assert lengths1[0] > 2 * 16  # around the wall: never through it (the straight line is 16)
+
+
+@pytest.mark.parametrize("side", [1e-300, 1e-101, 1e101])
+def test_a_domain_whose_size_a_float_cannot_compute_with_is_refused(tmp_path, side):
+    from qiskit_astar.io import load_geojson
+
+    path = tmp_path / "tiny.geojson"
+    path.write_text(json.dumps({"type": "FeatureCollection", "bbox": [0, 0, side, side], "features": []}))
+    with pytest.raises(InputError, match=r"must each lie in \[1e-100, 1e\+100\]"):
+        load_geojson(path, start=(0, 0), goal=(side / 2, side / 2))
