@@ -37,3 +37,25 @@ def new_process():
     TranspileCache.forget()
     yield
     TranspileCache.forget()
+
+
+IBM_DEVICE = "fake_guadalupe"
+"""The device the fake IBM service offers (16 qubits: the least busy device must have 8)."""
+
+
+@pytest.fixture
+def ibm_service(monkeypatch):
+    """IBM Quantum, offline: ``QiskitRuntimeService()`` is a client (the runtime's own code) of
+    a fake server (:mod:`ibm_service.server`) offering :data:`IBM_DEVICE`; the server is
+    returned, to steer and inspect."""
+    import logging
+
+    import qiskit_ibm_runtime
+    from ibm_service.server import FakeApiBackendSpecs, Server, service
+    from qiskit_ibm_runtime.fake_provider import FakeGuadalupeV2
+
+    logging.getLogger("qiskit_ibm_runtime").setLevel(logging.ERROR)
+    up = Server([FakeApiBackendSpecs(backend_name="FakeGuadalupeV2")], {IBM_DEVICE: FakeGuadalupeV2()})
+    monkeypatch.setattr(qiskit_ibm_runtime, "QiskitRuntimeService", lambda **_: service(up))
+    monkeypatch.setenv("QISKIT_IBM_TOKEN", "not-a-real-token")
+    return up

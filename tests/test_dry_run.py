@@ -3,6 +3,7 @@ backend and runs nothing of the plan; its rows are those the plan then runs (exa
 
 from __future__ import annotations
 
+import json
 import re
 
 import pytest
@@ -17,7 +18,7 @@ _PLAN = re.compile(r"job plan on (\S+) .*?(\d+) heuristic jobs, 1 PUB each, (\d+
 def _dry_run(capsys, *argv):
     assert main(["plan", "--scenario", "20-17", *argv, "--dry-run"]) == 0
     out = capsys.readouterr()
-    assert out.out == ""  # nothing planned, no table
+    assert out.out == ""  # nothing planned, no table (the job plan is on stderr; --json: stdout)
     return out.err
 
 
@@ -118,3 +119,43 @@ def test_the_long_run_warning_is_one_line_of_the_command_line(capsys, monkeypatc
     assert main(argv) == 0
     lines = [line for line in capsys.readouterr().err.splitlines() if "rows that may follow" in line]
     assert len(lines) == 1 and lines[0].startswith("qiskit-astar: warning: cqrw took ")
+
+
+NAMED = {"aer": "aer", "aer-shots": "aer-shots", "fake": "fake:FakeGuadalupeV2", "ibm": "ibm"}
+"""A backend name of each kind the command line names (the other circuit kinds are objects)."""
+
+
+def _files(*folders):
+    return sorted(str(p) for folder in folders for p in folder.rglob("*"))
+
+
+def test_every_named_circuit_kind_has_a_dry_run_case():
+    from qiskit_astar.backends.names import CIRCUIT_KINDS
+
+    assert set(NAMED) == {k for k in CIRCUIT_KINDS if k not in ("backend", "sampler", "estimator")}
+
+
+@pytest.mark.parametrize("kind", sorted(NAMED))
+@pytest.mark.parametrize("planner", ["qaoa", "cqrw"])
+def test_a_dry_run_leaves_the_file_system_as_it_found_it(
+    capsys, tmp_path, monkeypatch, request, kind, planner
+):
+    import os
+    from pathlib import Path
+
+    if kind == "ibm":
+        request.getfixturevalue("ibm_service")
+    cache, run = tmp_path / "cache", tmp_path / "run"
+    cache.mkdir()
+    user_cache = Path(os.environ["QISKIT_ASTAR_CACHE_DIR"])
+    before = _files(cache, user_cache, tmp_path)
+    argv = ["--planner", planner, "--preset", "hardware", "--backend", NAMED[kind]]
+    argv += ["--shots", "64"] if kind != "aer" else []
+    argv += ["--cache-dir", str(cache), "--run-dir", str(run), "--json"]
+    assert main(["plan", "--scenario", "20-17", *argv, "--dry-run"]) == 0
+    out = capsys.readouterr()
+    assert _files(cache, user_cache, tmp_path) == before
+    plan_json = json.loads(out.out)  # the job plan, as JSON
+    assert plan_json["backend"].startswith(NAMED[kind].split(":")[0])
+    assert plan_json["shots_per_row"] == (0 if kind == "aer" else 64)  # aer: exact values
+    assert (plan_json["estimated_local_seconds"] is None) == (kind == "ibm")

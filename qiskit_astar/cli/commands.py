@@ -123,8 +123,7 @@ def _print_job_plans(
         local = ""
         if timings is not None:
             per_job, per_row = timings[k]
-            jobs = jp.setup_jobs + jp.heuristic_jobs
-            seconds = jobs * per_job + jp.rows * jp.circuits_per_row * per_row
+            seconds = _local_seconds(jp, timings[k])["estimated_local_seconds"] or 0.0
             local = (
                 f"; estimated local time {seconds:.0f} s ({per_job * 1e3:.0f} ms a job + "
                 f"{per_row * 1e3:.1f} ms a row, measured)"
@@ -190,6 +189,8 @@ def _cmd_plan(args: Values) -> int:
     extra: dict[str, Any] = {"checkpoint_dir": str(jobs_dir)} if jobs_dir is not None else {}
     if jobs_dir is not None and parse_backend(args.backend).kind == "ibm" and "cache_dir" not in args.given:
         extra["cache_dir"] = str(args.run_dir)  # the ISA circuits sent stay with the run's jobs
+    if args.dry_run:  # a dry run reads and writes nothing on disk: transpiled in memory only
+        extra = {"disk_cache": False}
     backend_config = _backend_config(args, **extra)
     graph_config = GraphConfig(kind=args.graph, k=args.k, resolution=args.resolution)
     graph = build_graph(env, graph_config)
@@ -258,10 +259,25 @@ def _job_plans(
         return False
     timings = None
     if not on_ibm:
-        config = _backend_config(args)
+        config = _backend_config(args, disk_cache=False)
         timings = [_job_seconds(quantum[n], graph, args.configs[n], config) for n in runners]
     _print_job_plans(plans, timings=timings)
+    if args.json:
+        dicts = [
+            {**jp.to_dict(), **_local_seconds(jp, timings[k] if timings else None)}
+            for k, jp in enumerate(plans)
+        ]
+        print(_dumps(dicts[0] if len(dicts) == 1 else dicts, indent=1))
     return True
+
+
+def _local_seconds(jp: JobPlan, timing: tuple[float, float] | None) -> dict[str, float | None]:
+    """The measured local time of a job plan on a simulator (None on a device)."""
+    if timing is None:
+        return {"estimated_local_seconds": None}
+    per_job, per_row = timing
+    jobs = jp.setup_jobs + jp.heuristic_jobs
+    return {"estimated_local_seconds": jobs * per_job + jp.rows * jp.circuits_per_row * per_row}
 
 
 def _report_plans(args: Values, env: Environment, graph: Any, results: list[Any]) -> None:

@@ -8,30 +8,22 @@ run, and every job is named by its id.
 from __future__ import annotations
 
 import json
-import logging
 
 import pytest
-from ibm_service.server import FakeApiBackendSpecs, Killed, Server, service
+from ibm_service.server import Killed
 
+from conftest import IBM_DEVICE
 from qiskit_astar.backends import TranspileCache
 from qiskit_astar.cli import main
 
 PLAN = ["plan", "--scenario", "20-17", "--planner", "cqrw", "--preset", "hardware", "--backend", "ibm"]
 PLAN += ["--shots", "200", "--yes", "--json"]
-DEVICE = "fake_guadalupe"
-"""The device the service offers (16 qubits: the least busy device must have 8)."""
+DEVICE = IBM_DEVICE
 
 
 @pytest.fixture
-def server(monkeypatch):
-    import qiskit_ibm_runtime
-    from qiskit_ibm_runtime.fake_provider import FakeGuadalupeV2
-
-    logging.getLogger("qiskit_ibm_runtime").setLevel(logging.ERROR)
-    up = Server([FakeApiBackendSpecs(backend_name="FakeGuadalupeV2")], {DEVICE: FakeGuadalupeV2()})
-    monkeypatch.setattr(qiskit_ibm_runtime, "QiskitRuntimeService", lambda **_: service(up))
-    monkeypatch.setenv("QISKIT_IBM_TOKEN", "not-a-real-token")
-    return up
+def server(ibm_service):
+    return ibm_service
 
 
 def _plan(capsys, *extra):
