@@ -33,7 +33,7 @@ from ._astar_core import run as _search_loop
 from ._choices import Choice
 from .exceptions import HeuristicError, NoPathError
 from .graph import Graph
-from .heuristics.base import Heuristic
+from .heuristics.base import Heuristic, real_values
 from .params import Param, register_owner
 
 __all__ = [
@@ -137,7 +137,8 @@ class _Memo:
     def fill(self, nodes: np.ndarray, dgoal: np.ndarray | None = None) -> None:
         """Evaluate ``nodes`` in one call; with ``dgoal``, keep the mean h / d up to date."""
         t = time.perf_counter()
-        out = np.asarray(self.heuristic.evaluate(nodes), dtype=np.float64)
+        who = f"heuristic {getattr(self.heuristic, 'name', type(self.heuristic).__name__)!r}"
+        out = real_values(self.heuristic.evaluate(nodes), who)
         self.seconds += time.perf_counter() - t
         check_values(out, nodes, self.heuristic)
         self.batches += 1

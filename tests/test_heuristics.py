@@ -38,3 +38,23 @@ def test_bad_bound():
     g = build_graph(generate_scenario("20-17", seed=0))
     with pytest.raises(ValueError, match="the bound w must be a number >= 1, got 0.5"):
         bounded(EuclideanHeuristic(g), 0.5)
+
+
+def test_a_heuristic_that_returns_complex_values_is_refused_naming_it():
+    """Its imaginary parts were dropped silently."""
+    from qiskit_astar import build_graph, generate_scenario
+    from qiskit_astar.exceptions import HeuristicError
+    from qiskit_astar.search import astar
+
+    class Complex:
+        name = "complex"
+        default_schedule = "eager"
+
+        def evaluate(self, nodes):
+            return np.zeros(len(nodes)) + 1j
+
+        def stats(self):
+            raise AssertionError("never reached")
+
+    with pytest.raises(HeuristicError, match="heuristic 'complex' returned values of dtype complex128"):
+        astar(build_graph(generate_scenario("20-17", seed=0)), Complex())

@@ -257,7 +257,22 @@ def _affine(kw: dict[str, Any], ctx: dict[str, Any], tmp: Path) -> Any:
     return AffineHeuristic(GRAPH, **{"weight": 1.0, **kw}).evaluate(np.arange(GRAPH.num_nodes)).tolist()
 
 
+def _runner(kw: dict[str, Any], ctx: dict[str, Any], tmp: Path) -> Any:
+    from qiskit import QuantumCircuit
+    from qiskit.circuit import Parameter
+
+    from qiskit_astar.backends import Runner
+
+    qc = QuantumCircuit(2)
+    qc.ry(Parameter("a"), 0)
+    qc.cx(0, 1)
+    with get_backend("aer-shots", shots=64, seed=1) as parts:
+        runner = Runner(parts.executor, parts.compiler, shots=64, **{"seed": 7, **kw})
+        return runner.probabilities(qc, np.array([[0.7]])).values.tolist(), runner.frontier_rows
+
+
 HARNESS: dict[str, Callable[[dict[str, Any], dict[str, Any], Path], Any]] = {
+    "Runner": _runner,
     "plan()": _plan,
     "BackendConfig": _backend_config,
     "GraphConfig": _graph_config,

@@ -43,6 +43,7 @@ from qiskit.quantum_info import SparsePauliOp
 
 from ..exceptions import BackendError, InvalidValue
 from ..models.model import COLUMNS
+from ..params import Param, register_owner
 from .cache import TranspileCache
 from .checkpoint import JobCheckpoints, recording
 from .config import SETTING
@@ -60,7 +61,34 @@ from .mitigation import (
 from .sampling import diagonal_expectations
 from .usage import Usage
 
-__all__ = ["Estimate", "Executor", "Ran", "Runner", "bind_columns", "columns"]
+__all__ = ["RUNNER_PARAMS", "Estimate", "Executor", "Ran", "Runner", "bind_columns", "columns"]
+
+RUNNER_PARAMS = register_owner(
+    "Runner",
+    (
+        Param(
+            name="seed",
+            kind="int",
+            low=0,
+            high=2**32 - 1,
+            optional=True,
+            effect="result",
+            help="the seed every sample's own seed is spawned from",
+        ),
+        Param(
+            name="frontier_rows",
+            kind="int",
+            low=1,
+            high=1_000_000,
+            default=48,
+            effect="run",
+            help="the frontier schedule's batch size unless one is given",
+        ),
+    ),
+)
+"""The :class:`Runner` arguments checked by declaration (``shots`` and ``max_rows`` are
+:class:`~.config.BackendConfig`'s)."""
+_PARAM = {p.name: p for p in RUNNER_PARAMS}
 
 
 @dataclass(frozen=True)
@@ -206,12 +234,12 @@ class Runner:
         self.compiler = compiler
         self.name = executor.name
         self.shots = None if shots is None else SETTING["shots"].check(shots, label="shots")
-        self.seed = seed
+        self.seed = _PARAM["seed"].check(seed, label="Runner seed")
         self.mitigation = Mitigation.parse(mitigation)
         self.cache = cache if cache is not None else TranspileCache()
         self.checkpoints = checkpoints
         self.max_rows = None if max_rows is None else SETTING["max_rows"].check(max_rows, label="max_rows")
-        self.frontier_rows = frontier_rows
+        self.frontier_rows = _PARAM["frontier_rows"].check(frontier_rows, label="Runner frontier_rows")
         self.usage = Usage()
         self._jobs = 0
         self._calibrations: dict[str, list[np.ndarray]] = {}

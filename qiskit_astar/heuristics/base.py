@@ -9,11 +9,12 @@ from typing import TYPE_CHECKING, Any, ClassVar, Protocol, TypeVar, runtime_chec
 import numpy as np
 
 from ..backends.usage import Usage
+from ..exceptions import HeuristicError
 
 if TYPE_CHECKING:
     from ..backends import Runner
 
-__all__ = ["DeviceError", "Evaluations", "Heuristic", "HeuristicStats", "QuantumStats"]
+__all__ = ["DeviceError", "Evaluations", "Heuristic", "HeuristicStats", "QuantumStats", "real_values"]
 
 _T = TypeVar("_T")
 
@@ -171,3 +172,17 @@ class Heuristic(Protocol):
     def stats(self) -> HeuristicStats:
         """Counts of what the heuristic did (jobs, circuits, shots, ...)."""
         ...
+
+
+def real_values(given: Any, who: str) -> np.ndarray:
+    """What ``who`` returned as float64, refused unless it is real numbers (a complex value
+    would lose its imaginary part silently).
+
+    Raises:
+        HeuristicError: naming ``who`` and the dtype it returned.
+
+    """
+    raw = np.asarray(given)
+    if raw.dtype.kind not in "biuf":
+        raise HeuristicError(f"{who} returned values of dtype {raw.dtype}; they must be real numbers.")
+    return raw.astype(np.float64)

@@ -19,7 +19,7 @@ import numpy as np
 from .. import backends
 from ..exceptions import HeuristicError, InvalidType
 from ..models.model import Model
-from .base import DeviceError, Evaluations, QuantumStats
+from .base import DeviceError, Evaluations, QuantumStats, real_values
 
 if TYPE_CHECKING:
     from ..backends import Runner
@@ -67,14 +67,14 @@ class QuantumHeuristic(abc.ABC):
         todo = nodes_arr != self.graph.goal
         if todo.any():
             batch = nodes_arr[todo]
-            rows = np.asarray(self.rows(batch), dtype=float)
+            rows = real_values(self.rows(batch), f"{type(self).__name__}.rows()")
             width = self.model.template.num_parameters
             if rows.shape != (len(batch), width) or not np.isfinite(rows).all():
                 raise HeuristicError(
                     f"{type(self).__name__}.rows() returned {rows.shape} rows for {len(batch)} nodes of a "
                     f"{width}-parameter template; they must be finite numbers, one row per node."
                 )
-            values = np.asarray(self.values(batch, rows), dtype=float)
+            values = real_values(self.values(batch, rows), f"{type(self).__name__}.values()")
             if values.shape != (len(batch),) or not np.isfinite(values).all():
                 raise HeuristicError(
                     f"{type(self).__name__}.values() returned values of shape {values.shape} for "
