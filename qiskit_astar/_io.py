@@ -31,10 +31,12 @@ def read_bytes(path: str | Path) -> bytes:
 
 
 def read_text(path: str | Path) -> str:
-    """The UTF-8 text of ``path``; errors name the file (and the byte that is not UTF-8)."""
+    """The UTF-8 text of ``path``, without the byte-order mark a Windows editor writes before
+    it; errors name the file (and the byte that is not UTF-8).
+    """
     data = read_bytes(path)
     try:
-        return data.decode("utf-8")
+        return data.decode("utf-8").removeprefix("\ufeff")
     except UnicodeDecodeError as exc:
         raise FileFormatError(f"{path} is not UTF-8 text (byte {exc.start}).") from exc
 

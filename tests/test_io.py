@@ -211,3 +211,38 @@ def test_a_scen_file_names_its_map_and_its_size(movingai, tmp_path):
     scen.write_text("version 9\n" + "\n".join(lines[1:]) + "\n")
     with pytest.raises(FileFormatError, match="x.scen:1: expected 'version 1'"):
         check_scen(arena, scen)
+
+
+def test_a_byte_order_mark_before_a_header_is_read_as_windows_editors_write_it(tmp_path, movingai):
+    from qiskit_astar.io import load_movingai_map, load_movingai_scen
+
+    for name in ("arena.map", "arena.map.scen"):
+        (tmp_path / name).write_bytes(b"\xef\xbb\xbf" + (movingai / name).read_bytes())
+    plain = load_movingai_scen(movingai / "arena.map.scen")
+    assert load_movingai_scen(tmp_path / "arena.map.scen") == plain and len(plain) > 10
+    assert (
+        load_movingai_map(tmp_path / "arena.map").obstacles
+        == load_movingai_map(movingai / "arena.map").obstacles
+    )
+
+
+def test_a_map_too_large_is_refused_from_its_header(tmp_path):
+    from qiskit_astar.io import load_movingai_map
+    from qiskit_astar.io.movingai import MAX_CELLS
+
+    path = tmp_path / "huge.map"
+    path.write_text("type octile\nheight 8192\nwidth 8192\nmap\n")  # no rows: never read that far
+    with pytest.raises(
+        FileFormatError, match=f"8192 x 8192 map has 67,108,864 cells, more than the {MAX_CELLS:,}"
+    ):
+        load_movingai_map(path)
+
+
+@pytest.mark.parametrize("length", ["1e-320", "0.5"])
+def test_an_optimal_length_shorter_than_one_move_is_refused(tmp_path, length):
+    from qiskit_astar.io import load_movingai_scen
+
+    path = tmp_path / "x.scen"
+    path.write_text(f"version 1\n0\tarena.map\t49\t49\t1\t1\t2\t2\t{length}\n")
+    with pytest.raises(FileFormatError, match="optimal length must be 0 or at least 1"):
+        load_movingai_scen(path)

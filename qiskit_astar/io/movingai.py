@@ -23,7 +23,11 @@ __all__ = ["MAP_HEADER", "SCEN_FIELDS", "ScenarioProblem", "load_movingai_map", 
 
 
 MAX_SIDE = 8192
-"""Largest map side accepted: larger grids exceed the graph's lattice limit anyway."""
+"""Largest map side accepted."""
+
+MAX_CELLS = 4096 * 4096
+"""Most cells a map may have, checked from its header before its rows are parsed: an
+8192 x 8192 map's obstacles take 2.5 GB, and its lattice exceeds any graph's limit."""
 
 _PASSABLE = frozenset(".GS")
 _BLOCKED = frozenset("@OTW")
@@ -85,6 +89,11 @@ def _read_movingai_grid(path: Path) -> list[str]:
         )
     MAP_HEADER.check(header, f"{path}:")
     height, width = header["height"], header["width"]
+    if height * width > MAX_CELLS:
+        raise FileFormatError(
+            f"{path}: a {width} x {height} map has {width * height:,} cells, more than the "
+            f"{MAX_CELLS:,} a map may have."
+        )
     rows = [r.removesuffix("\r") for r in lines[i + 1 : i + 1 + height]]
     for n, row in enumerate(rows, start=i + 2):
         if len(row) != width:
@@ -189,6 +198,10 @@ def load_movingai_scen(
             _token(t.strip(), spec, f"{path}:{n}: {name}")
             for t, (name, spec) in zip(parts, SCEN_FIELDS, strict=True)
         ]
+        if 0 < v[8] < 1:  # a path of moves is 0 long or at least one move
+            raise FileFormatError(
+                f"{path}:{n}: optimal length must be 0 or at least 1 (one move), got {parts[8].strip()!r}."
+            )
         if map_path is not None and Path(v[1]).name != Path(map_path).name:
             raise FileFormatError(
                 f"{path}:{n}: the problem is of map {v[1]!r}, not of {Path(map_path).name!r}."
