@@ -265,7 +265,7 @@ class CompactSampler(BaseSamplerV2):
         simulated without the noise it has nowhere).
         """
         target, name = self.backend.target, getattr(self.backend, "name", "the device")
-        if circuit.num_qubits > target.num_qubits:
+        if target.num_qubits is not None and circuit.num_qubits > target.num_qubits:
             raise BackendError(
                 f"{circuit.name!r} has {circuit.num_qubits} qubits, {name} has {target.num_qubits}: "
                 "transpile it for the device first."

@@ -236,6 +236,7 @@ def test_aliased_unmeasured_and_empty_registers_as_qiskits_samplers_give_them():
                 assert mine.data[name].get_counts() == reference.data[name].get_counts()
     assert ours[0].data.c1.get_counts() == {"1": 50} and ours[1].data.c.get_counts() == {"00": 50}
     assert ours[1].metadata["circuit_metadata"] == {"who": "unmeasured"}
+    assert ours[1].metadata == {"shots": 50, "circuit_metadata": {"who": "unmeasured"}}
 
 
 @pytest.mark.parametrize(
