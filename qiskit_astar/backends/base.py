@@ -408,7 +408,7 @@ class Runner:
             self._account(ran, len(rows))
             est = ran.estimate
             if policy.readout:
-                est = readout_corrected(est, self._readout(template, seeds[-1]))
+                return readout_corrected(est, self._readout(template, seeds[-1]), observables=observables)
             return est if observables is None else diagonal_expectations(est.values, observables, est.shots)
 
         return mitigated(policy, sample, seeds[:-1])

@@ -29,10 +29,12 @@ from typing import Any
 
 import numpy as np
 from qiskit import QuantumCircuit
+from qiskit.quantum_info import SparsePauliOp
 
 from .._choices import Choice
 from ..exceptions import BackendError, InvalidValue, MissingDependency
 from .estimate import Estimate
+from .sampling import _diagonals
 
 __all__ = [
     "CALIBRATION_SHOTS",
@@ -41,6 +43,7 @@ __all__ = [
     "MitigationKind",
     "assignment_matrices",
     "calibration_circuits",
+    "corrected_stderr",
     "fold_two_qubit_gates",
     "measured_qubits",
     "mitigated",
@@ -216,8 +219,18 @@ def _mthree() -> Any:
     return mthree
 
 
-def readout_corrected(estimate: Estimate, matrices: list[np.ndarray]) -> Estimate:
-    """``estimate``'s probabilities corrected by M3 with the clbits' assignment ``matrices``."""
+def readout_corrected(
+    estimate: Estimate,
+    matrices: list[np.ndarray],
+    *,
+    calibration_shots: int = CALIBRATION_SHOTS,
+    observables: Sequence[SparsePauliOp] | None = None,
+) -> Estimate:
+    """``estimate``'s probabilities corrected by M3 with the clbits' assignment ``matrices``
+    (each estimated from ``calibration_shots`` shots a preparation), or the I/Z
+    ``observables``' values from them, with standard errors that hold both noises
+    (:func:`corrected_stderr`).
+    """
     mthree = _mthree()
     mit = mthree.M3Mitigation(None)
     mit.cals_from_matrices(matrices)
@@ -234,8 +247,59 @@ def readout_corrected(estimate: Estimate, matrices: list[np.ndarray]) -> Estimat
     for r, quasi in enumerate(quasis):
         for key, value in quasi.items():
             out[r, int(key, 2)] = value
-    clipped = np.clip(out, 0.0, 1.0)
-    return Estimate(out, np.sqrt(clipped * (1 - clipped) / shots), shots)
+    if observables is None:
+        return Estimate(out, corrected_stderr(estimate.values, matrices, shots, calibration_shots), shots)
+    diag = _diagonals(observables, n)
+    err = corrected_stderr(estimate.values, matrices, shots, calibration_shots, functionals=diag)
+    return Estimate(out @ diag.T, err, shots)
+
+
+def _along(rows: np.ndarray, ops: list[np.ndarray]) -> np.ndarray:
+    """``(N, 2**n)`` rows with the 2 x 2 ``ops[j]`` applied on bit j of the index (qubit 0 the
+    least significant): the tensor product of the ops, one axis at a time."""
+    n = len(ops)
+    t = rows.reshape((len(rows),) + (2,) * n)
+    for j, op in enumerate(ops):
+        t = np.moveaxis(np.tensordot(op, t, axes=([1], [n - j])), 0, n - j)
+    return t.reshape(rows.shape)
+
+
+_DA = (np.array([[-1.0, 0.0], [1.0, 0.0]]), np.array([[0.0, 1.0], [0.0, -1.0]]))
+"""How an assignment matrix moves with its two error rates, P(1|0) and P(0|1)."""
+
+
+def corrected_stderr(
+    measured: np.ndarray,
+    matrices: list[np.ndarray],
+    shots: int,
+    calibration_shots: int,
+    functionals: np.ndarray | None = None,
+) -> np.ndarray:
+    """Standard errors of the readout-corrected probabilities ``A^-1 q`` (``A`` the tensor
+    product of the clbits' ``matrices``, ``q`` the ``measured`` frequencies of ``shots``), or of
+    linear ``functionals`` of them (``(K, 2**n)``: an I/Z observable's diagonal), to first order
+    in both noises:
+
+    - the sampling noise of ``q`` through the inversion: for a functional ``w`` of the
+      corrected probabilities, ``v = A^-T w`` and ``(v^2 . q - (v . q)^2) / shots``: the
+      inversion's amplification included;
+    - the calibration's: each error rate ``e`` of each clbit estimated from
+      ``calibration_shots`` shots, variance ``e (1 - e) / calibration_shots``, moving the
+      result by ``-w . A^-1 (dA/de) A^-1 q``.
+    """
+    inverses = [np.linalg.inv(m) for m in matrices]
+    q = np.asarray(measured, dtype=float)
+    w = np.eye(q.shape[1]) if functionals is None else np.asarray(functionals, dtype=float)
+    v = _along(w, [i.T for i in inverses])  # (K, 2**n): each functional pulled back to q
+    mean = q @ v.T
+    var = ((q @ (v * v).T) - mean * mean) / shots
+    for j, (m, inv) in enumerate(zip(matrices, inverses, strict=True)):
+        for b, da in enumerate(_DA):
+            e = float(m[1 - b, b])  # P(1|0), then P(0|1)
+            ops = list(inverses)
+            ops[j] = -inv @ da @ inv
+            var += (_along(q, ops) @ w.T) ** 2 * (e * (1 - e) / calibration_shots)
+    return np.sqrt(np.clip(var, 0.0, None))
 
 
 def mitigated(

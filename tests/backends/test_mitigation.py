@@ -167,3 +167,57 @@ def test_mitigation_is_a_device_setting(capsys):
     assert main(["circuits", "--planner", "cqrw", "--mitigation", "readout"]) == 2  # circuits samples nothing
     assert "unrecognized arguments: --mitigation" in capsys.readouterr().err
     assert BackendConfig(name="fake:FakeFez", mitigation="none").mitigation is None
+
+
+def test_the_correction_is_the_tensor_product_of_the_inverses():
+    from qiskit_astar.backends.mitigation import _along
+
+    rng = np.random.default_rng(4)
+    mats = [np.array([[0.9, 0.2], [0.1, 0.8]]), np.array([[0.7, 0.05], [0.3, 0.95]]), np.eye(2)]
+    rows = rng.dirichlet(np.ones(8), size=3)
+    full = np.kron(np.kron(mats[2], mats[1]), mats[0])  # qubit 0 the least significant bit
+    assert np.allclose(_along(rows, mats), rows @ full.T)
+
+
+@pytest.mark.parametrize("shots", [200, 2000])
+def test_readout_corrected_standard_errors_hold_the_calibrations_noise(shots):
+    """One qubit at 30 % readout error: the reported standard error against a bootstrap over
+    the calibration's shots and the sampling shots (it was 0.0022 where the spread is 0.03)."""
+    from qiskit_astar.backends.base import Estimate
+    from qiskit_astar.backends.mitigation import CALIBRATION_SHOTS, readout_corrected
+
+    rng = np.random.default_rng(11)
+    e0, e1, p1 = 0.3, 0.3, 0.2  # P(1|0), P(0|1), the true P(1)
+    values, reported = [], []
+    for _ in range(300):
+        f10 = rng.binomial(CALIBRATION_SHOTS, e0) / CALIBRATION_SHOTS
+        f01 = rng.binomial(CALIBRATION_SHOTS, e1) / CALIBRATION_SHOTS
+        matrix = np.array([[1 - f10, f01], [f10, 1 - f01]])
+        seen1 = rng.binomial(shots, p1 * (1 - e1) + (1 - p1) * e0) / shots
+        est = readout_corrected(Estimate(np.array([[1 - seen1, seen1]]), None, shots), [matrix])
+        values.append(est.values[0, 1])
+        reported.append(est.stderr[0, 1])
+    spread, claimed = float(np.std(values)), float(np.mean(reported))
+    assert abs(np.mean(values) - p1) < 3 * spread / np.sqrt(300)  # unbiased
+    assert 1 / 1.5 < claimed / spread < 1.5, (claimed, spread)
+
+
+def test_readout_corrected_expectation_values_carry_the_same_error_bars():
+    """<Z> of one qubit at 30 % readout error: against the bootstrap, as the probabilities."""
+    from qiskit_astar.backends.base import Estimate
+    from qiskit_astar.backends.mitigation import CALIBRATION_SHOTS, readout_corrected
+
+    rng = np.random.default_rng(12)
+    e, p1, shots = 0.3, 0.2, 1000
+    values, reported = [], []
+    for _ in range(300):
+        f10, f01 = rng.binomial(CALIBRATION_SHOTS, [e, e]) / CALIBRATION_SHOTS
+        matrix = np.array([[1 - f10, f01], [f10, 1 - f01]])
+        seen1 = rng.binomial(shots, p1 * (1 - e) + (1 - p1) * e) / shots
+        raw = Estimate(np.array([[1 - seen1, seen1]]), None, shots)
+        est = readout_corrected(raw, [matrix], observables=[SparsePauliOp("Z")])
+        probs = readout_corrected(raw, [matrix]).values[0]
+        assert est.values[0, 0] == pytest.approx(probs[0] - probs[1])  # <Z> = p0 - p1
+        values.append(est.values[0, 0])
+        reported.append(est.stderr[0, 0])
+    assert 1 / 1.5 < np.mean(reported) / np.std(values) < 1.5
