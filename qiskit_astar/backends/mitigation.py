@@ -256,7 +256,8 @@ def readout_corrected(
 
 def _along(rows: np.ndarray, ops: list[np.ndarray]) -> np.ndarray:
     """``(N, 2**n)`` rows with the 2 x 2 ``ops[j]`` applied on bit j of the index (qubit 0 the
-    least significant): the tensor product of the ops, one axis at a time."""
+    least significant): the tensor product of the ops, one axis at a time.
+    """
     n = len(ops)
     t = rows.reshape((len(rows),) + (2,) * n)
     for j, op in enumerate(ops):
