@@ -4,7 +4,8 @@ For QAOA-A* and CQRW-A* on 30-35 (seed 0): the batched template against naive pe
 circuits (build, transpile, run one circuit per heuristic call; timed on a sample of calls
 and extrapolated to the lazy search's call count, as labelled), aer against exact, and
 aer-shots against aer. Then a whole reproduction (six scenarios, one seed, aer): our total
-time of the quantum planners against the paper's 1983.8 s.
+time of the quantum planners against the paper's tables' times for the same planners and
+scenarios.
 
     python benchmarks/bench_paper.py [--naive-calls 20]
 """
@@ -20,7 +21,7 @@ from pathlib import Path
 from qiskit_astar import build_graph, generate_scenario, plan
 from qiskit_astar.backends import BackendConfig, ExactBackend
 from qiskit_astar.experiments import ReproductionSettings, reproduce
-from qiskit_astar.experiments.report import PAPER_QUANTUM_SECONDS
+from qiskit_astar.experiments.report import PAPER_RESULTS
 from qiskit_astar.heuristics import find_parameters
 from qiskit_astar.models import QAOAConfig, QAOAModel
 
@@ -89,11 +90,13 @@ def main():
             )
         )
     wall = time.perf_counter() - t
+    pairs = [(c.scenario, p) for c in cells for p in ("qaoa", "cqrw")]
     quantum = sum(c.planners[p].seconds for c in cells for p in ("qaoa", "cqrw"))
+    paper = sum(PAPER_RESULTS[pair][1] for pair in pairs)  # its tables' times for the same work
     print(
         f"reproduction, 6 scenarios x 1 seed on aer: {wall:.1f} s wall; quantum planners "
-        f"{quantum:.1f} s against the paper's {PAPER_QUANTUM_SECONDS} s: "
-        f"{PAPER_QUANTUM_SECONDS / quantum:.0f}x faster"
+        f"{quantum:.1f} s against the paper's {paper:.2f} s for the same planners and scenarios: "
+        f"{paper / quantum:.0f}x faster"
     )
 
 

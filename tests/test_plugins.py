@@ -103,6 +103,11 @@ def test_plugin_in_the_reproduction_with_grid_and_generic_control(coin):
 
     assert row.length == pytest.approx(nx.astar_path_length(g.to_networkx(), g.start, g.goal, h, "weight"))
     assert 1.0 <= w <= 1.1
+    plain = ReproductionSettings(scenarios=("20-17",), seeds=(0,), planners=("coin",), backend="exact")
+    from qiskit_astar.experiments.report import markdown_report, summarize
+
+    md = markdown_report(summarize(reproduce(plain), plain.labels()), plain)
+    assert "Coin-A*" in md and "against the paper's" not in md  # the paper timed no plugin
 
 
 def test_plugin_in_the_cli_circuits_job_plan_and_scen(coin, capsys, movingai):

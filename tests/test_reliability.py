@@ -180,6 +180,13 @@ def test_extreme_numbers_give_one_line_errors(capsys, tmp_path):
     code, _, err = run(
         capsys, "plan", "--env", str(tmp_path / "huge.geojson"), "--start", "0,0", "--goal", "1,1"
     )
+    assert code == 2 and "must each lie in [1e-100, 1e+100]" in err and err.count("\n") == 1
+    env["bbox"] = [-1e99, -1e99, 1e99, 1e99]
+    (tmp_path / "huge.geojson").write_text(json.dumps(env))
+    code, _, err = run(
+        capsys, "plan", "--env", str(tmp_path / "huge.geojson"), "--start", "0,0", "--goal", "1,1",
+        "--resolution", "1e-300",
+    )  # fmt: skip
     assert code == 2 and "more than 1e+308 points, which exceeds the limit" in err and err.count("\n") == 1
 
 

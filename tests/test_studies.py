@@ -198,8 +198,7 @@ def test_cli_grid_and_controls(capsys, tmp_path):
     assert code == 0 and [r["planner"] for r in rows] == ["qaoa[alpha=0.05]", "qaoa[alpha=0.2]"]
     assert_figure(tmp_path / "grid-alpha.png")
     md = (tmp_path / "reproduction.md").read_text()
-    seconds = sum(r["seconds"] for r in rows)  # the grid rows are QAOA-A*'s: they count as quantum
-    assert f"Quantum planners' total time, averaged over seeds: {seconds:.1f} s" in md
+    assert "against the paper's" not in md  # grid variants are not the paper's work: no ratio
     assert main(["reproduce", "--grid", "colour=1,2"]) == 2
     assert "--grid colour is no setting; choose one of alpha, " in capsys.readouterr().err
     assert main(["reproduce", "--planners", "euclidean", "--grid", "alpha=0.1"]) == 2
@@ -307,3 +306,14 @@ def test_every_grid_key_refuses_what_its_declaration_refuses(key, value):
     )
     with pytest.raises(InputError, match=rf"grid {key}\b"):
         ReproductionSettings(scenarios=("20-17",), seeds=(0,), planners=planners, grid=((key, (value,)),))
+
+
+def test_the_time_against_the_paper_is_on_the_same_work(capsys, tmp_path):
+    """QAOA-A* on 20-17 and 30-35: the paper's tables give 121.66 + 169.69 s for that work (its
+    1983.8 s is both quantum planners on all six scenarios)."""
+    argv = ["reproduce", "--planners", "euclidean,qaoa", "--scenarios", "20-17,30-35", "--backend", "exact"]
+    assert main([*argv, "--json", "--out", str(tmp_path)]) == 0
+    rows = json.loads(capsys.readouterr().out)
+    ours = sum(r["seconds"] for r in rows if r["planner"] == "qaoa")
+    md = (tmp_path / "reproduction.md").read_text()
+    assert f"{ours:.1f} s against the paper's 291.35 s ({291.35 / ours:.0f}x)" in md

@@ -279,12 +279,12 @@ def corrected_stderr(
     """Standard errors of the readout-corrected probabilities ``A^-1 q`` (``A`` the tensor
     product of the clbits' ``matrices``, ``q`` the ``measured`` frequencies of ``shots``), or of
     linear ``functionals`` of them (``(K, 2**n)``: an I/Z observable's diagonal), to first order
-    in both noises:
+    in both noises.
 
-    - the sampling noise of ``q`` through the inversion: for a functional ``w`` of the
+    - The sampling noise of ``q`` through the inversion: for a functional ``w`` of the
       corrected probabilities, ``v = A^-T w`` and ``(v^2 . q - (v . q)^2) / shots``: the
-      inversion's amplification included;
-    - the calibration's: each error rate ``e`` of each clbit estimated from
+      inversion's amplification included.
+    - The calibration's: each error rate ``e`` of each clbit estimated from
       ``calibration_shots`` shots, variance ``e (1 - e) / calibration_shots``, moving the
       result by ``-w . A^-1 (dA/de) A^-1 q``.
     """

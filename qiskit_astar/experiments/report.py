@@ -67,8 +67,20 @@ PAPER_RESULTS: dict[tuple[str, str], tuple[float, float]] = {
 }
 """The paper's tables 1-6: (path length, seconds) per scenario and planner."""
 
-PAPER_QUANTUM_SECONDS = 1983.8
-"""Sum of the paper's QAOA-A* and CQRW-A* times over the six scenarios."""
+
+def paper_comparison(rows: Sequence[SummaryRow]) -> tuple[float, float] | None:
+    """``(ours, the paper's)`` seconds over the same work: the rows of a quantum planner as the
+    paper ran it (no grid variant) on a scenario for which its tables give a time; None when
+    no row is such (a plugin, a grid variant, a scene of our own).
+    """
+    same = [
+        r
+        for r in rows
+        if r.planner in PLANNERS and PLANNERS[r.planner].quantum and (r.scenario, r.planner) in PAPER_RESULTS
+    ]
+    if not same:
+        return None
+    return sum(r.seconds for r in same), sum(PAPER_RESULTS[(r.scenario, r.planner)][1] for r in same)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -296,10 +308,7 @@ def markdown_report(  # long: the report's sections in reading order, each a few
             f"{r.expansions:.0f} | {vs_e} | "
             f"{r.expansions / r.perfect_expansions:.2f} |"
         )
-    bases = [r.planner.partition("[")[0] for r in rows]  # a grid row counts as its planner
-    quantum = sum(
-        r.seconds for r, b in zip(rows, bases, strict=True) if b in PLANNERS and PLANNERS[b].quantum
-    )
+    compared = paper_comparison(rows)
     if settings.controls and cells:
         lines += ["", *controls_markdown(compare_controls(cells, settings))]
     if cells and any(key == GRID_START for key, _ in settings.grid):
@@ -307,11 +316,13 @@ def markdown_report(  # long: the report's sections in reading order, each a few
     devices = device_rows(cells, settings) if cells else []
     if devices:
         lines += ["", *devices_markdown(devices, settings.backend_summary()[0])]
-    if quantum > 0:
+    if compared is not None:
+        ours, theirs = compared
+        ratio = f" ({theirs / ours:.0f}x)" if ours > 0 else ""
         lines += [
             "",
-            f"Quantum planners' total time, averaged over seeds: {quantum:.1f} s against "
-            f"the paper's {PAPER_QUANTUM_SECONDS} s ({PAPER_QUANTUM_SECONDS / quantum:.0f}x).",
+            f"Quantum planners' time on the paper's work (the planners and scenarios its tables "
+            f"time), averaged over seeds: {ours:.1f} s against the paper's {theirs:.2f} s{ratio}.",
         ]
     return "\n".join(lines) + "\n"
 
