@@ -339,3 +339,23 @@ def test_version_is_the_pyproject_version(capsys):
     expected = re.search(r'^version = "([^"]+)"', text, re.M).group(1)
     assert main(["--version"]) == 0
     assert capsys.readouterr().out.strip() == f"qiskit-astar {expected}"
+
+
+def _subparsers():
+    import argparse
+
+    from qiskit_astar.cli.parser import build_parser
+
+    (sub,) = [a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction)]
+    return sorted(sub.choices.items())
+
+
+@pytest.mark.parametrize(("command", "parser"), _subparsers(), ids=[c for c, _ in _subparsers()])
+def test_help_says_each_heading_and_each_range_once(command, parser):
+    import re
+
+    titles = [g.title for g in parser._action_groups if g._group_actions]
+    assert len(titles) == len(set(titles)), titles
+    for action in parser._actions:
+        ranges = re.findall(r"in [\[(][^\])]*[\])]", action.help or "")
+        assert len(ranges) <= 1, (action.option_strings, action.help)

@@ -160,6 +160,10 @@ def _schedule_options(group: str = "schedule: when A* asks for heuristic values"
     )
 
 
+PLANNER_GROUP = "quantum planner settings (default: the preset's)"
+"""The ``--help`` heading of the preset and every planner's settings."""
+
+
 def _preset() -> Option:
     presets = tuple(sorted({name for spec in PLANNERS.values() for name in spec.presets}))
     param = dataclasses.replace(
@@ -168,7 +172,7 @@ def _preset() -> Option:
         choices=presets,
         help="settings of the quantum planners (hardware: small ISA circuits for current devices)",
     )
-    return Option(param=param, group="quantum planner settings (default: the preset's)")
+    return Option(param=param, group=PLANNER_GROUP)
 
 
 def _source_options(source: str) -> tuple[Option, ...]:

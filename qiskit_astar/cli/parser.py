@@ -22,7 +22,7 @@ from ..backends.names import parse_backend
 from ..exceptions import InvalidValue
 from ..params import Context, Param, ParamError, refuse_inapplicable
 from ..planner import Planner, admissible_planner, get_planner
-from .options import Command, Option, commands, planner_options, source_of
+from .options import PLANNER_GROUP, Command, Option, commands, planner_options, source_of
 from .status import EXIT_ERROR
 
 __all__ = ["Values", "build_parser", "check_arguments", "flag_names"]
@@ -54,8 +54,14 @@ def _help(param: Param, default: Any = None) -> str:
 
 
 def _add(
-    parser: argparse.ArgumentParser, option: Option, groups: dict[str, Any], exclusive: dict[str, Any]
+    parser: argparse.ArgumentParser,
+    option: Option,
+    groups: dict[str, Any],
+    exclusive: dict[str, Any],
+    text: str | None = None,
 ) -> None:
+    """Add ``option`` to ``parser`` in its group, with its help (``text``, else from its
+    declaration)."""
     target: Any = parser
     if option.group:
         if option.group not in groups:  # made once: setdefault would make an empty one each time
@@ -66,11 +72,12 @@ def _add(
             exclusive[option.exclusive] = target.add_mutually_exclusive_group()
         target = exclusive[option.exclusive]
     p = option.param
+    shown = text if text is not None else _help(p)
     metavar = option.metavar or (
         p.name.upper() if p.kind not in ("choice",) else "{" + ",".join(p.choices) + "}"
     )
     if option.positional:
-        target.add_argument(option.dest, metavar=option.metavar or p.name.upper(), help=_help(p))
+        target.add_argument(option.dest, metavar=option.metavar or p.name.upper(), help=shown)
     elif option.const is not None:
         target.add_argument(
             *option.flags,
@@ -82,7 +89,7 @@ def _add(
         )
     elif p.kind == "flag" and not option.planner:
         target.add_argument(
-            *option.flags, dest=option.dest, action="store_const", const="true", default=None, help=_help(p)
+            *option.flags, dest=option.dest, action="store_const", const="true", default=None, help=shown
         )
     elif p.kind == "flag":
         target.add_argument(
@@ -90,7 +97,7 @@ def _add(
             dest=option.dest,
             action=argparse.BooleanOptionalAction,
             default=None,
-            help=_help(p),
+            help=shown,
         )
     else:
         target.add_argument(
@@ -99,7 +106,7 @@ def _add(
             default=None,
             metavar=metavar,
             action="append" if option.repeat else "store",
-            help=_help(p),
+            help=shown,
         )
 
 
@@ -116,9 +123,6 @@ def build_parser() -> argparse.ArgumentParser:
         for option in command.options:
             _add(cp, option, groups, exclusive)
         if command.planner_settings:
-            if "planner" not in groups:
-                groups["planner"] = cp.add_argument_group("quantum planner settings (default: the preset's)")
-            group = groups["planner"]
             for users in settings.values():
                 defaults = ", ".join(
                     f"{o.planner} required"
@@ -126,12 +130,11 @@ def build_parser() -> argparse.ArgumentParser:
                     else f"{o.planner} {getattr(o.param.default, 'value', o.param.default)}"
                     for o in users
                 )
-                first = users[0]
-                text = _help(first.param, default=None).split(" (default")[0] + f" (default: {defaults})"
-                helped = dataclasses.replace(
-                    first, param=dataclasses.replace(first.param, help=text, default=None)
-                )
-                _add(cp, helped, {"planner": group}, {})
+                first = dataclasses.replace(users[0], group=PLANNER_GROUP)
+                where = first.param.applies.describe()
+                text = _help(dataclasses.replace(first.param, default=None))
+                text = text.removesuffix(f" [{where}]") if where else text
+                _add(cp, first, groups, exclusive, f"{text} (default: {defaults})")
     return p
 
 
