@@ -61,7 +61,8 @@ def _add(
     text: str | None = None,
 ) -> None:
     """Add ``option`` to ``parser`` in its group, with its help (``text``, else from its
-    declaration)."""
+    declaration).
+    """
     target: Any = parser
     if option.group:
         if option.group not in groups:  # made once: setdefault would make an empty one each time
