@@ -2,9 +2,15 @@
 
 from __future__ import annotations
 
+import contextlib
+import logging
 from pathlib import Path
 
 from qiskit_astar import __version__
+
+with contextlib.suppress(ImportError):  # accessible-pygments, a style plugin Pygments loads
+    import a11y_pygments  # noqa: F401 - its import calls logging.basicConfig(level=INFO)
+logging.getLogger().setLevel(logging.WARNING)  # so Qiskit's and reno's INFO records stay quiet
 
 project = "qiskit_astar"
 author = "The qiskit_astar developers"
