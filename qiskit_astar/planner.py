@@ -66,7 +66,7 @@ from .params import (
     register_owner,
 )
 from .result import PlanResult, References
-from .search import DEFAULT_BATCH_ROWS, Schedule, astar
+from .search import DEFAULT_BATCH_ROWS, Schedule, astar, load_compiled
 
 if TYPE_CHECKING:
     from .backends import JobPlan, Runner
@@ -979,6 +979,7 @@ def _plan(
     progress: bool,
 ) -> PlanResult:
     """:func:`plan` once its arguments are checked: resolve the graph and the heuristic, search."""
+    setup = load_compiled()  # the process's one-time set-up, reported apart from the plan's time
     t0 = time.perf_counter()
     g = _resolve_graph(env, graph)
     graph_seconds = time.perf_counter() - t0
@@ -1019,6 +1020,7 @@ def _plan(
         graph_seconds=graph_seconds,
         settings=fields_dict(config) if isinstance(spec, QuantumPlanner) else None,
         seed=seed if spec is not None and spec.seeded else None,
+        setup_seconds=setup,
     )
 
 

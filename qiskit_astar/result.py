@@ -90,7 +90,10 @@ class Timings:
     """Computing the Dijkstra and exact continuous optima for the report (0 when they were
     known: computed for the same graph earlier in the process, or passed in)."""
     total: float
-    """The whole plan, end to end."""
+    """The whole plan, end to end (``setup`` left out)."""
+    setup: float = 0.0
+    """One-time work of the process that this plan paid before it started: loading the
+    compiled search (0 for every plan after a process's first); not in ``total``."""
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -163,6 +166,7 @@ class PlanResult:
         graph_seconds: float,
         settings: dict[str, Any] | None,
         seed: int | None,
+        setup_seconds: float = 0.0,
     ) -> PlanResult:
         """The result of the search ``found`` on ``graph``, judged against its references
         (``refs``, or those of :func:`references`); ``started`` is the plan's
@@ -194,6 +198,7 @@ class PlanResult:
                 search=s.search_seconds,
                 reference=reference_seconds,
                 total=time.perf_counter() - started,
+                setup=setup_seconds,
             ),
             mean_h_over_d=found.mean_h_over_d(graph),
             settings=settings,
@@ -316,4 +321,13 @@ def format_table(results: Sequence[PlanResult]) -> str:
         for row in rows
     ]
     lines.insert(1, "  ".join("-" * w for w in widths))
+    setup = sum(r.seconds.setup for r in results)
+    if setup > 0:
+        lines.append(
+            f"one-time set-up of this process (not in seconds): {setup:.3f} s loading the compiled search"
+        )
+    if any(r.circuits and not r.shots for r in results):
+        lines.append(
+            "shots 0 beside circuits: exact expectation values (a statevector backend takes no shots)"
+        )
     return "\n".join(lines)

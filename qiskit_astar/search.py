@@ -44,6 +44,7 @@ __all__ = [
     "SearchStats",
     "astar",
     "check_values",
+    "load_compiled",
 ]
 
 DEFAULT_BATCH_ROWS = 48
@@ -280,6 +281,34 @@ def astar(
         search_seconds=elapsed - memo.seconds,
     )
     return SearchResult(path=_path_to(goal, start, parent), cost=float(g[goal]), stats=stats, values=h)
+
+
+_LOADED: list[bool] = []
+
+
+def load_compiled() -> float:
+    """Load the compiled search loops (numba's on-disk cache, or a compilation after an
+    install) before a plan is timed: the seconds it took, once per process (0 after).
+
+    A tiny search in each schedule calls every compiled function once, so the first plan of a
+    process is not charged for the process's one-time set-up.
+    """
+    if _LOADED:
+        return 0.0
+    from .environment import Environment  # a two-point graph of its own: no scene is needed
+    from .graph import Graph, GraphConfig
+    from .heuristics.classical import ZeroHeuristic
+
+    t = time.perf_counter()
+    env = Environment(bounds=(0.0, 0.0, 1.0, 1.0), obstacles=(), start=(0.0, 0.0), goal=(1.0, 0.0))
+    graph = Graph(
+        env=env, config=GraphConfig(), points=np.array([[0.0, 0.0], [1.0, 0.0]]), edges=np.array([[0, 1]]),
+        start=0, goal=1,
+    )  # fmt: skip
+    for schedule in Schedule:
+        astar(graph, ZeroHeuristic(graph), schedule=schedule)
+    _LOADED.append(True)
+    return time.perf_counter() - t
 
 
 def _path_to(goal: int, start: int, parent: np.ndarray) -> tuple[int, ...]:

@@ -61,3 +61,35 @@ def test_plan_result_carries_typed_stats_and_usage():
         type(r.stats) is get_planner("qaoa").stats_type
         and get_planner("euclidean").stats_type is HeuristicStats
     )
+
+
+_FIRST_PLANS = """
+import json
+from qiskit_astar import generate_scenario, plan
+env = generate_scenario("20-17", seed=0)
+first, second = (plan(env, planner=p) for p in ("euclidean", "influence"))
+print(json.dumps([first.seconds.setup, second.seconds.setup, first.seconds.total, second.seconds.total]))
+"""
+
+
+def test_the_processes_one_time_set_up_is_reported_apart_from_each_plan():
+    """The first plan of a process loaded the compiled search inside its own time (1.4 s
+    against the next planner's 0.013 s on the same graph)."""
+    import json
+    import subprocess
+    import sys
+
+    out = subprocess.run([sys.executable, "-c", _FIRST_PLANS], capture_output=True, text=True, check=True)
+    setup_first, setup_second, total_first, total_second = json.loads(out.stdout)
+    assert setup_first > 0 and setup_second == 0.0
+    assert total_first < setup_first  # the load is not in the first plan's time
+
+
+def test_the_table_says_why_a_statevector_backend_shows_no_shots():
+    from qiskit_astar import generate_scenario, plan
+    from qiskit_astar.result import format_table
+
+    env = generate_scenario("20-17", seed=0)
+    table = format_table([plan(env, planner="cqrw", backend="aer")])
+    assert "shots 0 beside circuits: exact expectation values" in table
+    assert "shots 0 beside" not in format_table([plan(env, planner="cqrw", backend="aer-shots")])

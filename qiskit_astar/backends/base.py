@@ -30,6 +30,7 @@ undescribable: nothing it computed is ever read back from a checkpoint.
 
 from __future__ import annotations
 
+import dataclasses
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
@@ -43,7 +44,7 @@ from qiskit.quantum_info import SparsePauliOp
 
 from ..exceptions import BackendError, InvalidValue
 from ..models.model import COLUMNS
-from ..params import Param, register_owner
+from ..params import Param, Scope, register_owner
 from .cache import TranspileCache
 from .checkpoint import JobCheckpoints, recording
 from .config import SETTING
@@ -66,13 +67,10 @@ __all__ = ["RUNNER_PARAMS", "Estimate", "Executor", "Ran", "Runner", "bind_colum
 RUNNER_PARAMS = register_owner(
     "Runner",
     (
-        Param(
-            name="seed",
-            kind="int",
-            low=0,
-            high=2**32 - 1,
-            optional=True,
-            effect="result",
+        dataclasses.replace(  # the backends' seed, declared once: its range is theirs
+            SETTING["seed"],
+            applies=Scope(),
+            cli=False,
             help="the seed every sample's own seed is spawned from",
         ),
         Param(
