@@ -52,10 +52,9 @@ def ibm_service(monkeypatch):
 
     import qiskit_ibm_runtime
     from ibm_service.server import FakeApiBackendSpecs, Server, service
-    from qiskit_ibm_runtime.fake_provider import FakeGuadalupeV2
 
     logging.getLogger("qiskit_ibm_runtime").setLevel(logging.ERROR)
-    up = Server([FakeApiBackendSpecs(backend_name="FakeGuadalupeV2")], {IBM_DEVICE: FakeGuadalupeV2()})
+    up = Server([FakeApiBackendSpecs(backend_name="FakeGuadalupeV2")], {IBM_DEVICE: "FakeGuadalupeV2"})
     monkeypatch.setattr(qiskit_ibm_runtime, "QiskitRuntimeService", lambda **_: service(up))
     monkeypatch.setenv("QISKIT_IBM_TOKEN", "not-a-real-token")
     return up

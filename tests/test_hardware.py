@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 
 import pytest
+from qiskit import QuantumCircuit
 from qiskit_ibm_runtime.fake_provider import FakeManilaV2
 from shapely.geometry import box
 
@@ -334,3 +335,28 @@ def test_reproduce_on_a_fake_device_reports_the_isa_cost(tmp_path):
     md = markdown_report(summarize(cells, settings.labels()), settings, cells)
     assert "On the device: `fake:FakeManilaV2`" in md
     assert f"| {cell.device_error:.3f} | {cell.exact_spread:.3f} | {row.two_qubit_gates} |" in md
+
+
+@pytest.mark.parametrize("scale", [0.0, 0.5, 2.0])
+def test_the_estimated_success_of_a_scaled_fake_device_scales_its_error_rates(scale):
+    """It was FakeManila's own at every noise_scale (0.547 for FakeFez at noise 0)."""
+    from qiskit_astar.backends import device_report
+    from qiskit_astar.backends.compact import _restricted_target, active_qubits
+
+    qc = QuantumCircuit(2)
+    qc.h(0)
+    qc.cx(0, 1)
+    with get_backend("fake:FakeManilaV2", noise_scale=scale) as runner:
+        report = device_report(qc, runner)
+        isa = runner.transpiled(qc, measured=True)
+        qubits = active_qubits(isa)
+        noisy = _restricted_target(runner.target, qubits, scale)  # the noise model's own rates
+    remap = {q: i for i, q in enumerate(qubits)}
+    expected = 1.0
+    for inst in isa.data:
+        if inst.operation.name in ("barrier", "delay"):
+            continue
+        qargs = tuple(remap[isa.find_bit(q).index] for q in inst.qubits)
+        expected *= 1.0 - noisy[inst.operation.name][qargs].error
+    assert report["estimated_success"] == pytest.approx(expected)
+    assert (report["estimated_success"] == 1.0) == (scale == 0.0)

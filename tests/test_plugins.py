@@ -108,6 +108,7 @@ def test_plugin_in_the_reproduction_with_grid_and_generic_control(coin):
 
     md = markdown_report(summarize(reproduce(plain), plain.labels()), plain)
     assert "Coin-A*" in md and "against the paper's" not in md  # the paper timed no plugin
+    assert "none of these rows is work the paper timed" in md
 
 
 def test_plugin_in_the_cli_circuits_job_plan_and_scen(coin, capsys, movingai):

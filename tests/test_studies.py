@@ -198,7 +198,7 @@ def test_cli_grid_and_controls(capsys, tmp_path):
     assert code == 0 and [r["planner"] for r in rows] == ["qaoa[alpha=0.05]", "qaoa[alpha=0.2]"]
     assert_figure(tmp_path / "grid-alpha.png")
     md = (tmp_path / "reproduction.md").read_text()
-    assert "against the paper's" not in md  # grid variants are not the paper's work: no ratio
+    assert "Quantum planners' time: none of these rows is work the paper timed, so no ratio." in md
     assert main(["reproduce", "--grid", "colour=1,2"]) == 2
     assert "--grid colour is no setting; choose one of alpha, " in capsys.readouterr().err
     assert main(["reproduce", "--planners", "euclidean", "--grid", "alpha=0.1"]) == 2

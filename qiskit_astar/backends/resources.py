@@ -50,10 +50,11 @@ def template_report(template: QuantumCircuit, backend: Runner | None = None) -> 
     return report
 
 
-def estimated_success(isa: QuantumCircuit, target: Any) -> float | None:
+def estimated_success(isa: QuantumCircuit, target: Any, noise_scale: float = 1.0) -> float | None:
     """Product over the ISA circuit's operations of ``1 - error`` from the device's own gate and
-    readout error rates (``Target`` instruction properties); an upper bound on the chance that
-    a shot runs without any error. None when the Target holds no error rate for any of them.
+    readout error rates (``Target`` instruction properties), each times ``noise_scale`` (at most
+    1) as a scaled fake device's noise model has them; an upper bound on the chance that a shot
+    runs without any error. None when the Target holds no error rate for any of them.
     """
     p, known = 1.0, False
     for inst in isa.data:
@@ -69,7 +70,7 @@ def estimated_success(isa: QuantumCircuit, target: Any) -> float | None:
                     f"the Target's error rate of {name} on qubits {qargs} is {error!r}; an error rate "
                     "is a probability, in [0, 1]."
                 )
-            p *= 1.0 - error
+            p *= 1.0 - min(error * noise_scale, 1.0)
             known = True
     return p if known else None
 
@@ -85,7 +86,8 @@ def device_report(template: QuantumCircuit, backend: Runner) -> dict[str, Any]:
         raise InvalidValue(f"{backend.name} has no Target: it runs no ISA circuits.")
     device = getattr(backend, "device", None)
     unknown = []
-    success = estimated_success(isa, target)
+    scale = float(backend.executor.describe().get("noise_scale", 1.0))  # a scaled fake device's
+    success = estimated_success(isa, target, scale)
     if success is None:
         unknown.append("the Target holds no error rates, so the estimated success is unknown")
     try:

@@ -324,6 +324,11 @@ def markdown_report(  # long: the report's sections in reading order, each a few
             f"Quantum planners' time on the paper's work (the planners and scenarios its tables "
             f"time), averaged over seeds: {ours:.1f} s against the paper's {theirs:.2f} s{ratio}.",
         ]
+    elif any(
+        r.planner.partition("[")[0] in PLANNERS and PLANNERS[r.planner.partition("[")[0]].quantum
+        for r in rows
+    ):
+        lines += ["", "Quantum planners' time: none of these rows is work the paper timed, so no ratio."]
     return "\n".join(lines) + "\n"
 
 

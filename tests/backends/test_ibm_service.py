@@ -145,3 +145,40 @@ def test_pending_usage_is_never_printed_as_zero(server, capsys):
     code = main([*PLAN[:-1]])  # the table, and the QPU line
     out, err = capsys.readouterr()
     assert code == 0 and "QPU time used pending" in err and "QPU time used 0.0" not in err
+
+
+def _in_a_process(store, *argv, kill_after=0):
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    client = Path(__file__).resolve().parent.parent / "ibm_service" / "client.py"
+    proc = subprocess.run(
+        [sys.executable, str(client), str(store), str(kill_after), *PLAN, *argv],
+        capture_output=True,
+        text=True,
+    )
+    return proc.returncode, proc.stdout, proc.stderr
+
+
+def test_a_killed_process_resumed_by_another_pays_no_job_twice(tmp_path):
+    """Each command in a process of its own; the first is killed (as SIGKILL kills it) while its
+    second job runs; the service, which outlives both, receives no more jobs than a whole run."""
+    from ibm_service.server import FakeApiBackendSpecs, Server
+
+    def fresh(name):
+        server = Server([FakeApiBackendSpecs(backend_name="FakeGuadalupeV2")], {DEVICE: "FakeGuadalupeV2"})
+        server.store = str(tmp_path / name)
+        server._save()
+        return server.store
+
+    whole = fresh("whole.pkl")
+    code, out, err = _in_a_process(whole, "--run-dir", str(tmp_path / "a"))
+    assert code == 0, err
+    jobs, path = len(Server.load(whole).submitted), json.loads(out)["path"]
+    store = fresh("killed.pkl")
+    code, out, err = _in_a_process(store, "--run-dir", str(tmp_path / "b"), kill_after=2)
+    assert code == 137 and out == "" and len(Server.load(store).submitted) == 2
+    code, out, err = _in_a_process(store, "--run-dir", str(tmp_path / "b"), "--resume")
+    assert code == 0, err
+    assert len(Server.load(store).submitted) == jobs and json.loads(out)["path"] == path

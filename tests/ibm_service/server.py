@@ -14,6 +14,9 @@ it waits, a result with items missing, usage still pending, a recalibration.
 from __future__ import annotations
 
 import hashlib
+import json
+import os
+import pickle
 import uuid
 from typing import Any
 
@@ -24,6 +27,7 @@ from ibm_quantum_schemas.executor.version_2_0 import (
     QuantumProgramResultItemModel,
     QuantumProgramResultModel,
 )
+from qiskit_ibm_runtime import fake_provider
 from qiskit_ibm_runtime.api.exceptions import RequestsApiError
 from qiskit_ibm_runtime.fake_provider.executor.run_quantum_program import run_quantum_program
 from qiskit_ibm_runtime.options_models import SimulatorOptions
@@ -50,7 +54,8 @@ class Job:
     def __init__(self, job_id: str, backend_name: str, params: dict, session_id: str, final: str) -> None:
         self.job_id = job_id
         self.backend_name = backend_name
-        self.params = ParamsModel.model_validate(params)  # the wire schema: refused if malformed
+        ParamsModel.model_validate(params)  # the wire schema: refused if malformed
+        self.params = params
         self.session_id = session_id
         self.final = final
         self.status = "QUEUED"
@@ -74,17 +79,22 @@ class Server(BaseFakeRuntimeClient):
     """The mocks' runtime client, as the service's server: it runs the executor's programs."""
 
     def __init__(
-        self, backend_specs: list[FakeApiBackendSpecs], models: dict[str, Any], **kwargs: Any
+        self, backend_specs: list[FakeApiBackendSpecs], models: dict[str, str], **kwargs: Any
     ) -> None:
         super().__init__(backend_specs=backend_specs, **kwargs)
         self.models = models
-        """Backend name -> the fake device whose noise the server simulates it with."""
+        """Backend name -> the class name of the fake device whose noise the server simulates it
+        with."""
+        self.store: str | None = None
+        """Where the server keeps itself (its jobs) after each change, for clients in other
+        processes (:meth:`load`); None: in memory only."""
         self.submitted: list[str] = []
         self.finals: list[str] = []
         """Final states of the next jobs (default COMPLETED): FAILED, CANCELLED."""
-        self.interrupt: tuple[int, BaseException] | None = None
+        self.interrupt: tuple[int, BaseException | None] | None = None
         """``(n, exc)``: the first status poll after the n-th submission raises ``exc`` (Killed:
-        the client dies; KeyboardInterrupt: Ctrl-C), once."""
+        the client dies; KeyboardInterrupt: Ctrl-C), once; ``exc`` None: the client's process is
+        killed there and then (``os._exit``, nothing of it runs on)."""
         self.drop_items = 0
         """Items (PUBs) the next result leaves out."""
         self.usage_pending = False
@@ -121,18 +131,44 @@ class Server(BaseFakeRuntimeClient):
         session = kwargs.get("session_id") or job_id
         self._jobs[job_id] = Job(job_id, backend_name or self._backends[0].name, params, session, final)
         self.submitted.append(job_id)
+        self._save()
         return {"id": job_id, "backend": self._jobs[job_id].backend_name}
 
     def job_get(self, job_id: str, exclude_params: bool = True) -> dict[str, Any]:
         if self.interrupt is not None and len(self.submitted) >= self.interrupt[0]:
             raised, self.interrupt = self.interrupt[1], None
+            if raised is None:
+                os._exit(137)  # as SIGKILL: no handler, no clean-up
             raise raised
         job = self._get_job(job_id)
         if job.status == "QUEUED":
             job.status = "RUNNING"
         elif job.status == "RUNNING":
             self._finish(job)
+        self._save()
         return job.to_dict()
+
+    def __getstate__(self) -> dict[str, Any]:
+        state = dict(self.__dict__)
+        state["_job_classes"] = []  # the mocked client's, set by the service: not the server's
+        state["interrupt"] = None  # what happens to one client process, not the server's state
+        return state
+
+    def _save(self) -> None:
+        if self.store is not None:
+            data = pickle.dumps(self)
+            tmp = f"{self.store}.tmp"
+            with open(tmp, "wb") as f:
+                f.write(data)
+            os.replace(tmp, self.store)
+
+    @classmethod
+    def load(cls, store: str) -> Server:
+        """The server a client in another process left at ``store``, keeping itself there."""
+        with open(store, "rb") as f:
+            server = pickle.load(f)
+        server.store = store
+        return server
 
     def _finish(self, job: Job) -> None:
         job.status = job.final
@@ -140,11 +176,11 @@ class Server(BaseFakeRuntimeClient):
             job.reason = "Kaboom!" if job.final == "FAILED" else None
             job.result = "Kaboom!"
             return
-        program, options = quantum_program_from_2_0(job.params)
-        seed = int(hashlib.sha256(job.params.model_dump_json().encode()).hexdigest()[:8], 16)  # by content
-        result = run_quantum_program(
-            self.models[job.backend_name], program, SimulatorOptions(seed_simulator=seed)
-        )
+        program, options = quantum_program_from_2_0(ParamsModel.model_validate(job.params))
+        content = json.dumps(job.params, sort_keys=True, default=str).encode()
+        seed = int(hashlib.sha256(content).hexdigest()[:8], 16)  # the same program, the same shots
+        model = getattr(fake_provider, self.models[job.backend_name])()
+        result = run_quantum_program(model, program, SimulatorOptions(seed_simulator=seed))
         items = list(result)
         items = items[: len(items) - self.drop_items]
         self.drop_items = 0
