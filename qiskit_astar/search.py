@@ -31,9 +31,11 @@ from ._astar_core import COUNTER, EXPANSIONS, FOUND, HEAP_FULL, NEED_VALUES, REO
 from ._astar_core import lookahead as _lookahead_loop
 from ._astar_core import run as _search_loop
 from ._choices import Choice
+from .environment import Environment
 from .exceptions import HeuristicError, NoPathError
-from .graph import Graph
+from .graph import Graph, GraphConfig
 from .heuristics.base import Heuristic, real_values
+from .heuristics.classical import ZeroHeuristic
 from .params import Param, register_owner
 
 __all__ = [
@@ -295,10 +297,6 @@ def load_compiled() -> float:
     """
     if _LOADED:
         return 0.0
-    from .environment import Environment  # a two-point graph of its own: no scene is needed
-    from .graph import Graph, GraphConfig
-    from .heuristics.classical import ZeroHeuristic
-
     t = time.perf_counter()
     env = Environment(bounds=(0.0, 0.0, 1.0, 1.0), obstacles=(), start=(0.0, 0.0), goal=(1.0, 0.0))
     graph = Graph(
