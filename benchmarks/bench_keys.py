@@ -46,6 +46,6 @@ for name, c in (("QAOA 30-35 template", template), ("its FakeFez ISA circuit", i
             f(c)
             ts.append(time.perf_counter() - t)
         res[label] = statistics.median(ts)
-    print(
-        f"{name}: {len(c.data)} instructions; name-based key {res['old'] * 1e3:.2f} ms, content key {res['new'] * 1e3:.2f} ms ({res['new'] / res['old']:.1f}x)"
-    )
+    old, new = res["old"] * 1e3, res["new"] * 1e3
+    print(f"{name}: {len(c.data)} instructions; name-based key {old:.2f} ms, content key {new:.2f} ms")
+    print(f"  content / name-based: {new / old:.1f}x")
