@@ -8,6 +8,12 @@ import tempfile
 import pytest
 
 
+collect_ignore_glob = ["tests/plugins/*", "tests/ibm_service/client.py"]
+"""Not collected (for their doctests): the plugin distributions, which a test puts on the path
+only while it runs (collected, their folder would stay on ``sys.path`` and every later reload
+of the registry would find them), and the fake IBM service's command-line client script."""
+
+
 def pytest_addoption(parser: pytest.Parser) -> None:
     """``--runslow`` runs the tests marked slow."""
     parser.addoption("--runslow", action="store_true", default=False, help="run slow tests")
