@@ -326,3 +326,61 @@ def test_a_scen_field_with_a_wrong_value_is_refused_with_file_and_line(tmp_path,
 def _write(path, text):
     path.write_text(text)
     return path
+
+
+# ---------------------------------------------------------------------- a hardware run's job records
+_OPTIONS = {"shots": 256, "twirling": False, "dd": None, "session": False}
+
+
+def _submitted(tmp_path):
+    jobs = JobCheckpoints(tmp_path)
+    jobs.record_submission(
+        "a" * 32,
+        0,
+        job_id="d4f1c2a9",
+        device="ibm_fez",
+        shots=[256],
+        circuits=["b" * 64],
+        options=_OPTIONS,
+    )
+    jobs.pin("ibm_fez", "c" * 16)
+    path = tmp_path / f"job-{'a' * 32}-0.submitted.json"
+    return jobs, path, json.loads(path.read_text())
+
+
+def _submission_cases():
+    from qiskit_astar.backends.checkpoint import SUBMISSION_SCHEMA
+
+    document = {
+        "job_id": "d4f1c2a9",
+        "device": "ibm_fez",
+        "submitted": "2026-12-24T00:00:00Z",
+        "shots": [256],
+        "circuits": ["b" * 64],
+        "options": _OPTIONS,
+    }
+    return _cases(SUBMISSION_SCHEMA, document)
+
+
+@pytest.mark.parametrize(("where", "value"), _submission_cases(), ids=_id)
+def test_a_job_record_with_a_wrong_field_is_reported_never_used(tmp_path, where, value):
+    jobs, path, document = _submitted(tmp_path)
+    assert jobs.submission("a" * 32, 0) == document  # as written, read back
+    path.write_text(json.dumps(mutated(document, where, value), allow_nan=True))
+    with pytest.warns(RuntimeWarning, match="ignoring damaged job record"):
+        assert jobs.submission("a" * 32, 0) is None
+
+
+def _pinned_cases():
+    from qiskit_astar.backends.checkpoint import PINNED_SCHEMA
+
+    return _cases(PINNED_SCHEMA, {"device": "ibm_fez", "target": "c" * 16})
+
+
+@pytest.mark.parametrize(("where", "value"), _pinned_cases(), ids=_id)
+def test_a_run_json_with_a_wrong_field_is_refused_naming_the_file(tmp_path, where, value):
+    jobs, _, _ = _submitted(tmp_path)
+    assert jobs.pinned() == {"device": "ibm_fez", "target": "c" * 16}
+    (tmp_path / "run.json").write_text(json.dumps(mutated(jobs.pinned(), where, value), allow_nan=True))
+    with pytest.raises(FileFormatError, match="run.json"):
+        jobs.pinned()

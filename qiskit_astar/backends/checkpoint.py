@@ -33,7 +33,7 @@ from typing import Any
 import numpy as np
 
 from .._io import atomic_write_bytes, atomic_write_text, read_bytes
-from .._schema import AnyJSON, Number, Record, Seq, Text, read_json
+from .._schema import Flag, Number, Record, Seq, Text, read_json
 from ..exceptions import FileFormatError, InputError
 from .estimate import Estimate
 
@@ -48,11 +48,18 @@ SUBMISSION_SCHEMA = Record(
         "submitted": Text(),
         "shots": Seq(Number(low=0, high=10**9, integer=True)),
         "circuits": Seq(_HEX),
-        "options": AnyJSON(),
+        "options": Record(
+            {
+                "shots": Number(low=1, high=10**6, integer=True),
+                "twirling": Flag(),
+                "dd": Text(optional=True),
+                "session": Flag(),
+            }
+        ),
     }
 )
 """A job as it was submitted: the service's id, the device, shots per PUB, the digests of the
-ISA circuits sent, the time and the primitive's options."""
+ISA circuits sent, the time and the sampler's options (shots, twirling, dd, session)."""
 
 PINNED_SCHEMA = Record({"device": Text(), "target": _HEX})
 """``run.json``: the device a run folder's jobs run on, and its Target's fingerprint then."""
