@@ -321,3 +321,19 @@ def test_scen_rows_jobs_and_resume(movingai, tmp_path):
         check_scen(arena, f"{arena}.scen", out=tmp_path / "one.jsonl")
     with pytest.raises(ValueError, match=r"rows of another run \(its planner differ"):
         check_scen(arena, f"{arena}.scen", out=tmp_path / "one.jsonl", resume=True, planner="euclidean")
+
+
+def test_a_maps_obstacle_union_is_computed_once_for_all_its_problems(monkeypatch, movingai):
+    """It was computed again for each problem (the density of each problem's copy of the map):
+    half of scen's time on maze512."""
+    import shapely
+
+    from qiskit_astar.experiments import check_scen, conformance
+
+    monkeypatch.setattr(conformance, "_WORKER_GRAPH", {})
+    calls = []
+    real = shapely.union_all
+    monkeypatch.setattr(shapely, "union_all", lambda *a, **k: calls.append(1) or real(*a, **k))
+    report = check_scen(movingai / "arena.map", movingai / "arena.map.scen", limit=20)
+    assert report.problems == 20 and report.matched == 20
+    assert len(calls) <= 2  # the map's own union and its local frame's, once each
