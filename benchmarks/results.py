@@ -3,12 +3,15 @@
     python benchmarks/results.py [--quick] [--only NAME[,NAME]] [--out DIR]
 
 Each study runs its command and writes, beside what the command wrote, ``RECORD.json``: the
-command, the package version, the commit (and whether the tree had changes), the machine, the
-start time and the wall time. The docs include the tables from these folders, never retyped.
-``--quick`` runs a one-seed, one-scenario version of every study (CQRW-A* alone on the fake
-device) into ``build/results-quick``
-(minutes; CI runs it so that the pipeline cannot rot); the full run is made for a release and
-takes about an hour and a half on 2 cores, most of it the two noisy studies.
+command as run from the repository root (``python`` for this interpreter, paths relative: no
+machine path), the package version, the commit read before the first study (and whether
+the tree had changes then), the machine, the start time and the wall time. A study runs into
+a staging folder that replaces the published one only when it succeeds: a failed study
+leaves the previous run's files and record as they were. The docs include the tables from
+these folders, never retyped. ``--quick`` runs a one-seed, one-scenario version of every
+study (CQRW-A* alone on the fake device) into ``build/results-quick`` (minutes; CI runs it so
+that the pipeline cannot rot); the full run is made for a release and takes about an hour and
+a half on 2 cores, most of it the two noisy studies.
 """
 
 from __future__ import annotations
@@ -19,6 +22,7 @@ import json
 import os
 import platform
 import shlex
+import shutil
 import subprocess
 import sys
 import time
@@ -113,12 +117,27 @@ def _code_changed() -> bool:
     return bool(_git("status", "--porcelain", "--untracked-files=no", "--", ".", ":!docs/results"))
 
 
-def run(name: str, command: list[str], folder: Path, changed: bool) -> float:
+def recorded_command(argv: list[str]) -> str:
+    """``argv`` as a person runs it from the repository root: this interpreter as ``python``,
+    paths inside the repository relative to it."""
+
+    def shown(a: str) -> str:
+        if a == sys.executable:
+            return "python"
+        return os.path.relpath(a, ROOT) if a.startswith(str(ROOT) + os.sep) else a
+
+    return shlex.join(shown(a) for a in argv)
+
+
+def run(name: str, command: list[str], folder: Path, commit: str, changed: bool) -> float:
     """Run one study into ``folder`` (a benchmark's output to ``output.txt``) with this
-    checkout's package (not another on the path); write its record (``changed``: the code
-    differed from the commit when the run began)."""
-    folder.mkdir(parents=True, exist_ok=True)
-    argv = [a.replace("{out}", str(folder)) for a in command]
+    checkout's package (not another on the path); write its record (``commit`` and
+    ``changed``: the commit and whether the code differed from it when the run began). The
+    study runs in a staging folder that replaces ``folder`` only once it succeeded."""
+    staging = folder.with_name(f".{folder.name}.running")
+    shutil.rmtree(staging, ignore_errors=True)
+    staging.mkdir(parents=True)
+    argv = [a.replace("{out}", str(staging)) for a in command]
     started = datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")
     load = [round(x, 2) for x in os.getloadavg()] if hasattr(os, "getloadavg") else None  # a shared machine?
     t = time.perf_counter()
@@ -128,15 +147,16 @@ def run(name: str, command: list[str], folder: Path, changed: bool) -> float:
     }
     done = subprocess.run(argv, cwd=ROOT, env=env, capture_output=True, text=True, check=False)
     seconds = time.perf_counter() - t
-    if "{out}" not in " ".join(command):
-        (folder / "output.txt").write_text(done.stdout)
     if done.returncode != 0:
+        shutil.rmtree(staging, ignore_errors=True)  # nothing of a failed study is published
         sys.exit(f"{name}: exit {done.returncode}\n{done.stderr[-4000:]}")
+    if "{out}" not in " ".join(command):
+        (staging / "output.txt").write_text(done.stdout)
     record = {
         "study": name,
-        "command": shlex.join(os.path.relpath(a, ROOT) if a.startswith(str(ROOT)) else a for a in argv),
+        "command": recorded_command([a.replace("{out}", str(folder)) for a in command]),
         "version": __version__,
-        "commit": _git("rev-parse", "HEAD"),
+        "commit": commit,
         "tree_changed": changed,
         "machine": {
             "platform": platform.platform(),
@@ -147,7 +167,9 @@ def run(name: str, command: list[str], folder: Path, changed: bool) -> float:
         "started": started,
         "wall_seconds": round(seconds, 1),
     }
-    (folder / "RECORD.json").write_text(json.dumps(record, indent=1) + "\n")
+    (staging / "RECORD.json").write_text(json.dumps(record, indent=1) + "\n")
+    shutil.rmtree(folder, ignore_errors=True)
+    staging.rename(folder)
     return seconds
 
 
@@ -163,9 +185,9 @@ def main() -> None:
     unknown = sorted(set(names) - set(todo))
     if unknown:
         sys.exit(f"unknown studies {', '.join(unknown)}; choose from {', '.join(todo)}")
-    changed = _code_changed()  # before the first study rewrites its results
+    commit, changed = _git("rev-parse", "HEAD"), _code_changed()  # before the first study runs
     for name in names:
-        seconds = run(name, todo[name], base / name, changed)
+        seconds = run(name, todo[name], base / name, commit, changed)
         print(f"{name}: {seconds:.0f} s -> {base / name}")
 
 

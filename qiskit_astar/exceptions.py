@@ -36,7 +36,16 @@ __all__ = [
     "NoPathError",
     "PluginError",
     "QiskitAStarError",
+    "first_line",
 ]
+
+
+def first_line(value: object, default: str = "no reason given") -> str:
+    """The first line of ``value``'s text (an exception's message, a service's reason), or
+    ``default`` when it has none: how a one-line error quotes what another library said.
+    """
+    text = str(value).strip() if value is not None else ""
+    return text.splitlines()[0] if text else default
 
 
 class QiskitAStarError(Exception):

@@ -35,6 +35,7 @@ import numpy as np
 from .._io import atomic_write_bytes, atomic_write_text, read_bytes
 from .._schema import Flag, Number, Record, Seq, Text, read_json
 from ..exceptions import FileFormatError, InputError
+from .config import MAX_SHOTS
 from .estimate import Estimate
 
 __all__ = ["PINNED_SCHEMA", "SUBMISSION_SCHEMA", "JobCheckpoints", "Slot", "current_slot", "recording"]
@@ -50,7 +51,7 @@ SUBMISSION_SCHEMA = Record(
         "circuits": Seq(_HEX),
         "options": Record(
             {
-                "shots": Number(low=1, high=10**6, integer=True),
+                "shots": Number(low=1, high=MAX_SHOTS, integer=True),
                 "twirling": Flag(),
                 "dd": Text(optional=True),
                 "session": Flag(),
@@ -107,6 +108,7 @@ class JobCheckpoints:
     def __init__(self, directory: str | Path) -> None:
         self.directory = Path(directory)
         self._reported: set[str] = set()
+        self._pin_checked = False
 
     # ------------------------------------------------------------------ submitted jobs
     def _submission_path(self, key: str, call: int) -> Path:
@@ -140,14 +142,6 @@ class JobCheckpoints:
         }
         atomic_write_text(self._submission_path(key, call), json.dumps(record, indent=1, default=str))
 
-    def submissions(self) -> list[dict[str, Any]]:
-        """Every job this folder records as submitted (the damaged ones left out)."""
-        out = []
-        for path in sorted(self.directory.glob("job-*.submitted.json")):
-            with contextlib.suppress(InputError):
-                out.append(dict(read_json(path, SUBMISSION_SCHEMA)))
-        return out
-
     def pinned(self) -> dict[str, str] | None:
         """The device this folder's jobs run on and its Target's fingerprint at the first
         submission (None: nothing submitted yet).
@@ -158,11 +152,15 @@ class JobCheckpoints:
         return dict(read_json(path, PINNED_SCHEMA))
 
     def pin(self, device: str, target: str) -> None:
-        """Record the device and its calibration, once (the first submission's)."""
-        if self.pinned() is None:
-            atomic_write_text(
-                self.directory / "run.json", json.dumps({"device": device, "target": target}, indent=1)
-            )
+        """Record the device and its calibration, once (the first submission's; ``run.json`` is
+        read once per folder object, not for every job).
+        """
+        if not self._pin_checked:
+            if self.pinned() is None:
+                atomic_write_text(
+                    self.directory / "run.json", json.dumps({"device": device, "target": target}, indent=1)
+                )
+            self._pin_checked = True
 
     def _path(self, key: str) -> Path:
         return self.directory / f"job-{key}.npz"

@@ -23,7 +23,7 @@ from qiskit import QuantumCircuit
 from qiskit.providers import BackendV2
 from qiskit.transpiler import PassManager, generate_preset_pass_manager
 
-from ..exceptions import BackendError
+from ..exceptions import BackendError, first_line
 from .provenance import backend_options, provenance, target_fingerprint
 from .resources import estimated_success
 
@@ -180,7 +180,7 @@ class TargetCompiler:
             except Exception as exc:  # a Target the circuit cannot be mapped to (a disconnected map)
                 raise BackendError(
                     f"cannot transpile {circuit.name!r} for {self.device.name}: {type(exc).__name__}: "
-                    f"{str(exc).splitlines()[0] if str(exc) else 'no reason given'}"
+                    f"{first_line(exc)}"
                 ) from exc
             success = estimated_success(isa, self.target)
             if success is None:  # no error rates: nothing to choose by

@@ -22,7 +22,7 @@ import numpy as np
 from qiskit import QuantumCircuit
 from qiskit.quantum_info import SparsePauliOp
 
-from ..exceptions import BackendError, JobsInterrupted
+from ..exceptions import BackendError, JobsInterrupted, first_line
 from .available import credentials_source
 from .base import Executor, Ran, Runner
 from .cache import TranspileCache
@@ -94,7 +94,7 @@ def _service_device(name: str, device_name: str | None, min_qubits: int) -> Any:
             return service.least_busy(operational=True, simulator=False, min_num_qubits=min_qubits)
         return service.backend(device_name)
     except Exception as exc:
-        reason = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        reason = first_line(exc, type(exc).__name__)
         token = os.environ.get("QISKIT_IBM_TOKEN")
         if token:
             reason = reason.replace(token, "***")  # the service's reason, never the token
@@ -190,7 +190,7 @@ class IBMJobs:
         except Exception as exc:
             raise BackendError(
                 f"{who}: cannot find the run folder's job {job_id} on {device}: {type(exc).__name__}: "
-                f"{str(exc).splitlines()[0] if str(exc) else 'no reason given'}"
+                f"{first_line(exc)}"
             ) from None
         if status not in _FAILED:
             return job  # finished: its result; queued or running: waited for
@@ -223,10 +223,9 @@ class IBMJobs:
 
 def _error_message(job: Any) -> str:
     try:
-        text = job.error_message()
-    except Exception:
-        text = None
-    return str(text).splitlines()[0] if text else "no reason given"
+        return first_line(job.error_message())
+    except Exception:  # a job that cannot say
+        return first_line(None)
 
 
 class ResilientExecutor:

@@ -26,7 +26,7 @@ from qiskit.primitives import BaseSamplerV2
 from qiskit.providers import BackendV2
 from qiskit.quantum_info import Pauli, SparsePauliOp
 
-from ..exceptions import BackendError, InvalidValue, JobsInterrupted
+from ..exceptions import BackendError, InvalidValue, JobsInterrupted, first_line
 from .base import Ran, Runner, checked
 from .checkpoint import Slot, current_slot
 from .compile import AerCompiler, TargetCompiler
@@ -129,7 +129,7 @@ def _run(
         raise jobs.interrupted(job, kept=slot is not None) from None
     except Exception as exc:
         failed = label if jobs is not None else f"{who} job"
-        raise BackendError(f"{failed} failed: {type(exc).__name__}: {_first_line(exc)}") from exc
+        raise BackendError(f"{failed} failed: {type(exc).__name__}: {first_line(exc)}") from exc
     seconds = time.perf_counter() - t
     try:
         results = list(result)
@@ -158,11 +158,6 @@ def qpu_seconds(job: Any) -> float | None:
     ):
         return None
     return float(usage["qpu_charge_time_seconds"])
-
-
-def _first_line(exc: BaseException) -> str:
-    text = str(exc).strip()
-    return text.splitlines()[0] if text else "no reason given"
 
 
 def _bits(pub_result: Any, who: str) -> Any:

@@ -71,4 +71,3 @@ def test_resilience_level_is_refused_for_a_planner_that_asks_for_no_expectation_
         match="resilience_level applies to planners whose heuristic asks for expectation values, not to cqrw",
     ):
         plan(generate_scenario("20-17", seed=0), planner="cqrw", backend=config)
-    assert FakeManilaV2().num_qubits == 5
