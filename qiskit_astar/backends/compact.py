@@ -1,12 +1,15 @@
 """Noisy simulation of a device on the qubits a circuit uses: the fast path of ``fake:NAME``.
 
 The runtime's local testing mode simulates a fake device's ISA circuit with the noise model of
-the whole device (``NoiseModel.from_backend`` over all 156 qubits of FakeFez takes 13-17 s,
-and the simulator is copied per job). Gate and readout errors act only where gates and
-measurements are, so the same distribution comes from the circuit *compacted* onto its active
-physical qubits, with a noise model built from the device's Target restricted to those qubits
-(their gate errors and durations, readout errors, T1/T2), simulated by Aer with the parameter
-rows bound at run time. A circuit with delays (scheduled, dynamical decoupling) is not
+the whole device (``NoiseModel.from_backend`` over all 156 qubits of FakeFez takes 7-17 s, and
+is made again for every job). Gate and readout errors act only where gates and measurements
+are, so the same distribution comes from the circuit *compacted* onto its active physical
+qubits, with a noise model built from the device's Target restricted to those qubits (their
+gate errors and durations, readout errors, T1/T2), simulated by Aer with the parameter rows
+bound at run time. Twirling and dynamical decoupling are the runtime's: they run through its
+own ``Sampler`` in local testing mode, on an ``AerSimulator`` of the restricted Target and
+noise model, which gives the bitstrings of the whole device with the same seed (a test holds
+this) at a fiftieth of the time. A circuit with delays (scheduled by its caller) is not
 compacted: relaxation during delays is the runtime's to add.
 """
 
@@ -28,6 +31,7 @@ from qiskit.transpiler import InstructionProperties, Target
 from ..exceptions import BackendError
 from .config import SETTING
 from .identity import COMPACTED
+from .runtime import runtime_sampler
 
 __all__ = ["CompactSampler", "Compacted", "active_qubits", "compact"]
 
@@ -95,11 +99,12 @@ def _restricted_target(target: Target, qubits: tuple[int, ...], scale: float = 1
 
 
 @functools.lru_cache(maxsize=32)
-def _noise_model(device_key: str, qubits: tuple[int, ...], target: Any, scale: float) -> Any:
+def _restricted(device_key: str, qubits: tuple[int, ...], target: Any, scale: float) -> tuple[Target, Any]:
+    """The device's Target on ``qubits`` (errors times ``scale``) and Aer's noise model of it."""
     from qiskit_aer.noise import NoiseModel  # Aer only where a fake device is simulated
 
-    device = _restricted_device(_restricted_target(target, qubits, scale), f"{device_key}{list(qubits)}")
-    return NoiseModel.from_backend(device)
+    sub = _restricted_target(target, qubits, scale)
+    return sub, NoiseModel.from_backend(_restricted_device(sub, f"{device_key}{list(qubits)}"))
 
 
 _FAST = {"fusion_threshold": 1, "max_parallel_experiments": 0}
@@ -139,9 +144,9 @@ class Compacted:
         aliased registers and bits in no register read the same shots)."""
         self.measured = any(inst.operation.name == "measure" for inst in isa.data)
         """Whether anything is measured (else every bit reads 0, as Qiskit's samplers give)."""
-        self.noise_model = _noise_model(device_key, qubits, target, noise_scale)
-        """Aer's noise model of the device on :attr:`qubits`."""
-        self._simulators: dict[str, Any] = {}
+        self.target, self.noise_model = _restricted(device_key, qubits, target, noise_scale)
+        """The device's Target on :attr:`qubits`, renumbered, and Aer's noise model of it."""
+        self._simulators: dict[Any, Any] = {}
 
     def method(self, shots: int) -> str:
         """Aer's method for ``shots`` per row: the density matrix (its cost does not grow with
@@ -153,14 +158,26 @@ class Compacted:
         n = len(self.qubits)
         return "density_matrix" if n <= 6 or (n <= 12 and shots >= 2000) else "statevector"
 
-    def samples(self, values: np.ndarray, *, shots: int, seed: int | None) -> np.ndarray:
+    def samples(
+        self,
+        values: np.ndarray,
+        *,
+        shots: int,
+        seed: int | None,
+        twirling: bool = False,
+        dd: str | None = None,
+    ) -> np.ndarray:
         """The classical bits of every shot of each row of ``values`` (columns as
         ``self.circuit.parameters``), ``(rows, shots, clbits)`` with bit j of the ISA circuit in
-        column j, in the order the shots were taken: one Aer job.
+        column j, in the order the shots were taken: one Aer job, or with ``twirling`` or a
+        ``dd`` sequence one job of the runtime's ``Sampler`` (whose twirling rounds ``shots`` up
+        to whole randomizations: the shots axis is the shots it took).
         """
         rows, width = len(values), self.circuit.num_clbits
         if not self.measured or width == 0:
             return np.zeros((rows, shots, width), dtype=bool)
+        if twirling or dd:
+            return self._runtime_samples(values, shots=shots, seed=seed, twirling=twirling, dd=dd)
         method = self.method(shots)
         if method not in self._simulators:
             from qiskit_aer import AerSimulator  # Aer only where a fake device is simulated
@@ -176,6 +193,26 @@ class Compacted:
         text = "".join("".join(result.get_memory(i)) for i in range(rows)).encode()
         bits = (np.frombuffer(text, dtype=np.uint8) == ord("1")).reshape(rows, shots, width)
         return bits[:, :, ::-1]  # the strings print bit 0 last
+
+    def _runtime_samples(
+        self, values: np.ndarray, *, shots: int, seed: int | None, twirling: bool, dd: str | None
+    ) -> np.ndarray:
+        each = shots
+        if twirling:  # the runtime's own rule: shots in whole randomizations, each one circuit
+            from qiskit_ibm_runtime.executor.calculate_twirling_shots import calculate_twirling_shots
+
+            each = calculate_twirling_shots(shots, "auto", "auto")[1]
+        method = self.method(each)
+        if ("runtime", method) not in self._simulators:
+            from qiskit_aer import AerSimulator  # Aer only where a fake device is simulated
+
+            self._simulators["runtime", method] = AerSimulator(
+                noise_model=self.noise_model, target=self.target, method=method, **AER_OPTIONS[method]
+            )
+        sampler = runtime_sampler(self._simulators["runtime", method], twirling=twirling, dd=dd, seed=seed)
+        (result,) = sampler.run([(self.circuit, values)], shots=shots).result()
+        bits = result.data[self.circuit.cregs[0].name].to_bool_array(order="little")
+        return bits.reshape(len(values), -1, self.circuit.num_clbits)
 
 
 def compact(
@@ -205,6 +242,8 @@ class CompactSampler(BaseSamplerV2):
         seed: seeds the PUBs of every run, each PUB its own child of this seed (as Qiskit's
             samplers, a run with the same PUBs gives the same bitstrings; None: unseeded).
         noise_scale: every error rate times this, in [0, 10].
+        twirling: gate and measurement twirling, by qiskit-ibm-runtime's ``Sampler``.
+        dd: a dynamical decoupling sequence (``XX``, ``XpXm``, ``XY4``), by the same.
 
     Example:
         >>> from qiskit import QuantumCircuit, transpile
@@ -223,7 +262,14 @@ class CompactSampler(BaseSamplerV2):
     """
 
     def __init__(
-        self, backend: Any, *, default_shots: int = 1024, seed: int | None = None, noise_scale: float = 1.0
+        self,
+        backend: Any,
+        *,
+        default_shots: int = 1024,
+        seed: int | None = None,
+        noise_scale: float = 1.0,
+        twirling: bool = False,
+        dd: str | None = None,
     ) -> None:
         target = getattr(backend, "target", None)
         if target is None:
@@ -232,6 +278,8 @@ class CompactSampler(BaseSamplerV2):
         self.default_shots = SETTING["shots"].check(default_shots, label="CompactSampler default_shots")
         self.seed = None if seed is None else SETTING["seed"].check(seed, label="CompactSampler seed")
         self.noise_scale = SETTING["noise_scale"].check(noise_scale, label="CompactSampler noise_scale")
+        self.twirling = SETTING["twirling"].check(twirling, label="CompactSampler twirling")
+        self.dd = None if dd is None else SETTING["dd"].check(dd, label="CompactSampler dd")
         self._compacted: dict[str, Compacted] = {}
 
     def reseeded(self, seed: int) -> CompactSampler:
@@ -239,7 +287,12 @@ class CompactSampler(BaseSamplerV2):
         its own seed this way).
         """
         other = CompactSampler(
-            self.backend, default_shots=self.default_shots, seed=seed, noise_scale=self.noise_scale
+            self.backend,
+            default_shots=self.default_shots,
+            seed=seed,
+            noise_scale=self.noise_scale,
+            twirling=self.twirling,
+            dd=self.dd,
         )
         other._compacted = self._compacted
         return other
@@ -304,11 +357,11 @@ class CompactSampler(BaseSamplerV2):
                 else np.zeros((int(np.prod(shape, dtype=int)), 0))
             )
             seed = None if children is None else int(children[i].generate_state(1, dtype=np.uint32)[0])
-            bits = compacted.samples(flat, shots=pub.shots, seed=seed)
+            bits = compacted.samples(flat, shots=pub.shots, seed=seed, twirling=self.twirling, dd=self.dd)
             data = {}
             for creg in circuit.cregs:  # every register reads the same shots, in order
                 columns = [circuit.find_bit(b).index for b in creg]
                 data[creg.name] = BitArray.from_bool_array(bits[:, :, columns], order="little").reshape(shape)
-            metadata = {"shots": pub.shots, "circuit_metadata": circuit.metadata}  # as Qiskit's samplers
+            metadata = {"shots": bits.shape[1], "circuit_metadata": circuit.metadata}  # as Qiskit's samplers
             results.append(SamplerPubResult(DataBin(**data, shape=shape), metadata=metadata))
         return PrimitiveResult(results, metadata={"version": 2})

@@ -156,13 +156,12 @@ class BackendConfig:
         1.0,
         low=0,
         high=10,
-        applies=_FAKE.also(excludes=("twirling", "dd")),
+        applies=_FAKE,
         help="every error rate of the fake device's noise model times this, 0-10",
     )
     """``fake:NAME`` only: every error rate of the device's noise model times this, and T1,
     T2 divided by it (0: no noise; 2: a device twice as noisy), in [0, 10]. It scales the
-    compacted simulation's noise model; twirling and dd run through the runtime's local testing
-    mode, whose noise model is the device's own, so neither goes with it."""
+    compacted simulation's noise model, with twirling and dd as without."""
     mitigation: str | None = setting(
         None,
         kind="choice",

@@ -6,11 +6,10 @@ device's Target, the best of several seeds by estimated success, once per templa
 Target content), the runner's mitigation and accounting, and the sampler that fits the device:
 
 - a qiskit-ibm-runtime fake device: :class:`~qiskit_astar.backends.compact.CompactSampler`,
-  the fast noisy simulation on the circuit's own qubits (the distribution of the runtime's
-  local testing mode), unless twirling or dynamical decoupling is asked for, which only the
-  runtime's ``Sampler`` does;
-- an IBM device (and a fake with twirling or DD): qiskit-ibm-runtime's client-side ``Sampler``,
-  in the mode the caller gives (a Batch or Session on hardware);
+  the noisy simulation on the circuit's own qubits (the distribution of the runtime's local
+  testing mode; with twirling or dynamical decoupling, the runtime's own ``Sampler`` on them);
+- an IBM device: qiskit-ibm-runtime's client-side ``Sampler``, in the mode the caller gives (a
+  Batch or Session on hardware);
 - any other provider's backend (Aer, ``GenericBackendV2``, IonQ, IQM, AQT, Braket ...):
   Qiskit's ``BackendSamplerV2``.
 
@@ -33,27 +32,9 @@ from .compile import TargetCompiler
 from .mitigation import Mitigation
 from .names import kind_of
 from .primitives import SamplerExecutor, ServiceJobs
+from .runtime import runtime_sampler
 
-__all__ = ["device_executor", "device_runner", "runtime_sampler"]
-
-
-def runtime_sampler(mode: Any, *, twirling: bool, dd: str | None, seed: int | None) -> Any:
-    """qiskit-ibm-runtime's client-side ``Sampler`` on ``mode`` (a device, Batch or Session) with
-    twirling, dynamical decoupling and, for a simulated device, the simulator's seed.
-    """
-    from qiskit_ibm_runtime.executor_sampler import Sampler  # the runtime: ~1 s to import
-
-    sampler = Sampler(mode=mode)
-    opts = sampler.options
-    if twirling:
-        opts.twirling.enable_gates = True
-        opts.twirling.enable_measure = True
-    if dd:
-        opts.dynamical_decoupling.enable = True
-        opts.dynamical_decoupling.sequence_type = dd
-    if seed is not None:
-        opts.simulator.seed_simulator = seed
-    return sampler
+__all__ = ["device_executor", "device_runner"]
 
 
 def device_executor(
@@ -77,21 +58,29 @@ def device_executor(
     joins the executor's description; ``jobs`` records an IBM runner's jobs by id.
     """
     extra = dict(described or {})
-    if kind == "fake" and not (twirling or dd):
-        fast = CompactSampler(compiler.device, default_shots=shots, noise_scale=noise_scale)
+    applied = {k: v for k, v in {"twirling": twirling, "dd": dd}.items() if v}
+    if kind == "fake":
+        fast = CompactSampler(
+            compiler.device, default_shots=shots, noise_scale=noise_scale, twirling=twirling, dd=dd
+        )
         return SamplerExecutor(
             name=name,
             make=lambda job_seed: fast if job_seed is None else fast.reseeded(job_seed),
-            description={"sampler": "CompactSampler", "noise_scale": noise_scale, **extra},
+            description={
+                "sampler": "CompactSampler",
+                "noise_scale": noise_scale,
+                "mitigation": applied,
+                **extra,
+            },
+            twirled=twirling,
         )
-    if kind in ("fake", "ibm"):
+    if kind == "ibm":
 
         def sampler(job_seed: int | None) -> Any:
             simulated = kind_of(compiler.device) == "fake"  # a fake on the IBM path, as in the tests
             where = compiler.device if mode is None else mode()
             return runtime_sampler(where, twirling=twirling, dd=dd, seed=job_seed if simulated else None)
 
-        applied = {k: v for k, v in {"twirling": twirling, "dd": dd}.items() if v}
         return SamplerExecutor(
             name=name,
             make=sampler,

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import json
 import sys
 import time
@@ -95,38 +96,50 @@ def _number(value: float | None, spec: str) -> str:
     return "unknown" if value is None else format(value, spec)
 
 
-def _job_seconds(spec: QuantumPlanner, graph: Any, config: Any, backend_config: Any) -> tuple[float, float]:
-    """``(per job, per row)`` local wall time on a fresh runner of ``backend_config``, from jobs
-    of 1 and 3 rows after a warm-up (the transpile): what a dry run can measure of a
-    simulation without running the plan.
+_SLOW_ROW_SECONDS = 2.0
+"""A first job of one row slower than this is a dry run's only measured job."""
+
+
+def _job_seconds(
+    spec: QuantumPlanner, graph: Any, config: Any, backend_config: Any
+) -> tuple[float, float, str]:
+    """``(per job, per circuit row, how)``: local wall time on a fresh runner of
+    ``backend_config``, mitigation aside (a job plan counts the circuits it adds to each row),
+    from jobs of rows of random angles at the plan's shots (at fewer, a row's time does not
+    scale with them: 4x too low from 128 shots to 1,024 on FakeFez). A first job of one row
+    pays what the runner transpiles, imports and builds; where it took over
+    :data:`_SLOW_ROW_SECONDS` it is the estimate's one measurement (its row's time, the job's
+    own counted in it: the estimate errs high), else jobs of one row and of three (two rows
+    can run side by side on two cores) are timed and give both.
     """
     model = spec.checked_model(graph, config)
     template = model.template
     observable = ["I" * (template.num_qubits - 1) + "Z"]
-    rows = np.zeros((3, template.num_parameters))
-    with backends.get_backend(backend_config, reference=model) as fresh:
-        fresh.expectation_values(template, rows[:1], observable)  # transpiles, warms up
-        seconds = []
-        for n in (1, 3):
+    rows = np.random.default_rng(0).uniform(0, 2 * np.pi, (3, template.num_parameters))
+    seconds = []
+    with backends.get_backend(dataclasses.replace(backend_config, mitigation=None), reference=model) as fresh:
+        for n in (1, 1, 3):
             t = time.perf_counter()
             fresh.expectation_values(template, rows[:n], observable)
             seconds.append(time.perf_counter() - t)
-    per_row = max((seconds[1] - seconds[0]) / 2, 0.0)
-    return max(seconds[0] - per_row, 0.0), per_row
+            if seconds[0] > _SLOW_ROW_SECONDS:
+                return 0.0, seconds[0], "on one job of 1 row, its set-up included"
+    per_row = max((seconds[2] - seconds[1]) / 2, 0.0)
+    return max(seconds[1] - per_row, 0.0), per_row, "on jobs of 1 and 3 rows"
 
 
 def _print_job_plans(
-    plans: list[JobPlan], *, repeat: int = 1, timings: list[tuple[float, float]] | None = None
+    plans: list[JobPlan], *, repeat: int = 1, timings: list[tuple[float, float, str]] | None = None
 ) -> None:
     for k, jp in enumerate(plans):
         times = f"{repeat} plans, each: " if repeat > 1 else ""
         local = ""
         if timings is not None:
-            per_job, per_row = timings[k]
+            per_job, per_row, how = timings[k]
             seconds = _local_seconds(jp, timings[k])["estimated_local_seconds"] or 0.0
             local = (
                 f"; estimated local time {seconds:.0f} s ({per_job * 1e3:.0f} ms a job + "
-                f"{per_row * 1e3:.1f} ms a row, measured)"
+                f"{per_row * 1e3:.1f} ms a row, measured {how})"
             )
         print(
             f"job plan on {jp.backend} ({jp.device}): {times}{jp.setup_jobs} set-up jobs "
@@ -271,11 +284,11 @@ def _job_plans(
     return True
 
 
-def _local_seconds(jp: JobPlan, timing: tuple[float, float] | None) -> dict[str, float | None]:
+def _local_seconds(jp: JobPlan, timing: tuple[float, float, str] | None) -> dict[str, float | None]:
     """The measured local time of a job plan on a simulator (None on a device)."""
     if timing is None:
         return {"estimated_local_seconds": None}
-    per_job, per_row = timing
+    per_job, per_row, _ = timing
     jobs = jp.setup_jobs + jp.heuristic_jobs
     return {"estimated_local_seconds": jobs * per_job + jp.rows * jp.circuits_per_row * per_row}
 

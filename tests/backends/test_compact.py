@@ -15,7 +15,7 @@ from qiskit_astar.backends import BackendConfig, CompactSampler, Runner, Transpi
 from qiskit_astar.backends.compact import active_qubits, compact
 from qiskit_astar.backends.compile import TargetCompiler
 from qiskit_astar.backends.device import device_executor
-from qiskit_astar.exceptions import BackendError
+from qiskit_astar.exceptions import BackendError, InvalidValue
 from qiskit_astar.experiments import ReproductionSettings, reproduce
 from qiskit_astar.planner import PLANNERS
 
@@ -138,15 +138,16 @@ def test_noise_scale_zero_is_the_ideal_walk_and_more_noise_moves_it_further():
     assert far[0] < far[1] < far[2]
 
 
-def test_noise_scale_is_refused_where_it_changes_nothing():
+def test_noise_scale_is_refused_off_fake_devices_and_goes_with_twirling_and_dd():
     with pytest.raises(
         ValueError, match="BackendConfig.noise_scale applies to fake devices .*, not to backend 'aer'"
     ):
         BackendConfig(name="aer", noise_scale=2)
-    with pytest.raises(ValueError, match="BackendConfig.noise_scale applies without BackendConfig.twirling"):
-        BackendConfig(name="fake:FakeManilaV2", twirling=True, noise_scale=2)
-    with pytest.raises(ValueError, match="noise_scale applies without dd, not beside it"):
-        get_backend(FakeManilaV2(), dd="XX", noise_scale=2)
+    with get_backend(BackendConfig(name="fake:FakeManilaV2", twirling=True, dd="XX", noise_scale=2)) as r:
+        assert r.describe()["noise_scale"] == 2 and r.describe()["mitigation"] == {
+            "twirling": True,
+            "dd": "XX",
+        }
 
 
 def test_a_grid_over_noise_scales_the_fake_devices_noise():
@@ -257,3 +258,48 @@ def _hadamard() -> QuantumCircuit:
     qc.h(0)
     qc.measure(0, 0)
     return qc
+
+
+@pytest.mark.parametrize("twirling, dd", [(True, None), (False, "XX"), (True, "XY4")])
+def test_twirling_and_dd_on_the_compacted_circuit_give_the_whole_devices_bitstrings(twirling, dd):
+    """The runtime's own Sampler on the restricted Target and noise model draws, with the same
+    seed, exactly the bitstrings it draws on the whole device: nothing it twirls or pads with
+    delays acts off the circuit's qubits."""
+    from qiskit.circuit import Parameter
+
+    from qiskit_astar.backends.compact import Compacted
+    from qiskit_astar.backends.runtime import runtime_sampler
+
+    theta = Parameter("t")
+    qc = QuantumCircuit(3)
+    qc.rx(theta, 0)
+    qc.cx(0, 1)
+    qc.cx(1, 2)
+    qc.measure_all()
+    device = FakeManilaV2()
+    isa = TargetCompiler(device, seed=1).transpile(qc)
+    rows = np.array([[0.7], [2.1]])
+    ours = Compacted(isa, device.target, "fake_manila").samples(
+        rows, shots=300, seed=9, twirling=twirling, dd=dd
+    )
+    (full,) = runtime_sampler(device, twirling=twirling, dd=dd, seed=9).run([(isa, rows)], shots=300).result()
+    columns = [isa.find_bit(b).index for b in isa.cregs[0]]
+    assert ours.shape[1] == full.data.meas.num_shots  # twirling's rounding (300 -> 5 x 64) kept
+    np.testing.assert_array_equal(ours[:, :, columns], full.data.meas.to_bool_array(order="little"))
+
+
+def test_twirled_compact_sampler_runs_through_the_runtime_and_scales_its_noise():
+    bell = QuantumCircuit(2)
+    bell.h(0)
+    bell.cx(0, 1)
+    bell.measure_all()
+    isa = TargetCompiler(FakeManilaV2(), seed=1).transpile(bell)
+    (clean,) = (
+        CompactSampler(FakeManilaV2(), seed=2, noise_scale=0.0, twirling=True).run([isa], shots=400).result()
+    )
+    assert set(clean.data.meas.get_counts()) == {"00", "11"}  # no noise: Bell outcomes only
+    assert clean.metadata["shots"] == clean.data.meas.num_shots == 448  # the runtime's 7 randomizations x 64
+    (noisy,) = CompactSampler(FakeManilaV2(), seed=2, twirling=True).run([isa], shots=400).result()
+    assert set(noisy.data.meas.get_counts()) > {"00", "11"}
+    with pytest.raises(InvalidValue, match="CompactSampler dd"):
+        CompactSampler(FakeManilaV2(), dd="XZ")

@@ -112,13 +112,13 @@ def test_transpile_cache_is_keyed_on_the_target_not_the_name(tmp_path):
     assert len(list((tmp_path / "transpiled").glob("*.qpy"))) == 1
 
 
-def test_runtime_fake_passed_as_object_runs_through_the_compacted_sampler_or_the_runtimes():
+def test_runtime_fake_passed_as_object_runs_through_the_compacted_sampler():
     r = plan(ENV, planner="cqrw", preset="hardware", graph=GRAPH, backend=FakeManilaV2())
     settings = r.stats.backend_settings
     assert r.backend == "fake:FakeManilaV2" and settings["sampler"] == "CompactSampler"
     assert settings["provider"]["package"] == "qiskit-ibm-runtime" and settings["seed"] == 0
-    with get_backend(FakeManilaV2(), twirling=True) as twirled:  # only the runtime twirls
-        assert twirled.describe()["sampler"] == "qiskit-ibm-runtime Sampler"
+    with get_backend(FakeManilaV2(), twirling=True) as twirled:  # the runtime twirls, compacted
+        assert twirled.describe()["sampler"] == "CompactSampler"
         assert twirled.describe()["mitigation"] == {"twirling": True}
 
 
