@@ -4,7 +4,7 @@ PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed-stamp
 OUT    ?= demo-out
 
-.PHONY: demo test lint docs dist-check bench results clean
+.PHONY: demo test lint docs dist-check bench results results-check clean
 
 $(STAMP): pyproject.toml
 	test -x $(PY) || python3 -m venv $(VENV)
@@ -52,6 +52,12 @@ dist-check: $(STAMP)
 results: $(STAMP)
 	$(PY) -m pip install --quiet -e '.[mitigation]'
 	$(PY) benchmarks/results.py $(if $(QUICK),--quick)
+
+# Rerun a cheap sample of each published study at this checkout (minutes); exit 1 where a
+# published number is one the code no longer gives.
+results-check: $(STAMP)
+	$(PY) -m pip install --quiet -e '.[mitigation]'
+	$(PY) benchmarks/results.py --check
 
 bench: $(STAMP)
 	$(PY) benchmarks/bench_search.py

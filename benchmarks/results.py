@@ -19,14 +19,19 @@ from __future__ import annotations
 import argparse
 import datetime
 import json
+import math
+import re
 import os
 import platform
 import shlex
 import shutil
 import subprocess
 import sys
+import tempfile
 import time
+from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 from qiskit_astar import __version__
 
@@ -102,6 +107,62 @@ def studies(quick: bool) -> dict[str, list[str]]:
     }
 
 
+@dataclass(frozen=True)
+class Sample:
+    """How a published benchmark is checked at ``HEAD`` (``--check``): its command with
+    ``args`` added (a cheaper run whose rows are some of the published ones), and the lines of
+    its output that one of ``patterns`` matches: a pattern's groups named ``key_...`` name the
+    row, its other groups are results (printed rounded, so equal at ``HEAD`` or different);
+    what no group takes (a time) no rerun repeats.
+    """
+
+    args: tuple[str, ...]
+    patterns: tuple[str, ...]
+
+
+_N = r"[-+\d.e]+"
+SAMPLES: dict[str, Sample | None] = {
+    "schedules": Sample(
+        ("--quick",),
+        (rf"^(?P<key_p>30-35)\s+(?P<key_q>\w+)\s+(?P<key_b>\w+)\s+(?P<key_s>\w+)\s+(?P<jobs>\d+)\s+"
+         rf"(?P<rows>\d+)\s+{_N}\s+(?P<ratio>{_N})$",),
+    ),
+    "synthesis": Sample(
+        (),
+        (r"^(?P<key_s>\w+)\s+template: (?P<qubits>\d+) qubits, (?P<ops>\d+) instructions, (?P<params>\d+)",
+         rf"^(?P<key_s>frontier|eager)\s.*\(path length (?P<length>{_N})\)"),
+    ),
+    "search": Sample(
+        ("--maze-problems", "1"), (r"^(?P<key_p>\d\d-\d\d|maze512 b\d+)\s+(?P<nodes>\d+)\s+(?P<expanded>\d+)\s",)
+    ),
+    "objects": Sample(
+        ("--quick",),
+        (r"^\| (?P<key_q>qaoa|cqrw) \| (?P<key_p>\w+) \| (?P<key_b>[^|]+?) \| (?P<length>[^|]+?) \| "
+         r"(?P<same>[^|]+?) \| (?P<expanded>\d+) \| (?P<rows>\d+) \| (?P<jobs>\d+) \| (?P<shots>\d+) \| "
+         r"[^|]+ \| (?P<error>[^|]+?) \|",),
+    ),
+    "floor": Sample(
+        ("--repeat", "1", "--sizes", "20,30"), (r"^\| (?P<key_size>\d+) \| (?P<nodes>\d+) \| (?P<key_q>\w+) \|",)
+    ),
+    "mitigation-bias": Sample(
+        (),
+        (rf"^(?P<key_m>none|readout|zne|both)\s+(?P<key_shots>\d+)\s+(?P<circuits>\d+)\s+(?P<shots>\d+)\s+"
+         rf"{_N}\s+(?P<max>{_N})\s+(?P<mean>{_N})$",),
+    ),
+    "noise-sampler": None,  # one sampler's time against another's; its agreement: fresh seeds' p-value
+    "cold-start": None,  # times of new processes alone
+}  # fmt: skip
+"""The check of each benchmark's published output (None: a study of times alone, the reason
+beside it); a study that ``reproduce`` makes is checked on its cheapest published cell instead
+(:func:`check_cells`)."""
+
+_CELL_RESULTS = (
+    "length", "optimal_length", "exact_length", "expansions", "heuristic_evaluations", "jobs",
+    "circuits", "shots", "device_error", "path",
+)  # fmt: skip
+"""What a reproduction cell's planner entry holds that a rerun must give again (not its time)."""
+
+
 def _git(*args: str) -> str:
     try:
         return subprocess.run(
@@ -173,11 +234,134 @@ def run(name: str, command: list[str], folder: Path, commit: str, changed: bool)
     return seconds
 
 
+def _command(record: dict[str, Any], out: Path, **options: str | None) -> list[str]:
+    """The recorded command, run by this interpreter into ``out``, with each ``--option``
+    given its value (None: the flag dropped)."""
+    argv = shlex.split(record["command"])
+    argv = [sys.executable if a == "python" else a for a in argv]
+    for name, value in {**options, "out": str(out)}.items():
+        flag = "--" + name.replace("_", "-")
+        if flag in argv:
+            i = argv.index(flag)
+            takes = i + 1 < len(argv) and not argv[i + 1].startswith("--")
+            del argv[i : i + 1 + takes]
+        if value is not None and (flag != "--out" or "reproduce" in argv):
+            argv += [flag, value]
+    return argv
+
+
+def _run_sample(argv: list[str]) -> str:
+    env = {
+        **os.environ,
+        "PYTHONPATH": os.pathsep.join(filter(None, [str(ROOT), os.environ.get("PYTHONPATH")])),
+    }
+    done = subprocess.run(argv, cwd=ROOT, env=env, capture_output=True, text=True, check=False)
+    if done.returncode != 0:
+        raise RuntimeError(f"{recorded_command(argv)}: exit {done.returncode}\n{done.stderr[-2000:]}")
+    return done.stdout
+
+
+def _same(a: Any, b: Any) -> bool:
+    if isinstance(a, float) or isinstance(b, float):
+        return a is not None and b is not None and math.isclose(a, b, rel_tol=1e-9, abs_tol=1e-12)
+    if isinstance(a, list) and isinstance(b, list):
+        return len(a) == len(b) and all(_same(x, y) for x, y in zip(a, b))
+    return a == b
+
+
+def check_cells(name: str, folder: Path, record: dict[str, Any]) -> list[str]:
+    """Rerun a reproduction's cheapest published quantum entry (seed 0, its scenario, planner
+    and grid value, the recorded settings) and list where any entry of that cell that both
+    runs hold (the classical baselines and controls beside it) differs."""
+    from qiskit_astar.planner import PLANNERS
+
+    entries = []
+    for path in sorted((folder / "cells").glob("*_seed0.json")):
+        cell = json.loads(path.read_text())
+        for entry, made in cell["produced_by"]["planners"].items():
+            if made.get("control") is None and PLANNERS[made["planner"]].quantum:
+                entries.append((cell["planners"][entry]["seconds"], cell["scenario"], entry, cell))
+    if not entries:
+        return [f"{name}: no published quantum entry of seed 0 to check"]
+    _, scenario, entry, published = min(entries, key=lambda e: e[0])
+    planner, _, grid = entry.partition("[")
+    with tempfile.TemporaryDirectory() as tmp:
+        argv = _command(
+            record, Path(tmp), scenarios=scenario, seeds="1", planners=planner, grid=grid.rstrip("]") or None
+        )
+        _run_sample(argv)
+        fresh = json.loads((Path(tmp) / "cells" / f"{scenario}_seed0.json").read_text())
+    both = sorted(set(published["planners"]) & set(fresh["planners"]))
+    print(f"{name}: {scenario} seed 0, {', '.join(both)} rerun")
+    return [
+        f"{name}: {scenario} {e} {field}: published {published['planners'][e].get(field)!r}, "
+        f"HEAD {fresh['planners'][e].get(field)!r}"
+        for e in both
+        for field in _CELL_RESULTS
+        if not _same(published["planners"][e].get(field), fresh["planners"][e].get(field))
+    ]
+
+
+def _rows(text: str, sample: Sample) -> dict[tuple[str, ...], dict[str, str]]:
+    rows = {}
+    for line in text.splitlines():
+        for pattern in sample.patterns:
+            if m := re.search(pattern, line):
+                groups = m.groupdict()
+                key = tuple(v for k, v in groups.items() if k.startswith("key_"))
+                rows[(pattern, *key)] = {k: v for k, v in groups.items() if not k.startswith("key_")}
+    return rows
+
+
+def check_output(name: str, folder: Path, record: dict[str, Any], sample: Sample) -> list[str]:
+    """Rerun a benchmark's sample and list the published rows whose results differ."""
+    published = _rows((folder / "output.txt").read_text(), sample)
+    argv = [*_command(record, folder), *sample.args]
+    fresh = _rows(_run_sample(argv), sample)
+    common = sorted(set(published) & set(fresh))
+    if not common:
+        return [f"{name}: the sample ({recorded_command(argv)}) gave none of the published rows"]
+    print(f"{name}: {len(common)} of its {len(published)} published rows rerun")
+    return [
+        f"{name}: {' '.join(k[1:])} {field}: published {value}, HEAD {fresh[k][field]}"
+        for k in common
+        for field, value in published[k].items()
+        if fresh[k][field] != value
+    ]
+
+
+def check(names: list[str], base: Path) -> int:
+    """Rerun a cheap sample of each published study at this checkout; 1 where one differs."""
+    differ = []
+    for name in names:
+        folder = base / name
+        record = json.loads((folder / "RECORD.json").read_text())
+        t = time.perf_counter()
+        if (folder / "cells").is_dir():
+            found = check_cells(name, folder, record)
+        elif SAMPLES[name] is None:
+            print(f"{name}: times alone, nothing a rerun repeats")
+            continue
+        else:
+            found = check_output(name, folder, record, SAMPLES[name])
+        state = "differs" if found else "as published"
+        print(f"{name}: {state} (commit {record['commit'][:7]}, {time.perf_counter() - t:.0f} s)")
+        for line in found:
+            print("  " + line)
+        differ += found
+    return 1 if differ else 0
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true", help="one seed, one scenario, into build/results-quick")
     ap.add_argument("--only", default="", help="comma-separated study names (default: all)")
     ap.add_argument("--out", default=None, help="folder of the studies (default docs/results)")
+    ap.add_argument(
+        "--check",
+        action="store_true",
+        help="rerun a cheap sample of each published study; exit 1 where one differs",
+    )
     args = ap.parse_args()
     base = Path(args.out or (ROOT / "build" / "results-quick" if args.quick else ROOT / "docs" / "results"))
     todo = studies(args.quick)
@@ -185,6 +369,8 @@ def main() -> None:
     unknown = sorted(set(names) - set(todo))
     if unknown:
         sys.exit(f"unknown studies {', '.join(unknown)}; choose from {', '.join(todo)}")
+    if args.check:
+        sys.exit(check(names, base))
     commit, changed = _git("rev-parse", "HEAD"), _code_changed()  # before the first study runs
     for name in names:
         seconds = run(name, todo[name], base / name, commit, changed)
