@@ -4,7 +4,7 @@ PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed-stamp
 OUT    ?= demo-out
 
-.PHONY: demo test lint docs dist-check bench results results-check clean
+.PHONY: demo test lint docs references dist-check bench results results-check clean
 
 $(STAMP): pyproject.toml
 	test -x $(PY) || python3 -m venv $(VENV)
@@ -33,6 +33,10 @@ docs: $(STAMP)
 	rm -rf docs/_build docs/apidocs
 	$(PY) -m sphinx -W --keep-going -q -b html docs docs/_build/html
 	@echo "docs/_build/html/index.html"
+
+# The committed CLI and parameter references (docs/reference/), from the declarations.
+references: $(STAMP)
+	$(PY) docs/references.py
 
 # The wheel and the sdist install into a fresh venv (no .venv, no clone on the path) and plan.
 DIST_VENV ?= $(or $(TMPDIR),/tmp)/qiskit-astar-dist-check

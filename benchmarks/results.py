@@ -20,9 +20,9 @@ import argparse
 import datetime
 import json
 import math
-import re
 import os
 import platform
+import re
 import shlex
 import shutil
 import subprocess
@@ -133,7 +133,8 @@ SAMPLES: dict[str, Sample | None] = {
          rf"^(?P<key_s>frontier|eager)\s.*\(path length (?P<length>{_N})\)"),
     ),
     "search": Sample(
-        ("--maze-problems", "1"), (r"^(?P<key_p>\d\d-\d\d|maze512 b\d+)\s+(?P<nodes>\d+)\s+(?P<expanded>\d+)\s",)
+        ("--maze-problems", "1"),
+        (r"^(?P<key_p>\d\d-\d\d|maze512 b\d+)\s+(?P<nodes>\d+)\s+(?P<expanded>\d+)\s",),
     ),
     "objects": Sample(
         ("--quick",),
@@ -142,7 +143,8 @@ SAMPLES: dict[str, Sample | None] = {
          r"[^|]+ \| (?P<error>[^|]+?) \|",),
     ),
     "floor": Sample(
-        ("--repeat", "1", "--sizes", "20,30"), (r"^\| (?P<key_size>\d+) \| (?P<nodes>\d+) \| (?P<key_q>\w+) \|",)
+        ("--repeat", "1", "--sizes", "20,30"),
+        (r"^\| (?P<key_size>\d+) \| (?P<nodes>\d+) \| (?P<key_q>\w+) \|",),
     ),
     "mitigation-bias": Sample(
         (),
@@ -265,7 +267,7 @@ def _same(a: Any, b: Any) -> bool:
     if isinstance(a, float) or isinstance(b, float):
         return a is not None and b is not None and math.isclose(a, b, rel_tol=1e-9, abs_tol=1e-12)
     if isinstance(a, list) and isinstance(b, list):
-        return len(a) == len(b) and all(_same(x, y) for x, y in zip(a, b))
+        return len(a) == len(b) and all(_same(x, y) for x, y in zip(a, b, strict=True))
     return a == b
 
 

@@ -24,7 +24,6 @@ extensions = [
     "sphinx.ext.napoleon",
     "sphinx.ext.mathjax",
     "myst_nb",
-    "sphinxarg.ext",
     "reno.sphinxext",
 ]
 
@@ -35,7 +34,7 @@ html_title = f"{project} {release}"
 # included by reproducing.md, not rendered as pages of their own.
 exclude_patterns = [
     "_build",
-    "_generated",
+    "reference",  # the committed references, included by cli.md and parameters.md
     "results/*.md",
     "results/*/*.md",
     "tutorials/.ipynb_checkpoints",
@@ -43,17 +42,6 @@ exclude_patterns = [
 ]
 
 
-def _parameter_reference() -> None:
-    """docs/_generated/parameters.md: the option tables, generated from the declarations."""
-    import qiskit_astar.experiments  # noqa: F401 - registers the studies' parameters
-    from qiskit_astar.cli.options import reference
-
-    out = Path(__file__).parent / "_generated" / "parameters.md"
-    out.parent.mkdir(exist_ok=True)
-    out.write_text(reference() + "\n", encoding="utf-8")
-
-
-_parameter_reference()
 source_suffix = {".rst": "restructuredtext", ".md": "myst-nb", ".ipynb": "myst-nb"}
 
 # The notebooks are executed by `make test` (nbmake) and stored with their outputs; the docs

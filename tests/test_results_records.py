@@ -96,7 +96,9 @@ def test_every_published_benchmark_declares_its_check_and_each_pattern_reads_a_r
 
 
 def test_the_command_of_a_sample_sets_each_option_once(results, tmp_path):
-    record = {"command": "python -m qiskit_astar.cli reproduce --seeds 10 --controls --grid start=0,1 --out x"}
+    record = {
+        "command": "python -m qiskit_astar.cli reproduce --seeds 10 --controls --grid start=0,1 --out x"
+    }
     argv = results._command(record, tmp_path, seeds="1", grid=None, scenarios="20-17")
     assert argv == [
         sys.executable, "-m", "qiskit_astar.cli", "reproduce", "--controls",

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import os
 import re
 import sys
 from collections.abc import Mapping
@@ -137,6 +138,27 @@ def build_parser() -> argparse.ArgumentParser:
                 text = text.removesuffix(f" [{where}]") if where else text
                 _add(cp, first, groups, exclusive, f"{text} (default: {defaults})")
     return p
+
+
+def help_reference(width: int = 100) -> str:
+    """Every command's ``--help``, as Markdown (the committed CLI reference), at ``width``
+    columns whatever the terminal.
+    """
+    previous = os.environ.get("COLUMNS")
+    os.environ["COLUMNS"] = str(width)  # argparse wraps at the terminal's width
+    try:
+        p = build_parser()
+        (sub,) = (a for a in p._actions if isinstance(a, argparse._SubParsersAction))
+        parts = [("qiskit-astar", p)] + [(f"qiskit-astar {n}", c) for n, c in sub.choices.items()]
+        out = ["# CLI reference", "", "Each command's `--help`, generated from the declarations.", ""]
+        for name, parser in parts:
+            out += [f"## `{name}`", "", "```text", parser.format_help().rstrip(), "```", ""]
+        return "\n".join(out)
+    finally:
+        if previous is None:
+            del os.environ["COLUMNS"]
+        else:
+            os.environ["COLUMNS"] = previous
 
 
 @dataclass
