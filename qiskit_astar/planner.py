@@ -12,6 +12,7 @@ from other packages join the registry through the ``qiskit_astar.planners`` entr
 from __future__ import annotations
 
 import contextlib
+import contextvars
 import dataclasses
 import inspect
 import re
@@ -1029,10 +1030,27 @@ LONG_RUN_SECONDS = 60.0
 says so once (a warning naming the rate and the remedies)."""
 
 
+_IN_STUDY: contextvars.ContextVar[bool] = contextvars.ContextVar("qiskit_astar_in_study", default=False)
+
+
+@contextlib.contextmanager
+def within_study() -> Iterator[None]:
+    """Plans made inside are a study's, which reports its own progress (the cells or problems
+    done, the time left): none warns of its own long run.
+    """
+    token = _IN_STUDY.set(True)
+    try:
+        yield
+    finally:
+        _IN_STUDY.reset(token)
+
+
 class _Watched:
     """A quantum heuristic whose evaluations advance a progress bar (if shown) and are timed:
     after each batch, if the rows that may still come (every reachable node not evaluated yet)
-    would take longer than :data:`LONG_RUN_SECONDS` at the rate so far, one warning says so.
+    would take longer than :data:`LONG_RUN_SECONDS` at the rate so far, one warning says so:
+    never beside a bar (which shows the time left, and which a warning's line would splice),
+    nor within a study (:func:`within_study`).
     """
 
     def __init__(self, heuristic: Heuristic, total: int, bar: Any) -> None:
@@ -1052,7 +1070,7 @@ class _Watched:
             self._bar.update(len(nodes))
         left = max(self._total - self._rows, 0)
         more = self._seconds / max(self._rows, 1) * left
-        if not self._warned and more > LONG_RUN_SECONDS:
+        if not self._warned and self._bar is None and not _IN_STUDY.get() and more > LONG_RUN_SECONDS:
             self._warned = True
             warnings.warn(
                 f"qiskit-astar: {self.name} took {self._seconds:.0f} s for its first {self._rows} rows; "

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import re
+from contextlib import nullcontext
 
 import pytest
 from qiskit.providers.fake_provider import GenericBackendV2
@@ -109,6 +110,43 @@ def test_a_plan_whose_rows_left_would_take_over_a_minute_says_so_once(monkeypatc
     left = total - 2
     expected = f"took 4 s for its first 2 rows; the {left} rows that may follow would take up to {2 * left} s"
     assert [expected in t for t in texts] == ([True] if warned else [])
+
+
+@pytest.mark.parametrize("where", ["a bar", "a study"])
+def test_no_plan_warns_of_its_long_run_beside_a_bar_or_within_a_study(monkeypatch, where):
+    import warnings
+
+    import qiskit_astar.planner as planner_module
+
+    clock = [0.0]
+    monkeypatch.setattr(planner_module.time, "perf_counter", lambda: clock[0])
+    bar = type("Bar", (), {"update": lambda self, n: None})() if where == "a bar" else None
+    watched = planner_module._Watched(_Clocked(clock), 100, bar)
+    with (
+        warnings.catch_warnings(record=True) as caught,
+        planner_module.within_study() if where == "a study" else nullcontext(),
+    ):
+        warnings.simplefilter("always")
+        watched.evaluate([1, 2])
+    assert caught == []  # the same rows warn alone (the test above): the bar shows the time left
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        planner_module._Watched(_Clocked(clock), 100, None).evaluate([1, 2])  # outside the study again
+    assert len(caught) == 1
+
+
+def test_a_study_reports_its_own_progress_now_and_then_with_the_time_left():
+    from qiskit_astar.experiments.progress import REPORT_SECONDS, StudyProgress
+
+    clock, lines = [0.0], []
+    progress = StudyProgress(10, "cell", bar=False, report=lines.append, clock=lambda: clock[0])
+    for seconds in (5.0, REPORT_SECONDS, 1.0, REPORT_SECONDS, REPORT_SECONDS):
+        clock[0] += seconds
+        progress.update(2)
+    assert lines == [
+        "cells: 4 of 10 done in 35 s; about 52 s left at this rate",
+        "cells: 8 of 10 done in 1 min 06 s; about 16 s left at this rate",
+    ]  # not within 30 s of the last line, nor once all are done
 
 
 def test_the_long_run_warning_is_one_line_of_the_command_line(capsys, monkeypatch):

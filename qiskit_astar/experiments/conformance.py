@@ -13,7 +13,6 @@ from __future__ import annotations
 import dataclasses
 import hashlib
 import json
-import sys
 import time
 from collections.abc import Callable, Iterable, Iterator
 from concurrent.futures import as_completed
@@ -42,6 +41,7 @@ from ..params import Context, Param, Scope, fields_dict, given_arguments, refuse
 from ..planner import PLAN_PARAMS, admissible_planner, get_planner, plan
 from ..result import References
 from ._pool import stop_workers, worker_pool
+from .progress import StudyProgress, within_study
 from .run_folder import store_params
 
 _PLAN = {p.name: p for p in PLAN_PARAMS}
@@ -204,7 +204,14 @@ def _base_graph(map_path: str, kind: str) -> Graph:
 
 
 def _solve(task: _Task, problems: list[ScenarioProblem], scen_path: str) -> list[ScenRow]:
-    """Plan ``problems`` on the map's graph; a row each (length None: no path on our graph)."""
+    """Plan ``problems`` on the map's graph; a row each (length None: no path on our graph), as
+    a study's plans (the study reports its progress).
+    """
+    with within_study():
+        return _solved(task, problems, scen_path)
+
+
+def _solved(task: _Task, problems: list[ScenarioProblem], scen_path: str) -> list[ScenRow]:
     base = _base_graph(task.map_path, task.kind)
     rows = []
     for prob in problems:
@@ -412,22 +419,15 @@ def check_scen(  # long: argument checks, the resume store and the pool in one p
         rows.update(sink.stored)
     reused = sum(p.line in rows for p in problems)
     todo = [p for p in problems if p.line not in rows]
-    bar = None
-    if progress and todo:
-        from tqdm import tqdm
-
-        bar = tqdm(total=len(todo), desc="problems", unit="problem", file=sys.stderr)
     try:
-        for batch in _run(task, todo, str(scen_path), jobs):
-            for row in batch:
-                rows[row.line] = row
-                if sink is not None:
-                    sink.append(row)
-            if bar is not None:
+        with StudyProgress(len(todo), "problem", bar=progress, report=report) as bar:
+            for batch in _run(task, todo, str(scen_path), jobs):
+                for row in batch:
+                    rows[row.line] = row
+                    if sink is not None:
+                        sink.append(row)
                 bar.update(len(batch))
     finally:
-        if bar is not None:
-            bar.close()
         if sink is not None:
             sink.close()
     summary = _summary(map_path, kind, name, problems, rows, tolerance, reused, time.perf_counter() - t0)

@@ -15,7 +15,6 @@ import functools
 import itertools
 import json
 import math
-import sys
 import time
 from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from concurrent.futures import as_completed
@@ -24,7 +23,6 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from tqdm import tqdm
 
 from .. import backends
 from .._io import atomic_write_text, read_text
@@ -61,6 +59,7 @@ from ..result import PlanResult, references
 from ..scenarios import SCENARIOS, generate_scenario
 from ..search import Schedule, astar
 from ._pool import stop_workers, worker_pool
+from .progress import StudyProgress, within_study
 from .run_folder import RunFolder, store_params
 
 __all__ = [
@@ -619,7 +618,14 @@ CELL_SCHEMA = Record(
 
 
 def run_cell(scenario: str, seed: int, settings: ReproductionSettings) -> Cell:
-    """All planners (grid combinations and controls included) on one generated scene and one graph."""
+    """All planners (grid combinations and controls included) on one generated scene and one
+    graph, as a study's plans (:func:`~.progress.within_study`: the study reports progress).
+    """
+    with within_study():
+        return _cell(scenario, seed, settings)
+
+
+def _cell(scenario: str, seed: int, settings: ReproductionSettings) -> Cell:
     env = generate_scenario(scenario, seed=seed)
     t = time.perf_counter()
     graph = build_graph(env)
@@ -844,9 +850,7 @@ def reproduce(
             folder.record([path])
         bar.update()
 
-    with tqdm(
-        total=len(todo), desc="cells", unit="cell", file=sys.stderr, disable=not (progress and todo)
-    ) as bar:
+    with StudyProgress(len(todo), "cell", bar=progress, report=report) as bar:
         _compute(todo, settings, jobs, dask, finish)
     return [done[c] for c in settings.cells() if c in done]
 
