@@ -24,7 +24,6 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
-from scipy.optimize import minimize
 
 from .. import backends
 from .._choices import Choice
@@ -74,6 +73,8 @@ def cobyla(fun: Callable[[np.ndarray], float], x0: np.ndarray, *, maxiter: int =
     """The default :data:`Minimizer`: scipy's COBYLA, ``tol = 1e-3``, ``rhobeg = 0.5``, at most
     ``maxiter`` evaluations (``success`` is False when it stopped there, before ``tol``).
     """
+    from scipy.optimize import minimize  # scipy.optimize only where parameters are optimised: 0.1-0.2 s
+
     return minimize(fun, x0, method="COBYLA", tol=_TOL, options={"maxiter": maxiter, "rhobeg": _RHOBEG})
 
 
