@@ -353,6 +353,9 @@ def _check_precision(bounds: tuple[float, float, float, float]) -> None:
         )
 
 
+_SMALLEST_NORMAL = float(np.finfo(float).tiny)
+
+
 def _checked_obstacles(given: Any) -> tuple[Obstacle, ...]:
     """The obstacles as a tuple, each a valid non-empty Polygon or MultiPolygon."""
     try:
@@ -370,4 +373,14 @@ def _checked_obstacles(given: Any) -> tuple[Obstacle, ...]:
             raise EnvironmentError_(f"obstacle {i} is empty.")
         if not ob.is_valid:
             raise EnvironmentError_(f"obstacle {i} is not a valid polygon: {shapely.is_valid_reason(ob)}.")
+    if obstacles:  # GEOS's prepared and plain predicates disagree beside a subnormal coordinate
+        coords, which = shapely.get_coordinates(np.asarray(obstacles, dtype=object), return_index=True)
+        tiny = (np.abs(coords) > 0) & (np.abs(coords) < _SMALLEST_NORMAL)
+        if tiny.any():
+            row = int(np.argmax(tiny.any(axis=1)))
+            value = float(coords[row][tiny[row]][0])
+            raise EnvironmentError_(
+                f"obstacle {int(which[row])} has a subnormal coordinate ({value:g}): "
+                "write 0 or a normal number."
+            )
     return obstacles

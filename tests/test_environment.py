@@ -127,3 +127,19 @@ def test_fingerprint_text_and_replace_with_new_endpoints(movingai):
     assert moved.union is union and moved.density == env.density
     with pytest.raises(EnvironmentError_, match="start .* is inside or on an obstacle"):
         env.replace(start=(0.0, 0.0))
+
+
+def test_an_obstacle_with_a_subnormal_coordinate_is_refused_naming_it():
+    """GEOS's prepared union says (0, 0) touches this box, its plain union that it does not: an
+    environment that took it would accept a start that its graphs then drop."""
+    sliver = shapely.Polygon([(1, 0), (1, 0.5), (5e-324, 0.5), (5e-324, 0)])
+    with pytest.raises(EnvironmentError_, match=r"obstacle 1 has a subnormal coordinate \(4.94066e-324\)"):
+        Environment(
+            bounds=(0, 0, 6, 6), obstacles=[shapely.box(0, 1, 1, 2), sliver], start=(0, 0), goal=(0, 3)
+        )
+    Environment(
+        bounds=(0, 0, 6, 6),
+        obstacles=[shapely.box(0, 1, 1, 2), shapely.box(0.5, 0, 1, 0.5)],
+        start=(0, 0),
+        goal=(0, 3),
+    )

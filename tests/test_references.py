@@ -3,7 +3,8 @@ generates now: a changed option, range or help text fails here until ``make refe
 
 from __future__ import annotations
 
-import importlib.util
+import json
+import subprocess
 import sys
 from pathlib import Path
 
@@ -13,10 +14,17 @@ ROOT = Path(__file__).resolve().parent.parent
 
 
 def _generated() -> dict[Path, str]:
-    spec = importlib.util.spec_from_file_location("references", ROOT / "docs" / "references.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module.references()
+    """What ``make references`` writes, from a fresh process (this one's registry holds the
+    test plugins other tests registered)."""
+    path = str(ROOT / "docs" / "references.py")
+    code = (
+        "import importlib.util, json, sys\n"
+        f"spec = importlib.util.spec_from_file_location('references', {path!r})\n"
+        "m = importlib.util.module_from_spec(spec); spec.loader.exec_module(m)\n"
+        "json.dump({str(p): t for p, t in m.references().items()}, sys.stdout)"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=ROOT)
+    return {Path(p): t for p, t in json.loads(done.stdout).items()}
 
 
 @pytest.mark.skipif(

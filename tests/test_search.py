@@ -12,6 +12,7 @@ from hypothesis import strategies as st
 from shapely.geometry import box
 
 from qiskit_astar import Environment, NoPathError, astar, build_graph, generate_scenario
+from qiskit_astar.exceptions import EnvironmentError_
 from qiskit_astar.graph import GraphConfig
 from qiskit_astar.heuristics import (
     EuclideanHeuristic,
@@ -43,7 +44,10 @@ def scenes(draw):
     a, b = draw(st.sampled_from(cells)), draw(st.sampled_from(cells))
     if a == b:
         return None
-    return Environment(bounds=(0, 0, size, size), obstacles=obstacles, start=a, goal=b)
+    try:
+        return Environment(bounds=(0, 0, size, size), obstacles=obstacles, start=a, goal=b)
+    except EnvironmentError_:  # an end on an obstacle by the graphs' own test (GEOS's union)
+        return None
 
 
 def _dijkstra(g):
