@@ -53,6 +53,10 @@ _NOISY = [
 ]
 
 
+_THREE = ["--scenarios", "20-17,20-30,30-35"]
+"""The mitigation grid's scenes (each of its cells on FakeFez takes minutes)."""
+
+
 def studies(quick: bool) -> dict[str, list[str]]:
     """Each published folder and the command that makes it (``{out}``: the folder)."""
     seeds = ["--seeds", "1"] if quick else ["--seeds", "10"]
@@ -81,7 +85,7 @@ def studies(quick: bool) -> dict[str, list[str]]:
         ],
         "noise-scale": [*CLI, "reproduce", "--seeds", "1", *one, *_NOISY]
         + ["--grid", "noise=0,1" if quick else "noise=0,0.25,0.5,1,2", "--out", "{out}", "--overwrite"],
-        "noise-mitigation": [*CLI, "reproduce", "--seeds", "1", *one, *_NOISY]
+        "noise-mitigation": [*CLI, "reproduce", "--seeds", "1", *(one if quick else [*one, *_THREE]), *_NOISY]
         + ["--grid", "mitigation=none,zne" if quick else "mitigation=none,readout,zne,both"]
         + ["--out", "{out}", "--overwrite"],
         "schedules": [sys.executable, str(BENCH / "bench_schedules.py"), *(["--quick"] if quick else [])],
