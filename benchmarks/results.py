@@ -196,6 +196,16 @@ def recorded_command(argv: list[str]) -> str:
     return shlex.join(shown(a) for a in argv)
 
 
+def _in_checkout(argv: list[str]) -> subprocess.CompletedProcess[str]:
+    """Run ``argv`` from the repository root with this checkout's package (not another on the
+    path), its output captured."""
+    env = {
+        **os.environ,
+        "PYTHONPATH": os.pathsep.join(filter(None, [str(ROOT), os.environ.get("PYTHONPATH")])),
+    }
+    return subprocess.run(argv, cwd=ROOT, env=env, capture_output=True, text=True, check=False)
+
+
 def run(name: str, command: list[str], folder: Path, commit: str, changed: bool) -> float:
     """Run one study into ``folder`` (a benchmark's output to ``output.txt``) with this
     checkout's package (not another on the path); write its record (``commit`` and
@@ -208,11 +218,7 @@ def run(name: str, command: list[str], folder: Path, commit: str, changed: bool)
     started = datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")
     load = [round(x, 2) for x in os.getloadavg()] if hasattr(os, "getloadavg") else None  # a shared machine?
     t = time.perf_counter()
-    env = {
-        **os.environ,
-        "PYTHONPATH": os.pathsep.join(filter(None, [str(ROOT), os.environ.get("PYTHONPATH")])),
-    }
-    done = subprocess.run(argv, cwd=ROOT, env=env, capture_output=True, text=True, check=False)
+    done = _in_checkout(argv)
     seconds = time.perf_counter() - t
     if done.returncode != 0:
         shutil.rmtree(staging, ignore_errors=True)  # nothing of a failed study is published
@@ -257,11 +263,7 @@ def _command(record: dict[str, Any], out: Path, **options: str | None) -> list[s
 
 
 def _run_sample(argv: list[str]) -> str:
-    env = {
-        **os.environ,
-        "PYTHONPATH": os.pathsep.join(filter(None, [str(ROOT), os.environ.get("PYTHONPATH")])),
-    }
-    done = subprocess.run(argv, cwd=ROOT, env=env, capture_output=True, text=True, check=False)
+    done = _in_checkout(argv)
     if done.returncode != 0:
         raise RuntimeError(f"{recorded_command(argv)}: exit {done.returncode}\n{done.stderr[-2000:]}")
     return done.stdout
