@@ -197,3 +197,52 @@ def test_a_dry_run_leaves_the_file_system_as_it_found_it(
     assert plan_json["backend"].startswith(NAMED[kind].split(":")[0])
     assert plan_json["shots_per_row"] == (0 if kind == "aer" else 64)  # aer: exact values
     assert (plan_json["estimated_local_seconds"] is None) == (kind == "ibm")
+
+
+@pytest.mark.parametrize(("twirling", "first_row"), [(False, 0.5), (True, 0.5), (True, 3.0)])
+def test_a_dry_run_times_one_randomization_of_a_twirled_row_and_counts_each(monkeypatch, twirling, first_row):
+    """With twirling each randomization is a circuit of its own: the measured jobs take one
+    randomization's shots (the runtime's own rule is the oracle) and a row counts them all."""
+    from qiskit_ibm_runtime.executor.calculate_twirling_shots import calculate_twirling_shots
+
+    from qiskit_astar.backends import timing
+    from qiskit_astar.backends.config import BackendConfig
+
+    clock, asked = [0.0], []
+
+    class Runner:  # a job of n rows takes 0.25 s + 0.1 s a row (the first: first_row), at its shots
+        def __init__(self, config):
+            self.config = config
+
+        def __enter__(self):
+            return self
+
+        def __exit__(self, *exc):
+            return False
+
+        def expectation_values(self, template, rows, observable):
+            asked.append((self.config.shots, self.config.mitigation, self.config.disk_cache, len(rows)))
+            clock[0] += first_row if len(asked) == 1 else 0.25 + 0.1 * len(rows)
+
+    monkeypatch.setattr(timing, "get_backend", lambda config, reference: Runner(config))
+    monkeypatch.setattr(timing.time, "perf_counter", lambda: clock[0])
+    config = BackendConfig(name="fake:FakeManilaV2", shots=1000, twirling=twirling, mitigation="zne")
+    t = timing.measured_local_time(_template(), config, None)
+    randomizations, each = calculate_twirling_shots(1000, "auto", "auto") if twirling else (1, 1000)
+    slow = first_row > timing.SLOW_ROW_SECONDS
+    assert [a[:3] for a in asked] == [(each, None, False)] * (1 if slow else 3)
+    assert [a[3] for a in asked] == ([1] if slow else [1, 1, 3])
+    if slow:
+        assert (t.per_job, t.per_row) == (0.0, pytest.approx(3.0 * randomizations))
+    else:
+        assert (t.per_job, t.per_row) == (pytest.approx(0.25), pytest.approx(0.1 * randomizations))
+    assert t.seconds(2, 10) == pytest.approx(2 * t.per_job + 10 * t.per_row)
+    assert (f"times {randomizations}" in t.how) == twirling
+
+
+def _template():
+    from qiskit.circuit import Parameter, QuantumCircuit
+
+    qc = QuantumCircuit(2)
+    qc.rx(Parameter("a"), 0)
+    return qc

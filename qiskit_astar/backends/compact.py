@@ -31,7 +31,7 @@ from qiskit.transpiler import InstructionProperties, Target
 from ..exceptions import BackendError
 from .config import SETTING
 from .identity import COMPACTED
-from .runtime import runtime_sampler
+from .runtime import runtime_sampler, twirled_shots
 
 __all__ = ["CompactSampler", "Compacted", "active_qubits", "compact"]
 
@@ -198,10 +198,8 @@ class Compacted:
         self, values: np.ndarray, *, shots: int, seed: int | None, twirling: bool, dd: str | None
     ) -> np.ndarray:
         each = shots
-        if twirling:  # the runtime's own rule: shots in whole randomizations, each one circuit
-            from qiskit_ibm_runtime.executor.calculate_twirling_shots import calculate_twirling_shots
-
-            each = calculate_twirling_shots(shots, "auto", "auto")[1]
+        if twirling:  # shots in whole randomizations, each one circuit
+            each = twirled_shots(shots)[1]
         method = self.method(each)
         if ("runtime", method) not in self._simulators:
             from qiskit_aer import AerSimulator  # Aer only where a fake device is simulated

@@ -34,6 +34,7 @@ from .estimate import Estimate
 from .mitigation import Mitigation
 from .names import kind_of
 from .provenance import describable, mitigation_of, object_options, provenance
+from .runtime import twirled_shots
 from .sampling import frequencies_estimate, sampled_estimate
 
 __all__ = [
@@ -243,9 +244,7 @@ class SamplerExecutor:
 
     def shots_per_row(self, shots: int | None) -> int | None:
         if shots is not None and self.twirled:
-            from qiskit_ibm_runtime.executor.calculate_twirling_shots import calculate_twirling_shots
-
-            randomizations, each = calculate_twirling_shots(shots, "auto", "auto")
+            randomizations, each = twirled_shots(shots)
             return randomizations * each
         if shots is not None or self.sampler is None:
             return shots

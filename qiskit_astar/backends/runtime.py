@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from typing import Any
 
-__all__ = ["runtime_sampler"]
+__all__ = ["runtime_sampler", "twirled_shots"]
 
 
 def runtime_sampler(mode: Any, *, twirling: bool, dd: str | None, seed: int | None) -> Any:
@@ -25,3 +25,14 @@ def runtime_sampler(mode: Any, *, twirling: bool, dd: str | None, seed: int | No
     if seed is not None:
         opts.simulator.seed_simulator = seed
     return sampler
+
+
+def twirled_shots(shots: int) -> tuple[int, int]:
+    """``(randomizations, shots per randomization)`` that the runtime's twirling takes for
+    ``shots`` (its own rule, ``auto``: whole randomizations, so the shots it returns can be more
+    than asked; each randomization is one circuit).
+    """
+    from qiskit_ibm_runtime.executor.calculate_twirling_shots import calculate_twirling_shots
+
+    randomizations, each = calculate_twirling_shots(shots, "auto", "auto")
+    return int(randomizations), int(each)

@@ -3,20 +3,17 @@
 from __future__ import annotations
 
 import contextlib
-import dataclasses
 import json
 import sys
-import time
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
-
-import numpy as np
 
 from .. import backends
 from .._io import read_text
 from ..backends.available import CURRENT_FAKES
 from ..backends.config import BACKEND_PARAMS, BackendConfig
 from ..backends.names import parse_backend
+from ..backends.timing import LocalTime, measured_local_time
 from ..environment import Environment
 from ..exceptions import InvalidValue
 from ..experiments import (
@@ -96,50 +93,24 @@ def _number(value: float | None, spec: str) -> str:
     return "unknown" if value is None else format(value, spec)
 
 
-_SLOW_ROW_SECONDS = 2.0
-"""A first job of one row slower than this is a dry run's only measured job."""
-
-
-def _job_seconds(
-    spec: QuantumPlanner, graph: Any, config: Any, backend_config: Any
-) -> tuple[float, float, str]:
-    """``(per job, per circuit row, how)``: local wall time on a fresh runner of
-    ``backend_config``, mitigation aside (a job plan counts the circuits it adds to each row),
-    from jobs of rows of random angles at the plan's shots (at fewer, a row's time does not
-    scale with them: 4x too low from 128 shots to 1,024 on FakeFez). A first job of one row
-    pays what the runner transpiles, imports and builds; where it took over
-    :data:`_SLOW_ROW_SECONDS` it is the estimate's one measurement (its row's time, the job's
-    own counted in it: the estimate errs high), else jobs of one row and of three (two rows
-    can run side by side on two cores) are timed and give both.
-    """
+def _local_time(spec: QuantumPlanner, graph: Any, config: Any, backend_config: Any) -> LocalTime:
+    """The measured local time of ``spec``'s jobs on ``backend_config`` (a dry run's)."""
     model = spec.checked_model(graph, config)
-    template = model.template
-    observable = ["I" * (template.num_qubits - 1) + "Z"]
-    rows = np.random.default_rng(0).uniform(0, 2 * np.pi, (3, template.num_parameters))
-    seconds = []
-    with backends.get_backend(dataclasses.replace(backend_config, mitigation=None), reference=model) as fresh:
-        for n in (1, 1, 3):
-            t = time.perf_counter()
-            fresh.expectation_values(template, rows[:n], observable)
-            seconds.append(time.perf_counter() - t)
-            if seconds[0] > _SLOW_ROW_SECONDS:
-                return 0.0, seconds[0], "on one job of 1 row, its set-up included"
-    per_row = max((seconds[2] - seconds[1]) / 2, 0.0)
-    return max(seconds[1] - per_row, 0.0), per_row, "on jobs of 1 and 3 rows"
+    return measured_local_time(model.template, backend_config, reference=model)
 
 
 def _print_job_plans(
-    plans: list[JobPlan], *, repeat: int = 1, timings: list[tuple[float, float, str]] | None = None
+    plans: list[JobPlan], *, repeat: int = 1, timings: list[LocalTime] | None = None
 ) -> None:
     for k, jp in enumerate(plans):
         times = f"{repeat} plans, each: " if repeat > 1 else ""
         local = ""
         if timings is not None:
-            per_job, per_row, how = timings[k]
-            seconds = _local_seconds(jp, timings[k])["estimated_local_seconds"] or 0.0
+            t = timings[k]
+            seconds = _local_seconds(jp, t)["estimated_local_seconds"] or 0.0
             local = (
-                f"; estimated local time {seconds:.0f} s ({per_job * 1e3:.0f} ms a job + "
-                f"{per_row * 1e3:.1f} ms a row, measured {how})"
+                f"; estimated local time {seconds:.0f} s ({t.per_job * 1e3:.0f} ms a job + "
+                f"{t.per_row * 1e3:.1f} ms a row, measured {t.how})"
             )
         print(
             f"job plan on {jp.backend} ({jp.device}): {times}{jp.setup_jobs} set-up jobs "
@@ -272,8 +243,8 @@ def _job_plans(
         return False
     timings = None
     if not on_ibm:
-        config = _backend_config(args, disk_cache=False)
-        timings = [_job_seconds(quantum[n], graph, args.configs[n], config) for n in runners]
+        config = _backend_config(args)
+        timings = [_local_time(quantum[n], graph, args.configs[n], config) for n in runners]
     _print_job_plans(plans, timings=timings)
     if args.json:
         dicts = [
@@ -284,13 +255,12 @@ def _job_plans(
     return True
 
 
-def _local_seconds(jp: JobPlan, timing: tuple[float, float, str] | None) -> dict[str, float | None]:
+def _local_seconds(jp: JobPlan, timing: LocalTime | None) -> dict[str, float | None]:
     """The measured local time of a job plan on a simulator (None on a device)."""
     if timing is None:
         return {"estimated_local_seconds": None}
-    per_job, per_row, _ = timing
     jobs = jp.setup_jobs + jp.heuristic_jobs
-    return {"estimated_local_seconds": jobs * per_job + jp.rows * jp.circuits_per_row * per_row}
+    return {"estimated_local_seconds": timing.seconds(jobs, jp.rows * jp.circuits_per_row)}
 
 
 def _report_plans(args: Values, env: Environment, graph: Any, results: list[Any]) -> None:
