@@ -46,10 +46,11 @@ def measured_local_time(template: QuantumCircuit, config: BackendConfig, referen
     """
     from .runtime import twirled_shots  # the runtime only where twirling is asked for
 
-    randomizations, changes = 1, {"mitigation": None, "disk_cache": False}
+    randomizations = 1
+    measured = dataclasses.replace(config, mitigation=None, disk_cache=False)
     if config.twirling and config.sampled_shots is not None:
-        randomizations, changes["shots"] = twirled_shots(config.sampled_shots)
-    measured = dataclasses.replace(config, **changes)
+        randomizations, each = twirled_shots(config.sampled_shots)
+        measured = dataclasses.replace(measured, shots=each)
     observable = ["I" * (template.num_qubits - 1) + "Z"]
     rows = np.random.default_rng(0).uniform(0, 2 * np.pi, (3, template.num_parameters))
     per = f" of one randomization, times {randomizations}" if randomizations > 1 else ""
