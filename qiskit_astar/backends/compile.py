@@ -42,14 +42,58 @@ AER_OPTIONS = {"runtime_parameter_bind_enable": True, "fusion_enable": False}
 
 @functools.cache
 def aer_pass_manager(device: str = "CPU") -> PassManager:
-    """Level-1 preset pass manager for Aer's statevector target, made once per process: making
-    one costs about 0.5 s (plugin discovery), which ``transpile()`` pays on every call. The same
-    passes as ``transpile(circuit, backend=sim, optimization_level=1, seed_transpiler=0)``.
+    """Level 1 for Aer's statevector Target (no connectivity, so no layout or routing), made
+    once per process from Qiskit's own stages: the passes of
+    ``generate_preset_pass_manager(optimization_level=1, backend=sim, seed_transpiler=0)``
+    (``tests/backends/test_compile.py`` holds their circuits equal), without its plugin
+    discovery, which imports every installed transpiler plugin (qiskit-ibm-runtime's among
+    them: about 2 s of a first plan on a fresh machine) to pick stages that are built in.
     """
+    from qiskit.passmanager.flow_controllers import ConditionalController, DoWhileController
+    from qiskit.transpiler import PassManagerConfig, StagedPassManager
+    from qiskit.transpiler.passes import (
+        ContractIdleWiresInControlFlow,
+        Depth,
+        FixedPoint,
+        GatesInBasis,
+        InverseCancellation,
+        Optimize1qGatesDecomposition,
+        Size,
+    )
+    from qiskit.transpiler.preset_passmanagers import builtin_plugins, common
     from qiskit_aer import AerSimulator  # Aer only where its basis is asked for
 
-    sim = AerSimulator(method="statevector", device=device, **AER_OPTIONS)
-    return generate_preset_pass_manager(optimization_level=1, backend=sim, seed_transpiler=0)
+    target = AerSimulator(method="statevector", device=device, **AER_OPTIONS).target
+    basis = list(target.operation_names)
+    config = PassManagerConfig(basis_gates=basis, target=target, seed_transpiler=0, approximation_degree=1.0)
+    translation = builtin_plugins.DefaultTranslationPassManager().pass_manager(config, optimization_level=1)
+    fixed_point = [Size(recurse=True), Depth(recurse=True), FixedPoint("size"), FixedPoint("depth")]
+    optimization = PassManager(fixed_point)
+    optimization.append(
+        DoWhileController(
+            [
+                Optimize1qGatesDecomposition(basis=basis, target=target),
+                InverseCancellation(),
+                ContractIdleWiresInControlFlow(),
+                GatesInBasis(basis, target=target),
+                ConditionalController(
+                    translation.to_flow_controller(), condition=lambda ps: not ps["all_gates_in_basis"]
+                ),
+                *fixed_point,
+            ],
+            do_while=lambda ps: not (ps["depth_fixed_point"] and ps["size_fixed_point"]),
+        )
+    )
+    methods = ("layout", "routing", "translation", "optimization", "scheduling")
+    return StagedPassManager(
+        pre_init=common.generate_control_flow_options_check(
+            **{f"{stage}_method": "default" for stage in methods}, basis_gates=basis, target=target
+        ),
+        init=builtin_plugins.DefaultInitPassManager().pass_manager(config, optimization_level=1),
+        translation=translation,
+        optimization=optimization,
+        scheduling=builtin_plugins.DefaultSchedulingPassManager().pass_manager(config, optimization_level=1),
+    )
 
 
 class NoCompiler:
