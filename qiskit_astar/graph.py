@@ -12,7 +12,7 @@ import hashlib
 import json
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from functools import cached_property
 from typing import TYPE_CHECKING
 
@@ -212,15 +212,11 @@ class Graph:
             if not (dist < math.inf and np.all(np.abs(self.local[node] - p) <= tol)):
                 raise GraphError(f"{name} {getattr(env, name)} is not a vertex of this graph.")
             ends.append(int(node))
-        new = Graph(
-            env=env,
-            config=self.config,
-            points=self.points,
-            edges=self.edges,
-            start=ends[0],
-            goal=ends[1],
-            local_points=self.local,
-        )
+        new = object.__new__(Graph)  # this graph's checked fields, other endpoints: nothing to check again
+        for f in fields(Graph):
+            object.__setattr__(new, f.name, getattr(self, f.name))
+        for name, value in (("env", env), ("start", ends[0]), ("goal", ends[1])):
+            object.__setattr__(new, name, value)
         for cached in _SHARED_CACHES:  # the same vertices and edges
             if cached in self.__dict__:
                 new.__dict__[cached] = self.__dict__[cached]

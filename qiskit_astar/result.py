@@ -183,7 +183,7 @@ class PlanResult:
             environment=env.name,
             start=env.start,
             goal=env.goal,
-            path=tuple((float(x), float(y)) for x, y in graph.points[list(found.path)]),
+            path=tuple(map(tuple, graph.points[list(found.path)].tolist())),
             path_nodes=found.path,
             length=graph.path_length(found.path),
             optimal_length=ref.optimal_length,

@@ -120,9 +120,10 @@ class SearchResult:
         """
         if self.values is None:
             return None
-        d = graph.distances_to_goal()
-        keep = np.isfinite(self.values) & (d > 0)  # not evaluated (NaN), or cut off from the goal (inf)
-        return float(np.mean(self.values[keep] / d[keep])) if keep.any() else None
+        evaluated = np.flatnonzero(np.isfinite(self.values))  # not NaN (not evaluated) nor inf (cut off)
+        h, d = self.values[evaluated], graph.distances_to_goal(evaluated)
+        keep = d > 0
+        return float(np.mean(h[keep] / d[keep])) if keep.any() else None
 
 
 class _Memo:

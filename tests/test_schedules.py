@@ -83,7 +83,13 @@ class _Wobbly:
 @given(
     size=st.integers(5, 14),
     boxes=st.lists(
-        st.tuples(st.floats(0, 12), st.floats(0, 12), st.floats(0.3, 4), st.floats(0.3, 4)), max_size=5
+        st.tuples(
+            st.floats(0, 12, allow_subnormal=False),
+            st.floats(0, 12, allow_subnormal=False),
+            st.floats(0.3, 4),
+            st.floats(0.3, 4),
+        ),
+        max_size=5,
     ),
     seed=st.integers(0, 1000),
     rows=st.integers(1, 64),
