@@ -35,7 +35,7 @@ __all__ = ["Graph", "GraphConfig", "GraphKind", "build_graph", "check_influence_
 
 _EPS = 1e-9
 
-_SHARED_CACHES = ("weights", "adjacency", "csr", "_influence_memo", "_components", "_point_tree")
+_SHARED_CACHES = ("weights", "adjacency", "csr", "_influence_memo", "_components", "_point_tree", "columns")
 """What :meth:`Graph.with_endpoints` shares: it depends on the vertices and edges only."""
 
 
@@ -228,9 +228,16 @@ class Graph:
         return a.indices[a.indptr[node] : a.indptr[node + 1]]
 
     @cached_property
+    def columns(self) -> tuple[np.ndarray, np.ndarray]:
+        """:attr:`local`'s x and y, each contiguous: a whole-graph heuristic reads them several
+        times faster than the columns of the ``(N, 2)`` array.
+        """
+        return np.ascontiguousarray(self.local[:, 0]), np.ascontiguousarray(self.local[:, 1])
+
+    @cached_property
     def _goal_distances(self) -> np.ndarray:
-        d = self.local - self.local[self.goal]
-        return np.hypot(d[:, 0], d[:, 1])
+        x, y = self.columns
+        return np.hypot(x - x[self.goal], y - y[self.goal])
 
     @cached_property
     def _influence_memo(self) -> np.ndarray:

@@ -95,9 +95,11 @@ class OctileHeuristic(_GraphHeuristic):
             )
 
     def _values(self, nodes: np.ndarray) -> np.ndarray:
-        d = np.abs(self.graph.local[nodes] - self.graph.local[self.graph.goal])
-        lo, hi = np.minimum(d[:, 0], d[:, 1]), np.maximum(d[:, 0], d[:, 1])
-        return hi + (math.sqrt(2) - 1) * lo
+        (x, y), goal = self.graph.columns, self.graph.goal
+        dx, dy = np.abs(x[nodes] - x[goal]), np.abs(y[nodes] - y[goal])
+        lo = np.minimum(dx, dy)
+        lo *= math.sqrt(2) - 1
+        return np.add(np.maximum(dx, dy, out=dx), lo, out=dx)
 
 
 class InfluenceHeuristic(_GraphHeuristic):
