@@ -54,16 +54,17 @@ dist-check: $(STAMP)
 # Every table and figure under docs/results, each folder with its RECORD.json (about 1.5 h on
 # 2 cores); QUICK=1: a one-seed version into build/results-quick in minutes (CI runs it).
 results: $(STAMP)
-	$(PY) -m pip install --quiet -e '.[mitigation]'
+	$(PY) -m pip install --quiet -e '.[mitigation,bench]'
 	$(PY) benchmarks/results.py $(if $(QUICK),--quick)
 
 # Rerun a cheap sample of each published study at this checkout (minutes); exit 1 where a
 # published number is one the code no longer gives.
 results-check: $(STAMP)
-	$(PY) -m pip install --quiet -e '.[mitigation]'
+	$(PY) -m pip install --quiet -e '.[mitigation,bench]'
 	$(PY) benchmarks/results.py --check
 
 bench: $(STAMP)
+	$(PY) -m pip install --quiet -e '.[bench]'
 	$(PY) benchmarks/bench_search.py
 
 clean:

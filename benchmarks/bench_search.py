@@ -100,9 +100,9 @@ class _Chebyshev:
     def __init__(self, g):
         self.g = g
 
-    def evaluate(self, nodes):
-        d = np.abs(self.g.points[np.asarray(nodes)] - self.g.points[self.g.goal])
-        return np.maximum(d[:, 0], d[:, 1])
+    def evaluate(self, nodes):  # as the octile heuristic reads the graph: contiguous columns
+        (x, y), goal, nodes = self.g.columns, self.g.goal, np.asarray(nodes)
+        return np.maximum(np.abs(x[nodes] - x[goal]), np.abs(y[nodes] - y[goal]))
 
     def stats(self):
         return HeuristicStats()
@@ -220,7 +220,7 @@ def main():
             compare_pyastar(f"maze512 b{p.bucket}", env.replace(start=p.start, goal=p.goal), grid, 3)
             for p in picks
         ]
-        print(f"maze512: ours / pyastar2d {min(slow):.2f}-{max(slow):.2f}x per expansion (target <= 3x)")
+        print(f"maze512: ours / pyastar2d {min(slow):.2f}-{max(slow):.2f}x per expansion (target <= 1.5x)")
     else:
         print("\npyastar2d is not installed: pip install pyastar2d for its columns")
     print()

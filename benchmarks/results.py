@@ -138,7 +138,8 @@ SAMPLES: dict[str, Sample | None] = {
     ),
     "search": Sample(
         ("--maze-problems", "1"),
-        (r"^(?P<key_p>\d\d-\d\d|maze512 b\d+)\s+(?P<nodes>\d+)\s+(?P<expanded>\d+)\s",),
+        (r"^(?P<key_p>\d\d-\d\d|maze512 b\d+)\s+(?P<nodes>\d+)\s+(?P<expanded>\d+)\s",
+         rf"^(?P<key_pyastar2d>maze512 b\d+)\s+(?P<expanded>\d+)\s+{_N}\s+{_N}\s+{_N}\s+{_N}\s+{_N}x$"),
     ),
     "objects": Sample(
         ("--quick",),
