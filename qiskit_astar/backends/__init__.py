@@ -6,7 +6,8 @@ object (any ``BackendV2``: :mod:`.device`; a ``BaseSamplerV2`` or ``BaseEstimato
 ``(N, P)`` array of parameter rows as ONE job with one PUB (:mod:`.base`). The template is
 transpiled once per target (:mod:`.cache`); finished jobs can be kept on disk
 (:mod:`.checkpoint`); what produced a number is recorded by content (:mod:`.provenance`);
-:mod:`.resources` counts gates, estimates success and QPU time.
+:mod:`.resources` counts gates, estimates success and QPU time; :mod:`.timing` measures a
+dry run's local time.
 
 The names are imported on first use, and Qiskit with the first that needs it: the settings
 (:mod:`.config`, :mod:`.names`) and the accounting (:mod:`.usage`) need none.
@@ -31,6 +32,7 @@ if TYPE_CHECKING:
     from .names import BACKEND_NAMES
     from .registry import backend_record, get_backend, is_backend_object
     from .resources import JobPlan, device_report, job_plan, template_report
+    from .timing import LocalTime, measured_local_time
     from .usage import Usage
 
 __all__ = [
@@ -41,6 +43,7 @@ __all__ = [
     "ExactBackend",
     "JobCheckpoints",
     "JobPlan",
+    "LocalTime",
     "Reference",
     "Runner",
     "TranspileCache",
@@ -52,6 +55,7 @@ __all__ = [
     "get_backend",
     "is_backend_object",
     "job_plan",
+    "measured_local_time",
     "template_report",
 ]
 
@@ -65,6 +69,7 @@ _getattr, __dir__ = lazy_exports(
         "ExactBackend": ".exact",
         "JobCheckpoints": ".checkpoint",
         "JobPlan": ".resources",
+        "LocalTime": ".timing",
         "Reference": ".exact",
         "Runner": ".base",
         "TranspileCache": ".cache",
@@ -76,6 +81,7 @@ _getattr, __dir__ = lazy_exports(
         "get_backend": ".registry",
         "is_backend_object": ".registry",
         "job_plan": ".resources",
+        "measured_local_time": ".timing",
         "template_report": ".resources",
     },
 )

@@ -13,6 +13,7 @@ from qiskit import QuantumCircuit
 
 from .config import BackendConfig
 from .registry import get_backend
+from .runtime import twirled_shots
 
 __all__ = ["SLOW_ROW_SECONDS", "LocalTime", "measured_local_time"]
 
@@ -44,8 +45,6 @@ def measured_local_time(template: QuantumCircuit, config: BackendConfig, referen
     measurement (its row's time, the job's own counted in it: the estimate errs high), else jobs
     of one row and of three (two rows can run side by side on two cores) are timed and give both.
     """
-    from .runtime import twirled_shots  # the runtime only where twirling is asked for
-
     randomizations = 1
     measured = dataclasses.replace(config, mitigation=None, disk_cache=False)
     if config.twirling and config.sampled_shots is not None:

@@ -13,7 +13,6 @@ from .._io import read_text
 from ..backends.available import CURRENT_FAKES
 from ..backends.config import BACKEND_PARAMS, BackendConfig
 from ..backends.names import parse_backend
-from ..backends.timing import LocalTime, measured_local_time
 from ..environment import Environment
 from ..exceptions import InvalidValue
 from ..experiments import (
@@ -36,7 +35,7 @@ from .parser import Values
 from .status import EXIT_MISMATCH
 
 if TYPE_CHECKING:
-    from ..backends import JobPlan
+    from ..backends import JobPlan, LocalTime
 
 __all__ = ["COMMANDS"]
 
@@ -96,7 +95,7 @@ def _number(value: float | None, spec: str) -> str:
 def _local_time(spec: QuantumPlanner, graph: Any, config: Any, backend_config: Any) -> LocalTime:
     """The measured local time of ``spec``'s jobs on ``backend_config`` (a dry run's)."""
     model = spec.checked_model(graph, config)
-    return measured_local_time(model.template, backend_config, reference=model)
+    return backends.measured_local_time(model.template, backend_config, reference=model)
 
 
 def _print_job_plans(
