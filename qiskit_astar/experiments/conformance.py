@@ -196,7 +196,7 @@ def _base_graph(map_path: str, kind: str) -> Graph:
     key = (map_path, kind)
     if key not in _WORKER_GRAPH:
         base = build_graph(load_movingai_map(map_path), GraphConfig(kind=GraphKind(kind)))
-        base.csr, base.reachable, base.connected()
+        base.csr, base.reachable, base.connected(), base.columns
         base.env.density  # noqa: B018 - the obstacles' union and density, shared by every problem's copy
         _WORKER_GRAPH.clear()
         _WORKER_GRAPH[key] = base
