@@ -4,7 +4,7 @@ PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed-stamp
 OUT    ?= demo-out
 
-.PHONY: demo test lint docs references dist-check bench results results-check clean
+.PHONY: demo test lint docs references dist-check bench results results-check mutate clean
 
 $(STAMP): pyproject.toml
 	test -x $(PY) || python3 -m venv $(VENV)
@@ -63,9 +63,17 @@ results-check: $(STAMP)
 	$(PY) -m pip install --quiet -e '.[mitigation,bench]'
 	$(PY) benchmarks/results.py --check
 
+# Mutation testing ([tool.mutmut] in pyproject.toml: the modules and their tests); fails where a
+# module scores under 90 % or a survivor is neither killed nor listed in tests/mutation/.
+mutate: $(STAMP)
+	$(PY) -m pip install --quiet -e '.[mutate]'
+	rm -rf mutants
+	$(VENV)/bin/mutmut run
+	$(PY) tests/mutation/score.py
+
 bench: $(STAMP)
 	$(PY) -m pip install --quiet -e '.[bench]'
 	$(PY) benchmarks/bench_search.py
 
 clean:
-	rm -rf $(OUT) .pytest_cache docs/_build docs/apidocs dist
+	rm -rf $(OUT) .pytest_cache docs/_build docs/apidocs dist mutants
