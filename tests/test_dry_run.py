@@ -7,6 +7,7 @@ import json
 import re
 from contextlib import nullcontext
 
+import numpy as np
 import pytest
 from qiskit.providers.fake_provider import GenericBackendV2
 
@@ -199,20 +200,27 @@ def test_a_dry_run_leaves_the_file_system_as_it_found_it(
     assert (plan_json["estimated_local_seconds"] is None) == (kind == "ibm")
 
 
-@pytest.mark.parametrize(("twirling", "first_row"), [(False, 0.5), (True, 0.5), (True, 3.0)])
-def test_a_dry_run_times_one_randomization_of_a_twirled_row_and_counts_each(monkeypatch, twirling, first_row):
+@pytest.mark.parametrize(
+    ("twirling", "shots", "first_row"),
+    [(False, 1000, 0.5), (True, 1000, 0.5), (True, 128, 0.5), (True, 1000, 3.0), (False, 1000, "limit")],
+)
+def test_a_dry_run_times_one_randomization_of_a_twirled_row_and_counts_each(
+    monkeypatch, twirling, shots, first_row
+):
     """With twirling each randomization is a circuit of its own: the measured jobs take one
-    randomization's shots (the runtime's own rule is the oracle) and a row counts them all."""
+    randomization's shots (the runtime's own rule is the oracle) and a row counts them all; a
+    first row slower than the limit is the only measurement, one at the limit is not."""
     from qiskit_ibm_runtime.executor.calculate_twirling_shots import calculate_twirling_shots
 
     from qiskit_astar.backends import timing
     from qiskit_astar.backends.config import BackendConfig
 
-    clock, asked = [0.0], []
+    first_row = timing.SLOW_ROW_SECONDS if first_row == "limit" else first_row
+    clock, asked, template, model = [0.0], [], _template(), object()
 
     class Runner:  # a job of n rows takes 0.25 s + 0.1 s a row (the first: first_row), at its shots
-        def __init__(self, config):
-            self.config = config
+        def __init__(self, config, reference):
+            self.config, self.reference, self.jobs = config, reference, 0
 
         def __enter__(self):
             return self
@@ -220,29 +228,40 @@ def test_a_dry_run_times_one_randomization_of_a_twirled_row_and_counts_each(monk
         def __exit__(self, *exc):
             return False
 
-        def expectation_values(self, template, rows, observable):
-            asked.append((self.config.shots, self.config.mitigation, self.config.disk_cache, len(rows)))
-            clock[0] += first_row if len(asked) == 1 else 0.25 + 0.1 * len(rows)
+        def expectation_values(self, circuit, rows, observable):
+            assert circuit is template and self.reference is model and observable == ["IIZ"]
+            asked.append((self.config.shots, self.config.mitigation, self.config.disk_cache, np.array(rows)))
+            self.jobs += 1
+            clock[0] += first_row if self.jobs == 1 else 0.25 + 0.1 * len(rows)
 
-    monkeypatch.setattr(timing, "get_backend", lambda config, reference: Runner(config))
+    monkeypatch.setattr(timing, "get_backend", Runner)
     monkeypatch.setattr(timing.time, "perf_counter", lambda: clock[0])
-    config = BackendConfig(name="fake:FakeManilaV2", shots=1000, twirling=twirling, mitigation="zne")
-    t = timing.measured_local_time(_template(), config, None)
-    randomizations, each = calculate_twirling_shots(1000, "auto", "auto") if twirling else (1, 1000)
+    config = BackendConfig(name="fake:FakeManilaV2", shots=shots, twirling=twirling, mitigation="zne")
+    t = timing.measured_local_time(template, config, model)
+    randomizations, each = calculate_twirling_shots(shots, "auto", "auto") if twirling else (1, shots)
     slow = first_row > timing.SLOW_ROW_SECONDS
     assert [a[:3] for a in asked] == [(each, None, False)] * (1 if slow else 3)
-    assert [a[3] for a in asked] == ([1] if slow else [1, 1, 3])
+    assert [len(a[3]) for a in asked] == ([1] if slow else [1, 1, 3])
+    rows = asked[-1][3]  # random angles over a whole period, the same in every dry run
+    assert rows.shape[1] == 4 and len(np.unique(rows)) == rows.size
+    assert slow or (0 <= rows.min() < 0.5 and 5.5 < rows.max() < 2 * np.pi)
+    np.testing.assert_array_equal(rows[:1], asked[0][3])
+    timing.measured_local_time(template, config, model)
+    np.testing.assert_array_equal(asked[-1][3], rows)
     if slow:
         assert (t.per_job, t.per_row) == (0.0, pytest.approx(3.0 * randomizations))
     else:
         assert (t.per_job, t.per_row) == (pytest.approx(0.25), pytest.approx(0.1 * randomizations))
     assert t.seconds(2, 10) == pytest.approx(2 * t.per_job + 10 * t.per_row)
-    assert (f"times {randomizations}" in t.how) == twirling
+    per = f" of one randomization, times {randomizations}" if twirling else ""
+    measured = f"on one job of 1 row{per}, its set-up included" if slow else f"on jobs of 1 and 3 rows{per}"
+    assert t.how == measured
 
 
 def _template():
     from qiskit.circuit import Parameter, QuantumCircuit
 
-    qc = QuantumCircuit(2)
-    qc.rx(Parameter("a"), 0)
+    qc = QuantumCircuit(3)
+    for k in range(4):
+        qc.rx(Parameter(f"a{k}"), k % 3)
     return qc

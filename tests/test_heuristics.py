@@ -58,3 +58,28 @@ def test_a_heuristic_that_returns_complex_values_is_refused_naming_it():
 
     with pytest.raises(HeuristicError, match="heuristic 'complex' returned values of dtype complex128"):
         astar(build_graph(generate_scenario("20-17", seed=0)), Complex())
+
+
+def test_octile_is_the_free_grids_shortest_path_length_to_the_goal():
+    """On a grid8 graph with no obstacles the octile distance is exact: networkx's Dijkstra
+    from the goal is the oracle, for every node and for any subset asked in any order."""
+    import networkx as nx
+
+    from qiskit_astar import Environment
+    from qiskit_astar.exceptions import InvalidValue
+    from qiskit_astar.graph import GraphConfig
+
+    env = Environment(bounds=(3.0, -2.0, 10.0, 4.0), obstacles=(), start=(3.0, -2.0), goal=(8.0, 3.0))
+    g = build_graph(env, GraphConfig(kind="grid8"))
+    nxg = nx.Graph()
+    nxg.add_weighted_edges_from(
+        (int(u), int(v), float(w)) for (u, v), w in zip(g.edges, g.weights, strict=True)
+    )
+    exact = nx.single_source_dijkstra_path_length(nxg, g.goal)
+    h = OctileHeuristic(g)
+    every = np.arange(g.num_nodes)
+    np.testing.assert_allclose(h.evaluate(every), [exact[int(n)] for n in every], rtol=1e-12, atol=1e-12)
+    some = np.array([5, 0, g.goal, 17, 5])
+    np.testing.assert_array_equal(h.evaluate(some), h.evaluate(every)[some])
+    with pytest.raises(InvalidValue, match=r"grid8 graphs only, got knn; use euclidean\.$"):
+        OctileHeuristic(build_graph(env))
