@@ -22,6 +22,7 @@ from shapely.geometry import MultiPolygon, Point, Polygon, box, mapping
 
 from ._geometry_core import rectangle_distances
 from .exceptions import EnvironmentError_, InvalidType
+from .params import SMALLEST_NORMAL, is_subnormal
 
 __all__ = ["Environment", "Obstacle", "as_point"]
 
@@ -43,6 +44,10 @@ def as_point(value: Iterable[float], what: str) -> tuple[float, float]:
         raise EnvironmentError_(f"{what} must be a pair of numbers x, y, got {value!r}.") from exc
     if not (math.isfinite(x) and math.isfinite(y)):
         raise EnvironmentError_(f"{what} must be finite, got ({x}, {y}).")
+    if is_subnormal(x) or is_subnormal(y):
+        raise EnvironmentError_(
+            f"{what} has a subnormal coordinate ({x:g}, {y:g}): write 0 or a normal number."
+        )
     return (x, y)
 
 
@@ -84,6 +89,11 @@ class Environment:
             ) from exc
         if not all(math.isfinite(b) for b in (xmin, ymin, xmax, ymax)):
             raise EnvironmentError_(f"Environment.bounds must be finite, got {self.bounds!r}.")
+        if any(is_subnormal(b) for b in (xmin, ymin, xmax, ymax)):
+            raise EnvironmentError_(
+                f"Environment.bounds has a subnormal coordinate, got {self.bounds!r}: write 0 or a "
+                "normal number."
+            )
         if not (xmin < xmax and ymin < ymax):
             raise EnvironmentError_(
                 f"Environment.bounds must have xmin < xmax and ymin < ymax, got {self.bounds!r}."
@@ -353,9 +363,6 @@ def _check_precision(bounds: tuple[float, float, float, float]) -> None:
         )
 
 
-_SMALLEST_NORMAL = float(np.finfo(float).tiny)
-
-
 def _checked_obstacles(given: Any) -> tuple[Obstacle, ...]:
     """The obstacles as a tuple, each a valid non-empty Polygon or MultiPolygon."""
     try:
@@ -375,7 +382,7 @@ def _checked_obstacles(given: Any) -> tuple[Obstacle, ...]:
             raise EnvironmentError_(f"obstacle {i} is not a valid polygon: {shapely.is_valid_reason(ob)}.")
     if obstacles:  # GEOS's prepared and plain predicates disagree beside a subnormal coordinate
         coords, which = shapely.get_coordinates(np.asarray(obstacles, dtype=object), return_index=True)
-        tiny = (np.abs(coords) > 0) & (np.abs(coords) < _SMALLEST_NORMAL)
+        tiny = (np.abs(coords) > 0) & (np.abs(coords) < SMALLEST_NORMAL)
         if tiny.any():
             row = int(np.argmax(tiny.any(axis=1)))
             value = float(coords[row][tiny[row]][0])

@@ -78,8 +78,14 @@ BACKEND_KINDS = {
 SOURCES = {"scenario": "--scenario (a generated scene)", "env": "--env (a GeoJSON file)", "map": "--map"}
 """Where an environment comes from (the command line's sources)."""
 
-_TINY = sys.float_info.min
-"""The smallest normal double: below it (and above 0) a number is subnormal, and refused."""
+SMALLEST_NORMAL = sys.float_info.min
+"""The smallest normal double: below it (and above 0) a number is subnormal, and refused, as a
+declared real and as a coordinate (GEOS's prepared and plain predicates disagree beside one)."""
+
+
+def is_subnormal(x: float) -> bool:
+    """Whether ``x`` is non-zero and smaller in size than :data:`SMALLEST_NORMAL`."""
+    return x != 0 and abs(x) < SMALLEST_NORMAL
 
 
 class ParamError(InputError):
@@ -423,9 +429,9 @@ class Param:
             x = float(value)
             if not math.isfinite(x) or not self._in_range(x):
                 raise self._refuse(value, label)
-            if x != 0 and abs(x) < _TINY:
+            if is_subnormal(x):
                 raise self._refuse(
-                    value, label, why=f" and not subnormal (0, or at least {_TINY:.3g} in size)"
+                    value, label, why=f" and not subnormal (0, or at least {SMALLEST_NORMAL:.3g} in size)"
                 )
             return x + 0.0  # -0.0 is 0.0
         raise AssertionError(self.kind)  # only called for its kinds

@@ -143,3 +143,29 @@ def test_an_obstacle_with_a_subnormal_coordinate_is_refused_naming_it():
         start=(0, 0),
         goal=(0, 3),
     )
+
+
+_SUBNORMAL_IN = {  # each coordinate-holding field of Environment, given one subnormal coordinate
+    "bounds": {"bounds": (5e-324, 0.0, 5.0, 5.0), "start": (1.0, 1.0)},
+    "obstacles": {"obstacles": [shapely.box(1.0, 1e-310, 2.0, 2.0)]},
+    "start": {"start": (1e-320, 0.0)},
+    "goal": {"goal": (5.0, -1e-315)},
+    "origin": {"origin": (2e-310, 0.0)},
+}
+
+
+def test_every_coordinate_field_of_an_environment_has_a_subnormal_case():
+    import dataclasses
+
+    coordinates = {f.name for f in dataclasses.fields(Environment) if f.name != "name"}
+    assert coordinates == set(_SUBNORMAL_IN)
+
+
+@pytest.mark.parametrize("field", sorted(_SUBNORMAL_IN))
+def test_a_subnormal_coordinate_is_refused_wherever_it_is_given(field):
+    """The declared reals' rule (not subnormal) holds for every coordinate an environment takes:
+    GEOS's prepared and plain predicates disagree beside one."""
+    given = {"bounds": (0.0, 0.0, 5.0, 5.0), "obstacles": (), "start": (0.0, 0.0), "goal": (5.0, 5.0)}
+    with pytest.raises(EnvironmentError_, match="subnormal coordinate"):
+        Environment(**{**given, **_SUBNORMAL_IN[field]})
+    Environment(**given)  # the same without it is taken
