@@ -16,3 +16,6 @@ fixes:
   - |
     A twirled dry run times one randomization of a row and counts it once per randomization,
     so its time no longer grows with ``--shots``.
+  - |
+    An environment's start, goal, origin or bounds with a subnormal coordinate is refused,
+    naming it, as its obstacles' coordinates and every declared real already were.
